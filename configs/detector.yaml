@@ -1,0 +1,17 @@
+# The detector as the paper describes it. Every key is optional; unknown keys are rejected.
+model:                 # SegNet shape (MATLAB segnetLayers(imageSize, 2, 3) defaults)
+  width: 64            # filters per 3x3 convolution
+  depth: 3             # encoder/decoder stages
+  convs_per_stage: 2   # conv-BN-ReLU blocks per stage
+detector:
+  weights: null        # null: the weights shipped in the package
+  threshold: 0.999     # p(aircraft) above which a pixel is a candidate pixel
+  min_pixels: 1
+  precision: auto      # auto | fp32 | bf16 | fp16 (auto: bf16 where the hardware runs it natively)
+tracker:
+  rule: consecutive    # consecutive (the paper's W in a row) | m_of_n
+  window: 31           # W: the paper's zero-false-alarm window for head-on encounters
+  region_px: 10        # association region: region_px x region_px around the last centroid
+  m: 16                # m_of_n only: present in m of the last n frames
+  n: 31
+  coast_frames: 0      # misses a confirmed track survives (0: the paper's rule)

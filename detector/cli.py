@@ -1,0 +1,53 @@
+"""The ``detector`` command: subcommands for detection, and (as they land) simulate, train, evaluate..."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Callable, Sequence
+
+from detector.errors import DetectorError
+
+__all__ = ["main", "SUBCOMMAND_MODULES"]
+
+# Each module exposes ``register(subparsers)``, adding its subcommand(s) with ``set_defaults(func=...)``;
+# ``func(args) -> int`` returns the exit status. Later features append their module here.
+SUBCOMMAND_MODULES: list[str] = [
+    "detector.commands",
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every registered subcommand."""
+    parser = argparse.ArgumentParser(
+        prog="detector",
+        description="Below-horizon aircraft detection: the paper's SegNet and window tracker.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in SUBCOMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def run_guarded(prog: str, func: Callable[[], int], expected: tuple[type[BaseException], ...]) -> int:
+    """Run ``func``; an expected error becomes one line on stderr and exit status 2 (no traceback)."""
+    try:
+        return int(func() or 0)
+    except expected as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``detector`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    return run_guarded("detector", lambda: args.func(args), (DetectorError, FileNotFoundError))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

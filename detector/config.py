@@ -1,0 +1,330 @@
+"""Configuration: nested frozen dataclasses loaded from YAML, validated with errors that name the key.
+
+Every section of every package is a dataclass whose fields carry their own check in
+``field(metadata={"check": ...})``: a callable that raises ``ValueError("must be ...")`` for a bad value.
+:func:`load_section` walks a mapping into such a dataclass, rejecting unknown keys and wrong types, and
+raises :class:`ConfigError` whose message names ``section.key``, the bad value and what is allowed.
+
+Exceptions::
+
+    DetectorError
+     └── ConfigError      a config file or value is wrong (the CLI exits with status 2)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+import types
+import typing
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, TypeVar
+
+import yaml
+
+from detector.errors import ConfigError
+
+__all__ = [
+    "ConfigError",
+    "DetectorConfig",
+    "ModelConfig",
+    "TrackerConfig",
+    "Config",
+    "at_least",
+    "in_range",
+    "check",
+    "load_section",
+    "load_yaml",
+    "load_config",
+    "to_dict",
+]
+
+T = TypeVar("T")
+
+
+# -- checks ---------------------------------------------------------------------------------------------
+
+
+def in_range(lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False) -> Callable[[Any], None]:
+    """A check that the value lies in [lo, hi], with either end open."""
+    text = f"{'(' if lo_open else '['}{lo}, {hi}{')' if hi_open else ']'}"
+
+    def _check(v: Any) -> None:
+        if v is None:
+            return
+        ok = (v > lo if lo_open else v >= lo) and (v < hi if hi_open else v <= hi)
+        if not ok:
+            raise ValueError(f"must be in {text}")
+
+    return _check
+
+
+def at_least(lo: float) -> Callable[[Any], None]:
+    """A check that the value is >= lo."""
+
+    def _check(v: Any) -> None:
+        if v is not None and v < lo:
+            raise ValueError(f"must be >= {lo}")
+
+    return _check
+
+
+def check(fn: Callable[[Any], None], default: Any = dataclasses.MISSING, **kw: Any) -> Any:
+    """A dataclass field with a value check attached (see :func:`load_section`)."""
+    if default is dataclasses.MISSING:
+        return field(metadata={"check": fn}, **kw)
+    return field(default=default, metadata={"check": fn}, **kw)
+
+
+# -- detector sections ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """SegNet shape: the paper's network by default (3 stages, 64 filters, 2 convolutions per stage)."""
+
+    width: int = check(at_least(1), 64)
+    depth: int = check(in_range(1, 6), 3)
+    convs_per_stage: int = check(in_range(1, 4), 2)
+    kernel_size: int = check(lambda v: _odd(v), 3)
+    num_classes: int = check(at_least(2), 2)
+    unpool: Literal["mask", "index"] = "mask"
+
+
+@dataclass(frozen=True)
+class DetectorConfig:
+    """How frames become candidates: weights, threshold on p(aircraft), device and precision."""
+
+    weights: str | None = None
+    threshold: float = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), 0.999)
+    min_pixels: int = check(at_least(1), 1)
+    max_candidates: int = check(at_least(1), 64)
+    device: str = "cpu"
+    precision: Literal["auto", "fp32", "bf16", "fp16"] = "auto"
+    channels_last: bool = True
+
+
+@dataclass(frozen=True)
+class TrackerConfig:
+    """The temporal filter: the paper's W-in-a-row rule by default, or M-of-N."""
+
+    rule: Literal["consecutive", "m_of_n"] = "consecutive"
+    window: int = check(at_least(1), 31)
+    region_px: float = check(in_range(0.0, 1e4, lo_open=True), 10.0)
+    m: int = check(at_least(1), 16)
+    n: int = check(at_least(1), 31)
+    coast_frames: int = check(at_least(0), 0)
+    max_tracks: int = check(at_least(1), 256)
+    history_len: int = check(at_least(1), 64)
+
+    def __post_init__(self) -> None:
+        if self.rule == "m_of_n" and self.m > self.n:
+            raise ConfigError(f"tracker.m: {self.m} is not allowed (must be <= tracker.n = {self.n})")
+
+
+@dataclass(frozen=True)
+class Config:
+    """The detector's whole configuration (``configs/detector.yaml``)."""
+
+    model: ModelConfig = field(default_factory=ModelConfig)
+    detector: DetectorConfig = field(default_factory=DetectorConfig)
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+
+
+def _odd(v: int) -> None:
+    if v < 1 or v % 2 == 0:
+        raise ValueError("must be a positive odd integer")
+
+
+# -- loading --------------------------------------------------------------------------------------------
+
+
+def _type_name(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        return "one of " + ", ".join(repr(a) for a in typing.get_args(tp))
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_type_name(a) for a in typing.get_args(tp))
+    if tp is type(None):
+        return "null"
+    if origin in (list, tuple):
+        args = typing.get_args(tp)
+        inner = _type_name(args[0]) if args else "any"
+        return f"a list of {inner}"
+    if dataclasses.is_dataclass(tp):
+        return "a mapping"
+    if isinstance(tp, type) and issubclass(tp, enum.Enum):
+        return "one of " + ", ".join(repr(m.value) for m in tp)
+    return {int: "an integer", float: "a number", str: "a string", bool: "true or false"}.get(
+        tp, getattr(tp, "__name__", str(tp))
+    )
+
+
+def _convert(value: Any, tp: Any, path: str) -> Any:
+    """Convert a YAML value to the annotated type, or raise ConfigError naming path."""
+    origin = typing.get_origin(tp)
+
+    def bad(extra: str = "") -> ConfigError:
+        return ConfigError(f"{path}: {value!r} is not allowed (must be {_type_name(tp)}{extra})")
+
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        for a in args:
+            if a is type(None):
+                continue
+            try:
+                return _convert(value, a, path)
+            except ConfigError:
+                continue
+        raise bad()
+    if origin is Literal:
+        if value in typing.get_args(tp) and not isinstance(value, bool):
+            return value
+        raise bad()
+    if dataclasses.is_dataclass(tp):
+        if value is None:
+            value = {}
+        if not isinstance(value, Mapping):
+            raise bad()
+        return load_section(tp, value, path)
+    if origin in (list, tuple):
+        if not isinstance(value, list | tuple):
+            raise bad()
+        args = [a for a in typing.get_args(tp) if a is not Ellipsis]
+        inner = args[0] if args else Any
+        items = [_convert(v, inner, f"{path}[{i}]") for i, v in enumerate(value)]
+        return tuple(items) if origin is tuple else items
+    if origin is dict:
+        if not isinstance(value, Mapping):
+            raise bad()
+        return dict(value)
+    if tp is Any:
+        return value
+    if isinstance(tp, type) and issubclass(tp, enum.Enum):
+        try:
+            return tp(value)
+        except ValueError:
+            raise bad() from None
+    if tp is bool:
+        if isinstance(value, bool):
+            return value
+        raise bad()
+    if tp is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+        raise bad()
+    if tp is float:
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            f = float(value)
+            if not math.isfinite(f):
+                raise bad(", finite")
+            return f
+        raise bad()
+    if tp is str:
+        if isinstance(value, str):
+            return value
+        raise bad()
+    if isinstance(tp, type) and isinstance(value, tp):
+        return value
+    raise bad()
+
+
+def load_section(cls: type[T], data: Mapping[str, Any], path: str) -> T:
+    """Build dataclass ``cls`` from ``data``; unknown keys, wrong types and failed checks raise ConfigError."""
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{path}: expected a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = [k for k in data if k not in fields]
+    if unknown:
+        allowed = ", ".join(sorted(fields))
+        raise ConfigError(f"{path}.{unknown[0]}: unknown key (allowed in {path}: {allowed})")
+    kwargs: dict[str, Any] = {}
+    for name, value in data.items():
+        key = f"{path}.{name}"
+        converted = _convert(value, hints[name], key)
+        fn = fields[name].metadata.get("check")
+        if fn is not None:
+            try:
+                fn(converted)
+            except ValueError as e:
+                raise ConfigError(f"{key}: {value!r} is not allowed ({e})") from None
+        kwargs[name] = converted
+    try:
+        return cls(**kwargs)
+    except ConfigError:
+        raise
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"{path}: {e}") from None
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """Read a YAML mapping with ``yaml.safe_load``; a missing or malformed file raises ConfigError."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{p}: config file not found") from None
+    except OSError as e:
+        raise ConfigError(f"{p}: cannot read config file ({e.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise ConfigError(f"{p}: not valid YAML{where}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{p}: the top level must be a mapping of sections, got {type(data).__name__}")
+    return data
+
+
+def load_config(path: str | Path | None = None, cls: type[T] = Config, overrides: Mapping | None = None) -> T:
+    """Load a whole config file into ``cls`` (default :class:`Config`); errors name file and key."""
+    data: dict[str, Any] = load_yaml(path) if path is not None else {}
+    if overrides:
+        data = _merge(data, overrides)
+    try:
+        return _load_top(cls, data)
+    except ConfigError as e:
+        if path is not None:
+            raise ConfigError(f"{path}: {e}") from None
+        raise
+
+
+def _load_top(cls: type[T], data: Mapping[str, Any]) -> T:
+    # Top-level keys are section names, so error paths read "tracker.window" rather than ".tracker.window".
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = [k for k in data if k not in fields]
+    if unknown:
+        raise ConfigError(f"{unknown[0]}: unknown section (allowed: {', '.join(sorted(fields))})")
+    kwargs = {name: _convert(value, hints[name], name) for name, value in data.items()}
+    return cls(**kwargs)
+
+
+def _merge(base: Mapping, extra: Mapping) -> dict:
+    out = dict(base)
+    for k, v in extra.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def to_dict(cfg: Any) -> Any:
+    """A plain-data view of a config (for checkpoints and ``--print-config``)."""
+    if dataclasses.is_dataclass(cfg):
+        return {f.name: to_dict(getattr(cfg, f.name)) for f in dataclasses.fields(cfg)}
+    if isinstance(cfg, tuple | list):
+        return [to_dict(v) for v in cfg]
+    if isinstance(cfg, enum.Enum):
+        return cfg.value
+    return cfg

@@ -1,0 +1,218 @@
+"""The paper's temporal filter: candidates that persist within a small region become detections.
+
+A candidate continues a track when its centroid lies inside the ``region_px`` x ``region_px`` square
+centred on the track's last centroid (the paper: 10x10 px). Tracks and candidates are paired nearest
+first, one candidate per track, so several aircraft are tracked at once. Unpaired candidates start new
+tracks. Two persistence rules:
+
+- ``consecutive`` (the paper's): confirmed when present in ``window`` (W) successive frames; one missed
+  frame ends an unconfirmed track.
+- ``m_of_n``: confirmed when present in at least ``m`` of the last ``n`` frames; an unconfirmed track
+  survives up to ``n - m`` successive misses. The paper's second aircraft in M1 was classified only
+  intermittently and never confirmed; this rule is its "better temporal filtering" future work.
+
+A confirmed track coasts through up to ``coast_frames`` misses before it ends (0, the paper's behaviour,
+ends it at the first miss), so a brief dropout does not re-announce the same aircraft under a new id.
+
+Frame indices count processed frames and must increase; a gap of k indices counts as k missed frames.
+The tracker is pure: no I/O, no clock; feed it frame by frame.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+from detector.candidates import Candidate
+from detector.config import TrackerConfig
+
+__all__ = ["Track", "WindowTracker", "TrackPoint"]
+
+
+@dataclass(frozen=True)
+class TrackPoint:
+    """One hit of a track: the frame index, its optional capture time, and the centroid in pixels."""
+
+    frame_index: int
+    timestamp_us: int | None
+    x_px: float
+    y_px: float
+
+
+@dataclass(frozen=True)
+class Track:
+    """A snapshot of one track after an update.
+
+    ``age_frames`` counts frames since the track began (inclusive); ``hits`` frames in which it had a
+    candidate; ``consecutive_hits`` the current run of hits (0 when this frame was a miss);
+    ``misses`` the current run of misses. ``confirmed_frame`` is the frame at which it was declared a
+    detection (None before). ``candidate`` is this frame's candidate, None on a miss. ``history`` holds
+    the last ``history_len`` hits, oldest first.
+    """
+
+    track_id: int
+    first_frame: int
+    last_hit_frame: int
+    age_frames: int
+    hits: int
+    consecutive_hits: int
+    misses: int
+    confirmed: bool
+    confirmed_frame: int | None
+    centroid_x_px: float
+    centroid_y_px: float
+    candidate: Candidate | None
+    history: tuple[TrackPoint, ...]
+
+    @property
+    def newly_confirmed(self) -> bool:
+        """True in the one update in which the track was confirmed."""
+        return self.confirmed and self.confirmed_frame == self.last_hit_frame and self.misses == 0
+
+
+class _State:
+    __slots__ = (
+        "track_id", "first_frame", "last_hit_frame", "hits", "consecutive", "misses", "confirmed_frame",
+        "x", "y", "window", "history", "candidate",
+    )  # fmt: skip
+
+    def __init__(self, track_id: int, frame: int, cand: Candidate, t_us: int | None, cfg: TrackerConfig):
+        self.track_id = track_id
+        self.first_frame = frame
+        self.last_hit_frame = frame
+        self.hits = 1
+        self.consecutive = 1
+        self.misses = 0
+        self.confirmed_frame: int | None = None
+        self.x = cand.centroid_x_px
+        self.y = cand.centroid_y_px
+        self.window: deque[bool] = deque([True], maxlen=cfg.n)
+        self.history: deque[TrackPoint] = deque(maxlen=cfg.history_len)
+        self.history.append(TrackPoint(frame, t_us, self.x, self.y))
+        self.candidate: Candidate | None = cand
+
+
+class WindowTracker:
+    """Window-persistence tracker. One entry point: :meth:`update` (candidates, frame_index) -> tracks."""
+
+    def __init__(self, cfg: TrackerConfig | None = None) -> None:
+        self.cfg = cfg or TrackerConfig()
+        self._tracks: list[_State] = []
+        self._next_id = 1
+        self._last_frame: int | None = None
+        self.ended: list[Track] = []  # tracks that ended in the last update (for logs)
+
+    def reset(self) -> None:
+        """Forget every track (ids keep counting up, so they stay unique within a run)."""
+        self._tracks.clear()
+        self._last_frame = None
+        self.ended = []
+
+    def update(
+        self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None = None
+    ) -> list[Track]:
+        """Feed one processed frame's candidates; return every live track, ordered by id."""
+        if self._last_frame is not None and frame_index <= self._last_frame:
+            raise ValueError(f"frame_index must increase: got {frame_index} after {self._last_frame}")
+        gap = 0 if self._last_frame is None else frame_index - self._last_frame - 1
+        self._last_frame = frame_index
+        cfg = self.cfg
+        half = cfg.region_px / 2.0
+        ended: list[_State] = []
+
+        # Frames skipped between updates are misses for every track.
+        if gap:
+            for st in self._tracks:
+                for _ in range(gap):
+                    self._miss(st)
+            ended += [st for st in self._tracks if self._dead(st)]
+            self._tracks = [st for st in self._tracks if not self._dead(st)]
+
+        # Nearest-first greedy pairing inside the gate; ties prefer the track with more hits.
+        pairs = []
+        for ti, st in enumerate(self._tracks):
+            for ci, c in enumerate(candidates):
+                dx, dy = c.centroid_x_px - st.x, c.centroid_y_px - st.y
+                if abs(dx) <= half and abs(dy) <= half:
+                    pairs.append((dx * dx + dy * dy, -st.hits, ti, ci))
+        pairs.sort()
+        used_t: set[int] = set()
+        used_c: set[int] = set()
+        for _, _, ti, ci in pairs:
+            if ti in used_t or ci in used_c:
+                continue
+            used_t.add(ti)
+            used_c.add(ci)
+            self._hit(self._tracks[ti], candidates[ci], frame_index, timestamp_us)
+        for ti, st in enumerate(self._tracks):
+            if ti not in used_t:
+                self._miss(st)
+        ended += [st for st in self._tracks if self._dead(st)]
+        self._tracks = [st for st in self._tracks if not self._dead(st)]
+
+        for ci, c in enumerate(candidates):
+            if ci in used_c:
+                continue
+            if len(self._tracks) >= cfg.max_tracks:
+                break  # candidates come strongest first; the weakest are not tracked under clutter
+            st = _State(self._next_id, frame_index, c, timestamp_us, cfg)
+            self._next_id += 1
+            self._maybe_confirm(st, frame_index)
+            self._tracks.append(st)
+
+        self.ended = [self._snapshot(st, frame_index) for st in ended]
+        return [self._snapshot(st, frame_index) for st in self._tracks]
+
+    # -- rules ------------------------------------------------------------------------------------------
+
+    def _hit(self, st: _State, c: Candidate, frame: int, t_us: int | None) -> None:
+        st.hits += 1
+        st.consecutive += 1
+        st.misses = 0
+        st.last_hit_frame = frame
+        st.x, st.y = c.centroid_x_px, c.centroid_y_px
+        st.window.append(True)
+        st.history.append(TrackPoint(frame, t_us, st.x, st.y))
+        st.candidate = c
+        self._maybe_confirm(st, frame)
+
+    def _miss(self, st: _State) -> None:
+        st.consecutive = 0
+        st.misses += 1
+        st.window.append(False)
+        st.candidate = None
+
+    def _maybe_confirm(self, st: _State, frame: int) -> None:
+        if st.confirmed_frame is not None:
+            return
+        cfg = self.cfg
+        if cfg.rule == "consecutive":
+            ok = st.consecutive >= cfg.window
+        else:
+            ok = sum(st.window) >= cfg.m
+        if ok:
+            st.confirmed_frame = frame
+
+    def _dead(self, st: _State) -> bool:
+        cfg = self.cfg
+        allowed = 0 if cfg.rule == "consecutive" else cfg.n - cfg.m
+        if st.confirmed_frame is not None:
+            allowed = max(allowed, cfg.coast_frames)
+        return st.misses > allowed
+
+    def _snapshot(self, st: _State, frame: int) -> Track:
+        return Track(
+            track_id=st.track_id,
+            first_frame=st.first_frame,
+            last_hit_frame=st.last_hit_frame,
+            age_frames=frame - st.first_frame + 1,
+            hits=st.hits,
+            consecutive_hits=st.consecutive,
+            misses=st.misses,
+            confirmed=st.confirmed_frame is not None,
+            confirmed_frame=st.confirmed_frame,
+            centroid_x_px=st.x,
+            centroid_y_px=st.y,
+            candidate=st.candidate,
+            history=tuple(st.history),
+        )

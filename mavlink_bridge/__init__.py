@@ -1,0 +1,1 @@
+"""MAVLink edge of the companion: attitude in through MAVSDK, detections out through pymavlink."""
