@@ -102,10 +102,10 @@ def _demo(args: argparse.Namespace) -> int:
 
     cfg = load_config(args.config)
     frame, (cx, cy) = demo_frame(args.seed)
-    if not args.untrained and args.weights is None and cfg.detector.weights is None:
-        if shipped_weights("segnet64") is None:
-            print("demo: no trained weights are installed yet; running He-initialised weights (expect noise)")
-            args.untrained = True
+    no_weights = not args.untrained and args.weights is None and cfg.detector.weights is None
+    if no_weights and shipped_weights("segnet64") is None:
+        print("demo: no trained weights are installed yet; running He-initialised weights (expect noise)")
+        args.untrained = True
     det = _make_detector(args, cfg)
     print(f"demo: frame {frame.shape[1]}x{frame.shape[0]}, aircraft drawn at ({cx}, {cy})")
     cands = det.detect(frame)

@@ -1,0 +1,67 @@
+"""The console scripts: --help, and bad input as one clear line with exit status 2 (no traceback)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("module", ["detector.cli", "companion.cli"])
+def test_help_lists_subcommands(module):
+    """Both commands answer --help with their subcommands (an operator's first contact)."""
+    r = run("-m", module, "--help")
+    assert r.returncode == 0
+    assert "COMMAND" in r.stdout
+
+
+def test_bad_config_value_exits_2_with_one_line(tmp_path):
+    """A bad value in a config file: exit 2, one stderr line naming file, key and rule, no traceback."""
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text("tracker:\n  window: -3\n")
+    for module, sub in (("detector.cli", "config"), ("companion.cli", "check-config")):
+        args = ["-m", module, sub] + (["--config", str(cfg)] if module == "detector.cli" else [str(cfg)])
+        r = run(*args)
+        assert r.returncode == 2, r.stderr
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and "Traceback" not in r.stderr
+        assert "tracker.window: -3 is not allowed (must be >= 1)" in lines[0] and str(cfg) in lines[0]
+
+
+def test_missing_weights_exits_2(tmp_path):
+    """A weights path that does not exist: exit 2 and a line naming the file."""
+    img = tmp_path / "f.png"
+    import cv2
+    import numpy as np
+
+    cv2.imwrite(str(img), np.zeros((16, 16), np.uint8))
+    missing = tmp_path / "nope.pt"
+    r = run("-m", "detector.cli", "detect", str(img), "--weights", str(missing))
+    assert r.returncode == 2
+    assert r.stderr.strip() == f"detector: error: {missing}: weights file not found"
+
+
+def test_missing_image_exits_2(tmp_path):
+    """An image path that does not exist: exit 2 and a line naming it."""
+    r = run("-m", "detector.cli", "detect", str(tmp_path / "x.png"), "--untrained")
+    assert r.returncode == 2 and "x.png: image file not found" in r.stderr
+
+
+def test_detect_prints_candidates_as_json(tmp_path):
+    """`detector detect --untrained` on a small image runs the network and prints JSON lines (maybe none)."""
+    import json
+
+    import cv2
+    import numpy as np
+
+    img = tmp_path / "f.png"
+    cv2.imwrite(str(img), (np.random.default_rng(0).random((64, 96)) * 255).astype(np.uint8))
+    r = run("-m", "detector.cli", "detect", str(img), "--untrained")
+    assert r.returncode == 0, r.stderr
+    for line in r.stdout.splitlines():
+        assert {"centroid_x_px", "pixel_count", "peak_probability"} <= set(json.loads(line))

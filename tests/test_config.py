@@ -1,0 +1,84 @@
+"""Config loading: defaults, and each kind of bad input gives an error naming section.key and what's allowed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from detector.config import Config, TrackerConfig, load_config
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "c.yaml"
+    p.write_text(text)
+    return p
+
+
+def test_defaults_are_the_papers():
+    """No file: threshold 0.999, W=31, 10 px region, 64-filter 3-stage SegNet (the paper's system)."""
+    cfg = load_config(None)
+    assert cfg.detector.threshold == 0.999
+    assert cfg.tracker.window == 31 and cfg.tracker.region_px == 10 and cfg.tracker.rule == "consecutive"
+    assert (cfg.model.width, cfg.model.depth, cfg.model.convs_per_stage) == (64, 3, 2)
+
+
+def test_shipped_config_file_loads_and_equals_defaults():
+    """configs/detector.yaml documents the defaults; it must load and agree with them."""
+    assert load_config(REPO / "configs" / "detector.yaml") == Config()
+
+
+def test_values_load_with_int_to_float_widening(tmp_path):
+    """An integer where a number is expected is accepted (region_px: 12 -> 12.0)."""
+    cfg = load_config(write(tmp_path, "tracker:\n  region_px: 12\n  window: 7\n"))
+    assert cfg.tracker.region_px == 12.0 and cfg.tracker.window == 7
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("detector:\n  threshold: 1.5\n", r"detector\.threshold: 1\.5 is not allowed \(must be in \(0\.0, 1\.0\)\)"),
+        ("detector:\n  threshold: 0\n", r"detector\.threshold: 0 is not allowed"),
+        ("tracker:\n  window: 0\n", r"tracker\.window: 0 is not allowed \(must be >= 1\)"),
+        ("tracker:\n  window: 3.5\n", r"tracker\.window: 3\.5 is not allowed \(must be an integer\)"),
+        ("tracker:\n  window: true\n", r"tracker\.window: True is not allowed \(must be an integer\)"),
+        (
+            "tracker:\n  rule: fancy\n",
+            r"tracker\.rule: 'fancy' is not allowed \(must be one of 'consecutive', 'm_of_n'\)",
+        ),
+        ("tracker:\n  windw: 3\n", r"tracker\.windw: unknown key \(allowed in tracker: .*window"),
+        ("trackr:\n  window: 3\n", r"trackr: unknown section \(allowed: detector, model, tracker\)"),
+        ("tracker: 5\n", r"tracker: 5 is not allowed \(must be a mapping\)"),
+        ("model:\n  kernel_size: 4\n", r"model\.kernel_size: 4 is not allowed \(must be a positive odd integer\)"),
+        ("detector:\n  threshold: .nan\n", r"detector\.threshold: nan is not allowed"),
+        ("tracker:\n  rule: m_of_n\n  m: 9\n  n: 5\n", r"tracker\.m: 9 is not allowed \(must be <= tracker\.n = 5\)"),
+        ("- a\n- b\n", r"top level must be a mapping"),
+        ("tracker: [\n", r"not valid YAML at line"),
+    ],
+)
+def test_bad_values_name_key_value_and_allowed(tmp_path, text, expected):
+    """Each kind of bad input raises ConfigError whose message names the file, key, value and rule."""
+    from detector.errors import ConfigError
+
+    p = write(tmp_path, text)
+    with pytest.raises(ConfigError, match=expected) as info:
+        load_config(p)
+    assert str(p) in str(info.value)
+
+
+def test_missing_file(tmp_path):
+    """A config path that does not exist is a ConfigError naming the path (CLI exit status 2)."""
+    from detector.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="config file not found"):
+        load_config(tmp_path / "nope.yaml")
+
+
+def test_direct_construction_checks_m_of_n():
+    """Building TrackerConfig in code with m > n is refused too, not only from YAML."""
+    from detector.errors import ConfigError
+
+    with pytest.raises(ConfigError):
+        TrackerConfig(rule="m_of_n", m=10, n=4)

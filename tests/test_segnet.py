@@ -1,0 +1,152 @@
+"""SegNet: the paper's structure, shapes on any frame size, He init, exportable unpooling, trainability."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from detector.config import ModelConfig
+from detector.segnet import SegNet, build_segnet, logit_margin, unpool_mask
+
+
+def _seed() -> None:
+    torch.manual_seed(0)
+
+
+def test_default_build_has_the_papers_structure(monkeypatch):
+    """3 encoder + 3 decoder stages, 2 conv-BN-ReLU per stage of 64 3x3 filters, 3 max pools, 2 classes.
+
+    The paper's network is MATLAB segnetLayers(.., 2, 3): if a refactor changes the default shape, the
+    shipped weights and every accuracy figure stop describing the paper's system.
+    """
+    m = build_segnet()
+    convs = [x for x in m.modules() if isinstance(x, nn.Conv2d)]
+    bns = [x for x in m.modules() if isinstance(x, nn.BatchNorm2d)]
+    relus = [x for x in m.modules() if isinstance(x, nn.ReLU)]
+    assert len(m.encoders) == 3 and len(m.decoders) == 3
+    assert len(convs) == 12  # 3 stages x 2 convs, encoder and decoder
+    assert all(c.kernel_size == (3, 3) and c.stride == (1, 1) for c in convs)
+    assert convs[0].in_channels == 1  # greyscale input
+    assert all(c.out_channels == 64 for c in convs[:-1])
+    assert convs[-1].out_channels == 2  # aircraft / background, straight into the softmax
+    assert len(bns) == 11 and len(relus) == 11  # BN + ReLU after every convolution but the classifier
+    # Three 2x2 max pools, each remembering its indices for the matching decoder stage.
+    calls = []
+    orig = F.max_pool2d
+
+    def spy(*a, **k):
+        calls.append(1)
+        return orig(*a, **k)
+
+    monkeypatch.setattr(F, "max_pool2d", spy)
+    m(torch.zeros(1, 1, 16, 16))
+    assert len(calls) == 3
+
+
+def test_width_depth_and_convs_are_configurable():
+    """Narrow and shallow variants build (the fast CPU model is a width-16 SegNet)."""
+    m = SegNet(ModelConfig(width=16, depth=2, convs_per_stage=1))
+    convs = [x for x in m.modules() if isinstance(x, nn.Conv2d)]
+    assert len(convs) == 4
+    assert convs[0].out_channels == 16
+    assert m.stride == 4
+
+
+@pytest.mark.parametrize("h,w", [(97, 131), (1, 1), (8, 8), (33, 64)])
+def test_any_size_gives_same_size_softmax(h, w):
+    """Odd sizes are padded and cropped back; the output is a per-pixel distribution over 2 classes."""
+    _seed()
+    m = SegNet(ModelConfig(width=8)).eval()
+    x = torch.rand(2, 1, h, w)
+    with torch.no_grad():
+        p = m.probabilities(x)
+    assert p.shape == (2, 2, h, w)
+    assert torch.allclose(p.sum(1), torch.ones(2, h, w), atol=1e-5)
+    assert (p >= 0).all()
+
+
+def test_full_frame_1280x960_narrow():
+    """The camera's 960x1280 frame goes through whole (a narrow width keeps the test fast)."""
+    _seed()
+    m = SegNet(ModelConfig(width=4)).eval()
+    with torch.no_grad():
+        p = m.probabilities(torch.rand(1, 1, 960, 1280))
+    assert p.shape == (1, 2, 960, 1280)
+
+
+def test_he_initialisation_statistics():
+    """Conv weights have std sqrt(2 / fan_in) (MSRA, the paper's init), zero bias; BN at 1/0."""
+    _seed()
+    m = build_segnet()
+    conv = m.encoders[1][0][0]
+    fan_in = conv.in_channels * 9
+    std = conv.weight.std().item()
+    assert abs(std - math.sqrt(2.0 / fan_in)) / math.sqrt(2.0 / fan_in) < 0.05
+    assert abs(conv.weight.mean().item()) < 0.01
+    bn = m.encoders[1][0][1]
+    assert torch.all(bn.weight == 1) and torch.all(bn.bias == 0)
+
+
+def test_mask_unpool_equals_max_unpool2d():
+    """The exportable unpooling is numerically equal to index unpooling, including ties and negatives."""
+    _seed()
+    x = torch.randn(2, 3, 12, 18)
+    x[0, 0, :4, :4] = 1.0  # ties inside pooling windows
+    pooled, idx = F.max_pool2d(x, 2, 2, return_indices=True)
+    ref = F.max_unpool2d(pooled, idx, 2, 2)
+    out = unpool_mask(pooled, idx)
+    assert torch.equal(out, ref)
+
+
+def test_mask_and_index_unpool_give_the_same_network():
+    """Switching model.unpool between 'mask' and 'index' does not change outputs for the same weights."""
+    _seed()
+    a = SegNet(ModelConfig(width=8, unpool="mask")).eval()
+    b = SegNet(ModelConfig(width=8, unpool="index")).eval()
+    b.load_state_dict(a.state_dict())
+    x = torch.rand(1, 1, 40, 56)
+    with torch.no_grad():
+        assert torch.allclose(a(x), b(x), atol=1e-6)
+
+
+def test_traces_and_the_trace_matches_eager():
+    """torch.jit.trace works with the default unpooling (index unpooling fails to trace in torch 2.13)."""
+    _seed()
+    m = SegNet(ModelConfig(width=8)).eval()
+    x = torch.rand(1, 1, 64, 80)
+    with torch.no_grad():
+        traced = torch.jit.trace(m, x)
+        assert torch.allclose(traced(x), m(x), atol=1e-6)
+
+
+def test_training_step_lowers_the_loss():
+    """A few SGD steps on a tiny batch with a bright blob as 'aircraft' lower the weighted loss."""
+    _seed()
+    m = SegNet(ModelConfig(width=8))
+    x = torch.rand(4, 1, 32, 32) * 0.2
+    y = torch.zeros(4, 32, 32, dtype=torch.long)
+    x[:, :, 10:14, 12:16] = 0.9
+    y[:, 10:14, 12:16] = 1
+    weight = torch.tensor([1.0, 32 * 32 / 16.0])
+    opt = torch.optim.SGD(m.parameters(), lr=0.01, momentum=0.9)
+    losses = []
+    for _ in range(8):
+        opt.zero_grad()
+        loss = F.cross_entropy(m(x), y, weight=weight)
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    assert losses[-1] < 0.7 * losses[0]
+
+
+def test_logit_margin_matches_softmax_threshold():
+    """p(aircraft) > 0.999 is the same test as a logit margin > log(999) for two classes."""
+    t = 0.999
+    margin = logit_margin(t)
+    logits = torch.tensor([[0.0, margin - 1e-3], [0.0, margin + 1e-3]])
+    p = torch.softmax(logits, 1)[:, 1]
+    assert (p > t).tolist() == [False, True]

@@ -1,0 +1,170 @@
+"""The window tracker: the paper's W-in-a-row rule, M-of-N, association and several tracks at once."""
+
+from __future__ import annotations
+
+import pytest
+
+from detector.candidates import Candidate
+from detector.config import TrackerConfig
+from detector.tracker import WindowTracker
+
+
+def cand(x: float, y: float, n: int = 4) -> Candidate:
+    return Candidate(x, y, int(x) - 1, int(y) - 1, 3, 3, n, 0.9995, 0.9992)
+
+
+def run(tracker: WindowTracker, frames):
+    out = []
+    for i, cands in enumerate(frames):
+        out.append(tracker.update(cands, i))
+    return out
+
+
+def test_confirms_at_exactly_w_frames():
+    """Confirmation happens at the W-th successive frame, not the (W-1)-th: W is the paper's ZFA knob."""
+    w = 5
+    t = WindowTracker(TrackerConfig(window=w))
+    for i in range(w - 1):
+        tracks = t.update([cand(100 + 0.5 * i, 50)], i)
+        assert len(tracks) == 1 and not tracks[0].confirmed
+    tracks = t.update([cand(102, 50)], w - 1)
+    assert tracks[0].confirmed
+    assert tracks[0].confirmed_frame == w - 1
+    assert tracks[0].hits == w and tracks[0].consecutive_hits == w and tracks[0].age_frames == w
+    assert tracks[0].newly_confirmed
+    tracks = t.update([cand(102, 50)], w)
+    assert tracks[0].confirmed and not tracks[0].newly_confirmed
+    assert tracks[0].confirmed_frame == w - 1
+
+
+def test_papers_rule_resets_after_one_miss():
+    """One frame without a candidate ends an unconfirmed track; the next hit starts over with a new id."""
+    t = WindowTracker(TrackerConfig(window=4))
+    for i in range(3):
+        (tr,) = t.update([cand(10, 10)], i)
+    first_id = tr.track_id
+    assert t.update([], 3) == []
+    assert [e.track_id for e in t.ended] == [first_id]
+    for i in range(4, 7):
+        (tr,) = t.update([cand(10, 10)], i)
+        assert not tr.confirmed
+    assert tr.track_id != first_id
+    (tr,) = t.update([cand(10, 10)], 7)
+    assert tr.confirmed and tr.confirmed_frame == 7
+
+
+def test_m_of_n_survives_an_allowed_gap_and_confirms():
+    """M-of-N keeps an intermittently classified aircraft (the paper's M1 failure) and confirms it."""
+    cfg = TrackerConfig(rule="m_of_n", m=4, n=6)
+    t = WindowTracker(cfg)
+    pattern = [True, False, True, True, False, True]  # 4 hits in 6 frames, never 2 misses in a row
+    ids = set()
+    for i, hit in enumerate(pattern):
+        tracks = t.update([cand(200, 300)] if hit else [], i)
+        assert len(tracks) == 1
+        ids.add(tracks[0].track_id)
+        if i < 5:
+            assert not tracks[0].confirmed
+    assert len(ids) == 1
+    assert tracks[0].confirmed and tracks[0].confirmed_frame == 5 and tracks[0].hits == 4
+    # The same pattern under the paper's rule never confirms.
+    t2 = WindowTracker(TrackerConfig(window=4))
+    confirmed = []
+    for i, hit in enumerate(pattern):
+        confirmed += [tr.confirmed for tr in t2.update([cand(200, 300)] if hit else [], i)]
+    assert not any(confirmed)
+
+
+def test_m_of_n_drops_a_track_after_too_many_misses():
+    """An unconfirmed M-of-N track ends after more than n - m successive misses (memory stays bounded)."""
+    t = WindowTracker(TrackerConfig(rule="m_of_n", m=3, n=5))
+    t.update([cand(5, 5)], 0)
+    assert len(t.update([], 1)) == 1
+    assert len(t.update([], 2)) == 1
+    assert t.update([], 3) == []
+
+
+def test_two_aircraft_get_two_tracks():
+    """Two candidates far apart in the same frames become two tracks with separate ids, both confirmed."""
+    t = WindowTracker(TrackerConfig(window=3))
+    for i in range(3):
+        tracks = t.update([cand(100 + i, 100), cand(400, 220 - i)], i)
+    assert len(tracks) == 2
+    assert len({tr.track_id for tr in tracks}) == 2
+    assert all(tr.confirmed for tr in tracks)
+    assert sorted(round(tr.centroid_x_px) for tr in tracks) == [102, 400]
+
+
+def test_close_pair_associates_nearest_first():
+    """Two targets inside each other's region: each track keeps its nearest candidate, ids don't swap."""
+    t = WindowTracker(TrackerConfig(window=10, region_px=10))
+    a, b = t.update([cand(100, 100), cand(106, 100)], 0)
+    for i in range(1, 5):
+        tracks = t.update([cand(106 + 0.2 * i, 100), cand(100 - 0.2 * i, 100)], i)  # order shuffled
+    by_id = {tr.track_id: tr for tr in tracks}
+    assert by_id[a.track_id].centroid_x_px < 100 and by_id[b.track_id].centroid_x_px > 106
+
+
+def test_jump_beyond_the_region_breaks_association():
+    """A candidate more than half the region away (here 6 px > 5 px) starts a new track."""
+    t = WindowTracker(TrackerConfig(window=3, region_px=10))
+    (a,) = t.update([cand(50, 50)], 0)
+    (b,) = t.update([cand(56, 50)], 1)
+    assert b.track_id != a.track_id and b.hits == 1
+    (c,) = t.update([cand(60.5, 54.5)], 2)  # within 5 px of 56,50 in both axes
+    assert c.track_id == b.track_id and c.hits == 2
+
+
+def test_stationary_target_is_confirmed():
+    """A target on the same pixel every frame is confirmed: appearance, not motion, drives detection."""
+    t = WindowTracker(TrackerConfig(window=31))
+    for i in range(31):
+        tracks = t.update([cand(640, 480)], i)
+    assert tracks[0].confirmed and tracks[0].confirmed_frame == 30
+
+
+def test_frame_gap_counts_as_misses():
+    """Skipped frame indices are misses: W successive frames means W consecutive processed frames."""
+    t = WindowTracker(TrackerConfig(window=3))
+    t.update([cand(10, 10)], 0)
+    t.update([cand(10, 10)], 1)
+    (tr,) = t.update([cand(10, 10)], 3)
+    assert tr.hits == 1 and not tr.confirmed
+
+
+def test_frame_index_must_increase():
+    """Feeding the same or an older frame index is a caller bug and raises instead of corrupting tracks."""
+    t = WindowTracker()
+    t.update([], 5)
+    with pytest.raises(ValueError, match="must increase"):
+        t.update([], 5)
+
+
+def test_confirmed_track_coasts_when_configured():
+    """With coast_frames=2 a confirmed track survives a 2-frame dropout with its id; 0 ends it."""
+    t = WindowTracker(TrackerConfig(window=2, coast_frames=2))
+    t.update([cand(10, 10)], 0)
+    (tr,) = t.update([cand(10, 10)], 1)
+    assert tr.confirmed
+    assert len(t.update([], 2)) == 1
+    (tr2,) = t.update([], 3)
+    assert tr2.track_id == tr.track_id and tr2.misses == 2 and tr2.candidate is None
+    (tr3,) = t.update([cand(11, 10)], 4)
+    assert tr3.track_id == tr.track_id and tr3.confirmed
+    assert t.update([], 5) and t.update([], 6) and t.update([], 7) == []
+
+
+def test_history_is_bounded_and_ordered():
+    """Centroid history keeps the last history_len hits, oldest first, with frame indices and times."""
+    t = WindowTracker(TrackerConfig(window=100, history_len=4))
+    for i in range(10):
+        (tr,) = t.update([cand(10 + 0.1 * i, 10)], i, timestamp_us=1000 * i)
+    assert [p.frame_index for p in tr.history] == [6, 7, 8, 9]
+    assert tr.history[-1].timestamp_us == 9000
+
+
+def test_max_tracks_bounds_clutter():
+    """Under heavy clutter at most max_tracks tracks exist; the strongest candidates are kept."""
+    t = WindowTracker(TrackerConfig(max_tracks=5))
+    cands = [cand(20.0 * i, 20.0 * i) for i in range(50)]
+    assert len(t.update(cands, 0)) == 5
