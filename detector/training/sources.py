@@ -1,0 +1,181 @@
+"""Where training crops come from: the simulator's training suite and user folders, cached as npz shards.
+
+Each encounter of the training suite renders into one shard ``CACHE/sim-<key>/enc_NNN.npz``; the key
+hashes the data and augmentation settings and the suite file, so a changed recipe never reuses stale
+crops. Validation is a fixed set of whole encounters (the last ``val_fraction`` of the suite, by order),
+so no validation crop shares an encounter with a training crop. User folders split by frame name hash.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import zlib
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from detector.config import to_dict
+from detector.progress import Progress
+from detector.training.config import DataConfig, TrainConfig
+from detector.training.data import CropSet, LabelledFrame, extract_crops, read_user_data
+
+__all__ = ["build_crops", "sim_labelled_frames", "crops_from_frames"]
+
+
+def _box(b) -> tuple[int, int, int, int]:
+    x, y, w, h = (int(round(v)) for v in b)
+    return (x, y, w, h)
+
+
+def sim_labelled_frames(params, max_frames: int | None = None, stride: int = 1):
+    """Render one simulated encounter and yield every ``stride``-th frame as a LabelledFrame."""
+    from detector.sim.encounter import simulate
+
+    frames = simulate(params)
+    if max_frames is not None:
+        frames = itertools.islice(frames, max_frames)
+    for i, s in enumerate(frames):
+        if i % stride:
+            continue
+        truth = s.truth
+        aircraft = tuple(_box(a["bbox"]) for a in truth.get("aircraft", []) if a.get("visible", True) and a.get("bbox"))
+        vehicles = tuple(_box(v["bbox"]) for v in truth.get("vehicles", []) if v.get("bbox"))
+        yield LabelledFrame(s.frame, np.asarray(s.mask) > 0, aircraft, vehicles, f"frame {i}")
+
+
+def crops_from_frames(frames, data: DataConfig, translate_px: int, seed: int, group: int) -> CropSet:
+    """Cut crops from an iterable of LabelledFrames with a seeded generator."""
+    rng = np.random.default_rng([seed, group])
+    size = data.crop_px + 2 * translate_px
+    sets = [
+        extract_crops(
+            lf,
+            rng,
+            crop_px=data.crop_px,
+            translate_px=translate_px,
+            aircraft_per_frame=data.aircraft_crops_per_frame,
+            min_aircraft_px=data.min_aircraft_px,
+            background_per_frame=data.background_crops_per_frame,
+            vehicle_per_frame=data.vehicle_crops_per_frame,
+            clutter_per_frame=data.clutter_crops_per_frame,
+            group=group,
+        )
+        for lf in frames
+    ]
+    return CropSet.concat(sets, size)
+
+
+def _render_job(job: tuple) -> tuple[int, str]:
+    params, data_dict, translate_px, seed, index, path = job
+    data = DataConfig(**data_dict)
+    frames = sim_labelled_frames(params, data.max_frames_per_encounter, data.frame_stride)
+    cs = crops_from_frames(frames, data, translate_px, seed, index)
+    cs.save(Path(path))
+    return index, path
+
+
+def _cache_key(cfg: TrainConfig, suite_text: str) -> str:
+    d = to_dict(cfg.data)
+    d.pop("workers", None)
+    d.pop("cache_dir", None)
+    d.pop("user_ratio", None)
+    blob = json.dumps({"data": d, "translate": cfg.augment.translate_px, "seed": cfg.runtime.seed, "suite": suite_text})
+    return hashlib.sha256(blob.encode()).hexdigest()[:12]
+
+
+def _sim_crops(cfg: TrainConfig, cache_root: Path, render: bool) -> tuple[CropSet, CropSet]:
+    from detector.sim.params import load_suite
+
+    suite_path = Path(cfg.data.suite)
+    encounters = load_suite(suite_path)
+    if cfg.data.max_encounters is not None:
+        encounters = encounters[: cfg.data.max_encounters]
+    cache = cache_root / f"sim-{_cache_key(cfg, suite_path.read_text())}"
+    cache.mkdir(parents=True, exist_ok=True)
+    paths = [cache / f"enc_{i:03d}.npz" for i in range(len(encounters))]
+    todo = [i for i, p in enumerate(paths) if not p.is_file()]
+    if todo and render:
+        jobs = [
+            (encounters[i], to_dict(cfg.data), cfg.augment.translate_px, cfg.runtime.seed, i, str(paths[i]))
+            for i in todo
+        ]
+        with Progress(len(jobs), f"rendering {len(jobs)} training encounters", unit="enc") as bar:
+            if cfg.data.workers > 0:
+                with ProcessPoolExecutor(max_workers=cfg.data.workers) as pool:
+                    for _ in pool.map(_render_job, jobs):
+                        bar.update(1)
+            else:
+                for job in jobs:
+                    _render_job(job)
+                    bar.update(1)
+    missing = [str(p) for p in paths if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(f"{missing[0]}: training cache shard missing (rendering did not finish)")
+    n_val = int(round(len(encounters) * cfg.data.val_fraction)) if len(encounters) > 1 else 0
+    n_train = len(encounters) - n_val
+    size = cfg.data.crop_px + 2 * cfg.augment.translate_px
+    train = CropSet.concat([CropSet.load(p) for p in paths[:n_train]], size)
+    val = CropSet.concat([CropSet.load(p) for p in paths[n_train:]], size)
+    return train, val
+
+
+def _user_crops(cfg: TrainConfig) -> tuple[CropSet, CropSet]:
+    frames = list(read_user_data(cfg.data.user_data))
+    size = cfg.data.crop_px + 2 * cfg.augment.translate_px
+    train_f: list[LabelledFrame] = []
+    val_f: list[LabelledFrame] = []
+    for lf in frames:
+        # A stable split by name: the same frame is always in the same half, whatever else is added.
+        h = zlib.crc32(Path(lf.source).name.encode()) % 1000
+        (val_f if h < 1000 * cfg.data.val_fraction else train_f).append(lf)
+    if not train_f:
+        train_f, val_f = val_f, []
+    tr = crops_from_frames(train_f, cfg.data, cfg.augment.translate_px, cfg.runtime.seed, 10_000)
+    va = crops_from_frames(val_f, cfg.data, cfg.augment.translate_px, cfg.runtime.seed, 10_001)
+    return (tr, va) if len(va) else (tr, CropSet.concat([], size))
+
+
+def _mix(sim: CropSet, user: CropSet, user_ratio: float, seed: int) -> CropSet:
+    """Mix so that user crops make ``user_ratio`` of the result (user crops repeated or sampled)."""
+    if not len(sim):
+        return user
+    if not len(user) or user_ratio == 0:
+        return sim
+    if user_ratio >= 1:
+        return user
+    want = int(round(len(sim) * user_ratio / (1 - user_ratio)))
+    rng = np.random.default_rng([seed, 7])
+    idx = rng.choice(len(user), size=want, replace=want > len(user))
+    u = CropSet(user.images[idx], user.masks[idx], user.kinds[idx], user.groups[idx])
+    return CropSet.concat([sim, u], sim.images.shape[1])
+
+
+def build_crops(
+    cfg: TrainConfig, out: Path, *, is_main: bool = True, barrier: Callable[[], None] | None = None
+) -> tuple[CropSet, CropSet]:
+    """Training and validation crops for ``cfg`` (rendering and caching simulated encounters as needed).
+
+    Under DDP, rank 0 renders the cache while the others wait at ``barrier``; then every rank reads it.
+    """
+    size = cfg.data.crop_px + 2 * cfg.augment.translate_px
+    cache_root = Path(cfg.data.cache_dir) if cfg.data.cache_dir else Path(out) / "data"
+    sim_train = sim_val = CropSet.concat([], size)
+    if cfg.data.suite:
+        if is_main:
+            sim_train, sim_val = _sim_crops(cfg, cache_root, render=True)
+        if barrier is not None:
+            barrier()  # rank 0 has rendered the whole cache
+        if not is_main:
+            sim_train, sim_val = _sim_crops(cfg, cache_root, render=False)
+    elif barrier is not None:
+        barrier()
+    user_train = user_val = CropSet.concat([], size)
+    if cfg.data.user_data:
+        user_train, user_val = _user_crops(cfg)
+    train = _mix(sim_train, user_train, cfg.data.user_ratio, cfg.runtime.seed)
+    val = CropSet.concat([sim_val, user_val], size)
+    return train, val

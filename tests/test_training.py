@@ -1,0 +1,253 @@
+"""Training: loss goes down, checkpoints resume exactly, augmentation keeps labels aligned, class
+weights follow the data, user labels load (and fail with file:line), and 2-process DDP agrees."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+import torch
+
+from detector.config import ModelConfig
+from detector.errors import ConfigError
+from detector.training.config import AugmentConfig, DataConfig, OptimConfig, RuntimeConfig, TrainConfig
+from detector.training.data import (
+    CropSet,
+    LabelError,
+    LabelledFrame,
+    class_weights,
+    extract_crops,
+    mask_from_box,
+    read_user_data,
+)
+from detector.training.loop import augment_batch, main, train_one_epoch
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def scene(seed: int, h: int = 96, w: int = 128) -> tuple[np.ndarray, np.ndarray, tuple[int, int, int, int]]:
+    """A textured frame with a small dark aircraft-like cross; returns frame, mask, box."""
+    rng = np.random.default_rng(seed)
+    base = cv2.GaussianBlur(rng.normal(0, 1, (h, w)).astype(np.float32), (0, 0), 3) * 60 + 120
+    frame = base + rng.normal(0, 3, (h, w))
+    cx, cy = int(rng.integers(20, w - 20)), int(rng.integers(20, h - 20))
+    mask = np.zeros((h, w), bool)
+    mask[cy - 1 : cy + 2, cx - 6 : cx + 7] = True  # wings
+    mask[cy - 3 : cy + 4, cx - 1 : cx + 2] = True  # fuselage
+    frame[mask] = 25
+    return np.clip(frame, 0, 255).astype(np.uint8), mask, (cx - 6, cy - 3, 13, 7)
+
+
+def make_user_dir(root: Path, n: int = 8, labels: str = "masks") -> Path:
+    (root / "frames").mkdir(parents=True)
+    rows = []
+    for i in range(n):
+        frame, mask, box = scene(i)
+        cv2.imwrite(str(root / "frames" / f"f{i:03d}.png"), frame)
+        if labels == "masks":
+            (root / "masks").mkdir(exist_ok=True)
+            cv2.imwrite(str(root / "masks" / f"f{i:03d}.png"), mask.astype(np.uint8) * 255)
+        rows.append((f"f{i:03d}.png", *box))
+    if labels == "csv":
+        with open(root / "labels.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["frame", "x", "y", "w", "h"])
+            w.writerows(rows)
+    if labels == "json":
+        (root / "labels.json").write_text(json.dumps({r[0]: [list(r[1:])] for r in rows}))
+    return root
+
+
+def tiny_cfg(**data) -> TrainConfig:
+    return TrainConfig(
+        model=ModelConfig(width=4, depth=2, convs_per_stage=1),
+        data=DataConfig(suite=None, crop_px=32, val_fraction=0.25, workers=0, **data),
+        optim=OptimConfig(lr=0.01, epochs=2, batch_size=4),
+        augment=AugmentConfig(translate_px=4),
+        runtime=RuntimeConfig(precision="fp32", channels_last=False, threads=1),
+    )
+
+
+def crops(n: int = 6, crop_px: int = 32, translate: int = 4) -> CropSet:
+    rng = np.random.default_rng(0)
+    sets = []
+    for i in range(n):
+        frame, mask, box = scene(i)
+        lf = LabelledFrame(frame, mask, (box,), ())
+        sets.append(extract_crops(lf, rng, crop_px=crop_px, translate_px=translate, background_per_frame=1.0))
+    return CropSet.concat(sets, crop_px + 2 * translate)
+
+
+def test_extract_crops_holds_the_aircraft_and_negatives():
+    """Aircraft crops contain the whole target; background crops contain none of it; labels are truth."""
+    frame, mask, box = scene(3)
+    lf = LabelledFrame(frame, mask, (box,), ((5, 5, 6, 4),))
+    cs = extract_crops(
+        lf, np.random.default_rng(1), crop_px=32, translate_px=4, background_per_frame=2, vehicle_per_frame=1,
+        clutter_per_frame=1,
+    )  # fmt: skip
+    assert cs.images.shape[1:] == (40, 40)
+    kinds = cs.kinds.tolist()
+    assert kinds.count(0) == 1 and kinds.count(1) == 2 and kinds.count(2) == 1 and kinds.count(3) == 1
+    air = cs.masks[kinds.index(0)]
+    assert air.sum() == mask.sum()  # the whole target is inside the crop
+    for i, k in enumerate(kinds):
+        if k == 1:
+            assert cs.masks[i].sum() == 0
+        # every crop's mask marks exactly the dark target pixels it holds
+        assert np.all(cs.images[i][cs.masks[i] > 0] == 25)
+
+
+def test_augmentation_keeps_image_and_mask_aligned():
+    """After random translation and flips, the label still sits exactly on the aircraft pixels."""
+    cs = crops()
+    gen = np.random.default_rng(5)
+    for _ in range(5):
+        x, y = augment_batch(cs.images, cs.masks, 32, 4, True, gen)
+        dark = (x[:, 0] * 255).round() == 25
+        assert torch.equal(dark, y.bool())
+    # Validation windows are the centre, unflipped.
+    x, _ = augment_batch(cs.images, cs.masks, 32, 4, True, None)
+    assert torch.equal((x[:, 0] * 255).round().to(torch.uint8), torch.from_numpy(cs.images[:, 4:36, 4:36]))
+
+
+def test_class_weights_follow_the_data():
+    """Median-frequency weights: rarer aircraft pixels get a proportionally larger weight."""
+    m = np.zeros((4, 10, 10), np.uint8)
+    m[0, :2, :5] = 1  # 10 aircraft px in 1 of 4 images
+    w = class_weights(m, "median_frequency")
+    f_air, f_bg = 10 / 100, 390 / 400
+    med = (f_air + f_bg) / 2
+    assert np.allclose(w, [med / f_bg, med / f_air], rtol=1e-6)
+    m[1:, :5, :5] = 1
+    w2 = class_weights(m, "median_frequency")
+    assert w2[1] < w[1]  # more aircraft pixels, smaller aircraft weight
+    assert np.allclose(class_weights(m, "none"), [1, 1])
+
+
+def test_a_few_steps_lower_the_loss():
+    """Ten small epochs of the paper's optimiser on tiny crops lower the weighted loss."""
+    torch.manual_seed(0)
+    from detector.segnet import SegNet
+
+    cfg = tiny_cfg()
+    cs = crops(8)
+    model = SegNet(cfg.model)
+    opt = torch.optim.SGD(model.parameters(), lr=0.05, momentum=0.9)
+    weight = torch.tensor(class_weights(cs.masks))
+    gen = np.random.default_rng(0)
+    idx = np.arange(len(cs))
+    losses = [
+        train_one_epoch(model, opt, cs, idx, cfg, weight, torch.device("cpu"), torch.float32, gen, show=False)
+        for _ in range(10)
+    ]
+    assert losses[-1] < 0.6 * losses[0]
+
+
+def test_checkpoint_resume_repeats_the_uninterrupted_run(tmp_path):
+    """Two epochs straight equal one epoch, a stop, and --resume for the second (identical parameters)."""
+    user = make_user_dir(tmp_path / "user")
+    cfg = tiny_cfg(user_data=str(user))
+    a = main(cfg, tmp_path / "a", show_progress=False)
+    cfg1 = TrainConfig(cfg.model, cfg.data, OptimConfig(lr=0.01, epochs=1, batch_size=4), cfg.augment, cfg.runtime)
+    main(cfg1, tmp_path / "b", show_progress=False)
+    b = main(cfg, tmp_path / "b", resume=True, show_progress=False)
+    sa = torch.load(a, weights_only=True)["state_dict"]
+    sb = torch.load(b, weights_only=True)["state_dict"]
+    for k in sa:
+        assert torch.equal(sa[k], sb[k]), k
+    ck = torch.load(tmp_path / "b" / "checkpoint.pt", weights_only=True)
+    assert ck["epoch"] == 1
+    assert {"model_state", "optimizer_state", "scheduler_state", "config", "git_revision"} <= set(ck)
+    with open(tmp_path / "b" / "log.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [r["epoch"] for r in rows] == ["1", "2"]
+    assert (tmp_path / "b" / "curves.png").is_file() and (tmp_path / "b" / "val_metrics.png").is_file()
+    # The run's weights load as a detector.
+    from detector.weights import load_model
+
+    model, meta = load_model(b)
+    assert meta["epoch"] == 2 and "val_iou" in meta["val"]
+
+
+@pytest.mark.parametrize("labels", ["csv", "json"])
+def test_user_boxes_become_masks(tmp_path, labels):
+    """Boxes are segmented into the object inside them: the mask recovers the drawn target closely."""
+    root = make_user_dir(tmp_path / "u", n=4, labels=labels)
+    frames = list(read_user_data(root))
+    assert len(frames) == 4
+    for i, lf in enumerate(frames):
+        _, truth, _ = scene(i)
+        inter = (lf.mask & truth).sum()
+        union = (lf.mask | truth).sum()
+        assert inter / union > 0.8
+
+
+def test_mask_from_box_bright_object():
+    """A bright object on a dark background is segmented as well as a dark one."""
+    f = np.full((40, 40), 30, np.uint8)
+    f[18:22, 15:25] = 200
+    m = mask_from_box(f, (13, 16, 14, 8))
+    assert m.sum() == 40 and m[18:22, 15:25].all()
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("frame,x,y,w,h\nf000.png,1,2,3\n", r"labels\.csv:2: expected 5 fields"),
+        ("frame,x,y,w,h\nf000.png,1,2,a,4\n", r"labels\.csv:2: box values must be numbers"),
+        ("frame,x,y,w,h\nf000.png,1,2,0,4\n", r"labels\.csv:2: box width and height must be positive"),
+        ("frame,x,y,w,h\nmissing.png,1,2,3,4\n", r"labels name frames that do not exist"),
+    ],
+)
+def test_malformed_labels_name_file_and_line(tmp_path, text, match):
+    """A malformed label is reported with its file and line, never silently dropped."""
+    root = make_user_dir(tmp_path / "u", n=1, labels="none")
+    (root / "labels.csv").write_text(text)
+    with pytest.raises(LabelError, match=match):
+        list(read_user_data(root))
+
+
+def test_train_config_rejects_bad_values(tmp_path):
+    """configs/train/*.yaml go through the same checked loader (e.g. lr must be > 0)."""
+    from detector.config import load_config
+
+    for name in ("paper.yaml", "cpu.yaml"):
+        load_config(REPO / "configs" / "train" / name, TrainConfig)
+    p = tmp_path / "t.yaml"
+    p.write_text("optim:\n  lr: -1\n")
+    with pytest.raises(ConfigError, match=r"optim\.lr: -1 is not allowed"):
+        load_config(p, TrainConfig)
+
+
+@pytest.mark.timeout(240)
+def test_two_process_gloo_ddp_agrees(tmp_path):
+    """`detector train` under torchrun with 2 CPU processes (gloo) completes with equal parameters on
+    both ranks: the multi-GPU path is the same code, so this guards it on machines without GPUs."""
+    user = make_user_dir(tmp_path / "user")
+    cfg = tmp_path / "ddp.yaml"
+    cfg.write_text(
+        "model: {width: 4, depth: 2, convs_per_stage: 1}\n"
+        f"data: {{suite: null, user_data: {user}, crop_px: 32, workers: 0, val_fraction: 0.25}}\n"
+        "optim: {epochs: 1, batch_size: 2, lr: 0.01}\n"
+        "augment: {translate_px: 4}\n"
+        "runtime: {precision: fp32, channels_last: false, threads: 1}\n"
+    )
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    r = subprocess.run(
+        [sys.executable, "-m", "torch.distributed.run", "--standalone", "--nproc_per_node", "2",
+         "-m", "detector.cli", "train", "--config", str(cfg), "--out", str(tmp_path / "run")],
+        capture_output=True, text=True, timeout=220, env=env,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr[-3000:]
+    digests = dict(re.findall(r"rank (\d) parameters sha256 ([0-9a-f]+)", r.stdout))
+    assert set(digests) == {"0", "1"} and digests["0"] == digests["1"]
+    assert (tmp_path / "run" / "weights.pt").is_file()
