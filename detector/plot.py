@@ -38,6 +38,7 @@ def line_plot(
     xlabel: str = "",
     ylabel: str = "",
     markers: bool = False,
+    lines: bool = True,
     size: tuple[int, int] = (900, 560),
 ) -> Path:
     """Draw each named (xs, ys) series as a coloured line (and markers) with axes, ticks and a legend."""
@@ -77,9 +78,9 @@ def line_plot(
     for i, (name, (xs, ys)) in enumerate(series.items()):
         colour = _COLOURS[i % len(_COLOURS)]
         pts = [px(x, y) for x, y in zip(xs, ys, strict=True) if math.isfinite(x) and math.isfinite(y)]
-        if len(pts) > 1:
+        if lines and len(pts) > 1:
             cv2.polylines(img, [np.array(pts, np.int32)], False, colour, 2, cv2.LINE_AA)
-        if markers or len(pts) == 1:
+        if markers or not lines or len(pts) == 1:
             for p in pts:
                 cv2.circle(img, p, 3, colour, -1, cv2.LINE_AA)
         ly = top + 15 + 18 * i

@@ -9,7 +9,6 @@ so no validation crop shares an encounter with a training crop. User folders spl
 from __future__ import annotations
 
 import hashlib
-import itertools
 import json
 import zlib
 from collections.abc import Callable
@@ -32,19 +31,18 @@ def _box(b) -> tuple[int, int, int, int]:
 
 
 def sim_labelled_frames(params, max_frames: int | None = None, stride: int = 1):
-    """Render one simulated encounter and yield every ``stride``-th frame as a LabelledFrame."""
-    from detector.sim.encounter import simulate
+    """Render every ``stride``-th frame of one simulated encounter and yield it as a LabelledFrame."""
+    from detector.sim.encounter import Simulation
 
-    frames = simulate(params)
+    sim = Simulation(params)
+    n = len(sim.frame_times_s)
     if max_frames is not None:
-        frames = itertools.islice(frames, max_frames)
-    for i, s in enumerate(frames):
-        if i % stride:
-            continue
-        truth = s.truth
-        aircraft = tuple(_box(a["bbox"]) for a in truth.get("aircraft", []) if a.get("visible", True) and a.get("bbox"))
-        vehicles = tuple(_box(v["bbox"]) for v in truth.get("vehicles", []) if v.get("bbox"))
-        yield LabelledFrame(s.frame, np.asarray(s.mask) > 0, aircraft, vehicles, f"frame {i}")
+        n = min(n, max_frames)
+    for s in sim.frames(only=set(range(0, n, stride))):
+        t = s.truth
+        aircraft = tuple(_box(a.bbox) for a in t.aircraft if a.visible and a.bbox is not None)
+        vehicles = tuple(_box(v.bbox) for v in t.vehicles if v.bbox is not None)
+        yield LabelledFrame(s.frame, s.mask > 0, aircraft, vehicles, f"{params.name} frame {t.frame_index}")
 
 
 def crops_from_frames(frames, data: DataConfig, translate_px: int, seed: int, group: int) -> CropSet:

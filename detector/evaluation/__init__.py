@@ -1,0 +1,1 @@
+"""Evaluation as the paper does it: SOC curves, zero-false-alarm windows and ranges, baselines."""

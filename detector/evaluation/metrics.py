@@ -1,0 +1,179 @@
+"""Scoring confirmed tracks against truth: detection ranges, false alarms, SOC and ZFA figures.
+
+Definitions (the paper's "Experimental Results", stated here once):
+
+- A confirmed track is a **true detection** of aircraft A when, in the frame of confirmation, its
+  centroid lies inside A's true box grown by ``tol_px`` (default 10 px) on every side. Its **detection
+  range** is A's true range in that frame. An aircraft's detection range is that of its first true
+  detection; later tracks on the same aircraft are neither detections nor false alarms.
+- Any other confirmed track is a **false alarm**; one that lies on a ground vehicle's box (grown by
+  ``tol_px``) also counts as a **car false alarm** (the paper's "cars rejected" means zero of those).
+- **False alarms per hour** = distinct false tracks / hours of video evaluated.
+- **SEOM** = sample standard deviation / sqrt(n).
+- The **ZFA window** of a category is the smallest W with no false alarm over all its encounters.
+- AOT-style **encounter detection rate** at range R: the fraction of (encounter, aircraft) pairs
+  detected at a range >= R.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from detector.config import TrackerConfig
+from detector.evaluation.records import EncounterRecord, TruthAircraft
+from detector.tracker import WindowTracker
+
+__all__ = [
+    "EncounterScore",
+    "CategoryPoint",
+    "rule_config",
+    "score_encounter",
+    "score_tracks",
+    "mean_seom",
+    "category_point",
+    "zfa_window",
+    "RULES",
+]
+
+RULES = ("consecutive", "m_of_n")
+
+
+def rule_config(rule: str, w: int, region_px: float = 10.0) -> TrackerConfig:
+    """The tracker for window W: ``consecutive`` = W in a row; ``m_of_n`` = W hits in ceil(1.5 W) frames."""
+    if rule == "consecutive":
+        return TrackerConfig(rule="consecutive", window=w, region_px=region_px)
+    if rule == "m_of_n":
+        return TrackerConfig(rule="m_of_n", m=w, n=max(w, math.ceil(1.5 * w)), region_px=region_px)
+    raise ValueError(f"unknown rule {rule!r} (allowed: {', '.join(RULES)})")
+
+
+@dataclass(frozen=True)
+class EncounterScore:
+    """One encounter at one tracker setting."""
+
+    name: str
+    category: str
+    detection_range_m: dict[int, float | None]  # aircraft id -> range at first true detection (None: missed)
+    detection_frame: dict[int, int | None]
+    false_tracks: int
+    car_false_tracks: int
+    hours: float
+    false_positions: tuple[tuple[int, float, float], ...] = field(default=())  # (frame, x, y) at confirmation
+
+
+def _inside(x: float, y: float, box: Sequence[int] | None, tol: float) -> bool:
+    if box is None:
+        return False
+    bx, by, bw, bh = box
+    return bx - tol <= x <= bx + bw - 1 + tol and by - tol <= y <= by + bh - 1 + tol
+
+
+def _matches(x: float, y: float, aircraft: Iterable[TruthAircraft], tol: float) -> TruthAircraft | None:
+    best, best_d = None, math.inf
+    for a in aircraft:
+        if not a.visible or a.bbox is None or not _inside(x, y, a.bbox, tol):
+            continue
+        d = (x - (a.centroid_x_px or 0.0)) ** 2 + (y - (a.centroid_y_px or 0.0)) ** 2
+        if d < best_d:
+            best, best_d = a, d
+    return best
+
+
+def score_tracks(
+    rec: EncounterRecord, confirmations: Iterable[tuple[int, int, float, float]], tol_px: float = 10.0
+) -> EncounterScore:
+    """Score confirmation events ``(frame_pos, track_id, x, y)`` (frame_pos indexes ``rec.frames``)."""
+    ids = sorted({a.id for fr in rec.frames for a in fr.aircraft})
+    det_range: dict[int, float | None] = {i: None for i in ids}
+    det_frame: dict[int, int | None] = {i: None for i in ids}
+    false_tracks = car_tracks = 0
+    false_pos = []
+    for pos, _tid, x, y in confirmations:
+        fr = rec.frames[pos]
+        hit = _matches(x, y, fr.aircraft, tol_px)
+        if hit is not None:
+            if det_range[hit.id] is None:
+                det_range[hit.id] = hit.range_m
+                det_frame[hit.id] = fr.frame_index
+            continue
+        false_tracks += 1
+        false_pos.append((fr.frame_index, x, y))
+        if any(_inside(x, y, v, tol_px) for v in fr.vehicles):
+            car_tracks += 1
+    return EncounterScore(rec.name, rec.category, det_range, det_frame, false_tracks, car_tracks, rec.hours,
+                          tuple(false_pos))  # fmt: skip
+
+
+def score_encounter(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 10.0) -> EncounterScore:
+    """Run the tracker over the cached candidates and score every confirmation."""
+    tracker = WindowTracker(cfg)
+    events = []
+    for pos, fr in enumerate(rec.frames):
+        for tr in tracker.update(list(fr.candidates), pos, fr.t_us):
+            if tr.newly_confirmed:
+                events.append((pos, tr.track_id, tr.centroid_x_px, tr.centroid_y_px))
+    return score_tracks(rec, events, tol_px)
+
+
+def mean_seom(values: Sequence[float]) -> tuple[float, float]:
+    """Mean and standard error of the mean (sample std / sqrt n); (nan, nan) for no values."""
+    n = len(values)
+    if n == 0:
+        return math.nan, math.nan
+    mean = sum(values) / n
+    if n == 1:
+        return mean, 0.0
+    var = sum((v - mean) ** 2 for v in values) / (n - 1)
+    return mean, math.sqrt(var / n)
+
+
+@dataclass(frozen=True)
+class CategoryPoint:
+    """One category at one window: the SOC point and its parts."""
+
+    window: int
+    false_tracks: int
+    car_false_tracks: int
+    hours: float
+    detected: int
+    missed: int
+    mean_range_m: float
+    seom_m: float
+    ranges_m: tuple[float | None, ...]  # per (encounter, aircraft), in order
+
+    @property
+    def false_alarms_per_hour(self) -> float:
+        """Distinct false tracks per hour of video."""
+        return self.false_tracks / self.hours if self.hours > 0 else math.nan
+
+    def edr(self, min_range_m: float) -> float:
+        """Encounter detection rate: share of (encounter, aircraft) detected at >= min_range_m."""
+        if not self.ranges_m:
+            return math.nan
+        return sum(1 for r in self.ranges_m if r is not None and r >= min_range_m) / len(self.ranges_m)
+
+
+def category_point(window: int, scores: Sequence[EncounterScore]) -> CategoryPoint:
+    """Aggregate the encounters of one category at one window."""
+    ranges: list[float | None] = [r for s in scores for r in s.detection_range_m.values()]
+    got = [r for r in ranges if r is not None]
+    mean, seom = mean_seom(got)
+    return CategoryPoint(
+        window=window,
+        false_tracks=sum(s.false_tracks for s in scores),
+        car_false_tracks=sum(s.car_false_tracks for s in scores),
+        hours=sum(s.hours for s in scores),
+        detected=len(got),
+        missed=len(ranges) - len(got),
+        mean_range_m=mean,
+        seom_m=seom,
+        ranges_m=tuple(ranges),
+    )
+
+
+def zfa_window(points: Sequence[CategoryPoint]) -> CategoryPoint | None:
+    """The point with the smallest window that has no false alarm (None when every window has some)."""
+    clean = [p for p in points if p.false_tracks == 0]
+    return min(clean, key=lambda p: p.window) if clean else None

@@ -1,0 +1,187 @@
+"""The sweep over windows and rules, and the report: soc.png, zfa_ranges.png, results.csv, summary.md."""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from detector.evaluation.metrics import (
+    CategoryPoint,
+    EncounterScore,
+    category_point,
+    mean_seom,
+    rule_config,
+    score_encounter,
+    zfa_window,
+)
+from detector.evaluation.records import EncounterRecord
+from detector.plot import line_plot
+
+__all__ = ["SweepResult", "sweep", "write_report", "REFERENCE_W"]
+
+REFERENCE_W = 16  # the paper quotes 48 false alarms per hour at W = 16 for its head-on cases
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Scores of every (method, rule, window, encounter), and the aggregate per category."""
+
+    windows: tuple[int, ...]
+    scores: dict[tuple[str, str, int], tuple[EncounterScore, ...]]  # (method, rule, W) -> per encounter
+    points: dict[tuple[str, str, str], tuple[CategoryPoint, ...]]  # (method, rule, category) -> over W
+    categories: tuple[str, ...]
+    methods: tuple[str, ...]
+    rules: tuple[str, ...]
+    seconds_per_frame: dict[str, float]
+
+
+def sweep(
+    records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float = 10.0
+) -> SweepResult:
+    """Replay cached candidates through the tracker for every window and rule, and score them."""
+    cats: list[str] = []
+    for recs in records.values():
+        for r in recs:
+            if r.category not in cats:
+                cats.append(r.category)
+    scores: dict[tuple[str, str, int], tuple[EncounterScore, ...]] = {}
+    points: dict[tuple[str, str, str], tuple[CategoryPoint, ...]] = {}
+    for method, recs in records.items():
+        for rule in rules:
+            per_cat: dict[str, list[CategoryPoint]] = {c: [] for c in [*cats, "all"]}
+            for w in windows:
+                cfg = rule_config(rule, w)
+                s = tuple(score_encounter(r, cfg, tol_px) for r in recs)
+                scores[(method, rule, w)] = s
+                for c in cats:
+                    per_cat[c].append(category_point(w, [x for x in s if x.category == c]))
+                per_cat["all"].append(category_point(w, list(s)))
+            for c, pts in per_cat.items():
+                points[(method, rule, c)] = tuple(pts)
+    spf = {m: (sum(r.seconds_per_frame * len(r.frames) for r in recs) / max(sum(len(r.frames) for r in recs), 1))
+           for m, recs in records.items()}  # fmt: skip
+    return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf)
+
+
+def _fmt_range(mean: float, seom: float) -> str:
+    return "-" if math.isnan(mean) else f"{mean:.0f} +- {seom:.0f}"
+
+
+def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) -> dict[str, Path]:
+    """Write the four report files into ``out`` and return their paths."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {}
+
+    # results.csv: every point.
+    p = out / "results.csv"
+    with open(p, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["method", "rule", "category", "window", "false_tracks", "car_false_tracks", "hours",
+                    "false_alarms_per_hour", "detected", "missed", "mean_range_m", "seom_m",
+                    f"edr_at_{int(edr_range_m)}m"])  # fmt: skip
+        for (method, rule, cat), pts in res.points.items():
+            for pt in pts:
+                w.writerow([method, rule, cat, pt.window, pt.false_tracks, pt.car_false_tracks, f"{pt.hours:.5f}",
+                            f"{pt.false_alarms_per_hour:.2f}", pt.detected, pt.missed, f"{pt.mean_range_m:.1f}",
+                            f"{pt.seom_m:.1f}", f"{pt.edr(edr_range_m):.3f}"])  # fmt: skip
+    paths["results"] = p
+
+    # soc.png: mean detection range vs false alarms per hour over W (the paper's SOC figure).
+    for cat in res.categories:
+        series = {}
+        for method in res.methods:
+            for rule in res.rules:
+                pts = [q for q in res.points[(method, rule, cat)] if q.detected > 0]
+                series[f"{method} {rule}"] = ([q.false_alarms_per_hour for q in pts], [q.mean_range_m for q in pts])
+        name = "soc.png" if cat == "head-on" else f"soc_{cat}.png"
+        title = f"SOC, {cat}: mean detection range vs false alarms/h"
+        paths[f"soc_{cat}"] = line_plot(out / name, series, title=title, xlabel="false alarms per hour",
+                                        ylabel="mean range (m)", markers=True)  # fmt: skip
+    if "head-on" not in res.categories:
+        (out / "soc.png").write_bytes((out / "soc_all.png").read_bytes())
+    paths["soc"] = out / "soc.png"
+
+    # zfa_ranges.png: per-encounter range at each category's ZFA window, by method (paper's rule).
+    series = {}
+    labels: list[str] = []
+    for method in res.methods:
+        xs, ys = [], []
+        i = 0
+        for cat in res.categories[:-1]:
+            zfa = zfa_window(res.points[(method, res.rules[0], cat)])
+            enc = [s for s in res.scores[(method, res.rules[0], res.windows[0])] if s.category == cat]
+            for e in enc:
+                i += 1
+                if method == res.methods[0]:
+                    labels.append(e.name)
+                if zfa is None:
+                    continue
+                sc = next(s for s in res.scores[(method, res.rules[0], zfa.window)] if s.name == e.name)
+                for r in sc.detection_range_m.values():
+                    if r is not None:
+                        xs.append(i)
+                        ys.append(r)
+        series[method] = (xs, ys)
+    paths["zfa"] = line_plot(out / "zfa_ranges.png", series, lines=False,
+                             title="ZFA detection range per encounter (" + ", ".join(labels[:20]) + ")",
+                             xlabel="encounter (suite order)", ylabel="range (m)")  # fmt: skip
+
+    # summary.md
+    lines = ["# Evaluation summary", ""]
+    lines.append(f"Windows W = {res.windows[0]}..{res.windows[-1]}; rules: `consecutive` = the paper's W successive "
+                 "frames, `m_of_n` = W hits in the last ceil(1.5 W) frames. A confirmation is a true detection when "
+                 "its centroid lies in the aircraft's true box grown by 10 px. ZFA W = smallest W without a false "
+                 f"alarm in the category; FA/h at W={REFERENCE_W} for comparison with the paper's head-on figure.")
+    lines.append("")
+    for cat in res.categories:
+        lines += [f"## {cat}", "",
+                  "| method | rule | ZFA W | ZFA range (m), mean +- SEOM | detected / missed at ZFA | "
+                  f"FA/h at W={REFERENCE_W} | car false tracks at ZFA | EDR >= {edr_range_m:.0f} m at ZFA |",
+                  "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+        for method in res.methods:
+            for rule in res.rules:
+                pts = res.points[(method, rule, cat)]
+                zfa = zfa_window(pts)
+                ref = next((q for q in pts if q.window == REFERENCE_W), None)
+                fa16 = f"{ref.false_alarms_per_hour:.1f}" if ref else "-"
+                if zfa is None:
+                    lines.append(f"| {method} | {rule} | none <= {res.windows[-1]} | - | - | {fa16} | - | - |")
+                    continue
+                lines.append(
+                    f"| {method} | {rule} | {zfa.window} | {_fmt_range(zfa.mean_range_m, zfa.seom_m)} | "
+                    f"{zfa.detected} / {zfa.missed} | {fa16} | {zfa.car_false_tracks} | {zfa.edr(edr_range_m):.2f} |"
+                )
+        lines.append("")
+    lines += ["## Per encounter at the category's ZFA window (paper's rule)", "",
+              "| encounter | category | " + " | ".join(f"{m} range (m)" for m in res.methods) + " |",
+              "|---|---|" + "---|" * len(res.methods)]  # fmt: skip
+    first = res.scores[(res.methods[0], res.rules[0], res.windows[0])]
+    for e in first:
+        cells = []
+        for method in res.methods:
+            zfa = zfa_window(res.points[(method, res.rules[0], e.category)])
+            if zfa is None:
+                cells.append("no ZFA W")
+                continue
+            sc = next(s for s in res.scores[(method, res.rules[0], zfa.window)] if s.name == e.name)
+            cells.append(", ".join("missed" if r is None else f"{r:.0f}" for r in sc.detection_range_m.values()) or "-")
+        lines.append(f"| {e.name} | {e.category} | " + " | ".join(cells) + " |")
+    lines += ["", "## Processing time", "", "| method | ms per frame (this run) |", "|---|---|"]
+    for m, spf in res.seconds_per_frame.items():
+        lines.append(f"| {m} | {spf * 1000:.0f} |")
+    p = out / "summary.md"
+    p.write_text("\n".join(lines) + "\n")
+    paths["summary"] = p
+    return paths
+
+
+def overall_ranges(points: Sequence[CategoryPoint]) -> tuple[float, float]:
+    """Mean and SEOM of the detected ranges at the ZFA window (nan when there is none)."""
+    z = zfa_window(points)
+    if z is None:
+        return math.nan, math.nan
+    return mean_seom([r for r in z.ranges_m if r is not None])

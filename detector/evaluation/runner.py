@@ -1,0 +1,159 @@
+"""Run methods over a suite once, caching each encounter's per-frame candidates and truth."""
+
+from __future__ import annotations
+
+import hashlib
+import time
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from detector.candidates import Candidate
+from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
+from detector.progress import Progress
+
+__all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite"]
+
+CATEGORY = {"head-on": "head-on", "stationary": "stationary", "ground-vehicles": "ground-vehicles",
+            "multiple": "multiple"}  # fmt: skip
+
+
+class Method(Protocol):
+    """A candidate producer: ``reset()`` between encounters, ``method(frame) -> list[Candidate]``."""
+
+    name: str
+
+    def reset(self) -> None: ...
+
+    def __call__(self, frame: np.ndarray) -> list[Candidate]: ...
+
+
+class SegNetMethod:
+    """The paper's detector (SegNet + threshold + components) as an evaluation method."""
+
+    def __init__(self, detector, name: str = "segnet") -> None:
+        self.detector = detector
+        self.name = name
+
+    def reset(self) -> None:
+        """The network has no state between frames."""
+
+    def __call__(self, frame: np.ndarray) -> list[Candidate]:
+        """Candidates of one frame."""
+        return self.detector.detect(frame)
+
+
+@dataclass
+class EncounterSource:
+    """An encounter to evaluate: name, category, frame rate, frame count and a frame iterator factory.
+
+    ``frames()`` yields (frame (H, W) uint8, truth record dict as in ``truth.jsonl``).
+    """
+
+    name: str
+    category: str
+    fps: float
+    n_frames: int
+    frames: Callable[[], Iterator[tuple[np.ndarray, dict[str, Any]]]]
+    key: str  # what the encounter's content depends on (parameters), for the cache
+
+
+def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[EncounterSource]:
+    """Sources for simulated encounters (rendered on the fly, nothing stored)."""
+    import itertools
+    import json
+
+    from detector.config import to_dict
+    from detector.sim.encounter import Simulation
+    from detector.sim.io import truth_record
+
+    out = []
+    for p in params_list:
+        sim = Simulation(p)
+        n = len(sim.frame_times_s) if max_frames is None else min(max_frames, len(sim.frame_times_s))
+
+        def frames(p=p, n=n):
+            for sf in itertools.islice(Simulation(p).frames(), n):
+                yield sf.frame, truth_record(sf)
+
+        key = hashlib.sha256(json.dumps([to_dict(p), n], sort_keys=True, default=str).encode()).hexdigest()[:12]
+        category = CATEGORY.get(p.encounter.kind, p.encounter.kind)
+        out.append(EncounterSource(p.name, category, p.camera.fps, n, frames, key))
+    return out
+
+
+def recorded_source(directory: str | Path, category: str | None = None) -> EncounterSource:
+    """A recorded (or previously simulated) flight directory: frames/, truth.jsonl, scenario.json."""
+    from detector.sim.io import read_scenario
+
+    d = Path(directory)
+    scenario, _ = read_scenario(d)
+    with open(d / "truth.jsonl", encoding="utf-8") as fh:
+        n = sum(1 for line in fh if line.strip())
+    fps = float(scenario.get("camera", {}).get("fps", 15.0))
+    cat = category or CATEGORY.get(scenario.get("encounter", {}).get("kind", ""), "recorded")
+
+    def frames():
+        _, it = read_scenario(d)
+        for rf in it:
+            yield rf.frame, rf.truth
+
+    key = hashlib.sha256((d / "truth.jsonl").read_bytes()).hexdigest()[:12]
+    return EncounterSource(scenario.get("name", d.name), cat, fps, n, frames, key)
+
+
+def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[int, int, int, int], ...]]:
+    aircraft = tuple(
+        TruthAircraft(int(a["id"]), float(a["range_m"]), a.get("centroid_x_px"), a.get("centroid_y_px"),
+                      tuple(a["bbox"]) if a.get("bbox") else None, bool(a.get("visible", True)))
+        for a in rec.get("aircraft", [])
+    )  # fmt: skip
+    vehicles = tuple(tuple(int(v) for v in veh["bbox"]) for veh in rec.get("vehicles", []) if veh.get("bbox"))
+    return aircraft, vehicles  # type: ignore[return-value]
+
+
+def run_suite(
+    sources: list[EncounterSource], methods: list[Method], cache_dir: str | Path, method_keys: dict[str, str]
+) -> dict[str, list[EncounterRecord]]:
+    """Run every method on every encounter (each frame rendered once), reusing cached records.
+
+    ``method_keys`` name what a method's output depends on (e.g. the weights' hash), so a cache entry is
+    reused only for the same method, settings and encounter.
+    """
+    cache = Path(cache_dir)
+    results: dict[str, list[EncounterRecord]] = {m.name: [] for m in methods}
+    total = sum(s.n_frames for s in sources)
+    with Progress(total, "evaluating", unit="frames") as bar:
+        for src in sources:
+            paths = {m.name: cache / m.name / f"{src.name}-{src.key}-{method_keys.get(m.name, '')}.json.gz"
+                     for m in methods}  # fmt: skip
+            todo = [m for m in methods if not paths[m.name].is_file()]
+            for m in methods:
+                if m not in todo:
+                    results[m.name].append(load_record(paths[m.name]))
+            if not todo:
+                bar.update(src.n_frames, encounter=src.name)
+                continue
+            for m in todo:
+                m.reset()
+            frames: dict[str, list[FrameRecord]] = {m.name: [] for m in todo}
+            spent = {m.name: 0.0 for m in todo}
+            for frame, truth in src.frames():
+                aircraft, vehicles = _truth(truth)
+                for m in todo:
+                    t0 = time.perf_counter()
+                    cands = tuple(m(frame))
+                    spent[m.name] += time.perf_counter() - t0
+                    frames[m.name].append(FrameRecord(int(truth["frame_index"]), int(truth["t_us"]), cands, aircraft,
+                                                      vehicles))  # fmt: skip
+                bar.update(1, encounter=src.name)
+            for m in todo:
+                n = max(len(frames[m.name]), 1)
+                rec = EncounterRecord(src.name, src.category, m.name, src.fps, tuple(frames[m.name]),
+                                      spent[m.name] / n)  # fmt: skip
+                save_record(rec, paths[m.name])
+                results[m.name].append(rec)
+    return results

@@ -1,0 +1,151 @@
+"""Evaluation: metric arithmetic on hand-made tracks, the cached sweep, and the baselines' behaviour."""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from detector.candidates import Candidate
+from detector.evaluation.baselines import CloseMinusOpen, FrameDifferencing
+from detector.evaluation.metrics import (
+    category_point,
+    mean_seom,
+    rule_config,
+    score_encounter,
+    score_tracks,
+    zfa_window,
+)
+from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
+from detector.evaluation.report import sweep, write_report
+from detector.tracker import WindowTracker
+
+
+def cand(x, y):
+    return Candidate(x, y, int(x) - 1, int(y) - 1, 3, 3, 6, 0.9999, 0.9995)
+
+
+def encounter(n=20, clutter_from=None, name="T1", category="head-on", fps=15.0) -> EncounterRecord:
+    """An aircraft approaching from 3000 m (100 m per frame) at (500, 300) with a candidate every frame,
+    and optionally a clutter candidate at (100, 700) from frame ``clutter_from`` on."""
+    frames = []
+    for i in range(n):
+        ac = TruthAircraft(1, 3000.0 - 100 * i, 500.0, 300.0, (496, 298, 9, 5), True)
+        cands = [cand(500.4, 300.2)]
+        if clutter_from is not None and i >= clutter_from:
+            cands.append(cand(100, 700))
+        frames.append(FrameRecord(i, 1_000_000 + i * 66_667, tuple(cands), (ac,), ((90, 690, 20, 10),)))
+    return EncounterRecord(name, category, "segnet", fps, tuple(frames))
+
+
+def test_detection_range_false_alarm_and_miss():
+    """A confirmation on the aircraft gives its range then; one elsewhere is a false alarm (on a car);
+    an aircraft never confirmed is missed."""
+    rec = encounter()
+    s = score_tracks(rec, [(4, 1, 500.0, 300.0), (6, 2, 100.0, 700.0), (8, 3, 501.0, 301.0)])
+    assert s.detection_range_m == {1: 2600.0} and s.detection_frame == {1: 4}
+    assert s.false_tracks == 1 and s.car_false_tracks == 1
+    s2 = score_tracks(rec, [(3, 1, 520.0, 300.0)])  # 520 is outside the box grown by 10 px (496..514)
+    assert s2.detection_range_m == {1: None} and s2.false_tracks == 1 and s2.car_false_tracks == 0
+
+
+def test_seom_of_known_values():
+    """SEOM = sample std / sqrt(n): for 1000, 2000, 3000 that is 1000 / sqrt(3)."""
+    mean, seom = mean_seom([1000.0, 2000.0, 3000.0])
+    assert mean == 2000.0 and math.isclose(seom, 1000.0 / math.sqrt(3))
+    assert mean_seom([5.0]) == (5.0, 0.0)
+    assert all(math.isnan(v) for v in mean_seom([]))
+
+
+def test_tracker_windows_give_ranges_and_zfa_picks_the_smallest_clean_w():
+    """Clutter present for 6 frames is a false alarm for W <= 6 only: ZFA W = 7, and the aircraft is
+    confirmed at frame W-1, i.e. at range 3000 - 100 (W - 1)."""
+    rec = encounter(n=20, clutter_from=14)
+    pts = []
+    for w in range(1, 12):
+        s = score_encounter(rec, rule_config("consecutive", w))
+        assert s.detection_range_m[1] == 3000.0 - 100 * (w - 1)
+        assert s.false_tracks == (1 if w <= 6 else 0)
+        pts.append(category_point(w, [s]))
+    z = zfa_window(pts)
+    assert z is not None and z.window == 7 and z.mean_range_m == 2400.0
+    assert pts[0].false_alarms_per_hour == pytest.approx(1 / (20 / 15 / 3600))
+    assert z.edr(2000.0) == 1.0 and z.edr(2500.0) == 0.0
+
+
+def test_cached_sweep_equals_running_the_tracker_directly(tmp_path):
+    """The sweep over a saved and reloaded cache confirms the same tracks, at the same frames, as the
+    tracker run frame by frame on the same candidates."""
+    rec = encounter(n=30, clutter_from=20)
+    path = save_record(rec, tmp_path / "r.json.gz")
+    back = load_record(path)
+    assert back == rec
+    for w in (3, 8, 15):
+        t = WindowTracker(rule_config("consecutive", w))
+        direct = []
+        for i, fr in enumerate(rec.frames):
+            direct += [(i, tr.track_id) for tr in t.update(list(fr.candidates), i) if tr.newly_confirmed]
+        res = sweep({"segnet": [back]}, [w], ["consecutive"])
+        s = res.scores[("segnet", "consecutive", w)][0]
+        assert s.detection_frame[1] == direct[0][0]
+        assert s.false_tracks == len(direct) - 1
+
+
+def test_report_files_are_written(tmp_path):
+    """write_report produces the four promised files with a row per (method, rule, category, W)."""
+    recs = {"segnet": [encounter(clutter_from=14), encounter(name="S1", category="stationary")],
+            "cmo": [encounter(clutter_from=2), encounter(name="S1", category="stationary", clutter_from=0)]}
+    res = sweep(recs, list(range(1, 11)), ["consecutive", "m_of_n"])
+    paths = write_report(tmp_path, res)
+    for name in ("results.csv", "summary.md", "soc.png", "zfa_ranges.png"):
+        assert (tmp_path / name).is_file()
+    rows = (tmp_path / "results.csv").read_text().strip().splitlines()
+    assert len(rows) == 1 + 2 * 2 * 3 * 10  # methods x rules x (2 categories + all) x windows
+    assert "| segnet | consecutive | 7 |" in paths["summary"].read_text()
+
+
+def _textured(seed=0, h=280, w=360):
+    """Ground-like texture with corners (fields, buildings) for feature registration."""
+    rng = np.random.default_rng(seed)
+    noise = cv2.GaussianBlur(rng.normal(0, 1, (h, w)).astype(np.float32), (0, 0), 1.2)
+    big = np.clip(noise * 60 + 128, 0, 255).astype(np.uint8)
+    for _ in range(60):
+        x, y = int(rng.integers(0, w - 10)), int(rng.integers(0, h - 10))
+        dx, dy = int(rng.integers(3, 10)), int(rng.integers(3, 10))
+        cv2.rectangle(big, (x, y), (x + dx, y + dy), int(rng.integers(40, 220)), -1)
+    return big
+
+
+def test_frame_differencing_finds_a_moving_blob_and_misses_a_static_one():
+    """On frames whose background shifts (own-ship motion), registration cancels the background; a blob
+    that moves against it is found and a blob fixed to the background is not (the paper's point)."""
+    big = _textured()
+    fd = FrameDifferencing()
+    found_moving, found_static = [], []
+    for i in range(4):
+        ox = 20 - 2 * i  # the whole scene pans 2 px per frame
+        frame = big[20:260, ox : ox + 320].copy()
+        cv2.circle(frame, (150 + 6 * i, 120), 3, 20, -1)  # moving aircraft: 6 px/frame against the ground
+        cv2.circle(frame, (60 + 2 * i, 60), 3, 20, -1)  # static against the ground: pans with it
+        cands = fd(frame)
+        if i == 0:
+            assert cands == []
+            continue
+        near = [(round(c.centroid_x_px), round(c.centroid_y_px)) for c in cands]
+        found_moving.append(any(abs(x - (150 + 6 * i)) < 8 and abs(y - 120) < 8 for x, y in near))
+        found_static.append(any(abs(x - (60 + 2 * i)) < 8 and abs(y - 60) < 8 for x, y in near))
+    assert all(found_moving)
+    assert not any(found_static)
+    assert fd.registration_failures == 0
+
+
+def test_close_minus_open_finds_small_dark_and_bright_blobs():
+    """CMO responds to small blobs of either polarity on a smooth background (single frame)."""
+    f = np.full((100, 100), 120, np.uint8)
+    f[30:33, 30:33] = 30
+    f[70:72, 60:63] = 230
+    cands = CloseMinusOpen()(f)
+    centres = sorted((round(c.centroid_x_px), round(c.centroid_y_px)) for c in cands)
+    assert centres == [(31, 31), (61, 70)]
