@@ -119,6 +119,11 @@ class TrackerConfig:
     coast_frames: int = check(at_least(0), 0)
     max_tracks: int = check(at_least(1), 256)
     history_len: int = check(at_least(1), 64)
+    # Persistence in time as well as frames, for when frames are dropped (a slow detector on a fast camera):
+    # with window_s set, a consecutive run also confirms once it spans window_s seconds of capture time
+    # with at least min_hits hits. None: frames only (the paper's rule).
+    window_s: float | None = check(in_range(0.0, 3600.0, lo_open=True), None)
+    min_hits: int = check(at_least(1), 3)
 
     def __post_init__(self) -> None:
         if self.rule == "m_of_n" and self.m > self.n:

@@ -14,6 +14,10 @@ tracks. Two persistence rules:
 A confirmed track coasts through up to ``coast_frames`` misses before it ends (0, the paper's behaviour,
 ends it at the first miss), so a brief dropout does not re-announce the same aircraft under a new id.
 
+With ``window_s`` set, persistence also works in time: a run of at least ``min_hits`` consecutive hits
+whose capture times span ``window_s`` seconds confirms, so a detector that drops camera frames confirms
+after the same time as one that keeps up (W frames at 15 Hz = W / 15 s).
+
 Frame indices count processed frames and must increase; a gap of k indices counts as k missed frames.
 The tracker is pure: no I/O, no clock; feed it frame by frame.
 """
@@ -190,6 +194,10 @@ class WindowTracker:
             ok = st.consecutive >= cfg.window
         else:
             ok = sum(st.window) >= cfg.m
+        if not ok and cfg.window_s is not None and st.consecutive >= cfg.min_hits:
+            run = list(st.history)[-st.consecutive :]
+            t0, t1 = run[0].timestamp_us, run[-1].timestamp_us
+            ok = t0 is not None and t1 is not None and (t1 - t0) / 1e6 >= cfg.window_s
         if ok:
             st.confirmed_frame = frame
 

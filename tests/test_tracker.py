@@ -168,3 +168,27 @@ def test_max_tracks_bounds_clutter():
     t = WindowTracker(TrackerConfig(max_tracks=5))
     cands = [cand(20.0 * i, 20.0 * i) for i in range(50)]
     assert len(t.update(cands, 0)) == 5
+
+
+def test_time_window_confirms_when_frames_are_dropped():
+    """With window_s = 2 s, a slow detector (2 processed frames/s) confirms once its run spans 2 s of
+    capture time (the 5th frame), not after W = 31 processed frames (15 s)."""
+    t = WindowTracker(TrackerConfig(window=31, window_s=2.0, min_hits=3, history_len=64))
+    for i in range(5):
+        (tr,) = t.update([cand(300, 200)], i, timestamp_us=1_000_000 + 500_000 * i)
+        assert tr.confirmed == (i == 4)
+    assert tr.confirmed_frame == 4
+    plain = WindowTracker(TrackerConfig(window=31))
+    for i in range(5):
+        (tr,) = plain.update([cand(300, 200)], i, timestamp_us=1_000_000 + 500_000 * i)
+    assert not tr.confirmed
+
+
+def test_time_window_needs_min_hits_and_consecutive_runs():
+    """A long gap-free span is not enough with fewer than min_hits hits; a miss restarts the run."""
+    t = WindowTracker(TrackerConfig(window=31, window_s=1.0, min_hits=3))
+    t.update([cand(5, 5)], 0, timestamp_us=0)
+    (tr,) = t.update([cand(5, 5)], 1, timestamp_us=5_000_000)  # 5 s span but only 2 hits
+    assert not tr.confirmed
+    (tr,) = t.update([cand(5, 5)], 2, timestamp_us=5_100_000)
+    assert tr.confirmed and tr.confirmed_frame == 2

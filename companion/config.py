@@ -1,0 +1,92 @@
+"""The companion's configuration (``configs/companion.yaml``): camera, detector, tracker, MAVLink, service.
+
+Sections reuse the packages' own dataclasses (``detector.config`` and ``mavlink_bridge.config``) and are
+loaded by the same checked loader, so every error names ``section.key``, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from detector.config import DetectorConfig, ModelConfig, TrackerConfig, check, in_range, load_config
+from mavlink_bridge.config import BridgeConfig
+from mavlink_bridge.errors import BridgeConfigError
+
+__all__ = ["CameraConfig", "ThreatConfig", "ServiceConfig", "CompanionConfig", "load_companion_config"]
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """The camera: where frames come from, their size and rate, intrinsics and mount on the airframe.
+
+    ``source``: a V4L2 index or /dev/videoN, a video file, an RTSP/HTTP URL, a GStreamer pipeline (needs
+    an OpenCV built with GStreamer), an image folder or glob. Defaults are the paper's camera: 1280x960
+    at 15 Hz behind a 12 mm lens on 3.75 um pixels (focal length 3200 px), looking along the nose.
+    """
+
+    source: str = "/dev/video0"
+    width_px: int = check(in_range(16, 16384), 1280)
+    height_px: int = check(in_range(16, 16384), 960)
+    fps: float = check(in_range(0.1, 1000.0), 15.0)
+    focal_px: float = check(in_range(1.0, 1e6), 3200.0)
+    cx_px: float | None = None  # default (width - 1) / 2
+    cy_px: float | None = None  # default (height - 1) / 2
+    k1: float = 0.0
+    k2: float = 0.0
+    p1: float = 0.0
+    p2: float = 0.0
+    k3: float = 0.0
+    mount_yaw_deg: float = check(in_range(-180.0, 180.0), 0.0)
+    mount_pitch_deg: float = check(in_range(-90.0, 90.0), 0.0)
+    mount_roll_deg: float = check(in_range(-180.0, 180.0), 0.0)
+    reopen_max_s: float = check(in_range(0.1, 600.0), 10.0)
+
+
+@dataclass(frozen=True)
+class ThreatConfig:
+    """How tracks become threats: assumed span for range, windows for tau and bearing rate."""
+
+    assumed_span_m: float = check(in_range(0.5, 100.0), 10.0)
+    span_sigma_m: float = check(in_range(0.0, 50.0), 2.5)
+    history_s: float = check(in_range(0.2, 60.0), 3.0)  # fitting window for tau and bearing rates
+    max_los_rate_deg_s: float = check(in_range(0.0, 90.0), 0.5)
+    max_tau_s: float = check(in_range(1.0, 3600.0), 120.0)
+
+
+@dataclass(frozen=True)
+class ServiceConfig:
+    """The service's own behaviour: state directory, log policy, health and readiness."""
+
+    state_dir: str = "/var/lib/below-horizon-saa"
+    log_fsync_interval_s: float = check(in_range(0.0, 3600.0), 1.0)
+    log_max_file_mb: float = check(in_range(0.01, 10_000.0), 16.0)
+    snapshots: bool = False  # PNG crops of each confirmed detection under STATE/snapshots
+    health_interval_s: float = check(in_range(0.1, 3600.0), 5.0)
+    ready_timeout_s: float = check(in_range(0.0, 3600.0), 30.0)  # READY even without autopilot after this
+    drain_timeout_s: float = check(in_range(0.1, 600.0), 10.0)  # time for the frame in flight at shutdown
+    frame_stall_s: float = check(in_range(0.1, 600.0), 5.0)  # no processed frame this long: unhealthy
+    weights_fast: bool = False  # null detector.weights: use the shipped fast variant instead of SegNet-64
+
+
+@dataclass(frozen=True)
+class CompanionConfig:
+    """The companion's whole configuration."""
+
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    model: ModelConfig = field(default_factory=ModelConfig)
+    detector: DetectorConfig = field(default_factory=DetectorConfig)
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+    threat: ThreatConfig = field(default_factory=ThreatConfig)
+    mavlink: BridgeConfig = field(default_factory=BridgeConfig)
+    service: ServiceConfig = field(default_factory=ServiceConfig)
+
+
+def load_companion_config(path: str | Path | None, overrides: dict | None = None) -> CompanionConfig:
+    """Load and check a companion config; errors (ConfigError) name the file, key, value and rule."""
+    from detector.errors import ConfigError
+
+    try:
+        return load_config(path, CompanionConfig, overrides=overrides)
+    except BridgeConfigError as e:
+        raise ConfigError(f"{path}: {e}" if path else str(e)) from None

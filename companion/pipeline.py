@@ -1,0 +1,184 @@
+"""Per-frame logic after the network: tracker, bearings, threat, and what goes out for each track.
+
+Pure and synchronous (no sockets, no asyncio), so it is tested frame by frame. The service calls
+:meth:`Pipeline.step` with each processed frame's candidates and the attitude and position at its
+capture time, and sends what it returns.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+from companion.config import CameraConfig, ThreatConfig
+from companion.geometry import Bearing, CameraIntrinsics, CameraMount, destination_point, pixel_bearing
+from companion.threat import (
+    alert_severity,
+    alert_text,
+    angular_size_deg,
+    bearing_rate_deg_s,
+    collision_course,
+    range_from_angular_size,
+    tau_s,
+    traffic_motion,
+)
+from detector.candidates import Candidate
+from detector.config import TrackerConfig
+from detector.tracker import Track, WindowTracker
+from mavlink_bridge.attitude import Attitude, Position
+from mavlink_bridge.messages import DetectionReport, TrafficReport
+
+__all__ = ["TrackReport", "Pipeline", "intrinsics_for", "mount_for"]
+
+MIN_RANGE_PX = 3.0  # below this apparent size the range estimate is not used for ADS-B traffic
+
+
+def intrinsics_for(cam: CameraConfig) -> CameraIntrinsics:
+    """Camera intrinsics from the camera section."""
+    cx = (cam.width_px - 1) / 2 if cam.cx_px is None else cam.cx_px
+    cy = (cam.height_px - 1) / 2 if cam.cy_px is None else cam.cy_px
+    return CameraIntrinsics(cam.focal_px, cam.focal_px, cx, cy, cam.width_px, cam.height_px,
+                            cam.k1, cam.k2, cam.p1, cam.p2, cam.k3)  # fmt: skip
+
+
+def mount_for(cam: CameraConfig) -> CameraMount:
+    """Camera mount angles from the camera section."""
+    return CameraMount(cam.mount_yaw_deg, cam.mount_pitch_deg, cam.mount_roll_deg)
+
+
+@dataclass(frozen=True)
+class TrackReport:
+    """Everything known about one confirmed track in one frame, and what to send for it."""
+
+    track: Track
+    bearing: Bearing
+    angular_size_deg: float
+    range_m: float | None
+    range_sigma_m: float | None
+    tau_s: float | None
+    azimuth_rate_deg_s: float | None
+    elevation_rate_deg_s: float | None
+    collision: bool
+    detection: DetectionReport
+    traffic: TrafficReport | None
+    alert_text: str
+    alert_severity: int
+
+
+@dataclass
+class _Hist:
+    t: deque
+    size: deque
+    az: deque
+    el: deque
+    pos: deque  # (t_s, lat, lon, alt) of the target estimate
+
+
+class Pipeline:
+    """Tracker + bearings + threat for one camera."""
+
+    def __init__(self, camera: CameraConfig, tracker: TrackerConfig, threat: ThreatConfig) -> None:
+        self.camera = camera
+        self.threat = threat
+        self.k = intrinsics_for(camera)
+        self.mount = mount_for(camera)
+        self.tracker = WindowTracker(tracker)
+        self._hist: dict[int, _Hist] = {}
+        self.frame_index = -1
+        self.ended: list[Track] = []
+
+    def step(
+        self,
+        candidates: list[Candidate],
+        t_us: int,
+        unix_us: int,
+        attitude: Attitude | None,
+        position: Position | None,
+    ) -> tuple[list[Track], list[TrackReport]]:
+        """One processed frame: every live track, and a report for each confirmed track seen in it.
+
+        ``t_us`` is the capture time on the companion's monotonic clock, ``unix_us`` the same instant in
+        Unix time (for the messages). Frames are counted as processed frames: dropped camera frames are
+        not misses (the effective rate is reported by the service).
+        """
+        self.frame_index += 1
+        tracks = self.tracker.update(candidates, self.frame_index, t_us)
+        self.ended = list(self.tracker.ended)
+        for tr in self.ended:
+            self._hist.pop(tr.track_id, None)
+        reports = []
+        t_s = t_us / 1e6
+        for tr in tracks:
+            if tr.candidate is None:
+                continue
+            c = tr.candidate
+            bearing = pixel_bearing(c.centroid_x_px, c.centroid_y_px, self.k, self.mount, attitude)
+            size_px = float(max(c.bbox_w_px, c.bbox_h_px))
+            size_deg = angular_size_deg(size_px, self.k.fx_px)
+            h = self._hist.get(tr.track_id)
+            if h is None:
+                h = self._hist[tr.track_id] = _Hist(deque(), deque(), deque(), deque(), deque())
+            az = bearing.azimuth_deg if bearing.earth_frame else bearing.azimuth_body_deg
+            el = bearing.elevation_deg if bearing.earth_frame else bearing.elevation_body_deg
+            h.t.append(t_s)
+            h.size.append(size_deg)
+            h.az.append(az)
+            h.el.append(el)
+            while h.t and t_s - h.t[0] > self.threat.history_s:
+                h.t.popleft()
+                h.size.popleft()
+                h.az.popleft()
+                h.el.popleft()
+            if not tr.confirmed:
+                continue
+            rng = range_from_angular_size(size_deg, self.threat.assumed_span_m, self.threat.span_sigma_m)
+            tau = tau_s(list(h.t), list(h.size))
+            rates = bearing_rate_deg_s(list(h.t), list(h.az), list(h.el))
+            az_rate, el_rate = rates if rates is not None else (None, None)
+            range_m = rng.range_m if rng is not None else None
+            collision = collision_course(az_rate, el_rate, el, tau, range_m, self.threat.max_los_rate_deg_s,
+                                         self.threat.max_tau_s)  # fmt: skip
+            traffic = None
+            if bearing.earth_frame and position is not None and rng is not None and size_px >= MIN_RANGE_PX:
+                lat, lon, alt = destination_point(position.lat_deg, position.lon_deg, position.alt_amsl_m,
+                                                  bearing.azimuth_deg, bearing.elevation_deg, rng.range_m)  # fmt: skip
+                h.pos.append((t_s, lat, lon, alt))
+                while h.pos and t_s - h.pos[0][0] > self.threat.history_s:
+                    h.pos.popleft()
+                motion = traffic_motion(list(h.pos))
+                traffic = TrafficReport(
+                    tr.track_id, lat, lon, alt,
+                    heading_deg=motion[0] if motion else None,
+                    hor_speed_m_s=motion[1] if motion else None,
+                    climb_rate_m_s=motion[2] if motion else None,
+                )  # fmt: skip
+            det = DetectionReport(
+                time_unix_us=unix_us,
+                track_id=tr.track_id,
+                frames_in_track=min(tr.hits, 65535),
+                confidence=float(min(max(c.peak_probability, 0.0), 1.0)),
+                azimuth_body_deg=bearing.azimuth_body_deg,
+                elevation_body_deg=bearing.elevation_body_deg,
+                angular_size_deg=size_deg,
+                assumed_span_m=self.threat.assumed_span_m,
+                azimuth_deg=bearing.azimuth_deg,
+                elevation_deg=bearing.elevation_deg,
+                range_m=range_m,
+                range_sigma_m=rng.sigma_m if rng is not None else None,
+                tau_s=tau,
+                azimuth_rate_deg_s=az_rate,
+                elevation_rate_deg_s=el_rate,
+                collision_course=collision,
+            )
+            text = alert_text(tr.track_id, bearing.azimuth_body_deg, bearing.elevation_body_deg, range_m, collision)
+            reports.append(
+                TrackReport(tr, bearing, size_deg, range_m, det.range_sigma_m, tau, az_rate, el_rate, collision, det,
+                            traffic, text, alert_severity(collision, tau))  # fmt: skip
+            )
+        return tracks, reports
+
+
+def finite_or_none(v: float | None) -> float | None:
+    """Helper for logs: NaN and infinities become None (JSON has no NaN)."""
+    return None if v is None or not math.isfinite(v) else v

@@ -1,0 +1,403 @@
+"""The companion's asyncio loop: frames in, the detector in a worker thread, bearings and alerts out.
+
+One ``asyncio.TaskGroup`` holds a task per stream: the frame reader, the processor, MAVSDK telemetry,
+the pymavlink publisher (heartbeats), health reporting and the systemd watchdog. The detector runs in a
+one-thread executor, so heartbeats and telemetry keep flowing while the model works. When inference is
+slower than the camera, the newest frame replaces the one waiting (latency stays bounded) and the
+dropped frame is counted.
+
+Shutdown (``stop`` set by a signal, or the source ending): the reader stops, the frame in flight is
+finished within ``service.drain_timeout_s``, the log is synced and closed, a final STATUSTEXT goes out.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import json
+import logging
+import os
+import time
+from collections import deque
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from companion.config import CompanionConfig
+from companion.detlog import DetectionLog
+from companion.pipeline import Pipeline, TrackReport, finite_or_none
+from companion.sdnotify import Notifier
+from companion.sources import Frame, FrameSource
+
+__all__ = ["Service", "Health", "LatestSlot", "read_status"]
+
+log = logging.getLogger("companion")
+
+SEVERITY_NOTICE = 5
+SEVERITY_WARNING = 4
+
+
+class LatestSlot:
+    """A one-frame mailbox: ``put`` replaces a waiting frame (counted as dropped), ``get`` waits."""
+
+    def __init__(self) -> None:
+        self._frame: Frame | None = None
+        self._event = asyncio.Event()
+        self.dropped = 0
+        self.closed = False
+
+    def put(self, frame: Frame) -> None:
+        """Offer a frame; a frame still waiting is dropped."""
+        if self._frame is not None:
+            self.dropped += 1
+        self._frame = frame
+        self._event.set()
+
+    def close(self) -> None:
+        """No more frames will come."""
+        self.closed = True
+        self._event.set()
+
+    async def get(self) -> Frame | None:
+        """The newest frame, or None once closed and empty."""
+        while True:
+            if self._frame is not None:
+                f, self._frame = self._frame, None
+                self._event.clear()
+                return f
+            if self.closed:
+                return None
+            await self._event.wait()
+            self._event.clear()
+
+
+def _pct(values: deque, q: float) -> float | None:
+    return float(np.percentile(np.asarray(values), q)) if values else None
+
+
+@dataclass
+class Health:
+    """What the service reports every few seconds (and ``companion status`` shows)."""
+
+    started_unix_s: float = field(default_factory=time.time)
+    frames_in: int = 0
+    processed: int = 0
+    dropped: int = 0
+    corrupt: int = 0
+    wrong_size: int = 0
+    detector_errors: int = 0
+    confirmed_tracks: int = 0
+    messages: dict[str, int] = field(default_factory=dict)
+    inference_ms: deque = field(default_factory=lambda: deque(maxlen=512))
+    latency_ms: deque = field(default_factory=lambda: deque(maxlen=512))
+    last_processed_mono: float | None = None
+    first_processed_mono: float | None = None
+    link: dict[str, Any] = field(default_factory=dict)
+    camera_error: str | None = None
+    log_error: str | None = None
+    log_pending: int = 0
+    log_dropped: int = 0
+    ready: bool = False
+    state: str = "starting"
+
+    def snapshot(self) -> dict[str, Any]:
+        """A JSON-ready view with p50/p99 latencies and the effective processing rate."""
+        now = time.monotonic()
+        rate = None
+        if self.first_processed_mono is not None and self.last_processed_mono and self.processed > 1:
+            span = self.last_processed_mono - self.first_processed_mono
+            rate = (self.processed - 1) / span if span > 0 else None
+        d = {k: v for k, v in asdict(self).items() if k not in ("inference_ms", "latency_ms")}
+        d.update(
+            inference_ms_p50=_pct(self.inference_ms, 50),
+            inference_ms_p99=_pct(self.inference_ms, 99),
+            capture_to_message_ms_p50=_pct(self.latency_ms, 50),
+            capture_to_message_ms_p99=_pct(self.latency_ms, 99),
+            processed_fps=rate,
+            last_frame_age_s=None if self.last_processed_mono is None else now - self.last_processed_mono,
+            pid=os.getpid(),
+            time_unix_s=time.time(),
+        )
+        return d
+
+
+def read_status(state_dir: str | Path) -> dict[str, Any]:
+    """The latest health snapshot a running service wrote into its state directory."""
+    p = Path(state_dir) / "status.json"
+    if not p.is_file():
+        raise FileNotFoundError(f"{p}: no status file (is the service running with this state directory?)")
+    return json.loads(p.read_text())
+
+
+class Service:
+    """The companion service; :meth:`run` until ``stop`` is set or the source ends."""
+
+    def __init__(
+        self,
+        cfg: CompanionConfig,
+        detect: Callable[[np.ndarray], list],
+        source: FrameSource,
+        *,
+        telemetry: Any | None = None,
+        publisher: Any | None = None,
+        detlog: DetectionLog | None = None,
+        notifier: Notifier | None = None,
+        on_report: Callable[[Frame, list, list[TrackReport]], None] | None = None,
+        status_dir: str | Path | None = None,
+    ) -> None:
+        self.cfg = cfg
+        self.detect = detect
+        self.source = source
+        self.telemetry = telemetry
+        self.publisher = publisher
+        self.detlog = detlog
+        self.notifier = notifier or Notifier({})
+        self.on_report = on_report
+        self.status_dir = Path(status_dir) if status_dir is not None else None
+        self.pipeline = Pipeline(cfg.camera, cfg.tracker, cfg.threat)
+        self.health = Health()
+        self.slot = LatestSlot()
+        self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="detector")
+        self._in_flight: asyncio.Future | None = None
+        self._announced: set[int] = set()
+
+    # -- the loop --------------------------------------------------------------------------------------
+
+    async def run(self, stop: asyncio.Event) -> Health:
+        """Run every task until ``stop`` is set (or the source ends), then shut down in order."""
+        self._log_event("service_start", pid=os.getpid())
+        try:
+            async with asyncio.TaskGroup() as tg:
+                tasks = [tg.create_task(self._reader(stop), name="reader"),
+                         tg.create_task(self._processor(stop), name="processor"),
+                         tg.create_task(self._health_loop(stop), name="health"),
+                         tg.create_task(self._ready(stop), name="ready")]  # fmt: skip
+                if self.telemetry is not None:
+                    tasks.append(tg.create_task(self.telemetry.run(stop), name="telemetry"))
+                if self.publisher is not None:
+                    tasks.append(tg.create_task(self.publisher.run(stop), name="publisher"))
+                if self.notifier.watchdog_s:
+                    tasks.append(tg.create_task(self._watchdog(stop), name="watchdog"))
+                self._tasks = tasks  # keep references to the tasks we created
+        finally:
+            self._shutdown()
+        return self.health
+
+    async def _reader(self, stop: asyncio.Event) -> None:
+        it = self.source.__aiter__()
+        try:
+            while not stop.is_set():
+                nxt = asyncio.ensure_future(it.__anext__())
+                stopper = asyncio.ensure_future(stop.wait())
+                done, _ = await asyncio.wait({nxt, stopper}, return_when=asyncio.FIRST_COMPLETED)
+                stopper.cancel()
+                if nxt not in done:
+                    nxt.cancel()
+                    with contextlib.suppress(asyncio.CancelledError, StopAsyncIteration):
+                        await nxt
+                    break
+                try:
+                    frame = nxt.result()
+                except StopAsyncIteration:
+                    break
+                self.health.frames_in += 1
+                self.slot.put(frame)
+        finally:
+            self.source.close()
+            self.slot.close()
+            with contextlib.suppress(Exception):
+                await it.aclose()
+
+    async def _processor(self, stop: asyncio.Event) -> None:
+        loop = asyncio.get_running_loop()
+        while True:
+            frame = await self.slot.get()
+            if frame is None:
+                break
+            att = self.telemetry.attitude_at(frame.t_us) if self.telemetry is not None else None
+            pos = self.telemetry.position if self.telemetry is not None else None
+            t0 = time.perf_counter()
+            self._in_flight = loop.run_in_executor(self._executor, self.detect, frame.image)
+            try:
+                cands = await asyncio.shield(self._in_flight)
+            except asyncio.CancelledError:
+                # Shutdown: finish the frame in flight (bounded), then stop.
+                with contextlib.suppress(Exception):
+                    cands = await asyncio.wait_for(self._in_flight, self.cfg.service.drain_timeout_s)
+                    self._handle(frame, cands, att, pos, t0)
+                raise
+            except Exception as e:  # a detector failure skips the frame, never the service
+                self.health.detector_errors += 1
+                log.error("detector failed on frame %d: %s", frame.seq, e)
+                continue
+            finally:
+                self._in_flight = None
+            self._handle(frame, cands, att, pos, t0)
+        stop.set()  # the source ended: the whole service winds down
+
+    def _handle(self, frame: Frame, cands: list, att, pos, t0: float) -> None:
+        inf_ms = (time.perf_counter() - t0) * 1000
+        h = self.health
+        h.inference_ms.append(inf_ms)
+        h.processed += 1
+        now_mono = time.monotonic()
+        h.last_processed_mono = now_mono
+        if h.first_processed_mono is None:
+            h.first_processed_mono = now_mono
+        unix_us = int((time.time() - (time.monotonic_ns() // 1000 - frame.t_us) / 1e6) * 1e6)
+        tracks, reports = self.pipeline.step(cands, frame.t_us, unix_us, att, pos)
+        for tr in self.pipeline.ended:
+            if tr.confirmed:
+                self._log_event("track_ended", track_id=tr.track_id, hits=tr.hits, last_frame=tr.last_hit_frame)
+            if self.publisher is not None:
+                self.publisher.end_track(tr.track_id)
+            self._announced.discard(tr.track_id)
+        for r in reports:
+            self._publish(frame, r)
+        if reports:
+            h.latency_ms.append((time.monotonic_ns() // 1000 - frame.t_us) / 1000)
+        if self.on_report is not None:
+            self.on_report(frame, tracks, reports)
+
+    def _publish(self, frame: Frame, r: TrackReport) -> None:
+        tid = r.track.track_id
+        first = tid not in self._announced
+        if first:
+            self._announced.add(tid)
+            self.health.confirmed_tracks += 1
+        # Log before sending: an acknowledged detection is on its way to disk even if a link fails.
+        self._log_event(
+            "track_confirmed" if first else "detection",
+            track_id=tid,
+            frame_seq=frame.seq,
+            capture_t_us=frame.t_us,
+            source_t_us=frame.source_t_us,
+            x_px=round(r.track.centroid_x_px, 2),
+            y_px=round(r.track.centroid_y_px, 2),
+            hits=r.track.hits,
+            azimuth_body_deg=round(r.bearing.azimuth_body_deg, 3),
+            elevation_body_deg=round(r.bearing.elevation_body_deg, 3),
+            azimuth_deg=None if r.bearing.azimuth_deg is None else round(r.bearing.azimuth_deg, 3),
+            elevation_deg=None if r.bearing.elevation_deg is None else round(r.bearing.elevation_deg, 3),
+            earth_frame=r.bearing.earth_frame,
+            angular_size_deg=round(r.angular_size_deg, 4),
+            range_m=finite_or_none(r.range_m),
+            tau_s=finite_or_none(r.tau_s),
+            collision=r.collision,
+            alert=r.alert_text,
+        )
+        if first and self.cfg.service.snapshots and self.detlog is not None:
+            self._snapshot(frame, r)
+        if self.publisher is None:
+            return
+        try:
+            self.publisher.send_detection(r.detection)
+            if r.traffic is not None:
+                self.publisher.send_traffic(r.traffic)
+            self.publisher.send_alert(tid, r.alert_text, r.alert_severity)
+        except Exception as e:  # a link failure must not stop detection or logging
+            log.error("sending track %d failed: %s", tid, e)
+
+    def _snapshot(self, frame: Frame, r: TrackReport) -> None:
+        import cv2
+
+        c = r.track.candidate
+        if c is None:
+            return
+        x, y = int(c.centroid_x_px), int(c.centroid_y_px)
+        h, w = frame.image.shape
+        crop = frame.image[max(0, y - 50) : min(h, y + 50), max(0, x - 50) : min(w, x + 50)]
+        d = self.detlog.directory / "snapshots"
+        with contextlib.suppress(OSError):
+            d.mkdir(parents=True, exist_ok=True)
+            cv2.imwrite(str(d / f"track{r.track.track_id:05d}-frame{frame.seq:07d}.png"), crop)
+
+    def _log_event(self, event: str, **fields: Any) -> None:
+        if self.detlog is not None:
+            self.detlog.append(event, **fields)
+
+    async def _ready(self, stop: asyncio.Event) -> None:
+        """READY=1 once the model is warm and the autopilot connected, or after ready_timeout_s."""
+        missing = []
+        if self.telemetry is not None:
+            waiters = {asyncio.ensure_future(self.telemetry.connected_event.wait()), asyncio.ensure_future(stop.wait())}
+            done, pending = await asyncio.wait(
+                waiters, timeout=self.cfg.service.ready_timeout_s, return_when=asyncio.FIRST_COMPLETED
+            )
+            for t in pending:
+                t.cancel()
+            if stop.is_set():
+                return
+            if not self.telemetry.connected_event.is_set():
+                missing.append("no autopilot connection yet")
+        self.health.ready = True
+        self.health.state = "running" + (f" ({'; '.join(missing)})" if missing else "")
+        self.notifier.ready(self.health.state)
+        log.info("ready: %s", self.health.state)
+
+    async def _health_loop(self, stop: asyncio.Event) -> None:
+        while not stop.is_set():
+            self._update_health()
+            snap = self.health.snapshot()
+            log.info(
+                "health: in %d, processed %d (%.1f/s), dropped %d, inference p50 %s ms, latency p99 %s ms, link %s",
+                snap["frames_in"], snap["processed"], snap["processed_fps"] or 0.0, snap["dropped"],
+                _r(snap["inference_ms_p50"]), _r(snap["capture_to_message_ms_p99"]),
+                "up" if snap["link"].get("connected") else "down",
+            )  # fmt: skip
+            self._write_status(snap)
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(stop.wait(), self.cfg.service.health_interval_s)
+
+    def _update_health(self) -> None:
+        h = self.health
+        h.dropped = self.slot.dropped
+        st = self.source.stats
+        h.corrupt, h.wrong_size, h.camera_error = st.corrupt, st.wrong_size, st.last_error
+        if self.telemetry is not None:
+            th = self.telemetry.health()
+            h.link = {k: v for k, v in asdict(th).items()}
+        if self.publisher is not None:
+            h.messages = dict(self.publisher.stats().sent)
+        if self.detlog is not None:
+            h.log_error, h.log_pending, h.log_dropped = self.detlog.error, self.detlog.pending, self.detlog.dropped
+
+    def _write_status(self, snap: dict[str, Any]) -> None:
+        if self.status_dir is None:
+            return
+        with contextlib.suppress(OSError):
+            self.status_dir.mkdir(parents=True, exist_ok=True)
+            tmp = self.status_dir / "status.json.tmp"
+            tmp.write_text(json.dumps(snap, default=str))
+            tmp.replace(self.status_dir / "status.json")
+
+    async def _watchdog(self, stop: asyncio.Event) -> None:
+        """WATCHDOG=1 at half the interval, only while frames are being processed."""
+        period = self.notifier.watchdog_s / 2
+        while not stop.is_set():
+            last = self.health.last_processed_mono
+            if last is not None and time.monotonic() - last < self.cfg.service.frame_stall_s:
+                self.notifier.watchdog()
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(stop.wait(), period)
+
+    def _shutdown(self) -> None:
+        self.notifier.stopping()
+        self._update_health()
+        self.health.state = "stopped"
+        self._log_event("service_stop", processed=self.health.processed, dropped=self.slot.dropped)
+        if self.detlog is not None:
+            self.detlog.close()
+        if self.publisher is not None:
+            with contextlib.suppress(Exception):
+                self.publisher.send_alert(0, "SAA companion stopped", SEVERITY_NOTICE)
+        self._executor.shutdown(wait=False, cancel_futures=True)
+        self._write_status(self.health.snapshot())
+
+
+def _r(v: float | None) -> str:
+    return "-" if v is None else f"{v:.0f}"

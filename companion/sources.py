@@ -1,0 +1,320 @@
+"""Frame sources: cameras and streams (OpenCV), image folders, the live simulator, recorded replays.
+
+Every source is an async iterator of :class:`Frame` (greyscale uint8, capture time on the companion's
+monotonic clock in microseconds, a sequence number). Blocking reads run in a one-thread executor so the
+event loop keeps serving telemetry and heartbeats. Colour is converted to grey once, here. A corrupt or
+wrongly sized frame is skipped and counted; a camera that disappears is reopened with capped backoff
+and reported through :attr:`SourceStats.last_error`, never raised into the service.
+
+Only this module (and the simulator's writers) touch video I/O.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import glob
+import time
+from collections.abc import AsyncIterator, Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import cv2
+import numpy as np
+
+__all__ = [
+    "Frame",
+    "SourceStats",
+    "SourceError",
+    "FrameSource",
+    "OpenCVSource",
+    "ImageSequenceSource",
+    "IterableSource",
+    "open_source",
+    "gstreamer_available",
+    "to_grey",
+]
+
+
+class SourceError(Exception):
+    """A frame source cannot be used at all (bad spec, missing GStreamer support, empty folder)."""
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One captured frame: image (H, W) uint8, capture time (monotonic us), sequence number.
+
+    ``source_t_us`` is the source's own timestamp when it has one (a recording's clock), else None.
+    """
+
+    image: np.ndarray
+    t_us: int
+    seq: int
+    source_t_us: int | None = None
+
+
+@dataclass
+class SourceStats:
+    """Counts a source keeps for health reporting."""
+
+    frames: int = 0
+    corrupt: int = 0
+    wrong_size: int = 0
+    reopens: int = 0
+    last_error: str | None = None
+    connected: bool = False
+
+
+def monotonic_us() -> int:
+    """The companion's clock for capture times."""
+    return time.monotonic_ns() // 1000
+
+
+def to_grey(img: Any) -> np.ndarray | None:
+    """A frame as (H, W) uint8 grey, or None when it is not an image (corrupt read)."""
+    if not isinstance(img, np.ndarray) or img.size == 0:
+        return None
+    if img.ndim == 3 and img.shape[2] == 3:
+        img = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
+    elif img.ndim == 3 and img.shape[2] == 4:
+        img = cv2.cvtColor(img, cv2.COLOR_BGRA2GRAY)
+    elif img.ndim == 3 and img.shape[2] == 1:
+        img = img[:, :, 0]
+    if img.ndim != 2:
+        return None
+    if img.dtype == np.uint16:
+        img = (img >> 8).astype(np.uint8)
+    if img.dtype != np.uint8:
+        return None
+    return np.ascontiguousarray(img)
+
+
+def gstreamer_available() -> bool:
+    """True when the installed OpenCV was built with GStreamer (the PyPI wheels are not)."""
+    info = cv2.getBuildInformation()
+    for line in info.splitlines():
+        if line.strip().startswith("GStreamer:"):
+            return "YES" in line
+    return False
+
+
+class FrameSource:
+    """Base: ``async for frame in source``; subclasses implement the blocking :meth:`_read`."""
+
+    def __init__(self, expected_size: tuple[int, int] | None = None) -> None:
+        self.expected_size = expected_size  # (width, height) or None to accept the first frame's size
+        self.stats = SourceStats()
+        self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="frame-source")
+        self._seq = 0
+        self._closed = False
+
+    def _check(self, img: Any) -> np.ndarray | None:
+        grey = to_grey(img)
+        if grey is None:
+            self.stats.corrupt += 1
+            return None
+        h, w = grey.shape
+        if self.expected_size is None:
+            self.expected_size = (w, h)
+        elif (w, h) != self.expected_size:
+            self.stats.wrong_size += 1
+            return None
+        return grey
+
+    def _make(self, grey: np.ndarray, t_us: int, source_t_us: int | None = None) -> Frame:
+        self._seq += 1
+        self.stats.frames += 1
+        return Frame(grey, t_us, self._seq, source_t_us)
+
+    async def __aiter__(self) -> AsyncIterator[Frame]:
+        loop = asyncio.get_running_loop()
+        try:
+            while not self._closed:
+                item = await loop.run_in_executor(self._executor, self._next_blocking)
+                if item is None:
+                    return
+                yield item
+        finally:
+            self.close()
+
+    def _next_blocking(self) -> Frame | None:
+        raise NotImplementedError
+
+    def close(self) -> None:
+        """Release the device or files; safe to call twice."""
+        self._closed = True
+        self._executor.shutdown(wait=False, cancel_futures=True)
+
+
+class OpenCVSource(FrameSource):
+    """A V4L2 device (index or /dev/videoN), a video file, an RTSP/HTTP URL, or a GStreamer pipeline."""
+
+    def __init__(
+        self,
+        spec: str | int,
+        expected_size: tuple[int, int] | None = None,
+        *,
+        reopen_initial_s: float = 0.5,
+        reopen_max_s: float = 10.0,
+        is_file: bool | None = None,
+        on_error: Callable[[str], None] | None = None,
+    ) -> None:
+        super().__init__(expected_size)
+        self.spec = spec
+        self.backend = cv2.CAP_ANY
+        if isinstance(spec, str) and "!" in spec:
+            if not gstreamer_available():
+                raise SourceError(
+                    "camera: a GStreamer pipeline was given but this OpenCV was built without GStreamer "
+                    "(the PyPI wheels are); install a system OpenCV with GStreamer (as Jetson images ship) "
+                    "or give a device, file or URL instead"
+                )
+            self.backend = cv2.CAP_GSTREAMER
+        elif isinstance(spec, str) and spec.isdigit():
+            self.spec = int(spec)
+        self.is_file = is_file if is_file is not None else (isinstance(self.spec, str) and Path(self.spec).is_file())
+        s = self.spec
+        plain = isinstance(s, str) and not self.is_file and "://" not in s and "!" not in s
+        if plain and not s.startswith("/dev/"):
+            raise SourceError(f"camera: {spec!r} is not a device, an existing video file, a URL or a pipeline")
+        self.reopen_initial_s = reopen_initial_s
+        self.reopen_max_s = reopen_max_s
+        self._on_error = on_error
+        self._cap: cv2.VideoCapture | None = None
+        self._backoff = reopen_initial_s
+
+    def _open(self) -> bool:
+        cap = cv2.VideoCapture(self.spec, self.backend)
+        if not cap.isOpened():
+            cap.release()
+            return False
+        self._cap = cap
+        self.stats.connected = True
+        self._backoff = self.reopen_initial_s
+        return True
+
+    def _lost(self, why: str) -> None:
+        self.stats.connected = False
+        self.stats.last_error = f"camera {self.spec}: {why}"
+        if self._on_error is not None:
+            self._on_error(self.stats.last_error)
+        if self._cap is not None:
+            self._cap.release()
+            self._cap = None
+
+    def _next_blocking(self) -> Frame | None:
+        while not self._closed:
+            if self._cap is None and not self._open():
+                if self.is_file:
+                    raise SourceError(f"camera: cannot open video file {self.spec}")
+                self._lost("cannot open; retrying")
+                time.sleep(self._backoff)
+                self._backoff = min(self._backoff * 2, self.reopen_max_s)
+                self.stats.reopens += 1
+                continue
+            ok = self._cap.grab()
+            t_us = monotonic_us()  # as close to capture as OpenCV allows: right after grab()
+            if not ok:
+                if self.is_file:
+                    return None  # end of the file
+                self._lost("stopped delivering frames; reopening")
+                continue
+            ok, img = self._cap.retrieve()
+            if not ok:
+                self.stats.corrupt += 1
+                continue
+            grey = self._check(img)
+            if grey is None:
+                continue
+            return self._make(grey, t_us)
+        return None
+
+    def close(self) -> None:
+        """Release the capture."""
+        super().close()
+        if self._cap is not None:
+            self._cap.release()
+            self._cap = None
+
+
+class ImageSequenceSource(FrameSource):
+    """An image folder or glob, in name order, paced at ``fps`` (None: as fast as they load)."""
+
+    EXTS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm")
+
+    def __init__(self, pattern: str | Path, fps: float | None = 15.0, expected_size: tuple[int, int] | None = None):
+        super().__init__(expected_size)
+        p = Path(pattern)
+        if p.is_dir():
+            files = sorted(q for q in p.iterdir() if q.suffix.lower() in self.EXTS)
+        else:
+            files = sorted(Path(f) for f in glob.glob(str(pattern)))
+        if not files:
+            raise SourceError(f"camera: no images found at {pattern}")
+        self.files = files
+        self.fps = fps
+        self._i = 0
+        self._t0: float | None = None
+
+    def _next_blocking(self) -> Frame | None:
+        while self._i < len(self.files):
+            path = self.files[self._i]
+            self._i += 1
+            if self.fps:
+                if self._t0 is None:
+                    self._t0 = time.monotonic()
+                due = self._t0 + (self._i - 1) / self.fps
+                delay = due - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+            img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+            t_us = monotonic_us()
+            grey = self._check(img)
+            if grey is not None:
+                return self._make(grey, t_us)
+        return None
+
+
+class IterableSource(FrameSource):
+    """Frames from a Python iterator of (image, source_t_us), e.g. the simulator or a recorded replay.
+
+    ``clock(source_t_us) -> monotonic_s`` gives the companion time each frame is due (pacing and capture
+    time); None delivers frames as fast as they come, stamped on arrival.
+    """
+
+    def __init__(
+        self,
+        frames: Iterator[tuple[np.ndarray, int]],
+        clock: Callable[[int], float] | None = None,
+        expected_size: tuple[int, int] | None = None,
+    ) -> None:
+        super().__init__(expected_size)
+        self._it = frames
+        self._clock = clock
+
+    def _next_blocking(self) -> Frame | None:
+        for img, src_t in self._it:
+            if self._clock is not None:
+                due = self._clock(src_t)
+                delay = due - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+                t_us = int(max(due, 0.0) * 1e6)
+            else:
+                t_us = monotonic_us()
+            grey = self._check(img)
+            if grey is not None:
+                return self._make(grey, t_us, src_t)
+        return None
+
+
+def open_source(spec: str, fps: float | None = 15.0, expected_size: tuple[int, int] | None = None,
+                on_error: Callable[[str], None] | None = None) -> FrameSource:  # fmt: skip
+    """A source for a config string: a device, /dev/videoN, file, URL or pipeline, a folder or a glob."""
+    p = Path(spec)
+    if p.is_dir() or any(ch in spec for ch in "*?["):
+        return ImageSequenceSource(spec, fps, expected_size)
+    if p.is_file() and p.suffix.lower() in ImageSequenceSource.EXTS:
+        return ImageSequenceSource(spec, fps, expected_size)
+    return OpenCVSource(spec, expected_size, on_error=on_error)
