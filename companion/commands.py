@@ -15,6 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("config", nargs="?", default=None, help="YAML config (default: built-in defaults)")
     p.set_defaults(func=_check_config)
     register_service(sub)
+    register_replay(sub)
 
 
 def _check_config(args: argparse.Namespace) -> int:
@@ -58,3 +59,28 @@ def _status(args: argparse.Namespace) -> int:
         state = load_companion_config(args.config).service.state_dir
     print(json.dumps(read_status(state), indent=2, sort_keys=True))
     return 0
+
+
+def register_replay(sub: argparse._SubParsersAction) -> None:
+    """Add ``replay``: the SITL replay demo."""
+    p = sub.add_parser(
+        "replay",
+        help="replay a simulated (default) or recorded flight through the service and a fake autopilot",
+        description="With no arguments: renders a head-on encounter with a second aircraft and ground vehicles, "
+        "plays its telemetry from a fake autopilot over UDP loopback, runs the service with the shipped weights "
+        "at the camera's rate, prints each alert as the ground station receives it, then a summary.",
+    )
+    p.add_argument("--scenario", default=None, help="flight directory (frames/, truth.jsonl, telemetry.csv)")
+    p.add_argument("--speed", type=float, default=1.0, help="playback speed (1 = real time)")
+    p.add_argument("--mavlink", action="append", default=[], help="also send the output to this pymavlink URL")
+    p.add_argument("--video", default=None, help="write the frames with tracks drawn on them (e.g. out.mp4)")
+    p.add_argument("--weights", default=None, help="detector weights (default: the shipped ones)")
+    p.add_argument("--config", default=None, help="companion config to start from (tracker, threat, ...)")
+    p.add_argument("--out", default="runs/replay", help="where scenarios and run state go")
+    p.set_defaults(func=_replay)
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from companion.replay import main_replay
+
+    return main_replay(args)

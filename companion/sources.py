@@ -318,3 +318,53 @@ def open_source(spec: str, fps: float | None = 15.0, expected_size: tuple[int, i
     if p.is_file() and p.suffix.lower() in ImageSequenceSource.EXTS:
         return ImageSequenceSource(spec, fps, expected_size)
     return OpenCVSource(spec, expected_size, on_error=on_error)
+
+
+class VideoSink:
+    """Writes processed frames with what the service saw drawn on them (candidates, tracks, bearings).
+
+    Colour MP4 (``mp4v``) through OpenCV; other extensions use OpenCV's choice for them.
+    """
+
+    def __init__(self, path: str | Path, width: int, height: int, fps: float = 15.0) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fourcc = cv2.VideoWriter_fourcc(*"mp4v")
+        self._w = cv2.VideoWriter(str(self.path), fourcc, fps, (width, height))
+        if not self._w.isOpened():
+            raise SourceError(f"--video: cannot write {self.path} (unsupported extension or codec)")
+        self.frames = 0
+
+    def write(self, image: np.ndarray, tracks: list, reports: list) -> None:
+        """Draw tracks (grey: tentative, green: confirmed, red: collision course) and write the frame."""
+        img = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
+        by_id = {r.track.track_id: r for r in reports}
+        for tr in tracks:
+            c = tr.candidate
+            if c is not None:
+                p0 = (c.bbox_x_px - 2, c.bbox_y_px - 2)
+                p1 = (c.bbox_x_px + c.bbox_w_px + 1, c.bbox_y_px + c.bbox_h_px + 1)
+                cv2.rectangle(img, p0, p1, (160, 160, 160), 1)
+            if not tr.confirmed:
+                continue
+            r = by_id.get(tr.track_id)
+            colour = (0, 0, 255) if r is not None and r.collision else (0, 220, 0)
+            x, y = int(tr.centroid_x_px), int(tr.centroid_y_px)
+            cv2.rectangle(img, (x - 14, y - 14), (x + 14, y + 14), colour, 2)
+            label = f"T{tr.track_id}"
+            if r is not None:
+                az = r.bearing.azimuth_deg if r.bearing.azimuth_deg is not None else r.bearing.azimuth_body_deg
+                label += f" az {az:.1f}"
+                if r.range_m is not None:
+                    label += f" ~{r.range_m / 1000:.2f} km"
+                if r.tau_s is not None:
+                    label += f" tau {r.tau_s:.0f}s"
+            cv2.putText(img, label, (x + 18, y - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.55, colour, 1, cv2.LINE_AA)
+        white = (255, 255, 255)
+        cv2.putText(img, f"frame {self.frames}", (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6, white, 1, cv2.LINE_AA)
+        self._w.write(img)
+        self.frames += 1
+
+    def close(self) -> None:
+        """Finish the file."""
+        self._w.release()

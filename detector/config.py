@@ -91,7 +91,9 @@ class ModelConfig:
     convs_per_stage: int = check(in_range(1, 4), 2)
     kernel_size: int = check(lambda v: _odd(v), 3)
     num_classes: int = check(at_least(2), 2)
-    unpool: Literal["mask", "index"] = "mask"
+    # auto: native max-pool indices in eager mode (fastest), the export-friendly argmax form when tracing or
+    # exporting; the two are numerically equal (tested).
+    unpool: Literal["auto", "argmax", "index"] = "auto"
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ import torch
 from detector.candidates import Candidate, candidates_from_probability
 from detector.config import Config, DetectorConfig, ModelConfig
 from detector.errors import InputError, WeightsError
-from detector.segnet import AIRCRAFT, SegNet, build_segnet
+from detector.segnet import AIRCRAFT, SegNet, build_segnet, fuse_batchnorm
 from detector.weights import load_model, shipped_weights
 
 __all__ = ["Detector", "resolve_precision"]
@@ -56,7 +56,8 @@ class Detector:
         except RuntimeError as e:
             raise InputError(f"detector.device: {self.cfg.device!r} is not a torch device ({e})") from None
         self.dtype = resolve_precision(self.cfg.precision, self.device)
-        self.model = model.to(self.device).eval()
+        self.model = fuse_batchnorm(model.eval()).to(self.device) if isinstance(model, SegNet) else model.eval()
+        self.model = self.model.to(self.device)
         if self.cfg.channels_last:
             self.model = self.model.to(memory_format=torch.channels_last)
 

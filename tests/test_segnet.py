@@ -10,7 +10,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from detector.config import ModelConfig
-from detector.segnet import SegNet, build_segnet, logit_margin, unpool_mask
+from detector.segnet import SegNet, build_segnet, logit_margin, pool_argmax, unpool_argmax, unpool_mask
 
 
 def _seed() -> None:
@@ -38,13 +38,14 @@ def test_default_build_has_the_papers_structure(monkeypatch):
     calls = []
     orig = F.max_pool2d
 
-    def spy(*a, **k):
-        calls.append(1)
-        return orig(*a, **k)
+    def spy(x, *a, **k):
+        calls.append(tuple(x.shape))
+        return orig(x, *a, **k)
 
     monkeypatch.setattr(F, "max_pool2d", spy)
+    m.eval()
     m(torch.zeros(1, 1, 16, 16))
-    assert len(calls) == 3
+    assert calls == [(1, 64, 16, 16), (1, 64, 8, 8), (1, 64, 4, 4)]
 
 
 def test_width_depth_and_convs_are_configurable():
@@ -91,21 +92,28 @@ def test_he_initialisation_statistics():
     assert torch.all(bn.weight == 1) and torch.all(bn.bias == 0)
 
 
-def test_mask_unpool_equals_max_unpool2d():
-    """The exportable unpooling is numerically equal to index unpooling, including ties and negatives."""
+def test_exportable_pool_and_unpool_equal_max_pool_indices():
+    """pool_argmax/unpool_argmax equal F.max_pool2d + F.max_unpool2d, ties and negatives included, and
+    unpool_mask reproduces F.max_unpool2d from max_pool2d's own flat indices."""
     _seed()
     x = torch.randn(2, 3, 12, 18)
     x[0, 0, :4, :4] = 1.0  # ties inside pooling windows
+    x[1, 2, 4:6, 6:8] = -2.0  # a window of equal negatives
     pooled, idx = F.max_pool2d(x, 2, 2, return_indices=True)
     ref = F.max_unpool2d(pooled, idx, 2, 2)
-    out = unpool_mask(pooled, idx)
-    assert torch.equal(out, ref)
+    p2, pos = pool_argmax(x)
+    assert torch.equal(p2, pooled)
+    assert torch.equal(unpool_argmax(p2, pos), ref)
+    assert torch.equal(unpool_mask(pooled, idx), ref)
+    xb = x.to(torch.bfloat16)  # bf16 rounding makes ties common
+    pb, ib = F.max_pool2d(xb, 2, 2, return_indices=True)
+    assert torch.equal(unpool_argmax(*pool_argmax(xb)), F.max_unpool2d(pb, ib, 2, 2))
 
 
-def test_mask_and_index_unpool_give_the_same_network():
-    """Switching model.unpool between 'mask' and 'index' does not change outputs for the same weights."""
+def test_argmax_and_index_unpool_give_the_same_network():
+    """Switching model.unpool between 'argmax' and 'index' does not change outputs for the same weights."""
     _seed()
-    a = SegNet(ModelConfig(width=8, unpool="mask")).eval()
+    a = SegNet(ModelConfig(width=8, unpool="argmax")).eval()
     b = SegNet(ModelConfig(width=8, unpool="index")).eval()
     b.load_state_dict(a.state_dict())
     x = torch.rand(1, 1, 40, 56)
@@ -150,3 +158,31 @@ def test_logit_margin_matches_softmax_threshold():
     logits = torch.tensor([[0.0, margin - 1e-3], [0.0, margin + 1e-3]])
     p = torch.softmax(logits, 1)[:, 1]
     assert (p > t).tolist() == [False, True]
+
+
+def test_auto_unpool_uses_native_indices_eagerly_and_argmax_when_tracing():
+    """'auto' runs the fast native index ops in eager mode and the exportable form under tracing; both
+    give the same output, so speed and exportability do not trade off against each other."""
+    _seed()
+    m = SegNet(ModelConfig(width=8)).eval()
+    x = torch.rand(1, 1, 32, 48)
+    with torch.no_grad():
+        eager = m(x)
+        traced = torch.jit.trace(m, x)(x)
+    assert torch.allclose(eager, traced, atol=1e-6)
+
+
+def test_fused_batchnorm_gives_the_same_output():
+    """Folding batch norm into the convolutions (the inference copy) leaves outputs unchanged."""
+    from detector.segnet import fuse_batchnorm
+
+    _seed()
+    m = SegNet(ModelConfig(width=8))
+    m.train()
+    with torch.no_grad():
+        for _ in range(3):
+            m(torch.rand(2, 1, 32, 32))  # move running statistics away from 0/1
+    m.eval()
+    x = torch.rand(1, 1, 40, 24)
+    with torch.no_grad():
+        assert torch.allclose(fuse_batchnorm(m)(x), m(x), atol=1e-5)

@@ -1,0 +1,317 @@
+"""SITL replay: a recorded or simulated flight through the whole service against the fake autopilot.
+
+``companion replay`` with no arguments renders a head-on encounter with ground vehicles and a second,
+crossing aircraft (the paper's cases in one flight), starts the fake autopilot playing the own-ship
+telemetry over UDP loopback, feeds the frames at the camera's rate (or ``--speed``), runs the service
+with the shipped weights, prints every alert as the operator's ground station receives it, and ends with
+a summary scored the way the evaluation scores (first-detection range per aircraft, false alarms).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import dataclasses
+import hashlib
+import json
+import logging
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from companion.config import CameraConfig, CompanionConfig, ServiceConfig
+from companion.pipeline import TrackReport
+from companion.service import Health
+from companion.sources import Frame, IterableSource
+
+__all__ = ["demo_params", "ensure_scenario", "replay", "ReplayResult"]
+
+log = logging.getLogger("companion")
+
+LEAD_IN_S = 4.0  # telemetry played before the first frame, so MAVSDK is connected when frames start
+
+# Severity names as ground stations print them.
+_SEVERITY = {0: "EMERGENCY", 1: "ALERT", 2: "CRITICAL", 3: "ERROR", 4: "WARNING", 5: "NOTICE", 6: "INFO", 7: "DEBUG"}
+
+
+def demo_params(start_range_m: float = 3500.0):
+    """The demo flight: head-on with a second crossing aircraft and cars on the roads in view."""
+    from detector.sim.params import make_params
+
+    return make_params({
+        "name": "demo",
+        "own_ship": {"heading_deg": 40.0},
+        "target": {"albedo": 0.12},
+        "scene": {"visibility_km": 35.0, "sun_elevation_deg": 55.0, "n_roads": 80},
+        "encounter": {"kind": "multiple", "seed": 7, "start_range_m": start_range_m, "closing_speed_m_s": 120.0,
+                      "vertical_sep_m": 100.0, "second_range_m": 2200.0, "n_vehicles": 8},
+    })  # fmt: skip
+
+
+def ensure_scenario(params, root: str | Path) -> Path:
+    """Render ``params`` under ``root`` once (keyed by its parameters); reuse it afterwards."""
+    from detector.config import to_dict
+    from detector.progress import Progress
+    from detector.sim.io import write_encounter
+
+    key = hashlib.sha256(json.dumps(to_dict(params), sort_keys=True, default=str).encode()).hexdigest()[:10]
+    out = Path(root) / f"{params.name}-{key}"
+    if (out / "done").is_file():
+        return out
+    bar = None
+
+    def progress(i: int, n: int) -> None:
+        nonlocal bar
+        if bar is None:
+            bar = Progress(n, f"rendering {params.name}", unit="frames")
+        bar.update(1)
+
+    write_encounter(params, out, progress)
+    if bar is not None:
+        bar.close()
+    (out / "done").write_text("ok\n")
+    return out
+
+
+@dataclasses.dataclass
+class ReplayResult:
+    """What a replay found, for the summary and for tests."""
+
+    health: Health
+    confirmations: list[tuple[int, int, float, float]]  # (frame position, track id, x, y)
+    detection_range_m: dict[int, float | None]
+    false_tracks: int
+    alerts: list[tuple[float, int, str]]
+    received: dict[str, int]
+    fake: Any
+    reports: list[tuple[int, TrackReport]]  # (frame position, report) for every confirmed track in a frame
+    truth: list[dict[str, Any]]
+
+
+def _camera_from_scenario(s: dict[str, Any]) -> CameraConfig:
+    cam, model = s["camera"], s["camera_model"]
+    return CameraConfig(
+        source="replay", width_px=int(cam["width_px"]), height_px=int(cam["height_px"]), fps=float(cam["fps"]),
+        focal_px=float(model["fx_px"]), cx_px=float(model["cx_px"]), cy_px=float(model["cy_px"]),
+        mount_yaw_deg=float(cam["mount_yaw_deg"]), mount_pitch_deg=float(cam["mount_pitch_deg"]),
+        mount_roll_deg=float(cam["mount_roll_deg"]),
+    )  # fmt: skip
+
+
+def _lead_in(rows, seconds: float):
+    from mavlink_bridge.trajectory import TelemetryRow
+
+    r0 = rows[0]
+    dt = 20_000
+    n = int(seconds * 1e6 / dt)
+    pre = []
+    for k in range(n, 0, -1):
+        t = r0.t_us - k * dt
+        # The own ship flies straight back along its velocity: positions stay consistent with speed.
+        back = k * dt / 1e6
+        pre.append(TelemetryRow(t, r0.q, r0.roll_deg, r0.pitch_deg, r0.yaw_deg,
+                                r0.lat_deg - r0.vn_m_s * back / 111_320.0,
+                                r0.lon_deg - r0.ve_m_s * back / (111_320.0 * math.cos(math.radians(r0.lat_deg))),
+                                r0.alt_m + r0.vd_m_s * back, r0.vn_m_s, r0.ve_m_s, r0.vd_m_s))  # fmt: skip
+    return pre + list(rows)
+
+
+async def _replay_async(
+    scenario_dir: Path, cfg: CompanionConfig, detector, speed: float, mavlink: list[str], video: str | None,
+    quiet: bool,
+) -> ReplayResult:
+    from companion.app import build_service, run_until_signalled
+    from detector.sim.io import read_scenario
+    from mavlink_bridge.config import OutputLinkConfig, TelemetryConfig
+    from mavlink_bridge.fake_autopilot import FakeAutopilot
+    from mavlink_bridge.trajectory import read_telemetry
+
+    scenario, frames_it = read_scenario(scenario_dir)
+    truth: list[dict[str, Any]] = []
+    rows = _lead_in(read_telemetry(scenario_dir / "telemetry.csv"), LEAD_IN_S)
+    run_dir = Path(cfg.service.state_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    fake = FakeAutopilot(rows, "udpin:127.0.0.1:0", speed=speed, loop=False, tlog=run_dir / "autopilot.tlog").start()
+    try:
+        outputs = [OutputLinkConfig(url=f"udpout:127.0.0.1:{fake.port}", adsb=True)]
+        outputs += [OutputLinkConfig(url=u, adsb=True) for u in mavlink]
+        bridge = dataclasses.replace(
+            cfg.mavlink,
+            telemetry=TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=10.0),
+            outputs=tuple(outputs),
+        )
+        cfg = dataclasses.replace(cfg, mavlink=bridge)
+        t_file0 = rows[0].t_us
+
+        def clock(src_t_us: int) -> float:
+            return fake.start_monotonic_s + (src_t_us - t_file0) / 1e6 / speed
+
+        def frames():
+            for rf in frames_it:
+                truth.append(rf.truth)
+                yield rf.frame, int(rf.truth["t_us"])
+
+        source = IterableSource(frames(), clock, (cfg.camera.width_px, cfg.camera.height_px))
+        pos_of: dict[int, int] = {}
+        reports: list[tuple[int, TrackReport]] = []
+        confirmations: list[tuple[int, int, float, float]] = []
+        writer = None
+        if video:
+            from companion.sources import VideoSink
+
+            writer = VideoSink(video, cfg.camera.width_px, cfg.camera.height_px, fps=min(cfg.camera.fps, 15.0))
+
+        def on_report(frame: Frame, tracks, reps: list[TrackReport]) -> None:
+            pos = len(truth) - 1
+            while pos >= 0 and int(truth[pos]["t_us"]) != frame.source_t_us:
+                pos -= 1
+            pos_of[frame.seq] = pos
+            for r in reps:
+                reports.append((pos, r))
+                if r.track.newly_confirmed:
+                    confirmations.append((pos, r.track.track_id, r.track.centroid_x_px, r.track.centroid_y_px))
+            if writer is not None:
+                writer.write(frame.image, tracks, reps)
+
+        service = build_service(cfg, detector=detector, source=source, on_report=on_report)
+        alerts: list[tuple[float, int, str]] = []
+        seen = {"n": 0}
+        t_start = time.monotonic()
+
+        async def print_alerts(stop: asyncio.Event) -> None:
+            while True:
+                msgs = fake.messages("STATUSTEXT")
+                for m in msgs[seen["n"] :]:
+                    text = m.text if isinstance(m.text, str) else m.text.decode(errors="replace")
+                    alerts.append((time.monotonic() - t_start, m.severity, text))
+                    if not quiet:
+                        print(f"[{time.monotonic() - t_start:6.1f} s] GCS {_SEVERITY.get(m.severity, m.severity):8s} "
+                              f"{text}", flush=True)  # fmt: skip
+                seen["n"] = len(msgs)
+                if stop.is_set():
+                    return
+                with contextlib.suppress(TimeoutError):
+                    await asyncio.wait_for(stop.wait(), 0.2)
+
+        stop = asyncio.Event()
+        printer = asyncio.create_task(print_alerts(stop))
+        try:
+            health = await run_until_signalled(service, stop)
+        finally:
+            stop.set()
+            await asyncio.sleep(0.3)  # the last messages reach the fake autopilot
+            await printer
+            if writer is not None:
+                writer.close()
+    finally:
+        fake.stop()
+    from detector.evaluation.metrics import score_tracks
+    from detector.evaluation.records import EncounterRecord, FrameRecord
+    from detector.evaluation.runner import _truth
+
+    frames_rec = []
+    for t in truth:
+        ac, veh = _truth(t)
+        frames_rec.append(FrameRecord(int(t["frame_index"]), int(t["t_us"]), (), ac, veh))
+    rec = EncounterRecord(scenario.get("name", "replay"), "replay", "segnet", cfg.camera.fps, tuple(frames_rec))
+    score = score_tracks(rec, confirmations)
+    received = dict(fake.counts)
+    return ReplayResult(health, confirmations, score.detection_range_m, score.false_tracks, alerts, received, fake,
+                        reports, truth)  # fmt: skip
+
+
+def replay(
+    scenario: str | None = None,
+    *,
+    speed: float = 1.0,
+    mavlink: list[str] | None = None,
+    video: str | None = None,
+    weights: str | None = None,
+    out: str = "runs/replay",
+    config: CompanionConfig | None = None,
+    quiet: bool = False,
+    detector=None,
+) -> ReplayResult:
+    """Run a replay and print its alerts and summary; returns what it found."""
+    from companion.app import build_detector
+
+    if not speed > 0:
+        from detector.errors import ConfigError
+
+        raise ConfigError(f"--speed: {speed} is not allowed (must be > 0)")
+    root = Path(out)
+    scen = Path(scenario) if scenario else ensure_scenario(demo_params(), root / "scenarios")
+    if not (scen / "scenario.json").is_file():
+        raise FileNotFoundError(f"{scen}: not a flight directory (needs scenario.json, frames/, truth.jsonl, "
+                                "telemetry.csv)")  # fmt: skip
+    scen_data = json.loads((scen / "scenario.json").read_text())
+    base = config or CompanionConfig()
+    camera = _camera_from_scenario(scen_data)
+    # Persistence in time as well as frames: a CPU that cannot keep up with the camera still confirms
+    # after W camera frames' worth of time.
+    tracker = dataclasses.replace(base.tracker, window_s=base.tracker.window_s or base.tracker.window / camera.fps)
+    run_dir = root / f"run-{time.strftime('%Y%m%d-%H%M%S')}"
+    cfg = dataclasses.replace(base, camera=camera, tracker=tracker,
+                              service=dataclasses.replace(base.service if config else ServiceConfig(),
+                                                          state_dir=str(run_dir), ready_timeout_s=10.0,
+                                                          health_interval_s=5.0))  # fmt: skip
+    det = detector or build_detector(cfg, weights)
+    if not quiet:
+        print(f"replay: {scen_data.get('name', scen.name)} ({scen_data['encounter']['kind']}), "
+              f"{scen_data.get('n_frames', '?')} frames at {camera.fps:g} Hz, speed x{speed:g}, "
+              f"weights {getattr(det, 'weights_path', None) or 'given'}")  # fmt: skip
+        print(f"replay: fake autopilot on UDP loopback; service state and logs in {run_dir}")
+    res = asyncio.run(_replay_async(scen, cfg, det, speed, list(mavlink or []), video, quiet))
+    if not quiet:
+        print_summary(res, cfg)
+    return res
+
+
+def _truth_range_at(res: ReplayResult, pos: int, aircraft_id: int) -> float | None:
+    for a in res.truth[pos]["aircraft"]:
+        if a["id"] == aircraft_id:
+            return a["range_m"]
+    return None
+
+
+def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
+    """The operator's summary of a replay."""
+    h = res.health.snapshot()
+    print("\nreplay summary")
+    print(f"  frames: {h['frames_in']} in, {h['processed']} processed ({(h['processed_fps'] or 0):.1f}/s), "
+          f"{h['dropped']} dropped (newest frame wins)")  # fmt: skip
+    print(f"  inference: p50 {_ms(h['inference_ms_p50'])}, p99 {_ms(h['inference_ms_p99'])}; capture to message: "
+          f"p50 {_ms(h['capture_to_message_ms_p50'])}, p99 {_ms(h['capture_to_message_ms_p99'])}")  # fmt: skip
+    print(f"  confirmed tracks: {len(res.confirmations)}; false alarms: {res.false_tracks}")
+    for aid, r in sorted(res.detection_range_m.items()):
+        label = "known aircraft" if aid == 1 else f"aircraft {aid}"
+        print(f"  {label}: " + ("not confirmed" if r is None else f"first confirmed at {r:.0f} m (true range)"))
+    est = [(pos, r) for pos, r in res.reports if r.range_m is not None and r.track.newly_confirmed]
+    for _pos, r in est[:4]:
+        print(f"  track T{r.track.track_id} at confirmation: bearing {_deg(r.bearing.azimuth_deg)} true, "
+              f"elevation {_deg(r.bearing.elevation_deg)}, range estimate {r.range_m:.0f} "
+              f"+- {r.range_sigma_m or 0:.0f} m")  # fmt: skip
+    got = ", ".join(f"{k} {v}" for k, v in sorted(res.received.items()) if k in
+                    ("SAA_DETECTION", "ADSB_VEHICLE", "STATUSTEXT", "HEARTBEAT"))  # fmt: skip
+    print(f"  the autopilot received: {got}")
+
+
+def _ms(v: float | None) -> str:
+    return "-" if v is None else f"{v:.0f} ms"
+
+
+def _deg(v: float | None) -> str:
+    return "-" if v is None else f"{v:.1f} deg"
+
+
+def main_replay(args) -> int:
+    """``companion replay`` entry."""
+    from companion.config import load_companion_config
+
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
+    cfg = load_companion_config(args.config) if args.config else None
+    replay(args.scenario, speed=args.speed, mavlink=args.mavlink, video=args.video, weights=args.weights,
+           out=args.out, config=cfg)  # fmt: skip
+    return 0
