@@ -7,18 +7,21 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from companion.sources import SourceError
 from detector.cli import run_guarded
 from detector.errors import DetectorError
+from mavlink_bridge.errors import BridgeError
 
 __all__ = ["main", "SUBCOMMAND_MODULES", "EXPECTED_ERRORS"]
 
 # Each module exposes ``register(subparsers)``; later features append their module here.
 SUBCOMMAND_MODULES: list[str] = [
     "companion.commands",
+    "companion.bridge_commands",
 ]
 
 # Errors that mean "bad input from the operator": one line and exit status 2.
-EXPECTED_ERRORS: tuple[type[BaseException], ...] = (DetectorError, FileNotFoundError)
+EXPECTED_ERRORS: tuple[type[BaseException], ...] = (DetectorError, BridgeError, SourceError, FileNotFoundError)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,145 @@
+"""The bridge's configuration: nested frozen dataclasses following the project's config convention.
+
+Each field carries ``metadata={"check": fn}``, where ``fn`` raises ``ValueError("must be ...")`` for a bad
+value, so any loader that walks YAML into dataclasses this way (the companion's) names ``section.key``.
+The bridge defines its own small checks because it must not import the detector.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = [
+    "TelemetryConfig",
+    "OutputLinkConfig",
+    "SigningConfig",
+    "AlertConfig",
+    "BridgeConfig",
+    "validate",
+]
+
+_URL_SCHEMES_MAVSDK = ("udpin://", "udpout://", "tcpin://", "tcpout://", "serial://")
+_URL_SCHEMES_PYMAVLINK = ("udpin:", "udpout:", "udp:", "tcpin:", "tcp:", "/dev/", "COM")
+
+
+def _range(lo: float, hi: float) -> Callable[[Any], None]:
+    def _check(v: Any) -> None:
+        if v is not None and not (lo <= v <= hi):
+            raise ValueError(f"must be in [{lo}, {hi}]")
+
+    return _check
+
+
+def _mavsdk_url(v: str) -> None:
+    if not v.startswith(_URL_SCHEMES_MAVSDK):
+        raise ValueError("must be a MAVSDK URL: " + ", ".join(s + "..." for s in _URL_SCHEMES_MAVSDK))
+
+
+def _pymavlink_url(v: str) -> None:
+    if not v.startswith(_URL_SCHEMES_PYMAVLINK):
+        raise ValueError(
+            "must be a pymavlink URL such as udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT or /dev/ttyX"
+        )
+
+
+def _env_name(v: Any) -> None:
+    if v is not None and not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", v):
+        raise ValueError("must be an environment variable name")
+
+
+def _chk(fn: Callable[[Any], None], default: Any) -> Any:
+    return field(default=default, metadata={"check": fn})
+
+
+@dataclass(frozen=True)
+class TelemetryConfig:
+    """Attitude and position in through MAVSDK."""
+
+    url: str = _chk(_mavsdk_url, "udpin://0.0.0.0:14540")
+    timesync: bool = True
+    connect_timeout_s: float = _chk(_range(0.1, 600.0), 10.0)
+    reconnect_max_s: float = _chk(_range(0.1, 600.0), 10.0)
+    ring_size: int = _chk(_range(8, 100_000), 512)
+    stale_attitude_s: float = _chk(_range(0.001, 60.0), 0.2)
+    offset_window_s: float = _chk(_range(0.1, 3600.0), 10.0)
+
+
+@dataclass(frozen=True)
+class OutputLinkConfig:
+    """One pymavlink output link and which messages it carries.
+
+    ``adsb`` is off by default: ADSB_VEHICLE can make ArduPilot (AVD_ENABLE) or PX4 (NAV_TRAFF_AVOID)
+    manoeuvre the aircraft.
+    """
+
+    url: str = _chk(_pymavlink_url, "udpout:127.0.0.1:14550")
+    detections: bool = True
+    statustext: bool = True
+    adsb: bool = False
+    heartbeat: bool = True
+
+
+@dataclass(frozen=True)
+class SigningConfig:
+    """MAVLink 2 signing of the pymavlink links: the key from a 0600 file or an environment variable."""
+
+    key_file: str | None = None
+    key_env: str | None = _chk(_env_name, None)
+    timestamp_file: str | None = None
+    link_id: int = _chk(_range(0, 255), 1)
+
+    @property
+    def enabled(self) -> bool:
+        """True when a key source is configured."""
+        return self.key_file is not None or self.key_env is not None
+
+    def __post_init__(self) -> None:
+        if self.key_file is not None and self.key_env is not None:
+            raise ValueError("set one of signing.key_file and signing.key_env, not both")
+
+
+@dataclass(frozen=True)
+class AlertConfig:
+    """STATUSTEXT alerts and synthetic ADS-B traffic."""
+
+    statustext_min_interval_s: float = _chk(_range(0.0, 3600.0), 10.0)
+    adsb_min_interval_s: float = _chk(_range(0.0, 60.0), 0.5)
+
+
+@dataclass(frozen=True)
+class BridgeConfig:
+    """The whole bridge: ids, the MAVSDK link in, the pymavlink links out, signing and alerts."""
+
+    system_id: int = _chk(_range(1, 255), 1)
+    component_id: int = _chk(_range(1, 255), 191)
+    heartbeat_hz: float = _chk(_range(0.1, 10.0), 1.0)
+    telemetry: TelemetryConfig = field(default_factory=TelemetryConfig)
+    outputs: tuple[OutputLinkConfig, ...] = (OutputLinkConfig(),)
+    signing: SigningConfig = field(default_factory=SigningConfig)
+    alerts: AlertConfig = field(default_factory=AlertConfig)
+
+
+def validate(cfg: Any, path: str = "mavlink") -> None:
+    """Run every field check of a bridge config built in code; raises BridgeConfigError naming the key."""
+    import dataclasses
+
+    from mavlink_bridge.errors import BridgeConfigError
+
+    for f in dataclasses.fields(cfg):
+        value = getattr(cfg, f.name)
+        key = f"{path}.{f.name}"
+        fn = f.metadata.get("check")
+        if fn is not None:
+            try:
+                fn(value)
+            except ValueError as e:
+                raise BridgeConfigError(f"{key}: {value!r} is not allowed ({e})") from None
+        if dataclasses.is_dataclass(value):
+            validate(value, key)
+        elif isinstance(value, tuple):
+            for i, item in enumerate(value):
+                if dataclasses.is_dataclass(item):
+                    validate(item, f"{key}[{i}]")

@@ -1,0 +1,292 @@
+"""A fake ArduPilot fixed-wing autopilot on a loopback port, for tests, demos and replay.
+
+It plays a telemetry file (see :mod:`mavlink_bridge.trajectory`) in real time or faster: HEARTBEAT
+(MAV_TYPE_FIXED_WING, MAV_AUTOPILOT_ARDUPILOTMEGA) and SYSTEM_TIME at 1 Hz, ATTITUDE,
+ATTITUDE_QUATERNION and GLOBAL_POSITION_INT at every row. It answers TIMESYNC and the commands MAVSDK
+sends at connect (REQUEST_MESSAGE for AUTOPILOT_VERSION 148 and HOME_POSITION 242, command 520,
+SET_MESSAGE_INTERVAL) with COMMAND_ACK, records every frame it receives to a ``.tlog`` it writes itself,
+decodes the ``saa`` dialect, and optionally signs and checks signatures like a signed autopilot.
+
+Its clock: ``time_boot_ms`` counts from :attr:`FakeAutopilot.boot_monotonic_s`, on the same monotonic clock
+as the companion (same machine), so a test knows the true autopilot-to-companion offset. A row is stamped
+with the instant it is due (``start + (t_us - t0) / speed``), not the instant the thread got round to it.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+import select
+import threading
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from mavlink_bridge.errors import LinkError
+from mavlink_bridge.link import TlogWriter, local_port, open_link, receive
+from mavlink_bridge.signing import SigningKey, apply_signing, now_timestamp
+from mavlink_bridge.trajectory import TelemetryRow, sample_at
+
+__all__ = ["FakeAutopilot"]
+
+_ACCEPTED_COMMANDS = {511, 512, 520}  # SET_MESSAGE_INTERVAL, REQUEST_MESSAGE, REQUEST_AUTOPILOT_CAPABILITIES
+
+
+class FakeAutopilot:
+    """A pymavlink vehicle playing ``rows``; :meth:`start` runs it on a thread, :meth:`stop` ends it."""
+
+    def __init__(
+        self,
+        rows: Sequence[TelemetryRow],
+        url: str = "udpin:127.0.0.1:0",
+        *,
+        speed: float = 1.0,
+        loop: bool = True,
+        tlog: str | Path | None = None,
+        signing_key: SigningKey | None = None,
+        system_id: int = 1,
+        component_id: int = 1,
+        send_quaternion: bool = True,
+        max_kept: int = 20_000,
+        boot_monotonic_s: float | None = None,
+    ) -> None:
+        if len(rows) < 2:
+            raise ValueError("the fake autopilot needs at least two telemetry rows")
+        if not speed > 0:
+            raise ValueError("speed must be > 0")
+        self.rows = list(rows)
+        self.url = url
+        self.speed = speed
+        self.loop = loop
+        self.system_id = system_id
+        self.component_id = component_id
+        self.send_quaternion = send_quaternion
+        self.boot_monotonic_s = time.monotonic() if boot_monotonic_s is None else boot_monotonic_s
+        self.start_monotonic_s = 0.0
+        self._key = signing_key
+        self._tlog_path = Path(tlog) if tlog is not None else None
+        self._tlog: TlogWriter | None = None
+        self._conn: Any = None
+        self._thread: threading.Thread | None = None
+        self._stop = threading.Event()
+        self._cond = threading.Condition()
+        self.received: collections.deque[tuple[float, Any]] = collections.deque(maxlen=max_kept)
+        self.counts: collections.Counter[str] = collections.Counter()
+        self.rejected = 0
+        self.sent = 0
+        self.error: BaseException | None = None
+
+    # -- lifecycle -------------------------------------------------------------------------------------
+
+    def start(self) -> FakeAutopilot:
+        """Open the port and start playing on a daemon thread; returns self."""
+        self._conn = open_link(self.url, self.system_id, self.component_id)
+        if self._key is not None:
+            apply_signing(self._conn, self._key, now_timestamp(), link_id=0)
+        if self._tlog_path is not None:
+            self._tlog = TlogWriter(self._tlog_path)
+        self.start_monotonic_s = time.monotonic()
+        self._thread = threading.Thread(target=self._run, name="fake-autopilot", daemon=True)
+        self._thread.start()
+        return self
+
+    def stop(self, timeout_s: float = 2.0) -> None:
+        """Stop the thread, close the port and the tlog."""
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout_s)
+        if self._conn is not None:
+            self._conn.close()
+            self._conn = None
+        if self._tlog is not None:
+            self._tlog.close()
+
+    def __enter__(self) -> FakeAutopilot:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+    @property
+    def port(self) -> int:
+        """The local port the fake listens on."""
+        if self._conn is None:
+            raise LinkError("the fake autopilot is not started")
+        return local_port(self._conn)
+
+    # -- truth for tests -------------------------------------------------------------------------------
+
+    def file_time_us(self, monotonic_s: float) -> float:
+        """The telemetry-file time being played at a monotonic instant."""
+        t0, t1 = self.rows[0].t_us, self.rows[-1].t_us
+        dt = (monotonic_s - self.start_monotonic_s) * self.speed * 1e6
+        if self.loop:
+            dt = math.fmod(dt, t1 - t0)
+        return t0 + max(0.0, dt)
+
+    def truth_attitude(self, monotonic_s: float) -> tuple[float, float, float, float]:
+        """The attitude the file holds for a monotonic instant (what a perfect companion would know)."""
+        return sample_at(self.rows, self.file_time_us(monotonic_s))[0]
+
+    def wait_for(self, msg_type: str, predicate: Callable[[Any], bool] | None = None, timeout_s: float = 5.0):
+        """The first received message of ``msg_type`` satisfying ``predicate``, or None after the timeout."""
+        deadline = time.monotonic() + timeout_s
+        with self._cond:
+            while True:
+                for _, m in list(self.received):
+                    if m.get_type() == msg_type and (predicate is None or predicate(m)):
+                        return m
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return None
+                self._cond.wait(min(left, 0.05))
+
+    def messages(self, msg_type: str) -> list[Any]:
+        """Every kept message of ``msg_type``, oldest first."""
+        return [m for _, m in list(self.received) if m.get_type() == msg_type]
+
+    # -- the thread ------------------------------------------------------------------------------------
+
+    def _boot_ms(self, monotonic_s: float) -> int:
+        return max(0, int(round((monotonic_s - self.boot_monotonic_s) * 1000)))
+
+    def _run(self) -> None:
+        try:
+            self._play()
+        except BaseException as e:  # kept for the test or command to report; the thread must not die silently
+            self.error = e
+
+    def _play(self) -> None:
+        rows = self.rows
+        t0 = rows[0].t_us
+        span_s = (rows[-1].t_us - t0) / 1e6 / self.speed
+        lap, i = 0, 0
+        next_hb = time.monotonic()
+        while not self._stop.is_set():
+            now = time.monotonic()
+            due = self.start_monotonic_s + lap * span_s + (rows[i].t_us - t0) / 1e6 / self.speed
+            if now >= due:
+                self._send_row(rows[i], due)
+                i += 1
+                if i >= len(rows):
+                    if not self.loop:
+                        break
+                    lap, i = lap + 1, 1
+                continue
+            if now >= next_hb:
+                self._send_heartbeat(now)
+                next_hb += 1.0
+            wait = max(0.0, min(due, next_hb) - time.monotonic())
+            self._service(min(wait, 0.05))
+        while not self._stop.is_set():  # playback over (loop=False): keep heartbeating and answering
+            now = time.monotonic()
+            if now >= next_hb:
+                self._send_heartbeat(now)
+                next_hb += 1.0
+            self._service(min(0.05, max(0.0, next_hb - now)))
+
+    def _send(self, msg: Any) -> None:
+        self._conn.mav.send(msg)
+        self.sent += 1
+
+    def _send_heartbeat(self, now: float) -> None:
+        mav = self._conn.mav
+        # MAV_TYPE_FIXED_WING, MAV_AUTOPILOT_ARDUPILOTMEGA, armed with a custom mode (10 = AUTO), ACTIVE
+        self._send(mav.heartbeat_encode(1, 3, 0x80 | 0x01, 10, 4))
+        self._send(mav.system_time_encode(int(time.time() * 1e6), self._boot_ms(now)))
+
+    def _send_row(self, r: TelemetryRow, due: float) -> None:
+        mav = self._conn.mav
+        ms = self._boot_ms(due)
+        self._send(
+            mav.attitude_encode(
+                ms,
+                math.radians(r.roll_deg),
+                math.radians(r.pitch_deg),
+                math.radians(r.yaw_deg),
+                0.0,
+                0.0,
+                0.0,
+            )
+        )
+        if self.send_quaternion:
+            self._send(mav.attitude_quaternion_encode(ms, *r.q, 0.0, 0.0, 0.0))
+        hdg = int(round(math.degrees(math.atan2(r.ve_m_s, r.vn_m_s)) % 360 * 100)) % 36000
+        self._send(
+            mav.global_position_int_encode(
+                ms,
+                int(round(r.lat_deg * 1e7)),
+                int(round(r.lon_deg * 1e7)),
+                int(round(r.alt_m * 1000)),
+                int(round((r.alt_m - self.rows[0].alt_m + 100.0) * 1000)),
+                int(round(r.vn_m_s * 100)),
+                int(round(r.ve_m_s * 100)),
+                int(round(r.vd_m_s * 100)),
+                hdg,
+            )  # fmt: skip
+        )
+
+    def _service(self, timeout_s: float) -> None:
+        conn = self._conn
+        fd = getattr(conn, "fd", None)
+        if fd is not None and timeout_s > 0:
+            try:
+                select.select([fd], [], [], timeout_s)
+            except (OSError, ValueError):
+                time.sleep(timeout_s)
+        elif timeout_s > 0:
+            time.sleep(timeout_s)
+        msgs, bad = receive(conn)
+        now_unix = time.time()
+        if bad:
+            self.rejected += bad
+        if not msgs:
+            return
+        for m in msgs:
+            if self._tlog is not None:
+                self._tlog.write(m, now_unix)
+            self._reply(m)
+        if self._tlog is not None:
+            self._tlog.flush()
+        with self._cond:
+            for m in msgs:
+                self.received.append((now_unix, m))
+                self.counts[m.get_type()] += 1
+            self._cond.notify_all()
+
+    def _reply(self, m: Any) -> None:
+        mav = self._conn.mav
+        t = m.get_type()
+        if t == "TIMESYNC" and m.tc1 == 0:
+            now_ns = int((time.monotonic() - self.boot_monotonic_s) * 1e9)
+            self._send(mav.timesync_encode(now_ns, m.ts1))
+        elif t in ("COMMAND_LONG", "COMMAND_INT"):
+            if getattr(m, "target_system", 0) not in (0, self.system_id):
+                return
+            ok = m.command in _ACCEPTED_COMMANDS
+            src = (m.get_srcSystem(), m.get_srcComponent())
+            self._send(mav.command_ack_encode(m.command, 0 if ok else 3, 0, 0, *src))
+            wanted = int(m.param1) if m.command == 512 else (148 if m.command == 520 else None)
+            if wanted == 148:
+                self._send(
+                    mav.autopilot_version_encode(
+                        0xFFFF, 0x04050000, 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0x1209, 0x5740, 1
+                    )
+                )
+            elif wanted == 242:
+                r = self.rows[0]
+                self._send(
+                    mav.home_position_encode(
+                        int(r.lat_deg * 1e7),
+                        int(r.lon_deg * 1e7),
+                        int((r.alt_m - 100.0) * 1000),
+                        0.0,
+                        0.0,
+                        0.0,
+                        [1.0, 0.0, 0.0, 0.0],
+                        0.0,
+                        0.0,
+                        0.0,
+                    )  # fmt: skip
+                )

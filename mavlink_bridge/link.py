@@ -1,0 +1,93 @@
+"""pymavlink connections speaking the ``saa`` dialect, and a tlog writer that works on every link type.
+
+pymavlink builds a connection for its global dialect; :func:`open_link` swaps in a ``MAVLink`` object of
+the generated ``saa`` dialect (MAVLink 2), so the same connection encodes and decodes SAA_DETECTION.
+``setup_logfile()`` is silently ignored on UDP links in pymavlink 2.4.50, so :class:`TlogWriter` writes the
+log itself (8-byte big-endian UNIX microseconds, then the raw frame, as MAVProxy's ``.tlog``).
+"""
+
+from __future__ import annotations
+
+import struct
+import time
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from mavlink_bridge.dialect import load_dialect
+from mavlink_bridge.errors import LinkError
+
+__all__ = ["open_link", "receive", "TlogWriter", "local_port"]
+
+
+def open_link(url: str, system_id: int, component_id: int, dialect: ModuleType | None = None) -> Any:
+    """Open a pymavlink connection (udpin:, udpout:, tcp:, tcpin:, serial) speaking the saa dialect."""
+    from pymavlink import mavutil
+
+    mod = dialect or load_dialect()
+    try:
+        conn = mavutil.mavlink_connection(
+            url, source_system=system_id, source_component=component_id, autoreconnect=True
+        )
+    except ImportError as e:  # serial links need pyserial, which is not a dependency
+        raise LinkError(f"{url}: cannot open the MAVLink connection (missing module {e.name})") from None
+    except (OSError, ValueError) as e:
+        raise LinkError(f"{url}: cannot open the MAVLink connection ({e})") from None
+    conn.mav = mod.MAVLink(conn, srcSystem=system_id, srcComponent=component_id)
+    conn.mav.robust_parsing = True
+    conn.WIRE_PROTOCOL_VERSION = "2.0"
+    conn.first_byte = False  # stop pymavlink switching back to its global dialect on the first frame
+    return conn
+
+
+def local_port(conn: Any) -> int:
+    """The local port a pymavlink UDP or TCP-listen connection is bound to (useful with port 0)."""
+    sock = getattr(conn, "listen", None) or getattr(conn, "port", None)
+    try:
+        return int(sock.getsockname()[1])
+    except (AttributeError, OSError) as e:
+        raise LinkError(f"{conn.address}: not a bound socket connection") from e
+
+
+def receive(conn: Any, max_messages: int = 1000) -> tuple[list[Any], int]:
+    """Drain what is waiting on ``conn``: (decoded messages, frames rejected as bad or badly signed)."""
+    msgs: list[Any] = []
+    bad = 0
+    for _ in range(max_messages):
+        try:
+            m = conn.recv_msg()
+        except (OSError, ConnectionError):
+            break
+        if m is None:  # recv_msg parses what is buffered before reading, so None means drained
+            break
+        if m.get_type() == "BAD_DATA":
+            bad += 1
+            continue
+        msgs.append(m)
+    return msgs, bad
+
+
+class TlogWriter:
+    """Append MAVLink frames to a ``.tlog``: 8-byte big-endian UNIX microseconds, then the frame bytes."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._f = open(self.path, "ab")  # noqa: SIM115 - kept open for the writer's life, closed in close()
+        self.count = 0
+
+    def write(self, msg: Any, unix_s: float | None = None) -> None:
+        """Record one decoded message (its original bytes, signature included)."""
+        t = time.time() if unix_s is None else unix_s
+        self._f.write(struct.pack(">Q", int(t * 1e6)) + bytes(msg.get_msgbuf()))
+        self.count += 1
+
+    def flush(self) -> None:
+        """Push buffered records to the OS."""
+        self._f.flush()
+
+    def close(self) -> None:
+        """Flush and close the file."""
+        if not self._f.closed:
+            self._f.flush()
+            self._f.close()

@@ -1,0 +1,241 @@
+"""Detections out: SAA_DETECTION, ADSB_VEHICLE, STATUSTEXT and the companion's HEARTBEAT over pymavlink.
+
+One pymavlink connection per configured output link; each link says which messages it carries, and
+ADSB_VEHICLE is opt-in per link because an autopilot with avoidance enabled acts on it. With a signing key
+every frame sent is signed and every unsigned, wrongly signed or replayed frame received is dropped and
+counted; the signing timestamp is persisted so a restart continues above it.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+import os
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from mavlink_bridge.config import BridgeConfig, OutputLinkConfig, validate
+from mavlink_bridge.dialect import load_dialect
+from mavlink_bridge.link import open_link, receive
+from mavlink_bridge.messages import (
+    DetectionReport,
+    TrafficReport,
+    encode_detection,
+    encode_heartbeat,
+    encode_statustext,
+    encode_traffic,
+)
+from mavlink_bridge.signing import SigningKey, TimestampStore, apply_signing, load_key
+
+__all__ = ["AlertLimiter", "Publisher", "PublisherStats", "default_timestamp_file"]
+
+log = logging.getLogger(__name__)
+
+
+def default_timestamp_file(system_id: int, component_id: int) -> Path:
+    """Where the signing timestamp is kept when the config names no file (``$XDG_STATE_HOME``)."""
+    base = os.environ.get("XDG_STATE_HOME") or os.path.join(os.path.expanduser("~"), ".local", "state")
+    return Path(base) / "below-horizon-saa" / f"signing-timestamp-{system_id}-{component_id}"
+
+
+class AlertLimiter:
+    """Per-track STATUSTEXT policy: once at confirmation, again when the text (the threat) changes, and
+    never more often than ``min_interval_s`` for one track."""
+
+    def __init__(self, min_interval_s: float) -> None:
+        self.min_interval_s = min_interval_s
+        self._last: dict[int, tuple[str, float]] = {}
+
+    def allow(self, track_id: int, text: str, now_s: float) -> bool:
+        """Whether an alert ``text`` for ``track_id`` should go out at ``now_s``; records it if so."""
+        last = self._last.get(track_id)
+        if last is not None and (last[0] == text or now_s - last[1] < self.min_interval_s):
+            return False
+        self._last[track_id] = (text, now_s)
+        return True
+
+    def forget(self, track_id: int) -> None:
+        """Drop a track that ended, so a new one with the same id alerts afresh."""
+        self._last.pop(track_id, None)
+
+
+@dataclass(frozen=True)
+class PublisherStats:
+    """Counters for health reporting."""
+
+    sent: dict[str, int]
+    rejected_incoming: int
+    suppressed_alerts: int
+
+
+class Publisher:
+    """The pymavlink output links. ``open()``, send, ``close()``; :meth:`run` keeps heartbeats going."""
+
+    def __init__(
+        self,
+        cfg: BridgeConfig,
+        *,
+        key: SigningKey | None = None,
+        clock: Callable[[], float] = time.monotonic,
+        dialect: ModuleType | None = None,
+        on_message: Callable[[Any], None] | None = None,
+    ) -> None:
+        validate(cfg)
+        self.cfg = cfg
+        self._key = key if key is not None else load_key(cfg.signing)
+        self._clock = clock
+        self._dialect = dialect
+        self._on_message = on_message
+        self._links: list[tuple[OutputLinkConfig, Any]] = []
+        ts_file = cfg.signing.timestamp_file
+        self._ts = TimestampStore(
+            ts_file if ts_file is not None else default_timestamp_file(cfg.system_id, cfg.component_id)
+        )
+        self.alerts = AlertLimiter(cfg.alerts.statustext_min_interval_s)
+        self._last_adsb: dict[int, float] = {}
+        self._sent: Counter[str] = Counter()
+        self.rejected_incoming = 0
+        self.suppressed_alerts = 0
+
+    @property
+    def signing(self) -> bool:
+        """True when every frame sent is signed."""
+        return self._key is not None
+
+    def open(self) -> Publisher:
+        """Open every output link (signed when a key is configured); returns self."""
+        d = self._dialect or load_dialect()
+        self._dialect = d
+        start = self._ts.initial() if self._key is not None else 0
+        try:
+            for i, link_cfg in enumerate(self.cfg.outputs):
+                conn = open_link(link_cfg.url, self.cfg.system_id, self.cfg.component_id, d)
+                self._links.append((link_cfg, conn))
+                if self._key is not None:
+                    apply_signing(conn, self._key, start, link_id=(self.cfg.signing.link_id + i) % 256)
+            if self._key is not None:
+                self._ts.save(start)
+        except BaseException:
+            self.close()  # do not leave the links that did open behind
+            raise
+        log.info(
+            "publishing to %s (signing %s)",
+            ", ".join(c.url for c, _ in self._links),
+            "on" if self._key is not None else "off",
+        )
+        return self
+
+    def close(self) -> None:
+        """Persist the signing timestamp and close every link."""
+        try:
+            self.save_timestamp()
+        finally:
+            for _, conn in self._links:
+                with contextlib.suppress(OSError):
+                    conn.close()
+            self._links.clear()
+
+    def __enter__(self) -> Publisher:
+        return self.open()
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def save_timestamp(self) -> None:
+        """Write the highest signing timestamp any link has used."""
+        if self._key is None or not self._links:
+            return
+        self._ts.save(max(conn.mav.signing.timestamp for _, conn in self._links))
+
+    # -- sending ---------------------------------------------------------------------------------------
+
+    def _send(self, msg: Any, wants: Callable[[OutputLinkConfig], bool]) -> int:
+        n = 0
+        for link_cfg, conn in self._links:
+            if wants(link_cfg):
+                conn.mav.send(msg)
+                n += 1
+        if n:
+            self._sent[msg.get_type()] += 1
+        return n
+
+    def send_detection(self, report: DetectionReport) -> int:
+        """SAA_DETECTION on every link that carries detections; returns how many links it went to."""
+        return self._send(encode_detection(self._d, report), lambda c: c.detections)
+
+    def send_traffic(self, report: TrafficReport, now_s: float | None = None) -> int:
+        """ADSB_VEHICLE on links with ``adsb: true``, at most once per ``adsb_min_interval_s`` per track."""
+        msg = encode_traffic(self._d, report)
+        now = self._clock() if now_s is None else now_s
+        last = self._last_adsb.get(report.track_id)
+        if last is not None and now - last < self.cfg.alerts.adsb_min_interval_s:
+            return 0
+        self._last_adsb[report.track_id] = now
+        return self._send(msg, lambda c: c.adsb)
+
+    def send_alert(self, track_id: int, text: str, severity: int, now_s: float | None = None) -> bool:
+        """STATUSTEXT ``text`` for a track if the rate limit allows it; returns whether it was sent."""
+        msg = encode_statustext(self._d, text, severity)  # validate first: a bad alert is a bug, not a skip
+        now = self._clock() if now_s is None else now_s
+        if not self.alerts.allow(track_id, text, now):
+            self.suppressed_alerts += 1
+            return False
+        return self._send(msg, lambda c: c.statustext) > 0
+
+    def send_heartbeat(self) -> int:
+        """One HEARTBEAT (MAV_TYPE_ONBOARD_CONTROLLER, MAV_AUTOPILOT_INVALID) on every heartbeat link."""
+        return self._send(encode_heartbeat(self._d), lambda c: c.heartbeat)
+
+    def end_track(self, track_id: int) -> None:
+        """Forget a track's alert and ADS-B history."""
+        self.alerts.forget(track_id)
+        self._last_adsb.pop(track_id, None)
+
+    # -- receiving -------------------------------------------------------------------------------------
+
+    def poll(self) -> list[Any]:
+        """Read what the links received; badly signed or unsigned frames (with signing on) are counted."""
+        out: list[Any] = []
+        for _, conn in self._links:
+            msgs, bad = receive(conn)
+            self.rejected_incoming += bad
+            out.extend(msgs)
+        if self._on_message is not None:
+            for m in out:
+                self._on_message(m)
+        return out
+
+    def stats(self) -> PublisherStats:
+        """Counters so far."""
+        return PublisherStats(dict(self._sent), self.rejected_incoming, self.suppressed_alerts)
+
+    async def run(self, stop: asyncio.Event, persist_every_s: float = 10.0) -> None:
+        """Heartbeat at ``heartbeat_hz``, read incoming frames, persist the signing timestamp; until stop."""
+        period = 1.0 / self.cfg.heartbeat_hz
+        next_hb = self._clock()
+        next_persist = self._clock() + persist_every_s
+        while not stop.is_set():
+            now = self._clock()
+            if now >= next_hb:
+                self.send_heartbeat()
+                next_hb += period
+                if next_hb < now:  # the loop was starved: do not burst to catch up
+                    next_hb = now + period
+            if now >= next_persist:
+                self.save_timestamp()
+                next_persist = now + persist_every_s
+            self.poll()
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(stop.wait(), max(0.0, min(0.05, next_hb - self._clock())))
+
+    @property
+    def _d(self) -> ModuleType:
+        if self._dialect is None:
+            self._dialect = load_dialect()
+        return self._dialect

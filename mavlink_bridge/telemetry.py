@@ -1,0 +1,348 @@
+"""Own-ship attitude, position and velocity in through MAVSDK, kept for lookup at a frame's capture time.
+
+Time mapping. MAVSDK hands over ``timestamp_us`` from ATTITUDE / ATTITUDE_QUATERNION ``time_boot_ms``:
+the autopilot's boot clock, in whole milliseconds. :class:`TimeMapper` maps it onto the companion's
+monotonic clock with the offset ``arrival - timestamp`` taken as the *minimum* over a sliding window: each
+sample's arrival is late by a transport and scheduling delay that is always positive, so the least-delayed
+sample bounds the true offset from above. What is left is that sample's own delay plus the millisecond
+rounding of ``time_boot_ms`` (docs/mavlink.md gives the figure measured against the fake autopilot, which
+knows the true offset). MAVSDK's TIMESYNC (``enable_timesync``) keeps its own offset but does not expose it
+in the Python binding, so it is enabled only for the autopilot's benefit.
+
+MAVSDK's async subscriptions queue without bound and its C callbacks swallow exceptions, so each consumer
+here does nothing but stamp, convert and append to a bounded ring (:class:`AttitudeBuffer`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import bisect
+import collections
+import contextlib
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quaternion, normalize, slerp
+from mavlink_bridge.config import TelemetryConfig
+from mavlink_bridge.errors import LinkError
+
+__all__ = ["TimeMapper", "AttitudeBuffer", "TelemetryHealth", "TelemetryLink", "monotonic_us"]
+
+log = logging.getLogger(__name__)
+
+
+def monotonic_us() -> int:
+    """The companion's monotonic clock in microseconds (frames are stamped with it too)."""
+    return time.monotonic_ns() // 1000
+
+
+class TimeMapper:
+    """Autopilot boot time <-> companion monotonic time, by the windowed minimum of arrival - timestamp."""
+
+    def __init__(self, window_s: float = 10.0) -> None:
+        self.window_us = int(window_s * 1e6)
+        self._samples: collections.deque[tuple[int, int]] = collections.deque()  # (arrival_us, delta_us)
+        self._min: collections.deque[tuple[int, int]] = collections.deque()  # monotone queue of minima
+        self.reboots = 0
+
+    def update(self, autopilot_us: int, arrival_us: int) -> None:
+        """Add one sample stamped ``autopilot_us`` by the autopilot that arrived at ``arrival_us``."""
+        delta = arrival_us - autopilot_us
+        if self._min and delta > self._min[0][1] + 5_000_000:
+            # The autopilot clock jumped back by seconds: a reboot. Start over rather than mix clocks.
+            self._min.clear()
+            self.reboots += 1
+        while self._min and self._min[-1][1] >= delta:
+            self._min.pop()
+        self._min.append((arrival_us, delta))
+        while self._min and self._min[0][0] < arrival_us - self.window_us:
+            self._min.popleft()
+
+    @property
+    def offset_us(self) -> int | None:
+        """companion_us - autopilot_us, or None before the first sample."""
+        return self._min[0][1] if self._min else None
+
+    def to_local(self, autopilot_us: int) -> int:
+        """An autopilot timestamp on the companion's monotonic clock."""
+        if self.offset_us is None:
+            raise LinkError("no attitude received yet: the autopilot clock is not mapped")
+        return autopilot_us + self.offset_us
+
+
+class AttitudeBuffer:
+    """A bounded ring of attitudes on the companion clock, interpolated (slerp) at any instant inside it."""
+
+    def __init__(self, size: int = 512, stale_us: int = 200_000) -> None:
+        self._t: collections.deque[int] = collections.deque(maxlen=size)
+        self._q: collections.deque[tuple[float, float, float, float]] = collections.deque(maxlen=size)
+        self.stale_us = stale_us
+
+    def __len__(self) -> int:
+        return len(self._t)
+
+    def add(self, a: Attitude) -> bool:
+        """Append a sample; one not newer than the last is dropped (returns False)."""
+        if self._t and a.timestamp_us <= self._t[-1]:
+            return False
+        self._t.append(a.timestamp_us)
+        self._q.append(normalize(a.q))
+        return True
+
+    @property
+    def latest(self) -> Attitude | None:
+        """The newest sample, or None."""
+        return Attitude(self._q[-1], self._t[-1]) if self._t else None
+
+    def at(self, t_us: int) -> Attitude | None:
+        """The attitude at ``t_us``: slerp between the neighbours, or the newest sample held for at most
+        ``stale_us`` past it; None before the oldest sample, after a gap longer than ``stale_us`` or when
+        the newest is too old."""
+        if not self._t:
+            return None
+        ts = list(self._t)
+        if t_us > ts[-1]:
+            return Attitude(self._q[-1], t_us) if t_us - ts[-1] <= self.stale_us else None
+        i = bisect.bisect_right(ts, t_us) - 1
+        if i < 0:
+            return None
+        if ts[i] == t_us or i == len(ts) - 1:
+            return Attitude(self._q[i], t_us)
+        t0, t1 = ts[i], ts[i + 1]
+        if t1 - t0 > self.stale_us:
+            return None
+        return Attitude(slerp(self._q[i], self._q[i + 1], (t_us - t0) / (t1 - t0)), t_us)
+
+
+@dataclass(frozen=True)
+class TelemetryHealth:
+    """What the service reports about the autopilot link."""
+
+    connected: bool
+    last_attitude_age_s: float | None
+    attitude_samples: int
+    reconnects: int
+    time_offset_us: int | None
+    quaternion_stream: bool
+    last_error: str | None
+
+
+class TelemetryLink:
+    """The MAVSDK link: :meth:`run` connects, subscribes and reconnects with capped backoff until stopped."""
+
+    def __init__(
+        self,
+        cfg: TelemetryConfig,
+        system_id: int = 1,
+        component_id: int = 191,
+        clock_us: Callable[[], int] = monotonic_us,
+    ) -> None:
+        self.cfg = cfg
+        self.system_id = system_id
+        self.component_id = component_id
+        self._clock = clock_us
+        self.mapper = TimeMapper(cfg.offset_window_s)
+        self.buffer = AttitudeBuffer(cfg.ring_size, int(cfg.stale_attitude_s * 1e6))
+        self._position: Position | None = None
+        self._velocity: Velocity | None = None
+        self._connected = False
+        self._last_quat_arrival_us: int | None = None
+        self._sessions = 0
+        self._last_error: str | None = None
+        self.connected_event = asyncio.Event()
+
+    # -- what the service reads ------------------------------------------------------------------------
+
+    def attitude_at(self, t_us: int) -> Attitude | None:
+        """Attitude at companion time ``t_us`` (slerp), or None when unknown or stale."""
+        return self.buffer.at(t_us)
+
+    @property
+    def position(self) -> Position | None:
+        """The latest own-ship position (stamped with its arrival), or None."""
+        return self._position
+
+    @property
+    def velocity(self) -> Velocity | None:
+        """The latest own-ship NED velocity (stamped with its arrival), or None."""
+        return self._velocity
+
+    def health(self) -> TelemetryHealth:
+        """Connection state and attitude age now."""
+        latest = self.buffer.latest
+        age = None if latest is None else max(0.0, (self._clock() - latest.timestamp_us) / 1e6)
+        quat = (
+            self._last_quat_arrival_us is not None and self._clock() - self._last_quat_arrival_us < 1_000_000
+        )
+        return TelemetryHealth(
+            self._connected, age, len(self.buffer), max(0, self._sessions - 1), self.mapper.offset_us, quat,
+            self._last_error,
+        )  # fmt: skip
+
+    # -- feeding (also used directly by tests) ---------------------------------------------------------
+
+    def on_quaternion(
+        self, w: float, x: float, y: float, z: float, autopilot_us: int, arrival_us: int
+    ) -> None:
+        """One ATTITUDE_QUATERNION sample; NaN (MAVSDK's value when none is streamed) is ignored."""
+        if not all(math.isfinite(c) for c in (w, x, y, z)) or autopilot_us <= 0:
+            return
+        self._last_quat_arrival_us = arrival_us
+        self._add(normalize((w, x, y, z)), autopilot_us, arrival_us)
+
+    def on_euler(
+        self, roll_deg: float, pitch_deg: float, yaw_deg: float, autopilot_us: int, arrival_us: int
+    ) -> None:
+        """One ATTITUDE sample; used only while no quaternion has arrived for a second."""
+        if self._last_quat_arrival_us is not None and arrival_us - self._last_quat_arrival_us < 1_000_000:
+            return
+        if not all(math.isfinite(c) for c in (roll_deg, pitch_deg, yaw_deg)) or autopilot_us <= 0:
+            return
+        self._add(euler_to_quaternion(roll_deg, pitch_deg, yaw_deg), autopilot_us, arrival_us)
+
+    def _add(self, q: tuple[float, float, float, float], autopilot_us: int, arrival_us: int) -> None:
+        self.mapper.update(autopilot_us, arrival_us)
+        self.buffer.add(Attitude(q, self.mapper.to_local(autopilot_us)))
+
+    # -- the link --------------------------------------------------------------------------------------
+
+    async def run(self, stop: asyncio.Event) -> None:
+        """Keep a MAVSDK session up until ``stop`` is set; failures are logged and retried, never raised."""
+        backoff = 0.25
+        while not stop.is_set():
+            try:
+                await self._session(stop)
+                backoff = 0.25
+            except (LinkError, OSError, RuntimeError) as e:
+                self._last_error = str(e)
+                log.warning("autopilot link %s: %s; retrying in %.1f s", self.cfg.url, e, backoff)
+            except Exception as e:  # MAVSDK raises its own types; the service must outlive them
+                self._last_error = f"{type(e).__name__}: {e}"
+                log.warning(
+                    "autopilot link %s: %s; retrying in %.1f s", self.cfg.url, self._last_error, backoff
+                )
+            self._set_connected(False)
+            if stop.is_set():
+                break
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(stop.wait(), backoff)
+            backoff = min(backoff * 2, self.cfg.reconnect_max_s)
+
+    def _set_connected(self, value: bool) -> None:
+        self._connected = value
+        if value:
+            self.connected_event.set()
+        else:
+            self.connected_event.clear()
+
+    async def _session(self, stop: asyncio.Event) -> None:
+        from mavsdk.asyncio import Configuration, Mavsdk
+
+        _route_mavsdk_logs()
+        self._sessions += 1
+        mavsdk = Mavsdk(Configuration.create_manual(self.system_id, self.component_id, True))
+        tasks: list[asyncio.Task] = []
+        try:
+            try:
+                await mavsdk.add_any_connection(self.cfg.url)
+            except Exception as e:
+                raise LinkError(f"{self.cfg.url}: cannot open ({e})") from None
+            system = await mavsdk.first_autopilot(self.cfg.connect_timeout_s)
+            if system is None:
+                raise LinkError(f"{self.cfg.url}: no autopilot within {self.cfg.connect_timeout_s:g} s")
+            if self.cfg.timesync:
+                await system.enable_timesync()
+            from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
+
+            tel = TelemetryAsync(system)
+            lost = asyncio.Event()
+            tasks = [
+                asyncio.create_task(self._consume_quaternion(tel), name="mavsdk-quaternion"),
+                asyncio.create_task(self._consume_euler(tel), name="mavsdk-euler"),
+                asyncio.create_task(self._consume_position(tel), name="mavsdk-position"),
+                asyncio.create_task(self._consume_velocity(tel), name="mavsdk-velocity"),
+                asyncio.create_task(self._watch(system, lost), name="mavsdk-connection"),
+            ]
+            self._set_connected(await system.is_connected())
+            self._last_error = None
+            stop_task = asyncio.create_task(stop.wait())
+            lost_task = asyncio.create_task(lost.wait())
+            tasks += [stop_task, lost_task]
+            await asyncio.wait([stop_task, lost_task, *tasks[:5]], return_when=asyncio.FIRST_COMPLETED)
+            if lost.is_set() and not stop.is_set():
+                raise LinkError(f"{self.cfg.url}: autopilot lost for {self.cfg.connect_timeout_s:g} s")
+            for t in tasks[:5]:
+                if t.done() and t.exception() is not None:
+                    raise LinkError(f"{self.cfg.url}: {t.get_name()} failed ({t.exception()})")
+        finally:
+            for t in tasks:
+                t.cancel()
+            # Unsubscribe (the generators' finally blocks) before the C library goes away.
+            await asyncio.gather(*tasks, return_exceptions=True)
+            mavsdk.destroy()
+
+    async def _watch(self, system: Any, lost: asyncio.Event) -> None:
+        # MAVSDK reconnects by itself when heartbeats return; a session is only torn down (and rebuilt)
+        # after connect_timeout_s without them, which also covers a TCP peer that went away for good.
+        drop_task: asyncio.Task | None = None
+
+        async def _expire() -> None:
+            await asyncio.sleep(self.cfg.connect_timeout_s)
+            lost.set()
+
+        try:
+            async for connected in system.is_connected_state():
+                self._set_connected(bool(connected))
+                if connected and drop_task is not None:
+                    drop_task.cancel()
+                    drop_task = None
+                elif not connected and drop_task is None:
+                    log.warning("autopilot link %s: heartbeats lost", self.cfg.url)
+                    drop_task = asyncio.create_task(_expire())
+        finally:
+            if drop_task is not None:
+                drop_task.cancel()
+
+    async def _consume_quaternion(self, tel: Any) -> None:
+        async for q in tel.subscribe_attitude_quaternion():
+            self.on_quaternion(q.w, q.x, q.y, q.z, int(q.timestamp_us), self._clock())
+
+    async def _consume_euler(self, tel: Any) -> None:
+        async for e in tel.subscribe_attitude_euler():
+            self.on_euler(e.roll_deg, e.pitch_deg, e.yaw_deg, int(e.timestamp_us), self._clock())
+
+    async def _consume_position(self, tel: Any) -> None:
+        async for p in tel.subscribe_position():
+            if math.isfinite(p.latitude_deg) and math.isfinite(p.longitude_deg):
+                self._position = Position(
+                    p.latitude_deg, p.longitude_deg, p.absolute_altitude_m, self._clock()
+                )
+
+    async def _consume_velocity(self, tel: Any) -> None:
+        async for v in tel.subscribe_velocity_ned():
+            self._velocity = Velocity(v.north_m_s, v.east_m_s, v.down_m_s, self._clock())
+
+
+_mavsdk_log = logging.getLogger("mavlink_bridge.mavsdk")
+_logs_routed = False
+
+
+def _route_mavsdk_logs() -> None:
+    """Send MAVSDK's C++ log lines to Python logging instead of stdout (once per process)."""
+    global _logs_routed
+    if _logs_routed:
+        return
+    from mavsdk.logging import log_subscribe
+
+    levels = (logging.DEBUG, logging.INFO, logging.WARNING, logging.ERROR)
+
+    def _handler(level: Any, message: str, file: str | None, line: int) -> bool:
+        _mavsdk_log.log(levels[min(int(level), 3)], "%s", message)
+        return True
+
+    log_subscribe(_handler)
+    _logs_routed = True

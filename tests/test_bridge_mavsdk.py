@@ -1,0 +1,139 @@
+"""Attitude and position in through real MAVSDK from the fake autopilot over loopback UDP and TCP."""
+
+from __future__ import annotations
+
+import asyncio
+import hashlib
+import math
+import os
+import time
+
+import pytest
+
+from companion.geometry import CameraIntrinsics, CameraMount, pixel_bearing
+from mavlink_bridge.attitude import quaternion_to_matrix
+from mavlink_bridge.config import TelemetryConfig
+from mavlink_bridge.fake_autopilot import FakeAutopilot
+from mavlink_bridge.signing import SigningKey
+from mavlink_bridge.telemetry import TelemetryLink, monotonic_us
+from mavlink_bridge.trajectory import synth_telemetry
+
+pytestmark = pytest.mark.timeout(60)
+
+
+def _angle_deg(q1, q2) -> float:
+    rel = quaternion_to_matrix(q1).T @ quaternion_to_matrix(q2)
+    return math.degrees(math.acos(max(-1.0, min(1.0, (rel.trace() - 1) / 2))))
+
+
+def _threads() -> int:
+    return len(os.listdir("/proc/self/task"))
+
+
+async def _until(pred, timeout_s: float) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if pred():
+            return True
+        await asyncio.sleep(0.05)
+    return pred()
+
+
+class Running:
+    """A TelemetryLink task for the duration of a test; stopping it destroys the MAVSDK instance."""
+
+    def __init__(self, url: str, **kw) -> None:
+        self.link = TelemetryLink(TelemetryConfig(url=url, connect_timeout_s=kw.pop("timeout", 5.0), **kw))
+        self.stop = asyncio.Event()
+
+    async def __aenter__(self) -> TelemetryLink:
+        self.task = asyncio.create_task(self.link.run(self.stop))
+        return self.link
+
+    async def __aexit__(self, *exc) -> None:
+        self.stop.set()
+        await asyncio.wait_for(self.task, 10.0)
+
+
+async def test_attitude_and_position_through_mavsdk():
+    """MAVSDK (component 191) reads ATTITUDE_QUATERNION and GLOBAL_POSITION_INT; the attitude at an
+    instant between samples is the file's (slerp) within 0.05 deg; the link reports itself healthy; and
+    stopping the link leaves no MAVSDK threads behind."""
+    threads_before = _threads()
+    rows = synth_telemetry(20, roll_amp_deg=20.0, period_s=2.0)  # ~60 deg/s roll rate peaks
+    with FakeAutopilot(rows) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
+            assert await _until(lambda: len(link.buffer) > 50 and link.position is not None, 15)
+            errors = []
+            for k in range(20):
+                t = monotonic_us() - 60_000 - 1_000 * k - 7_300  # between 20 ms samples, in the past
+                a = link.attitude_at(t)
+                assert a is not None
+                errors.append(_angle_deg(a.q, fake.truth_attitude(t / 1e6)))
+            assert max(errors) < 0.05, errors
+            h = link.health()
+            assert h.connected and h.quaternion_stream and h.last_attitude_age_s < 0.1
+            assert abs(h.time_offset_us - fake.boot_monotonic_s * 1e6) < 3_000
+            pos = link.position
+            assert pos.lat_deg == pytest.approx(
+                rows[0].lat_deg, abs=1e-3
+            ) and pos.alt_amsl_m == pytest.approx(900)
+            assert link.velocity.east_m_s == pytest.approx(55.0, abs=0.01)
+        hb = fake.wait_for("HEARTBEAT", lambda m: m.get_srcComponent() == 191)
+        assert hb is not None and hb.get_srcSystem() == 1  # MAVSDK speaks as the onboard computer
+        assert fake.wait_for("TIMESYNC", timeout_s=3) is not None
+    await asyncio.sleep(0.5)
+    assert _threads() <= threads_before + 2
+
+
+async def test_euler_fallback_without_attitude_quaternion():
+    """MAVSDK leaves the quaternion NaN when only ATTITUDE is streamed: the link falls back to Euler."""
+    with FakeAutopilot(synth_telemetry(10), send_quaternion=False) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
+            assert await _until(lambda: len(link.buffer) > 20, 15)
+            t = monotonic_us() - 50_000
+            assert _angle_deg(link.attitude_at(t).q, fake.truth_attitude(t / 1e6)) < 0.05
+            assert not link.health().quaternion_stream
+
+
+async def test_tcp_link():
+    """The same over TCP: the fake listens (tcpin), MAVSDK connects out (tcpout://)."""
+    with FakeAutopilot(synth_telemetry(10), url="tcpin:127.0.0.1:0") as fake:
+        async with Running(f"tcpout://127.0.0.1:{fake.port}") as link:
+            assert await _until(lambda: len(link.buffer) > 20, 15)
+            assert link.health().connected
+
+
+async def test_link_drops_and_comes_back():
+    """The autopilot goes away: the service keeps running, reports disconnected, attitude turns stale
+    (detections then carry body-frame bearings only); it comes back and fresh attitude flows again."""
+    rows = synth_telemetry(30)
+    fake = FakeAutopilot(rows).start()
+    port = fake.port
+    async with Running(f"udpout://127.0.0.1:{port}", timeout=2.0) as link:
+        try:
+            assert await _until(lambda: link.health().connected and len(link.buffer) > 10, 15)
+            fake.stop()
+            assert await _until(lambda: not link.health().connected, 15)
+            assert link.attitude_at(monotonic_us()) is None
+            b = pixel_bearing(700, 400, CameraIntrinsics(), CameraMount(), link.attitude_at(monotonic_us()))
+            assert not b.earth_frame and b.azimuth_body_deg > 0
+            fake = FakeAutopilot(rows, url=f"udpin:127.0.0.1:{port}").start()
+            assert await _until(
+                lambda: link.health().connected and link.attitude_at(monotonic_us() - 30_000) is not None, 20
+            )
+            assert link.health().last_attitude_age_s < 0.2
+        finally:
+            fake.stop()
+
+
+async def test_signed_autopilot_still_feeds_mavsdk_but_drops_its_frames():
+    """What docs/mavlink.md says about MAVSDK on a signed autopilot: MAVSDK ignores signatures, so signed
+    telemetry still comes in, but every frame MAVSDK sends (heartbeat, TIMESYNC, commands) is unsigned
+    and the autopilot rejects it; the pymavlink publisher is the only path that reaches it."""
+    key = SigningKey(hashlib.sha256(b"saa test key").digest(), "test")
+    with FakeAutopilot(synth_telemetry(10), signing_key=key) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
+            assert await _until(lambda: len(link.buffer) > 20 and fake.rejected > 2, 15)
+        assert fake.wait_for("HEARTBEAT", timeout_s=0.1) is None
+        assert sum(fake.counts.values()) == 0

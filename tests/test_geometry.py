@@ -1,0 +1,217 @@
+"""Bearings and threat figures: hand-computed cases and round trips (companion/geometry.py, threat.py)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from companion.geometry import (
+    CameraIntrinsics,
+    CameraMount,
+    az_el_to_direction,
+    body_direction_to_pixel,
+    camera_ray_to_pixel,
+    destination_point,
+    direction_to_az_el,
+    mount_matrix,
+    ned_offset_m,
+    pixel_bearing,
+    pixel_to_camera_ray,
+)
+from companion.threat import (
+    alert_severity,
+    alert_text,
+    bearing_rate_deg_s,
+    clock_position,
+    collision_course,
+    range_from_angular_size,
+    tau_s,
+    traffic_motion,
+)
+from mavlink_bridge.attitude import Attitude, euler_to_quaternion, quaternion_to_matrix
+
+K = CameraIntrinsics()
+LEVEL = Attitude(euler_to_quaternion(0, 0, 0), 0)
+
+
+def test_default_intrinsics_match_the_shared_convention():
+    """fx = fy = 3200 px and the principal point at ((W-1)/2, (H-1)/2): the simulator renders with these."""
+    assert (K.fx_px, K.fy_px, K.cx_px, K.cy_px) == (3200.0, 3200.0, 639.5, 479.5)
+    assert CameraIntrinsics.for_sensor(1280, 960) == K
+
+
+def test_principal_point_looks_along_the_nose():
+    """With a zero mount the optical axis is body x: the centre pixel has azimuth 0 and elevation 0."""
+    b = pixel_bearing(639.5, 479.5, K, CameraMount(), LEVEL)
+    assert b.azimuth_body_deg == pytest.approx(0.0, abs=1e-9)
+    assert b.elevation_body_deg == pytest.approx(0.0, abs=1e-9)
+    assert b.azimuth_deg == pytest.approx(0.0, abs=1e-9)
+
+
+def test_pixel_right_and_below_centre_is_right_and_low():
+    """u grows to the right (body y) and v downwards (body z): atan(320/3200) = 5.7106 deg each way."""
+    ang = math.degrees(math.atan(320 / 3200))
+    b = pixel_bearing(639.5 + 320, 479.5, K, CameraMount(), None)
+    assert b.azimuth_body_deg == pytest.approx(ang, abs=1e-9)
+    assert b.elevation_body_deg == pytest.approx(0.0, abs=1e-9)
+    assert b.azimuth_deg is None and not b.earth_frame  # no attitude: body frame only
+    b = pixel_bearing(639.5, 479.5 + 320, K, CameraMount(), None)
+    assert b.elevation_body_deg == pytest.approx(-ang, abs=1e-9)
+
+
+def test_mount_axes_with_zero_angles():
+    """All-zero mount: camera z -> body x, camera x -> body y, camera y -> body z (the shared convention)."""
+    m = mount_matrix(CameraMount())
+    np.testing.assert_allclose(m @ [0, 0, 1], [1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(m @ [1, 0, 0], [0, 1, 0], atol=1e-12)
+    np.testing.assert_allclose(m @ [0, 1, 0], [0, 0, 1], atol=1e-12)
+
+
+def test_negative_mount_pitch_looks_down_and_mount_yaw_looks_right():
+    """Pitch -10 deg tilts the optical axis 10 deg below the nose; yaw +30 turns it to 1 o'clock."""
+    b = pixel_bearing(639.5, 479.5, K, CameraMount(pitch_deg=-10), None)
+    assert b.elevation_body_deg == pytest.approx(-10.0, abs=1e-9)
+    b = pixel_bearing(639.5, 479.5, K, CameraMount(yaw_deg=30), None)
+    assert b.azimuth_body_deg == pytest.approx(30.0, abs=1e-9)
+
+
+def test_attitude_rotates_body_bearing_into_ned():
+    """Heading 090 turns the nose east; pitch +5 raises it; roll 90 right turns body 'right' into 'down'."""
+    centre = (639.5, 479.5)
+    b = pixel_bearing(*centre, K, CameraMount(), Attitude(euler_to_quaternion(0, 5, 90), 0))
+    assert b.azimuth_deg == pytest.approx(90.0, abs=1e-9)
+    assert b.elevation_deg == pytest.approx(5.0, abs=1e-9)
+    ang = math.degrees(math.atan(320 / 3200))
+    b = pixel_bearing(639.5 + 320, 479.5, K, CameraMount(), Attitude(euler_to_quaternion(90, 0, 0), 0))
+    assert b.elevation_deg == pytest.approx(-ang, abs=1e-9)
+    assert b.azimuth_deg == pytest.approx(0.0, abs=1e-9)
+
+
+def test_azimuth_wraps_into_0_360():
+    """A target 10 deg left of a north-pointing nose has azimuth 350, never -10."""
+    d = az_el_to_direction(-10.0, 0.0)
+    az, _ = direction_to_az_el(d)
+    assert az == pytest.approx(350.0)
+
+
+def test_distortion_round_trip():
+    """With OpenCV distortion set, pixel -> ray -> pixel returns the same pixel to 1e-6 px."""
+    k = CameraIntrinsics(k1=-0.12, k2=0.05, p1=1e-3, p2=-5e-4, k3=0.01)
+    for u, v in [(0, 0), (1279, 959), (100.25, 800.5), (639.5, 479.5)]:
+        uv = camera_ray_to_pixel(pixel_to_camera_ray(u, v, k), k)
+        assert uv == pytest.approx((u, v), abs=1e-6)
+
+
+@pytest.mark.parametrize("mount", [CameraMount(), CameraMount(15, -8, 3), CameraMount(-40, 2, -5)])
+def test_round_trip_with_simulator_truth(mount):
+    """A truth bearing (NED az/el, as the simulator records) -> pixel -> bearing recovers it to 1e-6 deg."""
+    att = Attitude(euler_to_quaternion(4.0, 2.5, 123.0), 0)
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        az_true = 123.0 + mount.yaw_deg + rng.uniform(-8, 8)
+        el_true = 2.5 + mount.pitch_deg + rng.uniform(-6, 6)
+        d_body = quaternion_to_matrix(att.q).T @ az_el_to_direction(az_true, el_true)
+        uv = body_direction_to_pixel(d_body, K, mount)
+        assert uv is not None
+        b = pixel_bearing(*uv, K, mount, att)
+        assert b.azimuth_deg == pytest.approx(az_true % 360, abs=1e-6)
+        assert b.elevation_deg == pytest.approx(el_true, abs=1e-6)
+
+
+def test_destination_point_and_offset_are_inverse():
+    """1 km due east at 47 N moves longitude by 1000 / (N cos lat) and comes back as (0, 1000) m."""
+    lat, lon, alt = destination_point(47.0, 8.0, 900.0, 90.0, 0.0, 1000.0)
+    assert lat == pytest.approx(47.0, abs=1e-12)
+    n, e = ned_offset_m(47.0, 8.0, lat, lon)
+    assert (n, e) == pytest.approx((0.0, 1000.0), abs=1e-6)
+    assert alt == pytest.approx(900.0)
+    _, _, alt = destination_point(47.0, 8.0, 900.0, 0.0, -30.0, 1000.0)
+    assert alt == pytest.approx(400.0)  # 30 deg below at 1 km: 500 m lower
+
+
+def test_range_from_the_papers_target():
+    """A 10 m span seen as 0.3667 deg is 1562 m away (the paper's mean head-on detection range)."""
+    theta = math.degrees(2 * math.atan(5.0 / 1562.0))
+    r = range_from_angular_size(theta, 10.0)
+    assert r is not None
+    assert r.range_m == pytest.approx(1562.0, rel=1e-9)
+    assert 0.25 * 1562 < r.sigma_m < 0.35 * 1562  # span sigma 25 % dominates, plus ~5 % from one pixel
+    assert range_from_angular_size(0.0) is None
+
+
+def test_tau_from_growth_needs_no_size():
+    """Closing at constant speed, theta ~ 1/t_remaining, so tau from theta/theta_dot is the time left."""
+    closing, r0 = 100.0, 3000.0
+    times = [i * 0.1 for i in range(30)]
+    sizes = [math.degrees(10.0 / (r0 - closing * t)) for t in times]
+    left = (r0 - closing * times[-1]) / closing
+    assert tau_s(times, sizes) == pytest.approx(left, rel=1e-6)
+    assert tau_s(times, sizes[::-1]) is None  # shrinking: moving away, no tau
+
+
+def test_bearing_rate_unwraps_across_north():
+    """Azimuth 359 -> 1 deg over one second is +2 deg/s, not -358."""
+    rates = bearing_rate_deg_s([0.0, 0.5, 1.0], [359.0, 0.0, 1.0], [0.0, 0.1, 0.2])
+    assert rates == pytest.approx((2.0, 0.2))
+
+
+def test_collision_course_flag():
+    """Constant bearing with growing size is a collision course; a drifting bearing or no tau is not."""
+    assert collision_course(0.05, -0.02, 0.0, 20.0)
+    assert not collision_course(2.0, 0.0, 0.0, 20.0)
+    assert not collision_course(0.05, 0.0, 0.0, None)
+    assert not collision_course(0.4, 0.0, 0.0, 30.0, range_m=2000.0)  # predicts a 419 m miss
+
+
+def test_alert_text_format_and_length():
+    """The STATUSTEXT the operator reads: clock, high/low, rounded range, track id, always <= 50 chars."""
+    assert alert_text(7, 60.0, -5.0, 1610.0, False) == "TRAFFIC 2 o'clock low ~1.6km T7"
+    assert alert_text(12, 355.0, 0.0, 420.0, True) == "COLLISION 12 o'clock level ~400m T12"
+    assert alert_text(3, 180.0, 10.0, None, False) == "TRAFFIC 6 o'clock high T3"
+    assert clock_position(89.0) == 3
+    assert len(alert_text(65535, 359.9, 89.0, 99999.0, True)) <= 50
+    assert alert_severity(True, 10.0) == 1 and alert_severity(True, 60.0) == 2 and alert_severity(False) == 4
+
+
+def test_traffic_motion_from_history():
+    """Positions moving north-east at 50 m/s and climbing 2 m/s give heading 045, 50 m/s, +2 m/s."""
+    hist = []
+    for i in range(10):
+        t = i * 0.2
+        d = 50.0 * t
+        lat, lon, _ = destination_point(47.0, 8.0, 0.0, 45.0, 0.0, d)
+        hist.append((t, lat, lon, 1000.0 + 2.0 * t))
+    heading, speed, climb = traffic_motion(hist)
+    assert heading == pytest.approx(45.0, abs=0.01)
+    assert speed == pytest.approx(50.0, rel=1e-3)
+    assert climb == pytest.approx(2.0, rel=1e-6)
+    assert traffic_motion(hist[:3]) is None
+
+
+def test_agrees_with_the_simulators_camera():
+    """The simulator (detector/sim) renders targets with its own camera model; a point it projects to
+    pixel (u, v) must come back from pixel_bearing with the NED bearing the simulator records as truth,
+    and both sides must build the same mount and attitude rotations."""
+    sim = pytest.importorskip("detector.sim.geometry")
+    world = pytest.importorskip("detector.sim.world")
+    rng = np.random.default_rng(7)
+    for _ in range(25):
+        roll, pitch, yaw = rng.uniform(-30, 30), rng.uniform(-15, 15), rng.uniform(0, 360)
+        mount = CameraMount(rng.uniform(-45, 45), rng.uniform(-20, 5), rng.uniform(-5, 5))
+        r_ned_body = sim.euler_to_dcm(roll, pitch, yaw)
+        q = tuple(float(c) for c in sim.dcm_to_quat(r_ned_body))
+        np.testing.assert_allclose(quaternion_to_matrix(q), r_ned_body, atol=1e-12)
+        r_body_cam = sim.mount_dcm(mount.yaw_deg, mount.pitch_deg, mount.roll_deg)
+        np.testing.assert_allclose(mount_matrix(mount), r_body_cam, atol=1e-12)
+        view = world.CameraView(
+            sim.intrinsics(K.fx_px, K.cx_px, K.cy_px), (r_ned_body @ r_body_cam).T, np.zeros(3)
+        )
+        d_cam = np.array([rng.uniform(-0.15, 0.15), rng.uniform(-0.1, 0.1), 1.0])
+        target = (r_ned_body @ r_body_cam @ d_cam) * 1500.0  # 1.5 km away, inside the field of view
+        u, v, _ = view.project(target)[0]
+        b = pixel_bearing(u, v, K, mount, Attitude(q, 0))
+        az_true, el_true = sim.az_el_deg(target, "ned")
+        assert b.azimuth_deg == pytest.approx(az_true, abs=1e-7)
+        assert b.elevation_deg == pytest.approx(el_true, abs=1e-7)
