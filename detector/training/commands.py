@@ -24,6 +24,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--init", default=None, help="start from these weights (fine-tuning), e.g. the shipped ones")
     p.add_argument("--user-data", default=None, help="folder of the user's labelled frames (overrides data.user_data)")
     p.add_argument("--epochs", type=int, default=None, help="override optim.epochs")
+    p.add_argument("--negatives", default=None, help="folder of real aircraft-free clutter frames with index.json "
+                   "(e.g. ../shared/real-backgrounds); overrides data.negatives_dir")
     p.set_defaults(func=_train)
 
 
@@ -33,6 +35,8 @@ def _train(args: argparse.Namespace) -> int:
     overrides: dict = {}
     if args.user_data is not None:
         overrides.setdefault("data", {})["user_data"] = args.user_data
+    if args.negatives is not None:
+        overrides.setdefault("data", {})["negatives_dir"] = args.negatives
     if args.epochs is not None:
         overrides.setdefault("optim", {})["epochs"] = args.epochs
     cfg = load_config(args.config, TrainConfig, overrides=overrides)

@@ -26,6 +26,8 @@ class DataConfig:
     max_frames_per_encounter: int | None = None
     val_fraction: float = check(in_range(0.0, 0.9), 0.15)  # whole encounters, fixed by seed order
     user_data: str | None = None  # folder of the user's labelled frames (see docs/training.md)
+    negatives_dir: str | None = None  # real frames without aircraft (index.json boxes masked out): clutter
+    negatives_per_frame: int = check(in_range(0, 1000), 20)
     user_ratio: float = check(in_range(0.0, 1.0), 0.5)  # share of user crops in the training mix
     cache_dir: str | None = None  # default: OUT/data
     workers: int = check(at_least(0), 2)  # processes that render encounters for the cache

@@ -38,6 +38,8 @@ __all__ = [
     "KIND_BACKGROUND",
     "KIND_VEHICLE",
     "KIND_CLUTTER",
+    "KIND_REAL",
+    "real_negative_crops",
     "extract_crops",
     "clutter_points",
     "mask_from_box",
@@ -45,7 +47,7 @@ __all__ = [
     "class_weights",
 ]
 
-KIND_AIRCRAFT, KIND_BACKGROUND, KIND_VEHICLE, KIND_CLUTTER = 0, 1, 2, 3
+KIND_AIRCRAFT, KIND_BACKGROUND, KIND_VEHICLE, KIND_CLUTTER, KIND_REAL = 0, 1, 2, 3, 4
 Box = tuple[int, int, int, int]
 
 
@@ -359,3 +361,47 @@ def class_weights(masks: np.ndarray, mode: str = "median_frequency") -> np.ndarr
     present = np.array([np.sum(air < per_img) * per_img, np.sum(air > 0) * per_img], np.float64)
     freq = counts / present
     return (np.median(freq) / freq).astype(np.float32)
+
+
+def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int = 0) -> CropSet:
+    """Background-only crops from real frames (e.g. the real-backgrounds folder): trees, buildings, masts.
+
+    ``index.json`` lists each frame (``file``) and the box of any flying object in it
+    (``flying_object_box_xywh`` or ``box``, or null); crops overlapping that box (grown by 10 px) are not
+    taken, so every crop is truly aircraft-free. Frames smaller than a crop are padded by reflection.
+    """
+    root = Path(root)
+    index = root / "index.json"
+    if not index.is_file():
+        raise LabelError(f"{root}: no index.json listing the frames and their flying-object boxes")
+    try:
+        entries = json.loads(index.read_text())
+    except json.JSONDecodeError as e:
+        raise LabelError(f"{index}:{e.lineno}: not valid JSON ({e.msg})") from None
+    rng = np.random.default_rng([seed, 4242])
+    imgs = []
+    for i, e in enumerate(entries):
+        if not isinstance(e, dict) or "file" not in e:
+            raise LabelError(f"{index}: entry {i}: expected an object with 'file'")
+        frame = cv2.imread(str(root / e["file"]), cv2.IMREAD_GRAYSCALE)
+        if frame is None:
+            raise LabelError(f"{root / e['file']}: not an image OpenCV can read")
+        box = e.get("flying_object_box_xywh", e.get("box"))
+        h, w = frame.shape
+        got = 0
+        for _ in range(n_per_frame * 10):
+            if got >= n_per_frame:
+                break
+            cx, cy = int(rng.integers(0, w)), int(rng.integers(0, h))
+            if box is not None:
+                bx, by, bw, bh = box
+                x0, y0 = cx - size // 2, cy - size // 2
+                if x0 < bx + bw + 10 and bx - 10 < x0 + size and y0 < by + bh + 10 and by - 10 < y0 + size:
+                    continue
+            imgs.append(_cut(frame, cx, cy, size))
+            got += 1
+    if not imgs:
+        return CropSet.concat([], size)
+    n = len(imgs)
+    return CropSet(np.stack(imgs), np.zeros((n, size, size), np.uint8), np.full(n, KIND_REAL, np.int8),
+                   np.full(n, 20_000, np.int32))  # fmt: skip

@@ -175,5 +175,10 @@ def build_crops(
     if cfg.data.user_data:
         user_train, user_val = _user_crops(cfg)
     train = _mix(sim_train, user_train, cfg.data.user_ratio, cfg.runtime.seed)
+    if cfg.data.negatives_dir:
+        from detector.training.data import real_negative_crops
+
+        real = real_negative_crops(cfg.data.negatives_dir, cfg.data.negatives_per_frame, size, cfg.runtime.seed)
+        train = CropSet.concat([train, real], size)
     val = CropSet.concat([sim_val, user_val], size)
     return train, val

@@ -1,0 +1,220 @@
+"""The companion service: bounded latency under a slow detector, heartbeats that keep flowing, a whole
+detection log after SIGTERM, a vanished camera retried, and a watchdog fed only while frames flow."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from companion.app import run_until_signalled
+from companion.config import CompanionConfig, ServiceConfig
+from companion.detlog import DetectionLog, read_log
+from companion.sdnotify import Notifier
+from companion.service import Service
+from companion.sources import IterableSource, OpenCVSource
+from detector.candidates import Candidate
+from detector.config import TrackerConfig
+from mavlink_bridge.config import BridgeConfig, OutputLinkConfig
+from mavlink_bridge.link import local_port, open_link, receive
+from mavlink_bridge.publisher import Publisher
+
+pytestmark = pytest.mark.timeout(60)
+
+
+def frames(n: int, fps: float = 15.0, size=(64, 48)):
+    """n frames paced at fps on the monotonic clock (what a camera delivers)."""
+    t0 = time.monotonic() + 0.2
+    for i in range(n):
+        yield np.full((size[1], size[0]), i % 255, np.uint8), int((t0 + i / fps) * 1e6)
+
+
+def clock_for(fps=15.0):
+    return lambda t_us: t_us / 1e6
+
+
+def slow_detector(delay_s: float, x: float = 30.0, y: float = 20.0):
+    """A test double for the network: always one candidate at (x, y), after ``delay_s`` of 'inference'."""
+
+    def detect(img):
+        time.sleep(delay_s)
+        return [Candidate(x, y, int(x) - 2, int(y) - 1, 5, 3, 9, 0.9999, 0.9995)]
+
+    return detect
+
+
+def cfg_for(tmp_path, window=3, **service) -> CompanionConfig:
+    base = CompanionConfig()
+    cam = replace(base.camera, width_px=64, height_px=48, focal_px=100.0)
+    return replace(base, camera=cam, tracker=TrackerConfig(window=window),
+                   service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2, **service))  # fmt: skip
+
+
+class Listener:
+    """A ground station on a real loopback UDP port collecting what the publisher sends."""
+
+    def __init__(self):
+        self.conn = open_link("udpin:127.0.0.1:0", 255, 190)
+        self.port = local_port(self.conn)
+        self.msgs = []
+        self._stop = threading.Event()
+        self._t = threading.Thread(target=self._run, daemon=True)
+        self._t.start()
+
+    def _run(self):
+        while not self._stop.is_set():
+            got, _ = receive(self.conn)
+            now = time.monotonic()
+            self.msgs += [(now, m) for m in got]
+            time.sleep(0.01)
+
+    def of(self, kind):
+        return [(t, m) for t, m in self.msgs if m.get_type() == kind]
+
+    def close(self):
+        self._stop.set()
+        self._t.join(2)
+        self.conn.close()
+
+
+def publisher_to(port: int, tmp_path) -> Publisher:
+    cfg = BridgeConfig(outputs=(OutputLinkConfig(url=f"udpout:127.0.0.1:{port}"),))
+    return Publisher(cfg).open()
+
+
+def test_slow_detector_keeps_heartbeats_and_bounds_latency(tmp_path):
+    """A detector 6x slower than the camera: heartbeats still leave at 1 Hz (the loop never blocks),
+    the newest frame replaces the waiting one (dropped frames are counted, nothing queues up), and the
+    capture-to-message latency stays near one inference time instead of growing."""
+    gcs = Listener()
+    try:
+        pub = publisher_to(gcs.port, tmp_path)
+        cfg = cfg_for(tmp_path, window=2)
+        src = IterableSource(frames(60), clock_for())
+        svc = Service(cfg, slow_detector(0.4), src, publisher=pub, detlog=DetectionLog(tmp_path / "log"),
+                      status_dir=tmp_path)  # fmt: skip
+        health = asyncio.run(svc.run(asyncio.Event()))
+        pub.close()
+        time.sleep(0.2)
+    finally:
+        gcs.close()
+    hb = [t for t, _ in gcs.of("HEARTBEAT")]
+    assert len(hb) >= 3
+    assert max(np.diff(hb)) < 1.6  # 1 Hz even while the detector holds the worker thread
+    assert health.frames_in == 60 and health.dropped >= 40 and health.processed <= 20
+    assert health.processed + health.dropped == 60
+    assert max(health.latency_ms) < 1500  # one inference plus waiting for the next, never a backlog
+    assert gcs.of("SAA_DETECTION")  # and detections still went out
+
+
+def test_sigterm_leaves_a_complete_log(tmp_path):
+    """SIGTERM mid-run: the frame in flight finishes, the log syncs and closes, every detection sent is
+    in it with contiguous sequence numbers, and the service ends with a service_stop record."""
+    cfg = cfg_for(tmp_path, window=2)
+    gcs = Listener()
+    try:
+        pub = publisher_to(gcs.port, tmp_path)
+        src = IterableSource(frames(10_000), clock_for())
+        svc = Service(cfg, slow_detector(0.02), src, publisher=pub, detlog=DetectionLog(tmp_path / "log"))
+
+        async def main():
+            loop = asyncio.get_running_loop()
+            loop.call_later(1.5, os.kill, os.getpid(), signal.SIGTERM)
+            return await run_until_signalled(svc)
+
+        health = asyncio.run(main())
+        time.sleep(0.2)
+    finally:
+        gcs.close()
+    res = read_log(tmp_path / "log")
+    seqs = [r["seq"] for r in res.records]
+    assert seqs == list(range(1, len(seqs) + 1)) and not res.torn_tail and res.corrupt_lines == 0
+    assert res.records[0]["event"] == "service_start" and res.records[-1]["event"] == "service_stop"
+    logged = [r for r in res.records if r["event"] in ("track_confirmed", "detection")]
+    assert len(logged) == len(gcs.of("SAA_DETECTION")) > 5
+    assert health.processed > 10
+    texts = [m.text for _, m in gcs.of("STATUSTEXT")]
+    assert "SAA companion stopped" in texts
+
+
+def test_vanished_camera_is_retried_not_fatal():
+    """A camera that is not there is reopened with backoff and reported, never raised."""
+    src = OpenCVSource("/dev/video-does-not-exist", reopen_initial_s=0.05, reopen_max_s=0.1)
+    errors = []
+    src._on_error = errors.append
+
+    async def main():
+        it = src.__aiter__()
+        task = asyncio.ensure_future(it.__anext__())
+        await asyncio.sleep(0.8)
+        task.cancel()
+        src.close()
+
+    asyncio.run(main())
+    assert src.stats.reopens >= 3 and not src.stats.connected
+    assert "cannot open" in src.stats.last_error and errors
+
+
+def test_watchdog_fed_only_while_frames_are_processed(tmp_path):
+    """WATCHDOG=1 flows while frames are processed and stops when the camera stalls, so systemd
+    restarts a service whose camera or model hangs."""
+    path = str(tmp_path / "notify")
+    srv = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    srv.bind(path)
+    srv.setblocking(False)
+    got = []
+    stall = threading.Event()
+
+    def stalled_frames():
+        yield from frames(15)  # 1 s of frames ...
+        stall.wait(10)  # ... then the camera hangs
+
+    cfg = cfg_for(tmp_path, frame_stall_s=0.5)
+    notifier = Notifier({"NOTIFY_SOCKET": path, "WATCHDOG_USEC": "200000"})
+    svc = Service(cfg, slow_detector(0.0), IterableSource(stalled_frames(), clock_for()), notifier=notifier)
+
+    async def main():
+        stop = asyncio.Event()
+        task = asyncio.create_task(svc.run(stop))
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 3.0:
+            await asyncio.sleep(0.05)
+            try:
+                while True:
+                    got.append((time.monotonic() - t0, srv.recv(64)))
+            except BlockingIOError:
+                pass
+        stop.set()
+        stall.set()
+        await asyncio.wait_for(task, 10)
+
+    try:
+        asyncio.run(main())
+    finally:
+        srv.close()
+    dogs = [t for t, m in got if m == b"WATCHDOG=1"]
+    assert dogs and min(dogs) < 1.3  # fed while frames flowed
+    assert max(dogs) < 2.2  # and not after the stall (1.2 s of frames + 0.5 s stall allowance + a period)
+
+
+def test_run_with_bad_config_or_missing_weights_exits_2(tmp_path):
+    """`companion run` with a bad value or a missing weights file: exit 2 and one line naming it."""
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("camera:\n  fps: -1\n")
+    r = subprocess.run([sys.executable, "-m", "companion.cli", "run", "--config", str(bad)],
+                       capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert r.returncode == 2 and "camera.fps: -1 is not allowed" in r.stderr and "Traceback" not in r.stderr
+    good = tmp_path / "good.yaml"
+    good.write_text(f"service:\n  state_dir: {tmp_path}\n")
+    r = subprocess.run([sys.executable, "-m", "companion.cli", "run", "--config", str(good), "--weights",
+                        str(tmp_path / "none.pt")], capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert r.returncode == 2 and "none.pt: weights file not found" in r.stderr and len(r.stderr.splitlines()) == 1
