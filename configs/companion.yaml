@@ -1,0 +1,40 @@
+# The companion service (`companion run --config configs/companion.yaml`). Every key is optional and
+# checked; unknown keys are rejected. Install path on a board: /etc/below-horizon-saa/companion.yaml.
+camera:
+  source: /dev/video0        # V4L2 index or device, video file, rtsp:// URL, image folder/glob, or a GStreamer
+                             # pipeline (needs an OpenCV built with GStreamer, e.g. the system OpenCV on Jetson)
+  width_px: 1280
+  height_px: 960
+  fps: 15
+  focal_px: 3200             # 12 mm lens on 3.75 um pixels
+  mount_yaw_deg: 0           # camera relative to the airframe (ZYX), pitch negative = looking down
+  mount_pitch_deg: -3
+  mount_roll_deg: 0
+detector:
+  weights: null              # null: the weights shipped in the package
+  threshold: 0.999
+  precision: auto
+tracker:
+  rule: consecutive          # the paper's W-in-a-row; m_of_n for intermittent targets
+  window: 31
+  window_s: 2.0              # also confirm after 2 s of consecutive hits when frames are dropped
+  region_px: 10
+threat:
+  assumed_span_m: 10.0       # light aircraft; range = span / angular size
+service:
+  state_dir: /var/lib/below-horizon-saa
+  log_fsync_interval_s: 1.0
+  snapshots: false
+  weights_fast: true         # the width-16 model for CPU boards (SegNet-64 needs an accelerator for 15 Hz)
+mavlink:
+  system_id: 1
+  component_id: 191          # MAV_COMP_ID_ONBOARD_COMPUTER
+  telemetry:
+    url: udpin://0.0.0.0:14540   # MAVSDK: attitude and position from the autopilot (e.g. via mavlink-router)
+  outputs:
+    - url: udpout:127.0.0.1:14550  # pymavlink: detections, alerts and heartbeats to the GCS / router
+      detections: true
+      statustext: true
+      adsb: false            # true makes ArduPilot (AVD_ENABLE) / PX4 (NAV_TRAFF_AVOID) act on detections
+  signing:
+    key_file: null           # 32-byte key (hex) in a 0600 file, or key_env: NAME

@@ -1,0 +1,42 @@
+"""The companion config: the shipped file loads, and errors in any section name section.key and the rule."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from companion.config import load_companion_config
+from detector.errors import ConfigError
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_shipped_companion_config_loads():
+    """configs/companion.yaml (what the systemd unit runs) is valid and keeps ADS-B off by default."""
+    cfg = load_companion_config(REPO / "configs" / "companion.yaml")
+    assert cfg.mavlink.component_id == 191 and cfg.tracker.window == 31
+    assert all(not o.adsb for o in cfg.mavlink.outputs)
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("camera:\n  fps: 0\n", r"camera\.fps: 0 is not allowed \(must be in \[0\.1, 1000\.0\]\)"),
+        ("mavlink:\n  system_id: 300\n", r"mavlink\.system_id: 300 is not allowed"),
+        (
+            "mavlink:\n  outputs:\n    - {url: udpout:127.0.0.1:1, adsbb: true}\n",
+            r"mavlink\.outputs\[0\]\.adsbb: unknown key",
+        ),
+        ("mavlink:\n  telemetry:\n    url: http://x\n", r"mavlink\.telemetry\.url: 'http://x' is not allowed"),
+        ("threat:\n  assumed_span_m: -1\n", r"threat\.assumed_span_m: -1 is not allowed"),
+        ("service:\n  snapshots: 3\n", r"service\.snapshots: 3 is not allowed \(must be true or false\)"),
+        ("tracker:\n  window_s: 0\n", r"tracker\.window_s: 0 is not allowed"),
+    ],
+)
+def test_bad_values_in_every_section(tmp_path, text, match):
+    """Each section's bad value is refused with a message naming it (CLI exit status 2)."""
+    p = tmp_path / "c.yaml"
+    p.write_text(text)
+    with pytest.raises(ConfigError, match=match):
+        load_companion_config(p)
