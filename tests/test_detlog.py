@@ -4,6 +4,7 @@ rotation, and storage faults that never lose an acknowledged record."""
 from __future__ import annotations
 
 import os
+import time
 
 from companion.detlog import DetectionLog, decode_line, encode_line, read_log
 
@@ -145,3 +146,39 @@ def test_storage_failure_keeps_records_pending_and_drains(tmp_path):
     log.close()
     assert log.pending == 0 and log.error is None
     assert [r["seq"] for r in read_log(tmp_path / "log").records] == [1, 2, 3, 4]
+
+
+CHILD = r"""
+import sys, time
+from companion.detlog import DetectionLog
+log = DetectionLog(sys.argv[1], fsync_interval_s=float(sys.argv[2]))
+while True:
+    seq = log.append("detection", track_id=7, pad="x" * 50)
+    if log.synced_seq >= seq:  # acknowledged: durable on disk
+        print(seq, flush=True)
+"""
+
+
+def test_kill_minus_9_never_loses_an_acknowledged_record(tmp_path):
+    """kill -9 at 20 random moments (appending continues across restarts): the log always parses, a torn
+    tail at most is dropped, sequence numbers stay contiguous, and every record the writer had seen
+    fdatasync-ed is there."""
+    import random
+    import subprocess
+    import sys
+
+    rng = random.Random(1)
+    d = tmp_path / "log"
+    acked: list[int] = []
+    for _ in range(20):
+        p = subprocess.Popen([sys.executable, "-c", CHILD, str(d), "0"], stdout=subprocess.PIPE, text=True)
+        time.sleep(0.25 + rng.random() * 0.25)
+        p.kill()
+        out, _ = p.communicate(timeout=10)
+        acked += [int(x) for x in out.split()]
+        res = read_log(d)
+        seqs = [r["seq"] for r in res.records]
+        assert res.corrupt_lines == 0
+        assert seqs == list(range(1, len(seqs) + 1))
+        assert set(acked) <= set(seqs)
+    assert len(acked) > 100
