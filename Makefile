@@ -25,7 +25,7 @@ $(MAVPROXY_STAMP): tests/mavproxy-requirements.txt
 mavproxy-venv: $(MAVPROXY_STAMP)
 
 demo: $(STAMP)
-	$(BIN)/detector demo
+	$(BIN)/companion replay
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -29,7 +29,7 @@ from detector.tracker import Track, WindowTracker
 from mavlink_bridge.attitude import Attitude, Position
 from mavlink_bridge.messages import DetectionReport, TrafficReport
 
-__all__ = ["TrackReport", "Pipeline", "intrinsics_for", "mount_for"]
+__all__ = ["TrackReport", "Pipeline", "intrinsics_for", "mount_for", "position_at"]
 
 MIN_RANGE_PX = 3.0  # below this apparent size the range estimate is not used for ADS-B traffic
 
@@ -177,6 +177,30 @@ class Pipeline:
                             traffic, text, alert_severity(collision, tau))  # fmt: skip
             )
         return tracks, reports
+
+
+def position_at(position: Position | None, velocity, t_us: int) -> Position | None:
+    """Own position at ``t_us``: the latest fix moved along the latest NED velocity (dead reckoning).
+
+    Position arrives at a few Hz and ages while a frame is processed; at 55 m/s half a second is 27 m,
+    about 0.8 deg of bearing to traffic 2 km away, so the ADS-B position is computed from here.
+    """
+    if position is None:
+        return None
+    if velocity is None:
+        return position
+    dt = (t_us - position.timestamp_us) / 1e6
+    if abs(dt) > 5.0:  # a stale fix: do not extrapolate far
+        return position
+    from companion.geometry import destination_point
+
+    north, east, down = velocity.north_m_s * dt, velocity.east_m_s * dt, velocity.down_m_s * dt
+    dist = math.hypot(north, east)
+    if dist == 0 and down == 0:
+        return position
+    lat, lon, _ = destination_point(position.lat_deg, position.lon_deg, 0.0,
+                                    math.degrees(math.atan2(east, north)) % 360.0, 0.0, dist)  # fmt: skip
+    return Position(lat, lon, position.alt_amsl_m - down, t_us)
 
 
 def finite_or_none(v: float | None) -> float | None:

@@ -29,7 +29,7 @@ import numpy as np
 
 from companion.config import CompanionConfig
 from companion.detlog import DetectionLog
-from companion.pipeline import Pipeline, TrackReport, finite_or_none
+from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_at
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
 
@@ -219,7 +219,9 @@ class Service:
             if frame is None:
                 break
             att = self.telemetry.attitude_at(frame.t_us) if self.telemetry is not None else None
-            pos = self.telemetry.position if self.telemetry is not None else None
+            pos = None
+            if self.telemetry is not None:
+                pos = position_at(self.telemetry.position, self.telemetry.velocity, frame.t_us)
             t0 = time.perf_counter()
             self._in_flight = loop.run_in_executor(self._executor, self.detect, frame.image)
             try:
