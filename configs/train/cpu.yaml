@@ -1,32 +1,28 @@
-# The paper's training recipe (Proposed System > Training and Labelling): SegNet-64, 200x200 crops around
-# the aircraft, class-weighted loss, MSRA init, SGD momentum 0.9, lr 0.001, L2 0.0005, up to 200 epochs,
-# random left/right reflection and +-10 px X/Y translation. Data: the simulator's training suite.
-model:
-  width: 64
-  depth: 3
-  convs_per_stage: 2
+# The paper's recipe scaled to about an hour on 2 CPU cores (channels_last + bf16 autocast):
+# same network (SegNet-64), class-weighted loss, He init, SGD with momentum 0.9 and L2 0.0005, the same
+# flips and +-10 px translations. Smaller crops (96 px instead of 200), fewer epochs, every 5th frame of
+# the training suite, and a higher initial learning rate with cosine decay to make up for the far
+# shorter schedule. Real clutter negatives: pass --negatives ../shared/real-backgrounds.
+model: {width: 64, depth: 3, convs_per_stage: 2}
 data:
   suite: configs/suites/train.yaml
-  crop_px: 200
-  frame_stride: 2
+  crop_px: 96
+  frame_stride: 5
   aircraft_crops_per_frame: 1
-  background_crops_per_frame: 0.3
-  vehicle_crops_per_frame: 0.3
-  clutter_crops_per_frame: 0.3
-  val_fraction: 0.15
+  background_crops_per_frame: 0.5
+  vehicle_crops_per_frame: 0.5
+  clutter_crops_per_frame: 1.0
+  val_fraction: 0.12
+  cache_dir: runs/cache
+  workers: 2
+  negatives_per_frame: 20
 optim:
-  lr: 0.001
+  lr: 0.01
   momentum: 0.9
   weight_decay: 0.0005
-  epochs: 200
-  batch_size: 8
-  scheduler: none
+  epochs: 8
+  batch_size: 16
+  scheduler: cosine
   class_weighting: median_frequency
-augment:
-  hflip: true
-  translate_px: 10
-runtime:
-  seed: 0
-  device: auto
-  precision: auto      # bf16 autocast where the hardware has it (CPU AMX/AVX-512 bf16, CUDA)
-  channels_last: true
+augment: {hflip: true, translate_px: 10}
+runtime: {seed: 0, device: auto, precision: auto, channels_last: true}
