@@ -16,6 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_check_config)
     register_service(sub)
     register_replay(sub)
+    register_soak(sub)
 
 
 def _check_config(args: argparse.Namespace) -> int:
@@ -84,3 +85,27 @@ def _replay(args: argparse.Namespace) -> int:
     from companion.replay import main_replay
 
     return main_replay(args)
+
+
+def register_soak(sub: argparse._SubParsersAction) -> None:
+    """Add ``soak``."""
+    p = sub.add_parser("soak", help="replay simulated flights through the service for N minutes; report drift")
+    p.add_argument("--minutes", type=float, default=2.0, help="how long to run")
+    p.add_argument("--scenario", default=None, help="flight directory (default: the demo flight)")
+    p.add_argument("--weights", default=None, help="detector weights (default: the shipped ones)")
+    p.add_argument("--out", default="runs/soak", help="where scenarios and run state go")
+    p.set_defaults(func=_soak)
+
+
+def _soak(args: argparse.Namespace) -> int:
+    import logging
+
+    from companion.soak import soak
+
+    if not args.minutes > 0:
+        from detector.errors import ConfigError
+
+        raise ConfigError(f"--minutes: {args.minutes} is not allowed (must be > 0)")
+    logging.basicConfig(level=logging.WARNING)
+    soak(args.minutes, args.scenario, args.out, args.weights)
+    return 0

@@ -1,0 +1,71 @@
+"""``companion soak``: replay simulated flights through the whole service for N minutes, measure drift.
+
+Each pass is a full SITL replay (fake autopilot, MAVSDK, detector, publisher, log) of the same flight at
+the camera's rate; the command reports frames processed and dropped, latency percentiles and maximum,
+and the process's memory at the start and end, so a leak or a slowdown shows as a trend across passes.
+"""
+
+from __future__ import annotations
+
+import resource
+import time
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["rss_mb", "soak"]
+
+
+def rss_mb() -> float:
+    """Resident memory of this process now (MB), from /proc; falls back to the peak on other systems."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
+         speed: float = 1.0) -> dict:  # fmt: skip
+    """Run replay passes until ``minutes`` have passed; print one line per pass and a summary."""
+    from companion.app import build_detector
+    from companion.config import CompanionConfig
+    from companion.replay import demo_params, ensure_scenario, replay
+
+    scen = scenario or str(ensure_scenario(demo_params(), Path(out) / "scenarios"))
+    det = build_detector(CompanionConfig(), weights)
+    t_end = time.monotonic() + minutes * 60
+    rss0 = rss_mb()
+    passes, lat, inf = [], [], []
+    frames_in = processed = dropped = detections = 0
+    print(f"soak: {minutes:g} min of replays of {scen}; memory at start {rss0:.0f} MB")
+    while time.monotonic() < t_end or not passes:
+        res = replay(scen, speed=speed, out=out, quiet=True, detector=det)
+        h = res.health
+        frames_in += h.frames_in
+        processed += h.processed
+        dropped += h.dropped
+        detections += res.received.get("SAA_DETECTION", 0)
+        lat += list(h.latency_ms)
+        inf += list(h.inference_ms)
+        passes.append(rss_mb())
+        print(
+            f"soak: pass {len(passes)}: {h.processed}/{h.frames_in} frames processed, {h.dropped} dropped, "
+            f"{res.received.get('SAA_DETECTION', 0)} detections received, memory {passes[-1]:.0f} MB",
+            flush=True,
+        )
+    pct = lambda a, q: float(np.percentile(a, q)) if a else float("nan")  # noqa: E731
+    summary = {
+        "passes": len(passes), "frames_in": frames_in, "processed": processed, "dropped": dropped,
+        "detections_received": detections,
+        "latency_ms_p50": pct(lat, 50), "latency_ms_p99": pct(lat, 99),
+        "latency_ms_max": max(lat, default=float("nan")),
+        "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),
+        "rss_start_mb": rss0, "rss_end_mb": rss_mb(), "rss_after_first_pass_mb": passes[0],
+    }  # fmt: skip
+    print(
+        "soak summary: " + ", ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items())
+    )
+    return summary
