@@ -70,6 +70,9 @@ def load_weights(path: str | Path) -> tuple[ModelConfig, dict[str, torch.Tensor]
         raise WeightsError(f"{p}: unknown weights format (expected format {FORMAT!r} or a training checkpoint)")
     if not isinstance(state, dict):
         raise WeightsError(f"{p}: has no state_dict")
+    # How unpooling is computed is not part of the architecture (every form is numerically equal), so a
+    # file never pins it; older files named a form that no longer exists.
+    model_dict = {k: v for k, v in dict(model_dict).items() if k != "unpool"}
     try:
         cfg = load_section(ModelConfig, model_dict, "model")
     except ConfigError as e:

@@ -1,0 +1,86 @@
+"""End to end: a short simulated head-on encounter replayed through the whole service with the shipped
+weights, MAVSDK and the fake autopilot; what the autopilot receives matches the simulator's truth."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from companion.geometry import az_el_to_direction, ned_offset_m
+from companion.replay import ensure_scenario, replay
+from detector.sim.params import load_suite, replace
+from detector.weights import shipped_weights
+
+pytestmark = pytest.mark.timeout(240)
+
+
+def _angle_deg(az1, el1, az2, el2) -> float:
+    a, b = az_el_to_direction(az1, el1), az_el_to_direction(az2, el2)
+    return math.degrees(math.acos(max(-1.0, min(1.0, float(a @ b)))))
+
+
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory):
+    """T1 of the evaluation suite, from 1.6 km in (short enough for a test)."""
+    root = tmp_path_factory.mktemp("replay")
+    t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
+    params = replace(t1, encounter={"start_range_m": 1600.0, "max_frames": 120})
+    return ensure_scenario(params, root / "scenarios")
+
+
+@pytest.fixture(scope="module")
+def result(scenario):
+    """The scenario replayed at real time through the service with the shipped fast weights."""
+    root = scenario.parent.parent
+    scen = scenario
+    weights = shipped_weights("fast")
+    assert weights is not None, "the shipped fast weights (detector/weights/segnet16.pt) are missing"
+    return replay(str(scen), out=str(root), weights=str(weights), quiet=True)
+
+
+def test_detections_reach_the_autopilot_with_true_bearings(result):
+    """The aircraft is confirmed; SAA_DETECTION and ADSB_VEHICLE arrive at the fake autopilot; the NED
+    bearing reported at the frame of confirmation is within 0.5 deg of the simulator's truth."""
+    assert result.detection_range_m.get(1) is not None, "the aircraft was not confirmed"
+    assert result.received.get("SAA_DETECTION", 0) > 0 and result.received.get("ADSB_VEHICLE", 0) > 0
+    assert result.received.get("HEARTBEAT", 0) > 0
+    pos, rep = next((p, r) for p, r in result.reports if r.track.newly_confirmed)
+    truth = next(a for a in result.truth[pos]["aircraft"] if a["id"] == 1)
+    err = _angle_deg(rep.bearing.azimuth_deg, rep.bearing.elevation_deg, truth["az_ned_deg"], truth["el_ned_deg"])
+    assert err < 0.5, err
+
+
+def test_adsb_position_lies_on_the_true_bearing(result, scenario):
+    """ADS-B traffic lies along the true bearing from the own ship (its distance depends on the assumed
+    span, its direction must not), and what the autopilot received is what the service sent."""
+    from mavlink_bridge.messages import icao_for_track
+    from mavlink_bridge.trajectory import read_telemetry
+
+    rows = read_telemetry(scenario / "telemetry.csv")
+    checked = 0
+    for pos, rep in result.reports:
+        if rep.traffic is None:
+            continue
+        t_us = int(result.truth[pos]["t_us"])
+        own = min(rows, key=lambda r: abs(r.t_us - t_us))
+        north, east = ned_offset_m(own.lat_deg, own.lon_deg, rep.traffic.lat_deg, rep.traffic.lon_deg)
+        up = rep.traffic.alt_amsl_m - own.alt_m
+        az = math.degrees(math.atan2(east, north)) % 360.0
+        el = math.degrees(math.atan2(up, math.hypot(north, east)))
+        truth = next(a for a in result.truth[pos]["aircraft"] if a["id"] == 1)
+        assert _angle_deg(az, el, truth["az_ned_deg"], truth["el_ned_deg"]) < 0.5
+        checked += 1
+    assert checked > 0
+    sent = {(round(r.traffic.lat_deg, 7), round(r.traffic.lon_deg, 7)) for _, r in result.reports if r.traffic}
+    got = result.fake.messages("ADSB_VEHICLE")
+    tracks = {icao_for_track(r.track.track_id) for _, r in result.reports if r.traffic}
+    assert got and {m.ICAO_address for m in got} <= tracks
+    assert any((round(m.lat / 1e7, 7), round(m.lon / 1e7, 7)) in sent for m in got)
+
+
+def test_no_false_alarm_and_bounded_latency(result):
+    """No confirmed track off the aircraft in this clip; latency stays bounded (newest frame wins)."""
+    assert result.false_tracks == 0
+    h = result.health
+    assert h.processed > 5 and h.processed + h.dropped == h.frames_in
