@@ -164,11 +164,27 @@ class Service:
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="detector")
         self._in_flight: asyncio.Future | None = None
         self._announced: set[int] = set()
+        self._loop: asyncio.AbstractEventLoop | None = None
+        if hasattr(source, "set_error_callback"):
+            source.set_error_callback(self._camera_error_threadsafe)
+
+    def _camera_error_threadsafe(self, message: str) -> None:
+        if self._loop is not None:
+            self._loop.call_soon_threadsafe(self._camera_error, message)
+
+    def _camera_error(self, message: str) -> None:
+        """A camera problem: logged, in the detection log, and (rate-limited) as a STATUSTEXT warning."""
+        log.warning("%s", message)
+        self._log_event("camera_error", message=message)
+        if self.publisher is not None:
+            with contextlib.suppress(Exception):
+                self.publisher.send_alert(0, "SAA CAMERA LOST: retrying", SEVERITY_WARNING)
 
     # -- the loop --------------------------------------------------------------------------------------
 
     async def run(self, stop: asyncio.Event) -> Health:
         """Run every task until ``stop`` is set (or the source ends), then shut down in order."""
+        self._loop = asyncio.get_running_loop()
         self._log_event("service_start", pid=os.getpid())
         try:
             async with asyncio.TaskGroup() as tg:

@@ -108,6 +108,11 @@ class FrameSource:
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="frame-source")
         self._seq = 0
         self._closed = False
+        self._on_error: Callable[[str], None] | None = None
+
+    def set_error_callback(self, fn: Callable[[str], None] | None) -> None:
+        """Call ``fn(message)`` (from the reader thread) when the source loses its device."""
+        self._on_error = fn
 
     def _check(self, img: Any) -> np.ndarray | None:
         grey = to_grey(img)

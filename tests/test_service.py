@@ -218,3 +218,29 @@ def test_run_with_bad_config_or_missing_weights_exits_2(tmp_path):
     r = subprocess.run([sys.executable, "-m", "companion.cli", "run", "--config", str(good), "--weights",
                         str(tmp_path / "none.pt")], capture_output=True, text=True, timeout=60)  # fmt: skip
     assert r.returncode == 2 and "none.pt: weights file not found" in r.stderr and len(r.stderr.splitlines()) == 1
+
+
+def test_vanished_camera_is_reported_to_the_operator(tmp_path):
+    """In the service, a missing camera becomes a camera_error log record and a STATUSTEXT warning
+    ('SAA CAMERA LOST'), while heartbeats continue and nothing crashes."""
+    gcs = Listener()
+    try:
+        pub = publisher_to(gcs.port, tmp_path)
+        src = OpenCVSource("/dev/video-does-not-exist", reopen_initial_s=0.1, reopen_max_s=0.2)
+        svc = Service(cfg_for(tmp_path), slow_detector(0.0), src, publisher=pub, detlog=DetectionLog(tmp_path / "log"))
+
+        async def main():
+            stop = asyncio.Event()
+            asyncio.get_running_loop().call_later(2.5, stop.set)
+            return await svc.run(stop)
+
+        health = asyncio.run(main())
+        pub.close()
+        time.sleep(0.2)
+    finally:
+        gcs.close()
+    texts = [m.text for _, m in gcs.of("STATUSTEXT")]
+    assert "SAA CAMERA LOST: retrying" in texts
+    assert gcs.of("HEARTBEAT")
+    assert any(r["event"] == "camera_error" for r in read_log(tmp_path / "log").records)
+    assert health.camera_error and "cannot open" in health.camera_error
