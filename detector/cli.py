@@ -15,6 +15,9 @@ __all__ = ["main", "SUBCOMMAND_MODULES"]
 # ``func(args) -> int`` returns the exit status. Later features append their module here.
 SUBCOMMAND_MODULES: list[str] = [
     "detector.commands",
+    "detector.training.commands",
+    "detector.evaluation.commands",
+    "detector.sim.cli",
 ]
 
 
