@@ -17,7 +17,7 @@ optim:
   lr: 0.01
   momentum: 0.9
   weight_decay: 0.0005
-  epochs: 16
+  epochs: 8
   batch_size: 16
   scheduler: cosine
   class_weighting: median_frequency
