@@ -17,6 +17,7 @@ SUBCOMMAND_MODULES: list[str] = [
     "detector.commands",
     "detector.training.commands",
     "detector.evaluation.commands",
+    "detector.training.card",
     "detector.sim.cli",
 ]
 

@@ -1,0 +1,80 @@
+"""``detector model-card``: the model card of trained runs, from their logs and weights (docs/model-card.md)."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import hashlib
+from pathlib import Path
+
+__all__ = ["register", "model_card"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``model-card``."""
+    p = sub.add_parser("model-card", help="write the model card of training runs (recipe, curves, validation)")
+    p.add_argument("runs", nargs="+", help="training run directories (OUT of detector train)")
+    p.add_argument("--out", default="docs/model-card.md", help="Markdown file to write")
+    p.set_defaults(func=_card)
+
+
+def _card(args: argparse.Namespace) -> int:
+    text = model_card([Path(r) for r in args.runs])
+    Path(args.out).write_text(text)
+    print(text)
+    return 0
+
+
+def model_card(runs: list[Path]) -> str:
+    """Markdown describing each run: recipe, data seeds, epochs, curves, validation, size, reproduction."""
+    import torch
+
+    from detector.config import load_section
+    from detector.sim.params import load_suite
+    from detector.training.config import TrainConfig
+
+    lines = ["# Model card: shipped SegNet weights", "",
+             "Written by `detector model-card " + " ".join(str(r) for r in runs) + "` from the training runs' logs "
+             "and weights. Validation is on whole held-out encounters of the training suite (aircraft pixels, "
+             "p(aircraft) > 0.999); detection figures on the evaluation suite are in docs/results.md.", ""]  # fmt: skip
+    for run in runs:
+        ck = torch.load(run / "checkpoint.pt", map_location="cpu", weights_only=True)
+        cfg = load_section(TrainConfig, ck["config"], "config")
+        with open(run / "log.csv") as f:
+            rows = list(csv.DictReader(f))
+        w = run / "weights.pt"
+        digest = hashlib.sha256(w.read_bytes()).hexdigest()[:16]
+        n_params = sum(v.numel() for k, v in ck["model_state"].items() if not k.endswith(("running_mean",
+                       "running_var", "num_batches_tracked")))  # fmt: skip
+        seeds = []
+        if cfg.data.suite:
+            seeds = [p.encounter.seed for p in load_suite(cfg.data.suite)]
+        m = cfg.model
+        last = rows[-1]
+        lines += [f"## SegNet width {m.width} ({run.name})", "",
+                  f"- Architecture: {m.depth} encoder + {m.depth} decoder stages, {m.convs_per_stage} x (3x3 conv, "
+                  f"{m.width} filters, batch norm, ReLU) per stage, max-pool-index unpooling, softmax over 2 classes; "
+                  f"{n_params:,} parameters; weights file {w.stat().st_size / 1e6:.2f} MB (sha256 {digest}).",
+                  f"- Recipe: SGD momentum {cfg.optim.momentum}, lr {cfg.optim.lr} ({cfg.optim.scheduler} schedule), "
+                  f"L2 {cfg.optim.weight_decay}, batch {cfg.optim.batch_size}, "
+                  f"{cfg.optim.class_weighting} class weights, "
+                  f"He init; flips {cfg.augment.hflip}, +-{cfg.augment.translate_px} px translation; "
+                  f"{cfg.data.crop_px} px crops, every {cfg.data.frame_stride}th frame.",
+                  f"- Data: simulator suite `{cfg.data.suite}` (seeds {min(seeds) if seeds else '-'}-"
+                  f"{max(seeds) if seeds else '-'}; the last {cfg.data.val_fraction:.0%} of encounters held out for "
+                  f"validation)" + (f", real clutter negatives from `{Path(cfg.data.negatives_dir).name}`"
+                                    if cfg.data.negatives_dir else "") + ".",
+                  f"- Epochs: {last['epoch']} of {cfg.optim.epochs}; {float(last['epoch_s']):.0f} s per epoch "
+                  f"({float(last['crops_per_s']):.0f} crops/s) on the machine that trained it; git revision "
+                  f"{ck.get('git_revision', 'unknown')}.",
+                  "", "| epoch | train loss | val loss | val IoU | val precision | val recall | crops/s |",
+                  "|---|---|---|---|---|---|---|"]  # fmt: skip
+        for r in rows:
+            lines.append(f"| {r['epoch']} | {float(r['train_loss']):.4f} | {float(r['val_loss']):.4f} | "
+                         f"{float(r['val_iou']):.3f} | {float(r['val_precision']):.3f} | "
+                         f"{float(r['val_recall']):.3f} | "
+                         f"{float(r['crops_per_s']):.0f} |")  # fmt: skip
+        cfg_name = "configs/train/fast.yaml" if m.width == 16 else "configs/train/cpu.yaml"
+        lines += ["", f"Reproduce: `detector train --config {cfg_name} --out runs/{run.name} --negatives "
+                      f"../shared/real-backgrounds --epochs {last['epoch']}`.", ""]  # fmt: skip
+    return "\n".join(lines) + "\n"
