@@ -8,6 +8,9 @@ detector:
   threshold: 0.999     # p(aircraft) above which a pixel is a candidate pixel
   min_pixels: 1
   precision: auto      # auto | fp32 | bf16 | fp16 (auto: bf16 where the hardware runs it natively)
+  backend: torch       # torch | openvino | onnxruntime (pip extras: openvino, onnx); see docs/performance.md
+  model_file: null     # an exported model (detector export) for openvino/onnxruntime; null: convert at start
+  threads: 0           # openvino/onnxruntime threads (0: the library's default)
 tracker:
   rule: consecutive    # consecutive (the paper's W in a row) | m_of_n
   window: 31           # W: the paper's zero-false-alarm window for head-on encounters

@@ -19,6 +19,8 @@ SUBCOMMAND_MODULES: list[str] = [
     "detector.evaluation.commands",
     "detector.training.card",
     "detector.sim.cli",
+    "detector.export_commands",
+    "detector.bench",
 ]
 
 

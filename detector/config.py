@@ -107,6 +107,14 @@ class DetectorConfig:
     device: str = "cpu"
     precision: Literal["auto", "fp32", "bf16", "fp16"] = "auto"
     channels_last: bool = True
+    # Inference engine (detector/backends/): torch is the reference; openvino (x86 CPUs, bf16/INT8) and
+    # onnxruntime (portable) run the same pre/post-processing and give the same candidates.
+    backend: Literal["torch", "openvino", "onnxruntime"] = "torch"
+    # An exported model (`detector export`): .xml/.onnx for openvino, .onnx for onnxruntime. None: the
+    # weights are converted in memory at start-up. Ignored by the torch backend.
+    model_file: str | None = None
+    # Inference threads for openvino/onnxruntime (0: the library's default, all cores).
+    threads: int = check(at_least(0), 0)
 
 
 @dataclass(frozen=True)

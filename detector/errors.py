@@ -5,7 +5,9 @@
     DetectorError
      ├── ConfigError    a config file, section or value is wrong
      ├── WeightsError   a weights file is missing, corrupt or does not fit the model
-     └── InputError     a frame has the wrong type, shape or dtype
+     ├── InputError     a frame has the wrong type, shape or dtype
+     └── BackendError   an inference engine fails (detector/backends/base.py)
+          └── BackendUnavailableError   its package is not installed (names the pip extra)
 """
 
 from __future__ import annotations

@@ -9,13 +9,14 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from detector.backends.base import Backend
 from detector.candidates import Candidate, candidates_from_probability
 from detector.config import Config, DetectorConfig, ModelConfig
 from detector.errors import InputError, WeightsError
 from detector.segnet import AIRCRAFT, SegNet, build_segnet, fuse_batchnorm
 from detector.weights import load_model, shipped_weights
 
-__all__ = ["Detector", "resolve_precision"]
+__all__ = ["Detector", "resolve_precision", "align_roi"]
 
 
 def _cpu_bf16_ok() -> bool:
@@ -40,17 +41,53 @@ def resolve_precision(precision: str, device: torch.device) -> torch.dtype:
     return torch.float32
 
 
-class Detector:
-    """Runs SegNet on whole frames and returns the paper's candidates.
+def align_roi(roi: tuple[int, int], height: int, stride: int) -> tuple[int, int]:
+    """Clip rows [y0, y1) to the frame and move y0 down to a multiple of ``stride`` (at or above it).
 
-    contract: ``detect(frame)`` with frame a (H, W) uint8 numpy array -> list[Candidate] (strongest
-    first); ``probability(frame)`` -> (H, W) float32 p(aircraft). The softmax and threshold are computed
-    in float32 even when the network runs in bf16, so the 0.999 threshold keeps its meaning.
+    On a stride-aligned band the network's pooling grid matches the whole frame's, so away from the
+    band's edges (the receptive field) its output equals the whole-frame output.
+    """
+    y0, y1 = int(roi[0]), int(roi[1])
+    y0 = max(0, min(y0, height))
+    y1 = max(0, min(y1, height))
+    if y1 <= y0:
+        raise InputError(f"roi: rows ({roi[0]}, {roi[1]}) leave no rows of a {height}-row frame")
+    return y0 - y0 % max(1, stride), y1
+
+
+class Detector:
+    """Runs SegNet on whole frames (or a band of rows) and returns the paper's candidates.
+
+    contract: ``detect(frame, roi=None)`` with frame a (H, W) uint8 numpy array -> list[Candidate]
+    (strongest first), ``roi=(y0, y1)`` restricting the network to rows [y0, y1) (y0 aligned down to the
+    stride) with coordinates still in the full frame; ``probability(frame)`` -> (H, W) float32
+    p(aircraft). The softmax and threshold are computed in float32 even when the network runs in bf16,
+    so the 0.999 threshold keeps its meaning. ``detector.backend`` picks the engine: torch here,
+    openvino or onnxruntime through :mod:`detector.backends` (same pre- and post-processing).
     """
 
-    def __init__(self, model: SegNet, cfg: DetectorConfig | None = None, *, weights_path: str | None = None):
+    def __init__(
+        self,
+        model: SegNet | None,
+        cfg: DetectorConfig | None = None,
+        *,
+        weights_path: str | None = None,
+        backend: Backend | None = None,
+    ):
+        """``backend``: an already built non-torch backend for ``cfg.backend`` (else built from cfg and model)."""
         self.cfg = cfg or DetectorConfig()
         self.weights_path = weights_path
+        self.backend = None
+        if self.cfg.backend != "torch":
+            from detector.backends import build_backend
+
+            self.backend = backend if backend is not None else build_backend(self.cfg, model)
+            self.device = torch.device("cpu")
+            precision = getattr(self.backend, "precision", "fp32")  # the precision the engine really runs
+            self.dtype = {"bf16": torch.bfloat16, "fp16": torch.float16}.get(precision, torch.float32)
+            self.model = model
+            self.stride = int(getattr(self.backend, "stride", 8))
+            return
         try:
             self.device = torch.device(self.cfg.device)
         except RuntimeError as e:
@@ -60,12 +97,22 @@ class Detector:
         self.model = self.model.to(self.device)
         if self.cfg.channels_last:
             self.model = self.model.to(memory_format=torch.channels_last)
+        self.stride = int(getattr(self.model, "stride", 1))
+
+    @property
+    def backend_name(self) -> str:
+        """Which engine and precision runs the network, e.g. ``torch-bf16`` or ``openvino-int8``."""
+        if self.backend is not None:
+            return self.backend.name
+        return f"torch-{str(self.dtype).removeprefix('torch.').replace('float32', 'fp32').replace('bfloat16', 'bf16')}"
 
     @classmethod
     def from_config(cls, cfg: Config | None = None, weights: str | Path | None = None) -> Detector:
         """Build from config: ``weights`` (or ``detector.weights``, or the shipped weights) are loaded."""
         cfg = cfg or Config()
         path = weights if weights is not None else cfg.detector.weights
+        if cfg.detector.backend != "torch" and cfg.detector.model_file is not None and path is None:
+            return cls(None, cfg.detector)  # an exported model file needs no torch weights
         if path is None:
             path = shipped_weights("segnet64")
             if path is None:
@@ -92,6 +139,8 @@ class Detector:
     def probability(self, frame: np.ndarray) -> np.ndarray:
         """p(aircraft) per pixel, float32 (H, W)."""
         self._check(frame)
+        if self.backend is not None:
+            return self.backend.probability(frame)
         x = torch.from_numpy(np.ascontiguousarray(frame)).to(self.device)
         x = x.to(torch.float32).div_(255.0)[None, None]
         if self.cfg.channels_last:
@@ -106,9 +155,22 @@ class Detector:
         p = torch.softmax(logits.float(), dim=1)[0, AIRCRAFT]
         return p.cpu().numpy()
 
-    def detect(self, frame: np.ndarray) -> list[Candidate]:
-        """The candidates in one frame: connected components of p(aircraft) > threshold."""
-        p = self.probability(frame)
-        return candidates_from_probability(
+    def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None) -> list[Candidate]:
+        """The candidates in one frame: connected components of p(aircraft) > threshold.
+
+        ``roi=(y0, y1)``: run the network on rows [y0, y1) only (e.g. below the horizon, from attitude);
+        candidates keep full-frame coordinates.
+        """
+        if roi is None:
+            p = self.probability(frame)
+            y0 = 0
+        else:
+            self._check(frame)
+            y0, y1 = align_roi(roi, frame.shape[0], self.stride)
+            p = self.probability(frame[y0:y1])
+        cands = candidates_from_probability(
             p, self.cfg.threshold, min_pixels=self.cfg.min_pixels, max_candidates=self.cfg.max_candidates
         )
+        if y0:
+            cands = [replace(c, centroid_y_px=c.centroid_y_px + y0, bbox_y_px=c.bbox_y_px + y0) for c in cands]
+        return cands

@@ -83,7 +83,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         det = Detector.untrained(cfg.model, cfg.detector) if args.untrained else Detector.from_config(cfg, args.weights)
         methods.append(SegNetMethod(det))
         wkey = "untrained" if args.untrained else _file_key(det.weights_path)
-        keys["segnet"] = hashlib.sha256(f"{wkey}-{det.cfg.threshold}-{det.dtype}".encode()).hexdigest()[:12]
+        keys["segnet"] = hashlib.sha256(f"{wkey}-{det.cfg.threshold}-{det.backend_name}".encode()).hexdigest()[:12]
     if "framediff" in methods_wanted:
         methods.append(FrameDifferencing())
         keys["framediff"] = "v1"

@@ -1,0 +1,87 @@
+"""Inference backends for the Detector: torch (the reference, in ``detector.inference``), OpenVINO, ONNX Runtime.
+
+:func:`build_backend` makes the one ``detector.backend`` names, from ``detector.model_file`` (an exported
+file) or, when that is unset, by converting the torch model in memory at start-up. Each optional engine's
+package is imported only here, when chosen; a missing one raises :class:`BackendUnavailableError` naming
+the pip extra.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from detector.backends.base import (
+    EXTRAS,
+    ArrayBackend,
+    Backend,
+    BackendError,
+    BackendUnavailableError,
+    aircraft_probability,
+    preprocess,
+)
+
+__all__ = [
+    "Backend",
+    "ArrayBackend",
+    "BackendError",
+    "BackendUnavailableError",
+    "EXTRAS",
+    "aircraft_probability",
+    "preprocess",
+    "build_backend",
+    "available_backends",
+]
+
+
+def available_backends() -> list[str]:
+    """The backends whose packages import here (``torch`` always)."""
+    from detector.backends.onnx_backend import onnxruntime_available
+    from detector.backends.openvino_backend import openvino_available
+
+    out = ["torch"]
+    if openvino_available():
+        out.append("openvino")
+    if onnxruntime_available():
+        out.append("onnxruntime")
+    return out
+
+
+def build_backend(cfg: Any, model: Any = None) -> Backend:
+    """The non-torch backend ``cfg.backend`` names (``cfg``: a DetectorConfig), from a file or a torch model."""
+    if cfg.backend == "openvino":
+        from detector.backends.openvino_backend import OpenVINOBackend, openvino_available
+
+        if not openvino_available():
+            raise BackendUnavailableError("openvino", "openvino")
+        source = cfg.model_file
+        if source is None:
+            source = _need_model(cfg, model)
+            from detector.export import to_openvino
+
+            source = to_openvino(source)
+        return OpenVINOBackend(source, precision=cfg.precision, threads=cfg.threads, device=cfg.device)
+    if cfg.backend == "onnxruntime":
+        from detector.backends.onnx_backend import OnnxRuntimeBackend, onnxruntime_available
+
+        if not onnxruntime_available():
+            raise BackendUnavailableError("onnxruntime", "onnxruntime")
+        if cfg.model_file is not None:
+            return OnnxRuntimeBackend(cfg.model_file, threads=cfg.threads, device=cfg.device)
+        from detector.export import export_onnx, temp_dir
+
+        net = _need_model(cfg, model)
+        with temp_dir() as d:  # the session keeps the graph in memory; the file is not needed after loading
+            path = export_onnx(net, f"{d}/segnet.onnx")
+            return OnnxRuntimeBackend(path, threads=cfg.threads, device=cfg.device)
+    raise BackendError(f"detector.backend: {cfg.backend!r} has no backend here (torch runs in Detector itself)")
+
+
+def _need_model(cfg: Any, model: Any) -> Any:
+    from detector.segnet import SegNet
+
+    if not isinstance(model, SegNet):
+        raise BackendError(
+            f"detector.backend: {cfg.backend!r} needs detector.model_file (an exported model) or SegNet weights "
+            f"to convert at start-up; got {type(model).__name__}"
+        )
+    return model

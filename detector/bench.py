@@ -1,0 +1,645 @@
+"""``detector bench``: every available backend and model width on whole frames, in one process and one run.
+
+For each width (16, 32, 64) it builds SegNet (untrained He-initialised weights unless ``--weights-dir``
+has ``segnet{W}.pt``) and runs ``Detector.detect`` (pre-processing, network, float32 softmax, threshold,
+components) through each backend: torch eager fp32 (the reference), torch channels_last + bf16 autocast,
+OpenVINO fp32 / bf16 / INT8 (NNCF, calibrated on simulator frames) and ONNX Runtime fp32. It reports
+frames/s, latency p50/p99, the process's peak RSS while each ran, and the speed-up against torch fp32 at
+the same width, measured in the same run. Then two checks on a simulated encounter:
+
+- the horizon band (``Detector.detect(frame, roi=...)``): rows far above the horizon, known from attitude,
+  cannot hold a below-horizon aircraft, so the network skips them; speed-up and agreement are measured;
+- the confirmed tracks of every backend against torch fp32, candidates fed through ``WindowTracker``.
+
+``--quick`` shrinks everything (small frames, few iterations) for the tests; ``--write-docs`` writes
+``docs/performance.md`` with the machine and the command.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import gc
+import os
+import platform
+import resource
+import shlex
+import statistics
+import sys
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "register",
+    "BenchRow",
+    "BenchResult",
+    "run_bench",
+    "format_table",
+    "machine_description",
+    "confirmed_tracks",
+    "track_agreement",
+    "horizon_row",
+    "PeakRSS",
+]
+
+WIDTHS = (16, 32, 64)
+VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "onnxruntime-fp32")
+
+
+# -- measuring ------------------------------------------------------------------------------------------
+
+
+def _rss_bytes() -> int:
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+class PeakRSS:
+    """Samples the process's resident memory in a thread; ``peak`` is the highest seen (bytes).
+
+    ``ru_maxrss`` is a high-water mark for the whole process and cannot be reset between backends, so a
+    sampler (every 5 ms) gives each backend its own peak.
+    """
+
+    def __init__(self, period_s: float = 0.005) -> None:
+        self.period_s = period_s
+        self.start = _rss_bytes()
+        self.peak = self.start
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+
+    def _loop(self) -> None:
+        while not self._stop.wait(self.period_s):
+            self.peak = max(self.peak, _rss_bytes())
+
+    def __enter__(self) -> PeakRSS:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+        self.peak = max(self.peak, _rss_bytes())
+
+
+@dataclass
+class BenchRow:
+    """One backend at one width: latencies (ms), memory (MiB) and the speed-up against torch fp32."""
+
+    width: int
+    variant: str
+    backend: str
+    iters: int
+    build_s: float
+    p50_ms: float
+    p99_ms: float
+    fps: float
+    peak_rss_mib: float
+    speedup: float | None = None
+    note: str = ""
+
+
+@dataclass
+class BenchResult:
+    """Everything one ``detector bench`` run measured."""
+
+    height: int
+    width_px: int
+    rows: list[BenchRow] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+    agreement: list[dict[str, Any]] = field(default_factory=list)
+    roi: dict[str, Any] | None = None
+    cascade: dict[str, Any] | None = None
+    tracks: dict[str, Any] | None = None
+    weights: str = "untrained (He init, seed 0)"
+    load: list[float] = field(default_factory=list)  # 1-minute load average at start and end
+
+
+def time_calls(fn: Callable[[], Any], *, min_iters: int, max_iters: int, budget_s: float) -> list[float]:
+    """Call ``fn`` after one warm-up call until ``max_iters`` calls or ``budget_s`` seconds (at least
+    ``min_iters``); returns each call's latency in seconds."""
+    fn()
+    out: list[float] = []
+    t_end = time.perf_counter() + budget_s
+    while len(out) < max_iters and (len(out) < min_iters or time.perf_counter() < t_end):
+        t0 = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t0)
+    return out
+
+
+def time_interleaved(fns: Sequence[Callable[[], Any]], *, min_iters: int, max_iters: int,
+                     budget_s: float) -> list[list[float]]:
+    """Like :func:`time_calls` for several functions called in turn (a, b, a, b, ...), so that a load
+    that drifts during the run (a shared machine) weighs on each alike; one latency list per function."""
+    for fn in fns:
+        fn()
+    out: list[list[float]] = [[] for _ in fns]
+    t_end = time.perf_counter() + budget_s * len(fns)
+    while len(out[0]) < max_iters and (len(out[0]) < min_iters or time.perf_counter() < t_end):
+        for fn, lat in zip(fns, out, strict=True):
+            t0 = time.perf_counter()
+            fn()
+            lat.append(time.perf_counter() - t0)
+    return out
+
+
+def _percentile(xs: Sequence[float], q: float) -> float:
+    return float(np.percentile(np.asarray(xs), q))
+
+
+# -- building the variants -------------------------------------------------------------------------------
+
+
+def _available(variant: str) -> str | None:
+    """None when the variant can run here, else why not."""
+    from detector.backends.onnx_backend import onnxruntime_available
+    from detector.backends.openvino_backend import openvino_available
+
+    if variant == "torch-bf16":
+        from detector.inference import _cpu_bf16_ok
+
+        return None if _cpu_bf16_ok() else "this CPU has no native bf16 in oneDNN"
+    if variant.startswith("openvino"):
+        if not openvino_available():
+            return "package 'openvino' not installed (pip install 'below-horizon-saa[openvino]')"
+        if variant == "openvino-int8":
+            try:
+                import nncf  # noqa: F401
+            except ImportError:
+                return "package 'nncf' not installed (pip install 'below-horizon-saa[int8]')"
+        if variant == "openvino-bf16":
+            import openvino as ov
+
+            if "BF16" not in ov.Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES"):
+                return "this CPU has no bf16 in OpenVINO"
+    if variant.startswith("onnxruntime") and not onnxruntime_available():
+        return "package 'onnxruntime' not installed (pip install 'below-horizon-saa[onnx]')"
+    return None
+
+
+def build_variant(
+    variant: str,
+    model: Any,
+    threads: int,
+    workdir: Path,
+    calibration: Sequence[np.ndarray],
+    *,
+    threshold: float = 0.999,
+    cache: dict[str, Any] | None = None,
+):
+    """A Detector running ``variant`` on ``model`` (INT8: quantized with NNCF on ``calibration`` first).
+
+    ``cache`` keeps the OpenVINO model (converted once per width) and the INT8 file between variants.
+    """
+    from detector.config import DetectorConfig
+    from detector.inference import Detector
+
+    cache = {} if cache is None else cache
+    if variant == "torch-fp32":
+        return Detector(model, DetectorConfig(precision="fp32", channels_last=False, threshold=threshold))
+    if variant == "torch-bf16":
+        return Detector(model, DetectorConfig(precision="bf16", channels_last=True, threshold=threshold))
+    backend, precision = variant.rsplit("-", 1)
+    if backend == "openvino":
+        from detector.backends.openvino_backend import OpenVINOBackend
+        from detector.export import quantize_int8, to_openvino
+
+        if "ov" not in cache:
+            cache["ov"] = to_openvino(model)
+        if variant == "openvino-int8":
+            if "int8" not in cache:
+                import openvino as ov
+
+                path = workdir / f"segnet{model.cfg.width}-int8.xml"
+                ov.save_model(quantize_int8(cache["ov"].clone(), calibration, stride=model.stride), str(path),
+                              compress_to_fp16=False)
+                cache["int8"] = str(path)
+            cfg = DetectorConfig(backend="openvino", model_file=cache["int8"], threads=threads, threshold=threshold)
+            return Detector(None, cfg)
+        cfg = DetectorConfig(backend="openvino", precision=precision, threads=threads, threshold=threshold)
+        return Detector(model, cfg, backend=OpenVINOBackend(cache["ov"], precision=precision, threads=threads))
+    return Detector(model, DetectorConfig(backend=backend, precision=precision, threads=threads, threshold=threshold))
+
+
+def _model(width: int, weights_dir: Path | None):
+    import torch
+
+    from detector.config import ModelConfig
+    from detector.segnet import build_segnet
+    from detector.weights import load_model
+
+    if weights_dir is not None and (weights_dir / f"segnet{width}.pt").is_file():
+        model, _ = load_model(weights_dir / f"segnet{width}.pt")
+        return model, f"{weights_dir}/segnet{width}.pt"
+    torch.manual_seed(0)
+    return build_segnet(ModelConfig(width=width)).eval(), "untrained"
+
+
+# -- the simulated encounter ------------------------------------------------------------------------------
+
+
+def encounter_frames(n: int, height: int, width: int, seed: int = 0) -> tuple[list[Any], Any]:
+    """``n`` consecutive frames of a simulated head-on encounter, and the Simulation (for the horizon)."""
+    from detector.sim import Simulation, make_params
+
+    sim = Simulation(make_params(camera={"width_px": width, "height_px": height},
+                                 encounter={"seed": seed, "max_frames": n}))
+    return list(sim.frames()), sim
+
+
+def horizon_row(depression_deg: np.ndarray) -> int:
+    """The highest row (smallest y) in which some pixel looks at or below the horizontal plane."""
+    rows = np.nonzero((depression_deg >= 0.0).any(axis=1))[0]
+    return int(rows[0]) if len(rows) else depression_deg.shape[0]
+
+
+def confirmed_tracks(det: Any, frames: Sequence[Any], tracker_cfg: Any, roi_fn=None) -> list[tuple]:
+    """Feed ``det.detect`` candidates of each SimFrame through a WindowTracker; the confirmed tracks as
+    (track id, confirmation frame, x, y at confirmation rounded to 0.1 px), in confirmation order."""
+    from detector.tracker import WindowTracker
+
+    tr = WindowTracker(tracker_cfg)
+    out = []
+    for i, f in enumerate(frames):
+        roi = roi_fn(f) if roi_fn is not None else None
+        for t in tr.update(det.detect(f.frame, roi=roi), i, f.truth.t_us):
+            if t.newly_confirmed:
+                out.append((t.track_id, t.confirmed_frame, round(t.centroid_x_px, 1), round(t.centroid_y_px, 1)))
+    return out
+
+
+def track_agreement(dets: dict[str, Any], frames: Sequence[Any], tracker_cfg: Any) -> dict[str, Any]:
+    """Confirmed tracks of each detector; ``identical`` maps each name to whether it matches the first's;
+    ``fps`` is each one's rate through detect + track (frames already in memory)."""
+    tracks, fps = {}, {}
+    for name, d in dets.items():
+        t0 = time.perf_counter()
+        tracks[name] = confirmed_tracks(d, frames, tracker_cfg)
+        fps[name] = len(frames) / (time.perf_counter() - t0)
+    ref = next(iter(tracks.values()))
+    return {"tracks": tracks, "identical": {k: v == ref for k, v in tracks.items()}, "fps": fps}
+
+
+# -- the run ----------------------------------------------------------------------------------------------
+
+
+def run_bench(
+    *,
+    widths: Sequence[int] = WIDTHS,
+    variants: Sequence[str] = VARIANTS,
+    height: int = 960,
+    width_px: int = 1280,
+    threads: int = 0,
+    min_iters: int = 3,
+    max_iters: int = 30,
+    budget_s: float = 8.0,
+    calib_frames: int = 4,
+    weights_dir: Path | None = None,
+    track_frames: int = 0,
+    track_window: int = 5,
+    cascade_threshold: float = 0.5,
+    log: Callable[[str], None] = lambda s: None,
+) -> BenchResult:
+    """Measure every available variant at every width; see the module docstring."""
+    import tempfile
+
+    import torch
+
+    from detector.config import TrackerConfig
+
+    if threads > 0:
+        torch.set_num_threads(threads)
+    res = BenchResult(height=height, width_px=width_px)
+    if hasattr(os, "getloadavg"):
+        res.load.append(os.getloadavg()[0])
+    todo = []
+    for v in variants:
+        why = _available(v)
+        if why is None:
+            todo.append(v)
+        else:
+            res.skipped.append(f"{v}: {why}")
+    n_frames = max(calib_frames, track_frames, 1)
+    log(f"bench: rendering {n_frames} simulator frames at {width_px}x{height}")
+    frames, sim = encounter_frames(n_frames, height, width_px)
+    frame = frames[0].frame
+    calibration = [f.frame for f in frames[:calib_frames]]
+    best: dict[int, tuple[float, Any]] = {}
+    with tempfile.TemporaryDirectory(prefix="saa-bench-") as d:
+        for w in widths:
+            model, src = _model(w, weights_dir)
+            if src != "untrained":
+                res.weights = str(weights_dir)
+            ref_p = None
+            cache: dict[str, Any] = {}
+            for v in todo:
+                gc.collect()
+                with PeakRSS() as mem:
+                    t0 = time.perf_counter()
+                    det = build_variant(v, model, threads, Path(d), calibration, cache=cache)
+                    build_s = time.perf_counter() - t0
+                    lat = time_calls(lambda det=det: det.detect(frame), min_iters=min_iters,
+                                     max_iters=max_iters, budget_s=budget_s)
+                p = det.probability(frame)
+                p50 = statistics.median(lat) * 1e3
+                row = BenchRow(w, v, det.backend_name, len(lat), build_s, p50, _percentile(lat, 99) * 1e3,
+                               1.0 / statistics.median(lat), mem.peak / 2**20)
+                if v == "torch-fp32":
+                    ref_p, ref_ms = p, p50
+                if ref_p is not None:
+                    row.speedup = ref_ms / p50
+                    diff = np.abs(p - ref_p)
+                    res.agreement.append({"width": w, "variant": v, "max_abs": float(diff.max()),
+                                          "p99_abs": _percentile(diff.ravel(), 99),
+                                          "mask_flips": int(((p > 0.999) != (ref_p > 0.999)).sum()),
+                                          "ref_above": int((ref_p > 0.999).sum())})
+                res.rows.append(row)
+                log(f"bench: width {w} {v}: p50 {p50:.1f} ms ({len(lat)} runs), build {build_s:.1f} s")
+                if w in (min(widths), max(widths)) and (w not in best or p50 < best[w][0]):
+                    best[w] = (p50, det)
+                del det
+        # The horizon band, on the fastest variant of the widest model.
+        if best:
+            w = max(widths)
+            _, det = best[w]
+            t_s = (frames[0].truth.t_us - 1_000_000) / 1e6
+            row_h = horizon_row(sim.depression_deg(t_s))
+            margin = 2 * det.stride * 8  # one receptive field (~2 * 8 strides) of rows above the horizon
+            roi = (max(0, row_h - margin), height)
+            y0 = roi[0] - roi[0] % det.stride
+            full, band = time_interleaved([lambda: det.detect(frame), lambda: det.detect(frame, roi=roi)],
+                                          min_iters=min_iters, max_iters=max_iters, budget_s=budget_s)
+            p_full = det.probability(frame)
+            p_band = det.probability(frame[y0:])
+            inside = np.abs(p_full[row_h:] - p_band[row_h - y0:])
+            c_full = [c for c in det.detect(frame) if c.centroid_y_px >= row_h]
+            c_band = [c for c in det.detect(frame, roi=roi) if c.centroid_y_px >= row_h]
+            res.roi = {"width": w, "backend": det.backend_name, "horizon_row": row_h, "y0": y0,
+                       "rows_kept": (height - y0) / height, "full_ms": statistics.median(full) * 1e3,
+                       "band_ms": statistics.median(band) * 1e3,
+                       "speedup": statistics.median(full) / statistics.median(band),
+                       "max_abs_below_horizon": float(inside.max()),
+                       "same_candidates_below_horizon": c_full == c_band}
+            log(f"bench: horizon band rows {y0}-{height}: {res.roi['speedup']:.2f}x")
+        # The cascade: the fastest narrow model proposes windows, the fastest wide model decides.
+        if len(best) == 2:
+            from detector.cascade import Cascade
+
+            (_, fast), (_, full) = best[min(widths)], best[max(widths)]
+            cas = Cascade(fast, full, first_threshold=cascade_threshold, max_windows=8)
+            whole, lat = time_interleaved([lambda: full.detect(frame), lambda: cas.detect(frame, roi=roi)],
+                                          min_iters=min_iters, max_iters=max_iters, budget_s=budget_s)
+            ref_ms = statistics.median(whole) * 1e3
+            res.cascade = {"fast": fast.backend_name, "full": full.backend_name, "fast_width": min(widths),
+                           "full_width": max(widths), "windows": len(cas.last_windows), "window_px": cas.window_px,
+                           "ms": statistics.median(lat) * 1e3, "full_frame_ms": ref_ms,
+                           "speedup": ref_ms / (statistics.median(lat) * 1e3), "threshold": cascade_threshold}
+            log(f"bench: cascade {res.cascade['ms']:.0f} ms with {res.cascade['windows']} windows")
+        best.clear()
+        # Identical confirmed tracks on a short encounter, every variant against torch fp32.
+        if track_frames:
+            w = min(widths)
+            model, src = _model(w, weights_dir)
+            threshold = 0.999
+            if src == "untrained":
+                # He-initialised weights seldom pass 0.999; threshold where the reference has ~40 candidate
+                # pixels per frame instead, so that tracks exist to compare.
+                from detector.inference import Detector
+
+                p0 = Detector(model, build_variant("torch-fp32", model, 0, Path(d), []).cfg).probability(frame)
+                threshold = float(np.quantile(p0, 1.0 - 40.0 / p0.size))
+            cache = {}
+            dets = {v: build_variant(v, model, threads, Path(d), calibration, threshold=threshold, cache=cache)
+                    for v in todo}
+            tcfg = TrackerConfig(window=track_window)
+            res.tracks = {"width": w, "frames": track_frames, "window": track_window, "threshold": threshold,
+                          **track_agreement(dets, frames[:track_frames], tcfg)}
+            log("bench: tracks " + ", ".join(f"{k}={'same' if s else 'DIFFERENT'}"
+                                             for k, s in res.tracks["identical"].items()))
+    if hasattr(os, "getloadavg"):
+        res.load.append(os.getloadavg()[0])
+    return res
+
+
+# -- output -----------------------------------------------------------------------------------------------
+
+
+def machine_description() -> str:
+    """CPU model, cores available to this process, and the library versions that matter."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    flags = ""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+        have = [f for f in ("avx512_bf16", "amx_bf16", "amx_int8", "avx512_vnni") if f" {f}" in text]
+        flags = f", {' '.join(have)}" if have else ""
+    except OSError:
+        pass
+    import torch
+
+    versions = [f"torch {torch.__version__}"]
+    for mod in ("openvino", "onnxruntime", "nncf"):
+        with contextlib.suppress(ImportError):
+            versions.append(f"{mod} {__import__(mod).__version__}")
+    env = "".join(f"; {k}={os.environ[k]}" for k in ("OMP_NUM_THREADS", "OMP_WAIT_POLICY") if k in os.environ)
+    return f"{cpu}, {cores} cores{flags}; Python {platform.python_version()}; " + ", ".join(versions) + env
+
+
+def format_table(res: BenchResult) -> str:
+    """The measurements as a Markdown table."""
+    lines = [
+        "| width | backend | frames/s | p50 ms | p99 ms | runs | peak RSS MiB | vs torch fp32 | build s |",
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in res.rows:
+        sp = f"{r.speedup:.1f}x" if r.speedup is not None else "-"
+        lines.append(f"| {r.width} | {r.backend} | {r.fps:.2f} | {r.p50_ms:.0f} | {r.p99_ms:.0f} | {r.iters} | "
+                     f"{r.peak_rss_mib:.0f} | {sp} | {r.build_s:.1f} |")
+    return "\n".join(lines)
+
+
+def format_agreement(res: BenchResult) -> str:
+    """Probability-map agreement with torch fp32 as a Markdown table."""
+    lines = ["| width | backend | max abs diff | p99 abs diff | pixels flipped at 0.999 (of torch's > 0.999) |",
+             "|---:|---|---:|---:|---:|"]
+    for a in res.agreement:
+        if a["variant"] == "torch-fp32":
+            continue
+        lines.append(f"| {a['width']} | {a['variant']} | {a['max_abs']:.2e} | {a['p99_abs']:.2e} | "
+                     f"{a['mask_flips']} (of {a['ref_above']}) |")
+    return "\n".join(lines)
+
+
+def format_extras(res: BenchResult) -> str:
+    """The horizon-band and track-agreement results as text."""
+    out = []
+    if res.roi:
+        r = res.roi
+        out.append(
+            f"Horizon band ({r['backend']}, width {r['width']}): horizon at row {r['horizon_row']}, network on rows "
+            f"{r['y0']}-{res.height} ({100 * r['rows_kept']:.0f}% of the frame): {r['full_ms']:.0f} -> "
+            f"{r['band_ms']:.0f} ms, {r['speedup']:.2f}x; below the horizon max |dp| {r['max_abs_below_horizon']:.1e}, "
+            f"same candidates: {r['same_candidates_below_horizon']}."
+        )
+    if res.cascade:
+        c = res.cascade
+        out.append(
+            f"Cascade (width {c['fast_width']} {c['fast']} on the horizon band at threshold {c['threshold']}, then "
+            f"width {c['full_width']} {c['full']} on {c['windows']} windows of {c['window_px']} px): {c['ms']:.0f} ms "
+            f"against {c['full_frame_ms']:.0f} ms for the whole frame, {c['speedup']:.1f}x. Its accuracy (the fast "
+            f"model's recall at that threshold) needs trained weights and the evaluation suite."
+        )
+    if res.tracks:
+        t = res.tracks
+        ref = next(iter(t["tracks"].values()))
+        same = ", ".join(f"{k}: {'identical' if s else 'DIFFERENT'} ({len(t['tracks'][k])}; "
+                         f"detect+track {t['fps'][k]:.1f} frames/s)" for k, s in t["identical"].items())
+        out.append(f"Confirmed tracks, width {t['width']}, {t['frames']} simulated frames, W={t['window']}, "
+                   f"threshold {t['threshold']:.6g} "
+                   f"({len(ref)} tracks with torch fp32): {same}.")
+    if res.skipped:
+        out.append("Skipped: " + "; ".join(res.skipped) + ".")
+    return "\n\n".join(out)
+
+
+def write_docs(res: BenchResult, path: Path, command: str) -> Path:
+    """Write ``docs/performance.md``: machine, command, tables."""
+    text = f"""# Performance
+
+Measured by `{command}` ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}), one process, one run.
+
+Machine: {machine_description()}.
+The figures were taken on a shared machine (other jobs ran beside the benchmark: 1-minute load average
+{' -> '.join(f'{x:.1f}' for x in res.load) or 'unknown'} at start -> end, on {os.cpu_count()} cores), so absolute
+times are noisy and slower than on an idle machine; read the medians and the ratios against torch eager fp32,
+which were measured in the same run on the same cores.
+
+Each row times `Detector.detect` on a whole {res.width_px}x{res.height} simulator frame: uint8 in,
+pre-processing, the network, float32 softmax, 0.999 threshold, connected components. Weights:
+{res.weights}; speed does not depend on the weight values, accuracy does (INT8 must be re-checked on trained
+weights). The INT8 model is NNCF post-training quantization calibrated on simulator frames.
+Peak RSS is the whole process's resident memory while that backend was built and ran (models built earlier
+in the run are included).
+
+{format_table(res)}
+
+## Agreement with torch fp32 (same weights, same frame)
+
+{format_agreement(res)}
+
+{format_extras(res)}
+
+## Using a backend
+
+```sh
+detector export --format openvino --weights W.pt --out exported/          # exported/segnet.xml (+ .bin)
+detector export --format openvino --int8 --weights W.pt --out exported/   # NNCF INT8, simulator calibration
+detector export --format onnx --weights W.pt --out exported/              # exported/segnet.onnx
+```
+
+```yaml
+detector:
+  backend: openvino              # torch | openvino | onnxruntime
+  model_file: exported/segnet.xml  # null: convert detector.weights in memory at start-up
+  precision: auto                # openvino: bf16 where the CPU has it (AMX / AVX-512 bf16)
+  threads: 0                     # 0: all cores
+```
+
+`Detector.detect(frame, roi=(y0, y1))` runs the network on a band of rows only (the horizon band above:
+rows far above the horizon, known from attitude, cannot hold a below-horizon aircraft), and
+`detector.cascade.Cascade` runs a narrow model on the band and the full model on windows around its
+proposals.
+"""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
+
+
+# -- the command ------------------------------------------------------------------------------------------
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``bench`` to the ``detector`` command."""
+    p = sub.add_parser("bench", help="time every available backend and model width on whole frames")
+    p.add_argument("--quick", action="store_true", help="small frames, width 16, few runs (for tests)")
+    p.add_argument("--widths", type=int, nargs="+", default=None, help=f"model widths (default {WIDTHS})")
+    p.add_argument("--backends", nargs="+", default=None, choices=VARIANTS, metavar="VARIANT",
+                   help=f"variants to run (default all available: {', '.join(VARIANTS)})")
+    p.add_argument("--height", type=int, default=None, help="frame height (default 960; quick 96)")
+    p.add_argument("--width-px", type=int, default=None, help="frame width (default 1280; quick 128)")
+    p.add_argument("--threads", type=int, default=0, help="inference threads (0: all cores)")
+    p.add_argument("--seconds", type=float, default=None, help="time budget per variant (default 5; quick 0)")
+    p.add_argument("--weights-dir", default=None, help="directory with segnet16/32/64.pt (default: untrained)")
+    p.add_argument("--track-frames", type=int, default=None,
+                   help="simulated frames for the confirmed-track check (default 30; quick 12; 0 skips)")
+    p.add_argument("--write-docs", nargs="?", const="docs/performance.md", default=None, metavar="PATH",
+                   help="write the results to docs/performance.md (or PATH)")
+    p.set_defaults(func=_bench)
+
+
+def _bench(args: argparse.Namespace) -> int:
+    q = args.quick
+    res = run_bench(
+        widths=args.widths or ((16,) if q else WIDTHS),
+        variants=args.backends or VARIANTS,
+        height=args.height or (96 if q else 960),
+        width_px=args.width_px or (128 if q else 1280),
+        threads=args.threads,
+        min_iters=2 if q else 3,
+        max_iters=3 if q else 30,
+        budget_s=args.seconds if args.seconds is not None else (0.0 if q else 5.0),
+        calib_frames=2 if q else 4,
+        weights_dir=Path(args.weights_dir) if args.weights_dir else None,
+        track_frames=args.track_frames if args.track_frames is not None else (12 if q else 30),
+        track_window=3 if q else 5,
+        log=lambda s: print(s, file=sys.stderr, flush=True),
+    )
+    print(f"machine: {machine_description()}")
+    print(format_table(res))
+    print()
+    print(format_agreement(res))
+    extras = format_extras(res)
+    if extras:
+        print()
+        print(extras)
+    if args.write_docs:
+        path = write_docs(res, Path(args.write_docs), _command(args))
+        print(f"wrote {path}")
+    return 0
+
+
+def _command(args: argparse.Namespace) -> str:
+    """The command line that reproduces this run (non-default options only)."""
+    parts = ["detector", "bench"]
+    if args.quick:
+        parts.append("--quick")
+    for opt in ("widths", "backends"):
+        v = getattr(args, opt)
+        if v:
+            parts += [f"--{opt}", *map(str, v)]
+    for opt in ("height", "width_px", "seconds", "weights_dir", "track_frames"):
+        v = getattr(args, opt)
+        if v is not None:
+            parts += [f"--{opt.replace('_', '-')}", str(v)]
+    if args.threads:
+        parts += ["--threads", str(args.threads)]
+    parts += ["--write-docs"] + ([args.write_docs] if args.write_docs != "docs/performance.md" else [])
+    return " ".join(shlex.quote(x) for x in parts)

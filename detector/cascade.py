@@ -1,0 +1,88 @@
+"""A two-stage detector: a fast model on the whole frame (or a band of it), the full model on windows.
+
+The fast model (e.g. SegNet width 16) runs on every pixel at a permissive threshold and proposes
+windows around its candidates; the full model (the paper's SegNet-64) runs only on those windows, and its
+probabilities (at the usual 0.999 threshold) make the candidates. The full model's cost becomes
+proportional to the number of proposals instead of the frame area. Whether the detection range holds
+depends on the fast model's recall at ``first_threshold``: measure it on the evaluation suite with
+trained weights before adopting it.
+
+contract: ``Cascade.detect(frame (H, W) uint8, roi=None) -> list[Candidate]`` in full-frame coordinates,
+like ``Detector.detect``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from detector.candidates import Candidate, candidates_from_probability
+from detector.inference import Detector, align_roi
+
+__all__ = ["Cascade", "windows_for"]
+
+
+def windows_for(
+    cands: list[Candidate], height: int, width: int, size: int, stride: int
+) -> list[tuple[int, int, int, int]]:
+    """Square windows (y0, y1, x0, x1) of ``size`` px centred on each candidate, stride-aligned and inside
+    the frame; windows whose centre is already inside an earlier window's core are dropped."""
+    out: list[tuple[int, int, int, int]] = []
+    size_y, size_x = min(size, height), min(size, width)
+    for c in cands:
+        cx, cy = c.centroid_x_px, c.centroid_y_px
+        if any(y0 + size_y // 4 <= cy < y1 - size_y // 4 and x0 + size_x // 4 <= cx < x1 - size_x // 4
+               for y0, y1, x0, x1 in out):
+            continue
+        y0 = int(np.clip(round(cy - size_y / 2), 0, height - size_y))
+        x0 = int(np.clip(round(cx - size_x / 2), 0, width - size_x))
+        y0 -= y0 % stride
+        x0 -= x0 % stride
+        out.append((y0, min(height, y0 + size_y), x0, min(width, x0 + size_x)))
+    return out
+
+
+class Cascade:
+    """Fast model proposes, full model decides (see the module docstring).
+
+    ``window_px`` should exceed the full model's receptive field (~100 px for SegNet-64) so that the
+    window's centre sees what it would see in the whole frame; ``max_windows`` bounds the worst case.
+    """
+
+    def __init__(
+        self,
+        fast: Detector,
+        full: Detector,
+        *,
+        first_threshold: float = 0.5,
+        window_px: int = 128,
+        max_windows: int = 8,
+    ) -> None:
+        self.fast = fast
+        self.full = full
+        self.first_threshold = first_threshold
+        self.window_px = window_px
+        self.max_windows = max_windows
+        self.last_windows: list[tuple[int, int, int, int]] = []
+
+    def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None) -> list[Candidate]:
+        """The full model's candidates inside the windows the fast model proposes."""
+        self.full._check(frame)
+        h, w = frame.shape
+        y0 = 0
+        band = frame
+        if roi is not None:
+            y0, y1 = align_roi(roi, h, self.fast.stride)
+            band = frame[y0:y1]
+        p_fast = self.fast.probability(band)
+        proposals = candidates_from_probability(p_fast, self.first_threshold, max_candidates=self.max_windows)
+        stride = self.full.stride
+        wins = windows_for(proposals, band.shape[0], w, self.window_px, stride)
+        self.last_windows = [(a + y0, b + y0, c, d) for a, b, c, d in wins]
+        canvas = np.zeros((h, w), np.float32)
+        for wy0, wy1, wx0, wx1 in self.last_windows:
+            p = self.full.probability(frame[wy0:wy1, wx0:wx1])
+            np.maximum(canvas[wy0:wy1, wx0:wx1], p, out=canvas[wy0:wy1, wx0:wx1])
+        cfg = self.full.cfg
+        return candidates_from_probability(
+            canvas, cfg.threshold, min_pixels=cfg.min_pixels, max_candidates=cfg.max_candidates
+        )

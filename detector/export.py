@@ -1,0 +1,185 @@
+"""Export SegNet to ONNX and OpenVINO IR (optionally INT8 through NNCF), for the non-torch backends.
+
+The exported graph is the batch-norm-fused network with the export-friendly argmax unpooling
+(``detector.segnet.pool_argmax``/``unpool_argmax``, chosen automatically under export) and dynamic height
+and width. It takes ``(1, 1, H, W)`` float32 in [0, 1] with H and W multiples of the network's stride
+(the backends pad frames to that, as ``SegNet.forward`` does) and returns ``(1, C, H, W)`` logits.
+The stride is stored in the file (ONNX metadata ``saa.stride``, OpenVINO rt_info ``saa/stride``).
+
+INT8: NNCF post-training quantization of the OpenVINO model, calibrated on frames from the encounter
+simulator (:func:`calibration_frames`); the softmax and threshold stay in float32 outside the graph.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import warnings
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from detector.backends.base import BackendError, BackendUnavailableError, preprocess
+from detector.segnet import SegNet, fuse_batchnorm
+
+__all__ = [
+    "export_onnx",
+    "to_openvino",
+    "quantize_int8",
+    "export_openvino",
+    "calibration_frames",
+    "stride_of",
+    "INPUT_NAME",
+    "OUTPUT_NAME",
+]
+
+INPUT_NAME = "image"
+OUTPUT_NAME = "logits"
+OPSET = 17
+
+
+def _prepare(model: SegNet) -> SegNet:
+    model = model.eval()
+    has_bn = any(isinstance(m, torch.nn.BatchNorm2d) for m in model.modules())
+    return fuse_batchnorm(model) if has_bn else model
+
+
+def _example(model: SegNet) -> torch.Tensor:
+    s = model.stride
+    return torch.rand(1, 1, 4 * s, 6 * s, generator=torch.Generator().manual_seed(0))
+
+
+def stride_of(model: SegNet) -> int:
+    """The size multiple an exported model needs (``2 ** depth``)."""
+    return int(model.stride)
+
+
+def _write_onnx(net: SegNet, path: Path, opset: int) -> None:
+    dyn = {2: "height", 3: "width"}
+    with warnings.catch_warnings():
+        # The TorchScript exporter (dynamo=False: the dynamo one needs onnxscript) warns that it is legacy, and
+        # the tracer about the padding branch, which is never taken for stride-multiple inputs.
+        warnings.simplefilter("ignore")
+        torch.onnx.export(
+            net,
+            (_example(net),),
+            str(path),
+            dynamo=False,
+            input_names=[INPUT_NAME],
+            output_names=[OUTPUT_NAME],
+            dynamic_axes={INPUT_NAME: dyn, OUTPUT_NAME: dyn},
+            opset_version=opset,
+        )
+
+
+def export_onnx(model: SegNet, path: str | Path, *, opset: int = OPSET) -> Path:
+    """Write ``model`` as an ONNX file with dynamic height and width; returns the path."""
+    try:
+        import onnx
+    except ImportError as e:
+        raise BackendUnavailableError("onnx", "onnx", str(e)) from None
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    net = _prepare(model)
+    _write_onnx(net, p, opset)
+    m = onnx.load(str(p))
+    for key, value in (("saa.stride", stride_of(net)), ("saa.width", net.cfg.width)):
+        entry = m.metadata_props.add()
+        entry.key, entry.value = key, str(value)
+    onnx.save(m, str(p))
+    return p
+
+
+def _ov():
+    try:
+        import openvino as ov
+    except ImportError as e:
+        raise BackendUnavailableError("openvino", "openvino", str(e)) from None
+    return ov
+
+
+def to_openvino(model: SegNet) -> Any:
+    """Convert ``model`` to an in-memory ``openvino.Model`` with dynamic H, W.
+
+    Through a temporary ONNX file (OpenVINO's ONNX front end is built in; about 3x faster than converting
+    the torch module directly, which is the fallback).
+    """
+    ov = _ov()
+    net = _prepare(model)
+    try:
+        with tempfile.TemporaryDirectory(prefix="saa-export-") as d:
+            _write_onnx(net, Path(d) / "segnet.onnx", OPSET)
+            om = ov.convert_model(str(Path(d) / "segnet.onnx"))
+    except Exception:  # an exporter problem: let OpenVINO trace the module itself
+        with warnings.catch_warnings(), torch.no_grad():
+            warnings.simplefilter("ignore")
+            om = ov.convert_model(net, example_input=_example(net), input=[ov.PartialShape([1, 1, -1, -1])])
+    om.set_rt_info(stride_of(net), ["saa", "stride"])
+    om.set_rt_info(net.cfg.width, ["saa", "width"])
+    return om
+
+
+def calibration_frames(n: int = 8, height: int = 960, width: int = 1280, seed: int = 0) -> list[np.ndarray]:
+    """``n`` uint8 frames from simulated head-on encounters (``detector.sim``), for INT8 calibration.
+
+    Frames are spread over a few encounters (different seeds: terrain, attitude, range) so the activation
+    ranges NNCF records cover the clutter the detector sees.
+    """
+    from detector.sim import make_params, simulate
+
+    out: list[np.ndarray] = []
+    per = max(1, min(n, 4))
+    enc = 0
+    while len(out) < n:
+        p = make_params(
+            camera={"width_px": width, "height_px": height},
+            encounter={"seed": seed + enc, "max_frames": per * 5},
+        )
+        for i, f in enumerate(simulate(p)):
+            if i % 5 == 0:
+                out.append(f.frame.copy())
+            if len(out) >= n or len(out) >= (enc + 1) * per:
+                break
+        enc += 1
+    return out[:n]
+
+
+def quantize_int8(om: Any, frames: Sequence[np.ndarray], *, stride: int = 8, fast_bias: bool = True) -> Any:
+    """NNCF post-training INT8 quantization of an ``openvino.Model``, calibrated on uint8 ``frames``."""
+    try:
+        import nncf
+    except ImportError as e:
+        raise BackendUnavailableError("openvino", "nncf", str(e)) from None
+    if not frames:
+        raise BackendError("INT8 quantization needs at least one calibration frame")
+    data = nncf.Dataset(list(frames), lambda f: preprocess(f, stride))
+    return nncf.quantize(om, data, subset_size=len(frames), fast_bias_correction=fast_bias)
+
+
+def export_openvino(
+    model: SegNet,
+    path: str | Path,
+    *,
+    int8: bool = False,
+    calibration: Iterable[np.ndarray] | None = None,
+) -> Path:
+    """Write ``model`` as OpenVINO IR (``path`` .xml, weights beside it in .bin); INT8 via NNCF if asked."""
+    ov = _ov()
+    p = Path(path)
+    if p.suffix != ".xml":
+        p = p.with_suffix(".xml")
+    p.parent.mkdir(parents=True, exist_ok=True)
+    om = to_openvino(model)
+    if int8:
+        frames = list(calibration) if calibration is not None else calibration_frames()
+        om = quantize_int8(om, frames, stride=stride_of(model))
+    # Weights stay fp32 in the file: the CPU plug-in picks bf16/INT8 at compile time.
+    ov.save_model(om, str(p), compress_to_fp16=False)
+    return p
+
+
+def temp_dir() -> tempfile.TemporaryDirectory:
+    """A temporary directory for exports made only to be loaded again (tests, bench)."""
+    return tempfile.TemporaryDirectory(prefix="saa-export-")

@@ -1,0 +1,238 @@
+"""The inference backends: OpenVINO and ONNX Runtime agree with torch fp32; exports round-trip; bench runs.
+
+Each backend's test is skipped, with the reason, only when its package is not installed (the ``openvino``
+and ``onnx`` extras); ``make test`` installs both.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+
+import numpy as np
+import pytest
+import torch
+
+from detector.backends import BackendUnavailableError, build_backend, preprocess
+from detector.cli import main
+from detector.config import Config, ConfigError, DetectorConfig, ModelConfig, load_config
+from detector.inference import Detector, align_roi
+from detector.segnet import SegNet
+
+HAVE_OV = importlib.util.find_spec("openvino") is not None
+HAVE_NNCF = importlib.util.find_spec("nncf") is not None
+HAVE_ORT = importlib.util.find_spec("onnxruntime") is not None and importlib.util.find_spec("onnx") is not None
+needs_ov = pytest.mark.skipif(not HAVE_OV, reason="openvino not installed (pip install '.[openvino]')")
+needs_nncf = pytest.mark.skipif(not (HAVE_OV and HAVE_NNCF), reason="nncf not installed (pip install '.[int8]')")
+needs_ort = pytest.mark.skipif(not HAVE_ORT, reason="onnx/onnxruntime not installed (pip install '.[onnx]')")
+
+# A frame size that is not a multiple of the stride, so the shared padding and cropping are exercised.
+H, W = 45, 70
+
+
+@pytest.fixture(scope="module")
+def model() -> SegNet:
+    torch.manual_seed(0)
+    return SegNet(ModelConfig(width=8, depth=3, convs_per_stage=1)).eval()
+
+
+@pytest.fixture(scope="module")
+def frame() -> np.ndarray:
+    return (np.random.default_rng(1).random((H, W)) * 255).astype(np.uint8)
+
+
+@pytest.fixture(scope="module")
+def reference(model, frame) -> np.ndarray:
+    return Detector(model, DetectorConfig(precision="fp32", channels_last=False)).probability(frame)
+
+
+def _low_threshold(p: np.ndarray) -> float:
+    # He-initialised weights seldom pass 0.999: a threshold that ~30 pixels pass gives candidates to compare.
+    return float(np.quantile(p, 1.0 - 30.0 / p.size))
+
+
+def _boxes(cands):
+    return [(c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px, c.pixel_count) for c in cands]
+
+
+@needs_ov
+def test_openvino_fp32_and_bf16_agree_with_torch(model, frame, reference):
+    """OpenVINO fp32 matches torch fp32 to float rounding (max |dp| < 1e-5) on the same weights and frame;
+    bf16 (the fast x86 path) stays as close as torch's own bf16 autocast. This is the agreement the issue
+    asks each backend to state."""
+    p32 = Detector(model, DetectorConfig(backend="openvino", precision="fp32")).probability(frame)
+    assert p32.shape == (H, W) and p32.dtype == np.float32
+    assert np.abs(p32 - reference).max() < 1e-5
+    d16 = Detector(model, DetectorConfig(backend="openvino", precision="bf16"))
+    diff = np.abs(d16.probability(frame) - reference)
+    assert diff.mean() < 0.005 and np.percentile(diff, 99) < 0.05
+
+
+@needs_ort
+def test_onnxruntime_agrees_with_torch(model, frame, reference):
+    """ONNX Runtime fp32 (the portable path) matches torch fp32 to float rounding: max |dp| < 1e-5."""
+    det = Detector(model, DetectorConfig(backend="onnxruntime"))
+    assert det.backend_name == "onnxruntime-fp32"
+    assert np.abs(det.probability(frame) - reference).max() < 1e-5
+
+
+@needs_ort
+def test_onnx_export_round_trip(model, frame, reference, tmp_path):
+    """`detector export --format onnx` writes a file the service loads by path (no torch weights needed):
+    dynamic height and width (two sizes), the stride in its metadata, and the same candidates as torch."""
+    from detector.weights import save_weights
+
+    weights = save_weights(model, tmp_path / "w.pt")
+    assert main(["export", "--format", "onnx", "--weights", str(weights), "--out", str(tmp_path / "x")]) == 0
+    path = tmp_path / "x" / "segnet.onnx"
+    thr = _low_threshold(reference)
+    cfg = Config(detector=DetectorConfig(backend="onnxruntime", model_file=str(path), threshold=thr))
+    det = Detector.from_config(cfg)
+    assert det.model is None and det.stride == 8
+    ref_det = Detector(model, DetectorConfig(precision="fp32", channels_last=False, threshold=thr))
+    assert _boxes(det.detect(frame)) == _boxes(ref_det.detect(frame)) != []
+    big = np.tile(frame, (2, 2))
+    assert np.abs(det.probability(big) - ref_det.probability(big)).max() < 1e-5
+
+
+@needs_ov
+def test_openvino_ir_round_trip(model, frame, reference, tmp_path):
+    """An OpenVINO IR file written by export_openvino loads through the config (`model_file`) and gives
+    torch fp32's probabilities; the stride travels in the file's rt_info."""
+    from detector.export import export_openvino
+
+    path = export_openvino(model, tmp_path / "segnet")
+    assert path.suffix == ".xml" and path.with_suffix(".bin").is_file()
+    overrides = {"detector": {"backend": "openvino", "model_file": str(path), "precision": "fp32"}}
+    cfg = load_config(None, overrides=overrides)
+    det = Detector.from_config(cfg)
+    assert det.stride == 8 and det.backend_name == "openvino-fp32"
+    assert np.abs(det.probability(frame) - reference).max() < 1e-5
+
+
+@needs_nncf
+def test_int8_export_runs_and_stays_close(model, frame, reference, tmp_path):
+    """NNCF INT8 post-training quantization (calibrated on a few frames) produces a model the OpenVINO
+    backend reports as int8, whose probabilities stay in [0, 1] and close to fp32 on average. Accuracy on
+    trained weights is a bench/evaluation question; this pins that the path works end to end."""
+    from detector.export import export_openvino
+
+    calib = [(np.random.default_rng(i).random((48, 72)) * 255).astype(np.uint8) for i in range(3)]
+    path = export_openvino(model, tmp_path / "q.xml", int8=True, calibration=calib)
+    det = Detector(None, DetectorConfig(backend="openvino", model_file=str(path)))
+    assert det.backend_name == "openvino-int8"
+    p = det.probability(frame)
+    assert p.shape == (H, W) and p.min() >= 0.0 and p.max() <= 1.0
+    assert np.abs(p - reference).mean() < 0.05
+
+
+def test_missing_package_names_backend_and_extra(monkeypatch, model):
+    """Choosing a backend whose package is missing fails at start-up with a DetectorError subclass that
+    names the backend and the pip extra, not with an ImportError deep in a worker thread."""
+    monkeypatch.setitem(sys.modules, "openvino", None)  # makes `import openvino` raise ImportError
+    monkeypatch.setitem(sys.modules, "onnxruntime", None)
+    with pytest.raises(BackendUnavailableError, match=r"'openvino'.*below-horizon-saa\[openvino\]"):
+        Detector(model, DetectorConfig(backend="openvino"))
+    with pytest.raises(BackendUnavailableError, match=r"'onnxruntime'.*below-horizon-saa\[onnx\]"):
+        build_backend(DetectorConfig(backend="onnxruntime"), model)
+
+
+def test_config_rejects_unknown_backend_and_negative_threads():
+    """detector.backend is one of torch/openvino/onnxruntime and threads >= 0; errors name the key."""
+    with pytest.raises(ConfigError, match="detector.backend"):
+        load_config(None, overrides={"detector": {"backend": "tensorrt"}})
+    with pytest.raises(ConfigError, match="detector.threads"):
+        load_config(None, overrides={"detector": {"threads": -1}})
+
+
+def test_preprocess_pads_like_segnet():
+    """The backends' shared pre-processing pads by edge replication to the stride, as SegNet.forward does,
+    so an exported graph (which takes stride multiples) sees the same input as torch."""
+    f = np.arange(5 * 6, dtype=np.uint8).reshape(5, 6)
+    x = preprocess(f, 4)
+    assert x.shape == (1, 1, 8, 8) and x.dtype == np.float32
+    t = torch.from_numpy(f).to(torch.float32).div_(255.0)[None, None]
+    ref = torch.nn.functional.pad(t, (0, 2, 0, 3), mode="replicate")
+    assert np.array_equal(x, ref.numpy())
+
+
+def test_roi_band_equals_whole_frame_away_from_its_edge(model):
+    """detect(frame, roi=(y0, y1)) runs the network on a stride-aligned band and returns full-frame
+    coordinates; away from the band's top edge (one receptive field) the probabilities are the whole
+    frame's, so a below-horizon band loses nothing below the horizon."""
+    frame = (np.random.default_rng(2).random((96, 64)) * 255).astype(np.uint8)
+    det = Detector(model, DetectorConfig(precision="fp32", channels_last=False))
+    assert align_roi((37, 96), 96, det.stride) == (32, 96)
+    full = det.probability(frame)
+    band = det.probability(frame[32:])
+    assert np.abs(full[64:] - band[32:]).max() < 1e-5
+    thr = _low_threshold(full)
+    det = Detector(model, DetectorConfig(precision="fp32", channels_last=False, threshold=thr))
+    below = [c for c in det.detect(frame) if c.bbox_y_px >= 64]
+    in_band = [c for c in det.detect(frame, roi=(37, 96)) if c.bbox_y_px >= 64]
+    assert _boxes(below) == _boxes(in_band) != []
+
+
+@needs_ov
+@needs_ort
+def test_confirmed_tracks_identical_on_a_simulated_encounter(model):
+    """Candidates of the fp32 backends fed through WindowTracker on a short simulated encounter give the
+    same confirmed tracks (ids, confirmation frames, centroids) as torch fp32: the backends are
+    interchangeable for the service, not just close per pixel."""
+    from detector.bench import encounter_frames, track_agreement
+    from detector.config import TrackerConfig
+
+    frames, _ = encounter_frames(8, 64, 96)
+    p0 = Detector(model, DetectorConfig(precision="fp32")).probability(frames[0].frame)
+    cfg = DetectorConfig(precision="fp32", channels_last=False, threshold=_low_threshold(p0))
+    dets = {
+        "torch": Detector(model, cfg),
+        "openvino": Detector(model, DetectorConfig(**{**cfg.__dict__, "backend": "openvino"})),
+        "onnxruntime": Detector(model, DetectorConfig(**{**cfg.__dict__, "backend": "onnxruntime"})),
+    }
+    res = track_agreement(dets, frames, TrackerConfig(window=3))
+    assert res["tracks"]["torch"], "no confirmed tracks to compare"
+    assert all(res["identical"].values()), res["tracks"]
+
+
+@needs_ov
+@needs_ort
+def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
+    """`detector bench --quick` runs every requested backend in one process, prints the table with the
+    ratio against torch fp32, and writes the performance page with the machine and the command."""
+    out = tmp_path / "performance.md"
+    rc = main(["bench", "--quick", "--backends", "torch-fp32", "openvino-fp32", "onnxruntime-fp32",
+               "--track-frames", "0", "--write-docs", str(out)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "| 16 | torch-fp32 |" in text and "| 16 | openvino-fp32 |" in text and "| 16 | onnxruntime-fp32 |" in text
+    assert "1.0x" in text
+    doc = out.read_text()
+    assert "detector bench --quick" in doc and "cores" in doc and "shared machine" in doc
+
+
+class _BrightnessNet(torch.nn.Module):
+    """Test double: aircraft logit 40 * (x - 0.5), so bright pixels are aircraft (no receptive field)."""
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.cat([torch.zeros_like(x), 40.0 * (x - 0.5)], dim=1)
+
+
+def test_cascade_finds_what_the_whole_frame_finds():
+    """The cascade (fast model proposes windows, full model decides) returns the whole-frame candidates,
+    in full-frame coordinates, when the proposals cover them; rows outside the roi band are never searched
+    and nearby proposals share one window."""
+    from detector.cascade import Cascade, windows_for
+
+    frame = np.full((200, 300), 20, np.uint8)
+    frame[120:124, 40:43] = 250
+    frame[150:152, 250:254] = 250
+    frame[150:153, 258:260] = 250  # close to the previous blob: same window
+    frame[10:13, 100:103] = 250  # above the band
+    cfg = DetectorConfig(precision="fp32")
+    whole = Detector(_BrightnessNet(), cfg)
+    cas = Cascade(Detector(_BrightnessNet(), cfg), whole, first_threshold=0.9, window_px=64)
+    got = cas.detect(frame, roi=(100, 200))
+    assert _boxes(got) == _boxes([c for c in whole.detect(frame) if c.bbox_y_px >= 100])
+    assert len(cas.last_windows) == 2 and all(y0 >= 100 for y0, _, _, _ in cas.last_windows)
+    assert windows_for([], 200, 300, 64, 8) == []
