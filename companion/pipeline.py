@@ -87,6 +87,39 @@ class Pipeline:
         self._hist: dict[int, _Hist] = {}
         self.frame_index = -1
         self.ended: list[Track] = []
+        self._stab = _Stabiliser(self.k.fx_px)
+        self._orig: dict[int, Candidate] = {}
+        self._last_px: dict[int, tuple[float, float]] = {}
+
+    def _stabilise(self, candidates: list[Candidate], attitude: Attitude | None) -> dict[int, Candidate]:
+        """Tracker-space candidates keyed by the index of the original (image) candidate."""
+        from dataclasses import replace as dc_replace
+
+        out: dict[int, Candidate] = {}
+        if attitude is None:
+            self._orig = {i: c for i, c in enumerate(candidates)}
+            return {i: c for i, c in enumerate(candidates)}
+        heading = attitude.euler_deg[2]
+        self._orig = {}
+        for i, c in enumerate(candidates):
+            b = pixel_bearing(c.centroid_x_px, c.centroid_y_px, self.k, self.mount, attitude)
+            x, y = self._stab(b.azimuth_deg, b.elevation_deg, heading)
+            out[i] = dc_replace(c, centroid_x_px=x, centroid_y_px=y)
+            self._orig[i] = c
+        return out
+
+    def _unstabilise(self, tr: Track, stab: dict[int, Candidate]) -> Track:
+        """The track as the image shows it: its candidate and centroid in frame pixels."""
+        from dataclasses import replace as dc_replace
+
+        if tr.candidate is None:
+            # A miss: keep the last image position we reported for this track.
+            last = self._last_px.get(tr.track_id)
+            return dc_replace(tr, centroid_x_px=last[0], centroid_y_px=last[1]) if last else tr
+        idx = next(i for i, c in stab.items() if c is tr.candidate)
+        orig = self._orig[idx]
+        self._last_px[tr.track_id] = (orig.centroid_x_px, orig.centroid_y_px)
+        return dc_replace(tr, candidate=orig, centroid_x_px=orig.centroid_x_px, centroid_y_px=orig.centroid_y_px)
 
     def step(
         self,
@@ -103,10 +136,12 @@ class Pipeline:
         not misses (the effective rate is reported by the service).
         """
         self.frame_index += 1
-        tracks = self.tracker.update(candidates, self.frame_index, t_us)
-        self.ended = list(self.tracker.ended)
+        stab = self._stabilise(candidates, attitude)
+        tracks = [self._unstabilise(t, stab) for t in self.tracker.update(list(stab.values()), self.frame_index, t_us)]
+        self.ended = [self._unstabilise(t, stab) for t in self.tracker.ended]
         for tr in self.ended:
             self._hist.pop(tr.track_id, None)
+            self._last_px.pop(tr.track_id, None)
         reports = []
         t_s = t_us / 1e6
         for tr in tracks:
@@ -177,6 +212,30 @@ class Pipeline:
                             traffic, text, alert_severity(collision, tau))  # fmt: skip
             )
         return tracks, reports
+
+
+def _wrap180(a: float) -> float:
+    return (a + 180.0) % 360.0 - 180.0
+
+
+class _Stabiliser:
+    """Candidate positions in an earth-fixed angular frame (azimuth/elevation in NED scaled by the focal
+    length), so the own aircraft's rotation between frames does not move a target in the tracker's eyes.
+
+    The paper tracked in the image plane (10 px regions between 15 Hz frames, no stabilisation); with
+    attitude known, a camera that pitches a degree between two processed frames (56 px at 3200 px focal
+    length) no longer breaks the track. The reference azimuth follows the own ship's heading when it has
+    turned more than 60 deg (tracks restart then).
+    """
+
+    def __init__(self, f_px: float) -> None:
+        self.f = f_px
+        self.az_ref: float | None = None
+
+    def __call__(self, az_deg: float, el_deg: float, heading_deg: float) -> tuple[float, float]:
+        if self.az_ref is None or abs(_wrap180(heading_deg - self.az_ref)) > 60.0:
+            self.az_ref = heading_deg
+        return (self.f * math.radians(_wrap180(az_deg - self.az_ref)), -self.f * math.radians(el_deg))
 
 
 def position_at(position: Position | None, velocity, t_us: int) -> Position | None:

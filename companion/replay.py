@@ -249,9 +249,14 @@ def replay(
     scen_data = json.loads((scen / "scenario.json").read_text())
     base = config or CompanionConfig()
     camera = _camera_from_scenario(scen_data)
-    # Persistence in time as well as frames: a CPU that cannot keep up with the camera still confirms
-    # after W camera frames' worth of time.
-    tracker = dataclasses.replace(base.tracker, window_s=base.tracker.window_s or base.tracker.window / camera.fps)
+    # Persistence in time as well as frames, and an association region that grows with the time between
+    # processed frames: a CPU that cannot keep up with the camera confirms after W camera frames' worth of
+    # time and keeps a target that the own ship's motion moved between two processed frames.
+    tracker = dataclasses.replace(
+        base.tracker,
+        window_s=base.tracker.window_s or base.tracker.window / camera.fps,
+        region_px_per_s=base.tracker.region_px_per_s or base.tracker.region_px * camera.fps,
+    )
     run_dir = root / f"run-{time.strftime('%Y%m%d-%H%M%S')}"
     cfg = dataclasses.replace(base, camera=camera, tracker=tracker,
                               service=dataclasses.replace(base.service if config else ServiceConfig(),

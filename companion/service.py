@@ -254,7 +254,11 @@ class Service:
                 continue
             finally:
                 self._in_flight = None
-            self._handle(frame, cands, att, pos, t0)
+            try:
+                self._handle(frame, cands, att, pos, t0)
+            except Exception as e:  # a bug in one frame's handling must not end the service in flight
+                self.health.detector_errors += 1
+                log.exception("handling frame %d failed: %s", frame.seq, e)
         stop.set()  # the source ended: the whole service winds down
 
     def _handle(self, frame: Frame, cands: list, att, pos, t0: float) -> None:

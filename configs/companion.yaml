@@ -19,6 +19,7 @@ tracker:
   window: 31
   window_s: 2.0              # also confirm after 2 s of consecutive hits when frames are dropped
   region_px: 10
+  region_px_per_s: 150       # the region grows by 10 px per 1/15 s since the last hit when frames are dropped
 threat:
   assumed_span_m: 10.0       # light aircraft; range = span / angular size
 service:

@@ -134,6 +134,11 @@ class TrackerConfig:
     # with at least min_hits hits. None: frames only (the paper's rule).
     window_s: float | None = check(in_range(0.0, 3600.0, lo_open=True), None)
     min_hits: int = check(at_least(1), 3)
+    # The association region grows with the time since the track's last hit at this many px/s (e.g.
+    # region_px x camera fps = 150 px/s: the paper's 10 px per 15 Hz frame), so a detector that drops
+    # frames still associates a target that moved (own-ship turbulence) between processed frames.
+    # None: the fixed region (the paper's rule). Needs timestamps.
+    region_px_per_s: float | None = check(in_range(0.0, 1e5, lo_open=True), None)
 
     def __post_init__(self) -> None:
         if self.rule == "m_of_n" and self.m > self.n:

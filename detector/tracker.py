@@ -19,6 +19,9 @@ whose capture times span ``window_s`` seconds confirms, so a detector that drops
 after the same time as one that keeps up (W frames at 15 Hz = W / 15 s).
 
 Frame indices count processed frames and must increase; a gap of k indices counts as k missed frames.
+With ``region_px_per_s`` set (and timestamps given), the region grows with the time since the track's
+last hit, so a target that moved between two processed frames of a slow detector still associates.
+
 The tracker is pure: no I/O, no clock; feed it frame by frame.
 """
 
@@ -135,9 +138,14 @@ class WindowTracker:
         # Nearest-first greedy pairing inside the gate; ties prefer the track with more hits.
         pairs = []
         for ti, st in enumerate(self._tracks):
+            gate = half
+            if cfg.region_px_per_s is not None and timestamp_us is not None and st.history:
+                t_last = st.history[-1].timestamp_us
+                if t_last is not None:
+                    gate = max(half, cfg.region_px_per_s * (timestamp_us - t_last) / 1e6 / 2.0)
             for ci, c in enumerate(candidates):
                 dx, dy = c.centroid_x_px - st.x, c.centroid_y_px - st.y
-                if abs(dx) <= half and abs(dy) <= half:
+                if abs(dx) <= gate and abs(dy) <= gate:
                     pairs.append((dx * dx + dy * dy, -st.hits, ti, ci))
         pairs.sort()
         used_t: set[int] = set()

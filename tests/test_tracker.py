@@ -192,3 +192,18 @@ def test_time_window_needs_min_hits_and_consecutive_runs():
     assert not tr.confirmed
     (tr,) = t.update([cand(5, 5)], 2, timestamp_us=5_100_000)
     assert tr.confirmed and tr.confirmed_frame == 2
+
+
+def test_region_grows_with_time_between_processed_frames():
+    """With region_px_per_s = 150 (10 px per 15 Hz frame), a target that moved 30 px in the 0.5 s
+    between two processed frames still continues its track; with the fixed region it would not."""
+    grow = WindowTracker(TrackerConfig(window=3, region_px=10, region_px_per_s=150.0))
+    fixed = WindowTracker(TrackerConfig(window=3, region_px=10))
+    for t in (grow, fixed):
+        t.update([cand(100, 100)], 0, timestamp_us=0)
+    (a,) = grow.update([cand(130, 110)], 1, timestamp_us=500_000)
+    assert a.hits == 2
+    (b,) = fixed.update([cand(130, 110)], 1, timestamp_us=500_000)
+    assert b.hits == 1
+    (c,) = grow.update([cand(200, 110)], 2, timestamp_us=566_667)  # 70 px in one frame time: too far
+    assert c.hits == 1
