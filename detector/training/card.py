@@ -77,4 +77,13 @@ def model_card(runs: list[Path]) -> str:
         cfg_name = "configs/train/fast.yaml" if m.width == 16 else "configs/train/cpu.yaml"
         lines += ["", f"Reproduce: `detector train --config {cfg_name} --out runs/{run.name} --negatives "
                       f"../shared/real-backgrounds --epochs {last['epoch']}`.", ""]  # fmt: skip
+    lines += ["## Limitations", "",
+              "- Trained on simulated encounters (plus real clutter as negatives only): no real aircraft footage was "
+              "available. The simulator's ground is less contrasty than real low-altitude clutter "
+              "(docs/simulator.md), so real-world false alarms and detection ranges will differ.",
+              "- The class-weighted loss makes the masks generous (a halo around the aircraft): recall is high, "
+              "pixel precision lower; the tracker works on component centroids, so this costs little.",
+              "- crops/s depends on what else the training machine was doing; the runs above shared 2 CPU cores "
+              "with other work. A run stopped early (epochs below its configured total) is stated as such; its "
+              "first epochs follow the same schedule as an uninterrupted run.", ""]  # fmt: skip
     return "\n".join(lines) + "\n"
