@@ -57,8 +57,9 @@ class Running:
 
 async def test_attitude_and_position_through_mavsdk():
     """MAVSDK (component 191) reads ATTITUDE_QUATERNION and GLOBAL_POSITION_INT; the attitude at an
-    instant between samples is the file's (slerp) within 0.05 deg; the link reports itself healthy; and
-    stopping the link leaves no MAVSDK threads behind."""
+    instant between samples is the file's (slerp) within 0.1 deg (ATTITUDE's time_boot_ms has 1 ms
+    resolution: at this 63 deg/s roll rate that alone is up to 0.063 deg); the link reports itself healthy;
+    and stopping the link leaves no MAVSDK threads behind."""
     threads_before = _threads()
     rows = synth_telemetry(20, roll_amp_deg=20.0, period_s=2.0)  # ~60 deg/s roll rate peaks
     with FakeAutopilot(rows) as fake:
@@ -70,7 +71,7 @@ async def test_attitude_and_position_through_mavsdk():
                 a = link.attitude_at(t)
                 assert a is not None
                 errors.append(_angle_deg(a.q, fake.truth_attitude(t / 1e6)))
-            assert max(errors) < 0.05, errors
+            assert max(errors) < 0.1, errors
             h = link.health()
             assert h.connected and h.quaternion_stream and h.last_attitude_age_s < 0.1
             assert abs(h.time_offset_us - fake.boot_monotonic_s * 1e6) < 3_000
