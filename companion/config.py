@@ -66,7 +66,7 @@ class ServiceConfig:
     ready_timeout_s: float = check(in_range(0.0, 3600.0), 30.0)  # READY even without autopilot after this
     drain_timeout_s: float = check(in_range(0.1, 600.0), 10.0)  # time for the frame in flight at shutdown
     frame_stall_s: float = check(in_range(0.1, 600.0), 5.0)  # no processed frame this long: unhealthy
-    weights_fast: bool = False  # null detector.weights: use the shipped fast variant instead of SegNet-64
+    weights_fast: bool = True  # null detector.weights: the shipped width-16 model (false: SegNet-64, for GPUs)
 
 
 @dataclass(frozen=True)
