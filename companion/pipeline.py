@@ -31,7 +31,9 @@ from mavlink_bridge.messages import DetectionReport, TrafficReport
 
 __all__ = ["TrackReport", "Pipeline", "intrinsics_for", "mount_for", "position_at"]
 
-MIN_RANGE_PX = 3.0  # below this apparent size the range estimate is not used for ADS-B traffic
+# Below this apparent size (px) the range estimate is too coarse for ADS-B traffic or the operator's alert
+# (one pixel of a 3 px blob is a third of the range); SAA_DETECTION still carries it with its sigma.
+MIN_RANGE_PX = 6.0
 
 
 def intrinsics_for(cam: CameraConfig) -> CameraIntrinsics:
@@ -206,7 +208,8 @@ class Pipeline:
                 elevation_rate_deg_s=el_rate,
                 collision_course=collision,
             )
-            text = alert_text(tr.track_id, bearing.azimuth_body_deg, bearing.elevation_body_deg, range_m, collision)
+            shown = range_m if size_px >= MIN_RANGE_PX else None
+            text = alert_text(tr.track_id, bearing.azimuth_body_deg, bearing.elevation_body_deg, shown, collision)
             reports.append(
                 TrackReport(tr, bearing, size_deg, range_m, det.range_sigma_m, tau, az_rate, el_rate, collision, det,
                             traffic, text, alert_severity(collision, tau))  # fmt: skip
