@@ -30,6 +30,8 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
+import numpy as np
+
 from detector.candidates import Candidate
 from detector.config import TrackerConfig
 
@@ -119,6 +121,24 @@ class WindowTracker:
         self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None = None
     ) -> list[Track]:
         """Feed one processed frame's candidates; return every live track, ordered by id."""
+        ended = self._step(candidates, frame_index, timestamp_us)
+        self.ended = [self._snapshot(st, frame_index) for st in ended]
+        return [self._snapshot(st, frame_index) for st in self._tracks]
+
+    def update_confirmations(
+        self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None = None
+    ) -> list[tuple[int, float, float]]:
+        """Like :meth:`update` but returns only the tracks confirmed in this frame as (id, x, y).
+
+        Same rules and state; it skips building snapshots, which is what an evaluation sweep over
+        thousands of frames and dozens of windows needs.
+        """
+        self._step(candidates, frame_index, timestamp_us)
+        self.ended = []
+        return [(st.track_id, st.x, st.y) for st in self._tracks
+                if st.confirmed_frame == frame_index and st.misses == 0]  # fmt: skip
+
+    def _step(self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None) -> list[_State]:
         if self._last_frame is not None and frame_index <= self._last_frame:
             raise ValueError(f"frame_index must increase: got {frame_index} after {self._last_frame}")
         gap = 0 if self._last_frame is None else frame_index - self._last_frame - 1
@@ -136,26 +156,32 @@ class WindowTracker:
             self._tracks = [st for st in self._tracks if not self._dead(st)]
 
         # Nearest-first greedy pairing inside the gate; ties prefer the track with more hits.
-        pairs = []
-        for ti, st in enumerate(self._tracks):
-            gate = half
-            if cfg.region_px_per_s is not None and timestamp_us is not None and st.history:
-                t_last = st.history[-1].timestamp_us
-                if t_last is not None:
-                    gate = max(half, cfg.region_px_per_s * (timestamp_us - t_last) / 1e6 / 2.0)
-            for ci, c in enumerate(candidates):
-                dx, dy = c.centroid_x_px - st.x, c.centroid_y_px - st.y
-                if abs(dx) <= gate and abs(dy) <= gate:
-                    pairs.append((dx * dx + dy * dy, -st.hits, ti, ci))
-        pairs.sort()
         used_t: set[int] = set()
         used_c: set[int] = set()
-        for _, _, ti, ci in pairs:
-            if ti in used_t or ci in used_c:
-                continue
-            used_t.add(ti)
-            used_c.add(ci)
-            self._hit(self._tracks[ti], candidates[ci], frame_index, timestamp_us)
+        if self._tracks and candidates:
+            tx = np.array([st.x for st in self._tracks])
+            ty = np.array([st.y for st in self._tracks])
+            gate = np.full(len(self._tracks), half)
+            if cfg.region_px_per_s is not None and timestamp_us is not None:
+                for ti, st in enumerate(self._tracks):
+                    t_last = st.history[-1].timestamp_us if st.history else None
+                    if t_last is not None:
+                        gate[ti] = max(half, cfg.region_px_per_s * (timestamp_us - t_last) / 1e6 / 2.0)
+            cx = np.array([c.centroid_x_px for c in candidates])
+            cy = np.array([c.centroid_y_px for c in candidates])
+            dx = cx[None, :] - tx[:, None]
+            dy = cy[None, :] - ty[:, None]
+            inside = (np.abs(dx) <= gate[:, None]) & (np.abs(dy) <= gate[:, None])
+            tis, cis = np.nonzero(inside)
+            if len(tis):
+                d2 = (dx[tis, cis] ** 2 + dy[tis, cis] ** 2).tolist()
+                hits = [-self._tracks[t].hits for t in tis.tolist()]
+                for _, _, ti, ci in sorted(zip(d2, hits, tis.tolist(), cis.tolist(), strict=True)):
+                    if ti in used_t or ci in used_c:
+                        continue
+                    used_t.add(ti)
+                    used_c.add(ci)
+                    self._hit(self._tracks[ti], candidates[ci], frame_index, timestamp_us)
         for ti, st in enumerate(self._tracks):
             if ti not in used_t:
                 self._miss(st)
@@ -171,9 +197,7 @@ class WindowTracker:
             self._next_id += 1
             self._maybe_confirm(st, frame_index)
             self._tracks.append(st)
-
-        self.ended = [self._snapshot(st, frame_index) for st in ended]
-        return [self._snapshot(st, frame_index) for st in self._tracks]
+        return ended
 
     # -- rules ------------------------------------------------------------------------------------------
 

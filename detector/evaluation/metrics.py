@@ -111,9 +111,8 @@ def score_encounter(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 10
     tracker = WindowTracker(cfg)
     events = []
     for pos, fr in enumerate(rec.frames):
-        for tr in tracker.update(list(fr.candidates), pos, fr.t_us):
-            if tr.newly_confirmed:
-                events.append((pos, tr.track_id, tr.centroid_x_px, tr.centroid_y_px))
+        for tid, x, y in tracker.update_confirmations(list(fr.candidates), pos, fr.t_us):
+            events.append((pos, tid, x, y))
     return score_tracks(rec, events, tol_px)
 
 
