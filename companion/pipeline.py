@@ -91,6 +91,7 @@ class Pipeline:
         self.ended: list[Track] = []
         self._stab = _Stabiliser(self.k.fx_px)
         self._orig: dict[int, Candidate] = {}
+        self._index_of: dict[int, int] = {}  # id(tracker-space candidate) -> index of the image candidate
         self._last_px: dict[int, tuple[float, float]] = {}
 
     def _stabilise(self, candidates: list[Candidate], attitude: Attitude | None) -> dict[int, Candidate]:
@@ -99,8 +100,9 @@ class Pipeline:
 
         out: dict[int, Candidate] = {}
         if attitude is None:
-            self._orig = {i: c for i, c in enumerate(candidates)}
-            return {i: c for i, c in enumerate(candidates)}
+            self._orig = dict(enumerate(candidates))
+            self._index_of = {id(c): i for i, c in self._orig.items()}
+            return dict(self._orig)
         heading = attitude.euler_deg[2]
         self._orig = {}
         for i, c in enumerate(candidates):
@@ -108,6 +110,7 @@ class Pipeline:
             x, y = self._stab(b.azimuth_deg, b.elevation_deg, heading)
             out[i] = dc_replace(c, centroid_x_px=x, centroid_y_px=y)
             self._orig[i] = c
+        self._index_of = {id(c): i for i, c in out.items()}
         return out
 
     def _unstabilise(self, tr: Track, stab: dict[int, Candidate]) -> Track:
@@ -118,8 +121,7 @@ class Pipeline:
             # A miss: keep the last image position we reported for this track.
             last = self._last_px.get(tr.track_id)
             return dc_replace(tr, centroid_x_px=last[0], centroid_y_px=last[1]) if last else tr
-        idx = next(i for i, c in stab.items() if c is tr.candidate)
-        orig = self._orig[idx]
+        orig = self._orig[self._index_of[id(tr.candidate)]]
         self._last_px[tr.track_id] = (orig.centroid_x_px, orig.centroid_y_px)
         return dc_replace(tr, candidate=orig, centroid_x_px=orig.centroid_x_px, centroid_y_px=orig.centroid_y_px)
 

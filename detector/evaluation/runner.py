@@ -74,9 +74,11 @@ def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[En
     for p in params_list:
         sim = Simulation(p)
         n = len(sim.frame_times_s) if max_frames is None else min(max_frames, len(sim.frame_times_s))
+        built = [sim]  # the first pass reuses the world built here; a second pass builds its own
 
-        def frames(p=p, n=n):
-            for sf in itertools.islice(Simulation(p).frames(), n):
+        def frames(p=p, n=n, built=built):
+            s = built.pop() if built else Simulation(p)
+            for sf in itertools.islice(s.frames(), n):
                 yield sf.frame, truth_record(sf)
 
         key = hashlib.sha256(json.dumps([to_dict(p), n], sort_keys=True, default=str).encode()).hexdigest()[:12]
