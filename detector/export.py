@@ -147,7 +147,12 @@ def calibration_frames(n: int = 8, height: int = 960, width: int = 1280, seed: i
 
 
 def quantize_int8(om: Any, frames: Sequence[np.ndarray], *, stride: int = 8, fast_bias: bool = True) -> Any:
-    """NNCF post-training INT8 quantization of an ``openvino.Model``, calibrated on uint8 ``frames``."""
+    """NNCF post-training INT8 quantization of an ``openvino.Model``, calibrated on uint8 ``frames``.
+
+    The convolutions are quantized; the unpooling masks are not: they come from exact comparisons
+    (``x == up(max_pool(x))``, see :func:`detector.segnet.pool_argmax`), which quantizing their inputs
+    would break, so the pooling, upsampling, comparison and multiplication nodes are in NNCF's ignored scope.
+    """
     try:
         import nncf
     except ImportError as e:
@@ -155,7 +160,8 @@ def quantize_int8(om: Any, frames: Sequence[np.ndarray], *, stride: int = 8, fas
     if not frames:
         raise BackendError("INT8 quantization needs at least one calibration frame")
     data = nncf.Dataset(list(frames), lambda f: preprocess(f, stride))
-    return nncf.quantize(om, data, subset_size=len(frames), fast_bias_correction=fast_bias)
+    ignored = nncf.IgnoredScope(types=["Equal", "Multiply", "MaxPool", "Interpolate"], validate=False)
+    return nncf.quantize(om, data, subset_size=len(frames), fast_bias_correction=fast_bias, ignored_scope=ignored)
 
 
 def export_openvino(

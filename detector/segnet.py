@@ -31,32 +31,37 @@ BACKGROUND = 0
 AIRCRAFT = 1
 
 
+def _up2(x: torch.Tensor) -> torch.Tensor:
+    return F.interpolate(x, scale_factor=2.0, mode="nearest")
+
+
 def pool_argmax(x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """2x2/2 max pooling that also returns which of the 4 window positions held the maximum.
+    """2x2/2 max pooling that also returns where each window's maximum was, as a full-resolution one-hot mask.
 
-    contract: x (N, C, 2h, 2w) -> (pooled (N, C, h, w), position (N, C, h, w) int64 in 0..3, row-major
-    within the window). Equal to ``F.max_pool2d(x, 2, 2, return_indices=True)``: the position is the
-    pooling index reduced to its window (ties go to the first position in row-major order, as there).
-    Built from ``pixel_unshuffle`` and a max over 4 values, so it traces, exports to ONNX/OpenVINO, and
-    costs far less memory traffic than full-resolution int64 indices.
+    contract: x (N, C, 2h, 2w) -> (pooled (N, C, h, w), mask (N, C, 2h, 2w) of x's dtype, exactly one 1 per
+    2x2 window, at the position ``F.max_pool2d(x, 2, 2, return_indices=True)`` picks: ties go to the
+    first position in row-major order, as there). Built only from max pooling, nearest upsampling and
+    element-wise operations (no index tensors, no layout shuffles), so it traces and exports to
+    ONNX/OpenVINO and runs fast there: the maxima are found (``x == up(pooled)``), each window's first
+    maximum is picked by a second max pool over a fixed position priority (4, 3 / 2, 1).
     """
-    n, c, hh, ww = x.shape
-    u = F.pixel_unshuffle(x, 2).reshape(n, c, 4, hh // 2, ww // 2)
-    pooled, pos = u.max(dim=2)
-    return pooled, pos
+    pooled = F.max_pool2d(x, 2, 2)
+    h, w = x.shape[-2:]
+    rows = torch.arange(h, device=x.device) % 2
+    cols = torch.arange(w, device=x.device) % 2
+    priority = (4 - (rows[:, None] * 2 + cols[None, :])).to(x.dtype)
+    score = (x == _up2(pooled)).to(x.dtype) * priority
+    return pooled, (score == _up2(F.max_pool2d(score, 2, 2))).to(x.dtype)
 
 
-def unpool_argmax(x: torch.Tensor, pos: torch.Tensor) -> torch.Tensor:
-    """SegNet unpooling with the positions from :func:`pool_argmax`; equal to ``F.max_unpool2d``.
+def unpool_argmax(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    """SegNet unpooling with the mask from :func:`pool_argmax`; equal to ``F.max_unpool2d``.
 
-    contract: x, pos (N, C, h, w) -> (N, C, 2h, 2w): each value at its remembered window position, zeros
-    elsewhere. ``F.max_unpool2d`` fails under ``torch.jit.trace``/ONNX export in torch 2.13 ('cond must be
-    a bool'); this form uses a comparison with 0..3 and ``pixel_shuffle``.
+    contract: x (N, C, h, w), mask (N, C, 2h, 2w) -> (N, C, 2h, 2w): each value at its remembered window
+    position, zeros elsewhere. ``F.max_unpool2d`` fails under ``torch.jit.trace``/ONNX export in torch
+    2.13 ('cond must be a bool'); this form is a nearest upsampling times the mask.
     """
-    n, c, h, w = x.shape
-    k = torch.arange(4, device=x.device, dtype=pos.dtype).reshape(1, 1, 4, 1, 1)
-    spread = x.unsqueeze(2) * (pos.unsqueeze(2) == k).to(x.dtype)
-    return F.pixel_shuffle(spread.reshape(n, c * 4, h, w), 2)
+    return _up2(x) * mask.to(x.dtype)
 
 
 def unpool_mask(x: torch.Tensor, indices: torch.Tensor) -> torch.Tensor:
@@ -64,9 +69,9 @@ def unpool_mask(x: torch.Tensor, indices: torch.Tensor) -> torch.Tensor:
 
     contract: x, indices (N, C, h, w) from a 2x2/2 pool of an (N, C, 2h, 2w) input -> (N, C, 2h, 2w).
     """
-    w2 = 2 * x.shape[-1]
-    pos = (indices // w2 % 2) * 2 + indices % 2
-    return unpool_argmax(x, pos)
+    h2, w2 = 2 * x.shape[-2], 2 * x.shape[-1]
+    flat = torch.arange(h2 * w2, device=x.device).reshape(h2, w2)
+    return unpool_argmax(x, (_up2(indices.to(torch.float64)) == flat).to(x.dtype))
 
 
 class ConvBNReLU(nn.Sequential):

@@ -105,6 +105,13 @@ def test_exportable_pool_and_unpool_equal_max_pool_indices():
     assert torch.equal(p2, pooled)
     assert torch.equal(unpool_argmax(p2, pos), ref)
     assert torch.equal(unpool_mask(pooled, idx), ref)
+    y = torch.randn_like(pooled)  # the decoder unpools other values than the pooled ones
+    assert torch.equal(unpool_argmax(y, pos), F.max_unpool2d(y, idx, 2, 2))
+    assert torch.equal(pos.reshape(2, 3, 6, 2, 9, 2).sum(dim=(3, 5)), torch.ones_like(pooled))  # one-hot
+    z = torch.relu(torch.randn(1, 4, 16, 16) - 1.0)  # after ReLU: many all-zero windows (ties at 0)
+    pz, iz = F.max_pool2d(z, 2, 2, return_indices=True)
+    yz = torch.randn_like(pz)
+    assert torch.equal(unpool_argmax(yz, pool_argmax(z)[1]), F.max_unpool2d(yz, iz, 2, 2))
     xb = x.to(torch.bfloat16)  # bf16 rounding makes ties common
     pb, ib = F.max_pool2d(xb, 2, 2, return_indices=True)
     assert torch.equal(unpool_argmax(*pool_argmax(xb)), F.max_unpool2d(pb, ib, 2, 2))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +46,10 @@ class OpenVINOBackend(ArrayBackend):
     contract: built from an ``openvino.Model`` (see :func:`detector.export.to_openvino`) or a model file
     (IR ``.xml`` or ``.onnx``); ``probability(frame (H, W) uint8) -> (H, W) float32``. ``precision`` is the
     config's (auto, fp32, bf16, fp16); an INT8 (NNCF) model keeps its quantized layers whatever the hint.
+    Each input size is compiled as a static shape on first use (see :meth:`request_for`).
     """
+
+    MAX_SHAPES = 8  # compiled input sizes kept (whole frames, horizon bands, cascade windows)
 
     def __init__(self, model: Any, *, precision: str = "auto", threads: int = 0, device: str = "CPU") -> None:
         ov = _ov()
@@ -61,27 +65,64 @@ class OpenVINOBackend(ArrayBackend):
                 raise BackendError(f"detector.model_file: {path}: not a model OpenVINO can read ({first})") from None
         self.stride = _rt_int(model, "stride", 8)
         self.int8 = any(op.get_type_name() == "FakeQuantize" for op in model.get_ops())
-        hint = resolve_ov_precision(precision, core)
+        # An INT8 model's non-quantized layers (the unpooling masks: exact comparisons of a tensor with its
+        # own pooled maxima) run in f32 under ``auto``: with bf16 there, the CPU plugin may give the two
+        # sides of a comparison different precisions and break the masks (seen on small models).
+        hint = "f32" if self.int8 and precision == "auto" else resolve_ov_precision(precision, core)
         config: dict[str, Any] = {"INFERENCE_PRECISION_HINT": hint, "PERFORMANCE_HINT": "LATENCY"}
         if threads > 0:
             config["INFERENCE_NUM_THREADS"] = int(threads)
-        ov_device = "CPU" if device.lower() == "cpu" else device.upper()
+        self._core, self._model, self._config = core, model, config
+        self._device = "CPU" if device.lower() == "cpu" else device.upper()
+        self._compiled: OrderedDict[tuple[int, ...], Any] = OrderedDict()
+        self.compiles = 0
+        self.precision = {"f32": "fp32", "f16": "fp16"}.get(hint, hint)
+        self.name = f"openvino-{'int8' if self.int8 else self.precision}"
+        self._compile(None)  # fail at start-up, not on the first frame, if the device cannot run the model
+
+    def _compile(self, shape: tuple[int, ...] | None) -> Any:
+        """An infer request for the model reshaped to a static ``shape`` (None: the model as it is)."""
+        model = self._model
+        if shape is not None:
+            model = self._model.clone()
+            model.reshape({model.inputs[0]: list(shape)})
         try:
-            self.compiled = core.compile_model(model, ov_device, config)
+            compiled = self._core.compile_model(model, self._device, self._config)
         except RuntimeError as e:
             first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
             raise BackendError(
-                f"detector.device: OpenVINO cannot compile for {ov_device!r} (devices here: "
-                f"{', '.join(core.available_devices)}): {first}"
+                f"detector.device: OpenVINO cannot compile for {self._device!r} (devices here: "
+                f"{', '.join(self._core.available_devices)}): {first}"
             ) from None
-        self.request = self.compiled.create_infer_request()
-        self.precision = {"f32": "fp32", "f16": "fp16"}.get(hint, hint)
-        self.name = f"openvino-{'int8' if self.int8 else self.precision}"
+        self.compiles += 1
+        return compiled.create_infer_request()
+
+    def request_for(self, shape: tuple[int, ...]) -> Any:
+        """The infer request compiled for this exact input shape (compiled on first use, kept for reuse).
+
+        OpenVINO runs a model reshaped to static sizes about twice as fast as the same model with dynamic
+        height and width (the element-wise unpooling and the layouts are planned once), so each input
+        size gets its own compiled model; a camera's frames share one. At most ``MAX_SHAPES`` are kept.
+        """
+        req = self._compiled.get(shape)
+        if req is None:
+            req = self._compile(shape)
+            self._compiled[shape] = req
+            while len(self._compiled) > self.MAX_SHAPES:
+                self._compiled.popitem(last=False)
+        else:
+            self._compiled.move_to_end(shape)
+        return req
+
+    def warmup(self, height: int, width: int) -> None:
+        """Compile for (height, width) frames now rather than on the first frame."""
+        self.request_for((1, 1, height + (-height) % self.stride, width + (-width) % self.stride))
 
     def run(self, x: np.ndarray) -> np.ndarray:
         """(1, 1, H, W) float32 -> (1, C, H, W) logits."""
-        self.request.infer({0: x})
-        return self.request.get_output_tensor(0).data.copy()
+        req = self.request_for(tuple(int(v) for v in x.shape))
+        req.infer({0: x})
+        return req.get_output_tensor(0).data.copy()
 
 
 def _rt_int(model: Any, key: str, default: int) -> int:
