@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal
 
 from detector.config import DetectorConfig, ModelConfig, TrackerConfig, check, in_range, load_config
 from mavlink_bridge.config import BridgeConfig
@@ -70,12 +71,20 @@ class ServiceConfig:
 
 
 @dataclass(frozen=True)
+class ServiceDetectorConfig(DetectorConfig):
+    """The detector section of the service: as :class:`detector.config.DetectorConfig`, with the engine
+    chosen for the board (``backend: auto``: OpenVINO on CPUs where it is installed, else torch)."""
+
+    backend: Literal["auto", "torch", "openvino", "onnxruntime"] = "auto"
+
+
+@dataclass(frozen=True)
 class CompanionConfig:
     """The companion's whole configuration."""
 
     camera: CameraConfig = field(default_factory=CameraConfig)
     model: ModelConfig = field(default_factory=ModelConfig)
-    detector: DetectorConfig = field(default_factory=DetectorConfig)
+    detector: ServiceDetectorConfig = field(default_factory=ServiceDetectorConfig)
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
     threat: ThreatConfig = field(default_factory=ThreatConfig)
     mavlink: BridgeConfig = field(default_factory=BridgeConfig)

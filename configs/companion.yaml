@@ -12,6 +12,7 @@ camera:
   mount_roll_deg: 0
 detector:
   weights: null              # null: the weights shipped in the package
+  backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch
   threshold: 0.999
   precision: auto
 tracker:

@@ -108,8 +108,9 @@ class DetectorConfig:
     precision: Literal["auto", "fp32", "bf16", "fp16"] = "auto"
     channels_last: bool = True
     # Inference engine (detector/backends/): torch is the reference; openvino (x86 CPUs, bf16/INT8) and
-    # onnxruntime (portable) run the same pre/post-processing and give the same candidates.
-    backend: Literal["torch", "openvino", "onnxruntime"] = "torch"
+    # onnxruntime (portable) run the same pre/post-processing and give the same candidates. auto: openvino
+    # on a CPU where the openvino package is installed (several times faster there), else torch.
+    backend: Literal["auto", "torch", "openvino", "onnxruntime"] = "torch"
     # An exported model (`detector export`): .xml/.onnx for openvino, .onnx for onnxruntime. None: the
     # weights are converted in memory at start-up. Ignored by the torch backend.
     model_file: str | None = None

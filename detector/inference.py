@@ -76,6 +76,10 @@ class Detector:
     ):
         """``backend``: an already built non-torch backend for ``cfg.backend`` (else built from cfg and model)."""
         self.cfg = cfg or DetectorConfig()
+        if self.cfg.backend == "auto":
+            from detector.backends import resolve_backend
+
+            self.cfg = replace(self.cfg, backend=resolve_backend("auto", self.cfg.device))
         self.weights_path = weights_path
         self.backend = None
         if self.cfg.backend != "torch":

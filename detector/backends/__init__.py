@@ -21,6 +21,7 @@ from detector.backends.base import (
 )
 
 __all__ = [
+    "resolve_backend",
     "Backend",
     "ArrayBackend",
     "BackendError",
@@ -44,6 +45,15 @@ def available_backends() -> list[str]:
     if onnxruntime_available():
         out.append("onnxruntime")
     return out
+
+
+def resolve_backend(backend: str, device: str = "cpu") -> str:
+    """The engine ``detector.backend`` names; ``auto`` is openvino on a CPU where it is installed, else torch."""
+    if backend != "auto":
+        return backend
+    from detector.backends.openvino_backend import openvino_available
+
+    return "openvino" if device.lower() == "cpu" and openvino_available() else "torch"
 
 
 def build_backend(cfg: Any, model: Any = None) -> Backend:
