@@ -17,6 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     register_service(sub)
     register_replay(sub)
     register_soak(sub)
+    register_flood(sub)
 
 
 def _check_config(args: argparse.Namespace) -> int:
@@ -108,4 +109,55 @@ def _soak(args: argparse.Namespace) -> int:
         raise ConfigError(f"--minutes: {args.minutes} is not allowed (must be > 0)")
     logging.basicConfig(level=logging.WARNING)
     soak(args.minutes, args.scenario, args.out, args.weights)
+    return 0
+
+
+def register_flood(sub: argparse._SubParsersAction) -> None:
+    """Add ``flood``."""
+    from companion.flood import add_sender_arguments
+
+    p = sub.add_parser(
+        "flood",
+        help="flood the service's MAVLink links (2,000 msg/s of valid, foreign-system and garbage frames) "
+        "while it processes frames; report frames, heartbeats, memory and the rejected-input counts",
+        description="Runs the whole service (fake autopilot, MAVSDK, publisher, log) on synthetic frames and "
+        "floods its output link and MAVSDK's telemetry socket from a separate process. With --send, only "
+        "floods the given HOST:PORT targets (a service running elsewhere).",
+    )
+    add_sender_arguments(p)
+    p.add_argument("--send", action="append", default=[], metavar="HOST:PORT",
+                   help="only send the flood to this target (repeatable); no service is started")  # fmt: skip
+    p.add_argument("--weights", default=None, help="detector weights (default: the shipped ones)")
+    p.add_argument("--width", type=int, default=320, help="synthetic frame width (px)")
+    p.add_argument("--height", type=int, default=240, help="synthetic frame height (px)")
+    p.add_argument("--fps", type=float, default=15.0, help="camera rate of the synthetic frames")
+    p.add_argument("--no-telemetry-flood", action="store_true", help="flood the output link only")
+    p.add_argument("--out", default=None, help="keep the service's state and log here (default: a temporary folder)")
+    p.set_defaults(func=_flood)
+
+
+def _flood(args: argparse.Namespace) -> int:
+    import logging
+
+    from companion.flood import KINDS, flood_check, parse_target, run_sender
+    from detector.errors import ConfigError
+
+    if not args.rate > 0 or not args.seconds > 0:
+        raise ConfigError(f"--rate {args.rate:g} / --seconds {args.seconds:g}: both must be > 0")
+    kinds = [k for k in args.mix.split(",") if k]
+    if not kinds or any(k not in KINDS for k in kinds):
+        raise ConfigError(f"--mix: {args.mix!r} is not allowed (a comma-separated subset of {','.join(KINDS)})")
+    if args.send:
+        try:
+            targets = [parse_target(t) for t in args.send]
+        except argparse.ArgumentTypeError as e:
+            raise ConfigError(f"--send: {e}") from None
+        return run_sender(targets, args)
+    logging.basicConfig(level=logging.ERROR)
+    figures = flood_check(args.seconds, args.rate, weights=args.weights, size=(args.width, args.height), fps=args.fps,
+                          telemetry_flood=not args.no_telemetry_flood, kinds=kinds, state_dir=args.out)  # fmt: skip
+    if args.json:
+        import json
+
+        print(json.dumps(figures))
     return 0

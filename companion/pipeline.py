@@ -90,15 +90,25 @@ class Pipeline:
         self.frame_index = -1
         self.ended: list[Track] = []
         self._stab = _Stabiliser(self.k.fx_px)
+        self._stab_attitude: Attitude | None = None  # the attitude the tracker's frame is built from
         self._orig: dict[int, Candidate] = {}
         self._index_of: dict[int, int] = {}  # id(tracker-space candidate) -> index of the image candidate
         self._last_px: dict[int, tuple[float, float]] = {}
 
     def _stabilise(self, candidates: list[Candidate], attitude: Attitude | None) -> dict[int, Candidate]:
-        """Tracker-space candidates keyed by the index of the original (image) candidate."""
+        """Tracker-space candidates keyed by the index of the original (image) candidate.
+
+        Without a fresh attitude the last one known keeps the tracker's frame (tracking only: bearings use
+        the frame's own attitude, so they go out in body frame). Switching to raw image pixels instead would
+        move every target by the stabilisation offset at once and restart every track, costing a window of
+        frames of detections and a second alert for the same aircraft when attitude stops arriving.
+        """
         from dataclasses import replace as dc_replace
 
         out: dict[int, Candidate] = {}
+        if attitude is not None:
+            self._stab_attitude = attitude
+        attitude = self._stab_attitude
         if attitude is None:
             self._orig = dict(enumerate(candidates))
             self._index_of = {id(c): i for i, c in self._orig.items()}

@@ -39,6 +39,7 @@ log = logging.getLogger("companion")
 
 SEVERITY_NOTICE = 5
 SEVERITY_WARNING = 4
+INPUT_RATE_WINDOW_S = 2.0  # the camera's input rate in health is measured over this many recent seconds
 
 
 class LatestSlot:
@@ -81,10 +82,17 @@ def _pct(values: deque, q: float) -> float | None:
 
 @dataclass
 class Health:
-    """What the service reports every few seconds (and ``companion status`` shows)."""
+    """What the service reports every few seconds (and ``companion status`` shows).
+
+    ``frames_missed``: camera frames that never arrived, from gaps in the capture times longer than 1.5
+    periods at ``camera.fps`` (a camera whose rate halves misses one frame in two); ``input_fps`` (in the
+    snapshot) is the rate frames arrived at over the last ``INPUT_RATE_WINDOW_S``. ``incoming``: what the
+    output links received (decoded messages, rejected frames, messages from unexpected system ids).
+    """
 
     started_unix_s: float = field(default_factory=time.time)
     frames_in: int = 0
+    frames_missed: int = 0
     processed: int = 0
     dropped: int = 0
     corrupt: int = 0
@@ -94,9 +102,11 @@ class Health:
     messages: dict[str, int] = field(default_factory=dict)
     inference_ms: deque = field(default_factory=lambda: deque(maxlen=512))
     latency_ms: deque = field(default_factory=lambda: deque(maxlen=512))
+    input_t_us: deque = field(default_factory=lambda: deque(maxlen=64))  # capture times of the newest frames
     last_processed_mono: float | None = None
     first_processed_mono: float | None = None
     link: dict[str, Any] = field(default_factory=dict)
+    incoming: dict[str, Any] = field(default_factory=dict)
     camera_error: str | None = None
     log_error: str | None = None
     log_pending: int = 0
@@ -111,8 +121,9 @@ class Health:
         if self.first_processed_mono is not None and self.last_processed_mono and self.processed > 1:
             span = self.last_processed_mono - self.first_processed_mono
             rate = (self.processed - 1) / span if span > 0 else None
-        d = {k: v for k, v in asdict(self).items() if k not in ("inference_ms", "latency_ms")}
+        d = {k: v for k, v in asdict(self).items() if k not in ("inference_ms", "latency_ms", "input_t_us")}
         d.update(
+            input_fps=self.input_fps(),
             inference_ms_p50=_pct(self.inference_ms, 50),
             inference_ms_p99=_pct(self.inference_ms, 99),
             capture_to_message_ms_p50=_pct(self.latency_ms, 50),
@@ -123,6 +134,19 @@ class Health:
             time_unix_s=time.time(),
         )
         return d
+
+    def input_fps(self) -> float | None:
+        """Frames per second arriving from the camera over the last ``INPUT_RATE_WINDOW_S`` (0 when none
+        arrived in that window), or None before two frames."""
+        ts = list(self.input_t_us)
+        if len(ts) < 2:
+            return None
+        window_us = int(INPUT_RATE_WINDOW_S * 1e6)
+        if time.monotonic_ns() // 1000 - ts[-1] > window_us:
+            return 0.0
+        recent = [t for t in ts if ts[-1] - t <= window_us]
+        span_s = (recent[-1] - recent[0]) / 1e6
+        return (len(recent) - 1) / span_s if len(recent) > 1 and span_s > 0 else None
 
 
 def read_status(state_dir: str | Path) -> dict[str, Any]:
@@ -220,13 +244,24 @@ class Service:
                     frame = nxt.result()
                 except StopAsyncIteration:
                     break
-                self.health.frames_in += 1
+                self._note_input(frame.t_us)
                 self.slot.put(frame)
         finally:
             self.source.close()
             self.slot.close()
             with contextlib.suppress(Exception):
                 await it.aclose()
+
+    def _note_input(self, t_us: int) -> None:
+        """Count a frame in; a gap of more than 1.5 camera periods since the last counts the missed frames."""
+        h = self.health
+        h.frames_in += 1
+        if h.input_t_us:
+            period_s = 1.0 / self.cfg.camera.fps
+            gap_s = (t_us - h.input_t_us[-1]) / 1e6
+            if gap_s > 1.5 * period_s:
+                h.frames_missed += int(round(gap_s / period_s)) - 1
+        h.input_t_us.append(t_us)
 
     async def _processor(self, stop: asyncio.Event) -> None:
         loop = asyncio.get_running_loop()
@@ -366,10 +401,12 @@ class Service:
             self._update_health()
             snap = self.health.snapshot()
             log.info(
-                "health: in %d, processed %d (%.1f/s), dropped %d, inference p50 %s ms, latency p99 %s ms, link %s",
-                snap["frames_in"], snap["processed"], snap["processed_fps"] or 0.0, snap["dropped"],
-                _r(snap["inference_ms_p50"]), _r(snap["capture_to_message_ms_p99"]),
-                "up" if snap["link"].get("connected") else "down",
+                "health: in %d (%.1f/s, %d missed), processed %d (%.1f/s), dropped %d, inference p50 %s ms, "
+                "latency p99 %s ms, link %s, incoming rejected %d, unexpected system %d",
+                snap["frames_in"], snap["input_fps"] or 0.0, snap["frames_missed"], snap["processed"],
+                snap["processed_fps"] or 0.0, snap["dropped"], _r(snap["inference_ms_p50"]),
+                _r(snap["capture_to_message_ms_p99"]), "up" if snap["link"].get("connected") else "down",
+                snap["incoming"].get("rejected", 0), snap["incoming"].get("unexpected_system", 0),
             )  # fmt: skip
             self._write_status(snap)
             with contextlib.suppress(TimeoutError):
@@ -384,7 +421,14 @@ class Service:
             th = self.telemetry.health()
             h.link = {k: v for k, v in asdict(th).items()}
         if self.publisher is not None:
-            h.messages = dict(self.publisher.stats().sent)
+            ps = self.publisher.stats()
+            h.messages = dict(ps.sent)
+            h.incoming = {
+                "received": ps.received_incoming,
+                "rejected": ps.rejected_incoming,
+                "unexpected_system": ps.foreign_incoming,
+                "unexpected_system_ids": list(ps.foreign_system_ids),
+            }
         if self.detlog is not None:
             h.log_error, h.log_pending, h.log_dropped = self.detlog.error, self.detlog.pending, self.detlog.dropped
 

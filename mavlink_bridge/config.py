@@ -45,6 +45,11 @@ def _pymavlink_url(v: str) -> None:
         )
 
 
+def _system_ids(v: Any) -> None:
+    if any(isinstance(i, bool) or not isinstance(i, int) or not 1 <= i <= 255 for i in v):
+        raise ValueError("must be a list of system ids in [1, 255]")
+
+
 def _env_name(v: Any) -> None:
     if v is not None and not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", v):
         raise ValueError("must be an environment variable name")
@@ -56,9 +61,16 @@ def _chk(fn: Callable[[Any], None], default: Any) -> Any:
 
 @dataclass(frozen=True)
 class TelemetryConfig:
-    """Attitude and position in through MAVSDK."""
+    """Attitude and position in through MAVSDK.
+
+    ``autopilot_system_id``: the autopilot whose attitude and position are used; None takes the first
+    autopilot MAVSDK discovers. MAVSDK keeps every system id apart (a second vehicle's ATTITUDE never
+    reaches this autopilot's subscriptions), but which vehicle is "first" depends on who spoke first, so set
+    it wherever another vehicle's traffic can share the link.
+    """
 
     url: str = _chk(_mavsdk_url, "udpin://0.0.0.0:14540")
+    autopilot_system_id: int | None = _chk(_range(1, 255), None)
     timesync: bool = True
     connect_timeout_s: float = _chk(_range(0.1, 600.0), 10.0)
     reconnect_max_s: float = _chk(_range(0.1, 600.0), 10.0)
@@ -111,11 +123,16 @@ class AlertConfig:
 
 @dataclass(frozen=True)
 class BridgeConfig:
-    """The whole bridge: ids, the MAVSDK link in, the pymavlink links out, signing and alerts."""
+    """The whole bridge: ids, the MAVSDK link in, the pymavlink links out, signing and alerts.
+
+    ``peer_system_ids``: the system ids expected on the output links (autopilot, ground stations); messages
+    from others are counted and dropped. Empty: any system but the companion's own id is expected.
+    """
 
     system_id: int = _chk(_range(1, 255), 1)
     component_id: int = _chk(_range(1, 255), 191)
     heartbeat_hz: float = _chk(_range(0.1, 10.0), 1.0)
+    peer_system_ids: tuple[int, ...] = _chk(_system_ids, ())
     telemetry: TelemetryConfig = field(default_factory=TelemetryConfig)
     outputs: tuple[OutputLinkConfig, ...] = (OutputLinkConfig(),)
     signing: SigningConfig = field(default_factory=SigningConfig)

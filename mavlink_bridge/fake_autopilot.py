@@ -10,6 +10,11 @@ decodes the ``saa`` dialect, and optionally signs and checks signatures like a s
 Its clock: ``time_boot_ms`` counts from :attr:`FakeAutopilot.boot_monotonic_s`, on the same monotonic clock
 as the companion (same machine), so a test knows the true autopilot-to-companion offset. A row is stamped
 with the instant it is due (``start + (t_us - t0) / speed``), not the instant the thread got round to it.
+
+Faults for tests: :meth:`FakeAutopilot.reboot` goes silent for a while and restarts ``time_boot_ms`` at
+zero (the file keeps playing on the same timeline, so :meth:`truth_attitude` stays the truth), and
+:attr:`FakeAutopilot.attitude_enabled` set to False stops ATTITUDE and ATTITUDE_QUATERNION while heartbeats
+and position go on.
 """
 
 from __future__ import annotations
@@ -76,6 +81,9 @@ class FakeAutopilot:
         self.rejected = 0
         self.sent = 0
         self.error: BaseException | None = None
+        self.attitude_enabled = True  # False: no ATTITUDE / ATTITUDE_QUATERNION (heartbeats, position go on)
+        self.reboots = 0
+        self._silent_until = 0.0
 
     # -- lifecycle -------------------------------------------------------------------------------------
 
@@ -114,6 +122,29 @@ class FakeAutopilot:
         if self._conn is None:
             raise LinkError("the fake autopilot is not started")
         return local_port(self._conn)
+
+    @property
+    def peers(self) -> list[tuple[str, int]]:
+        """The (host, port) of every UDP peer that has sent to the fake (e.g. MAVSDK's socket); [] on TCP."""
+        clients = getattr(self._conn, "clients", None)
+        for _ in range(10):  # the fake's thread may add a peer while we copy
+            try:
+                return sorted(clients or ())
+            except RuntimeError:
+                continue
+        return []
+
+    # -- faults ----------------------------------------------------------------------------------------
+
+    def reboot(self, offline_s: float = 0.0) -> None:
+        """An autopilot reboot: nothing is sent or answered for ``offline_s``, then ``time_boot_ms`` starts
+        again from zero. The telemetry file plays on unchanged, so :meth:`truth_attitude` is still the truth."""
+        if offline_s < 0:
+            raise ValueError("offline_s must be >= 0")
+        now = time.monotonic()
+        self._silent_until = now + offline_s
+        self.boot_monotonic_s = now + offline_s
+        self.reboots += 1
 
     # -- truth for tests -------------------------------------------------------------------------------
 
@@ -187,6 +218,8 @@ class FakeAutopilot:
             self._service(min(0.05, max(0.0, next_hb - now)))
 
     def _send(self, msg: Any) -> None:
+        if time.monotonic() < self._silent_until:  # rebooting
+            return
         self._conn.mav.send(msg)
         self.sent += 1
 
@@ -199,19 +232,20 @@ class FakeAutopilot:
     def _send_row(self, r: TelemetryRow, due: float) -> None:
         mav = self._conn.mav
         ms = self._boot_ms(due)
-        self._send(
-            mav.attitude_encode(
-                ms,
-                math.radians(r.roll_deg),
-                math.radians(r.pitch_deg),
-                math.radians(r.yaw_deg),
-                0.0,
-                0.0,
-                0.0,
+        if self.attitude_enabled:
+            self._send(
+                mav.attitude_encode(
+                    ms,
+                    math.radians(r.roll_deg),
+                    math.radians(r.pitch_deg),
+                    math.radians(r.yaw_deg),
+                    0.0,
+                    0.0,
+                    0.0,
+                )
             )
-        )
-        if self.send_quaternion:
-            self._send(mav.attitude_quaternion_encode(ms, *r.q, 0.0, 0.0, 0.0))
+            if self.send_quaternion:
+                self._send(mav.attitude_quaternion_encode(ms, *r.q, 0.0, 0.0, 0.0))
         hdg = int(round(math.degrees(math.atan2(r.ve_m_s, r.vn_m_s)) % 360 * 100)) % 36000
         self._send(
             mav.global_position_int_encode(

@@ -19,6 +19,8 @@ from mavlink_bridge.errors import LinkError
 
 __all__ = ["open_link", "receive", "TlogWriter", "local_port"]
 
+MAVLINK_V1_HEADER_LEN = 6  # pymavlink's HEADER_LEN_V1; a fresh parser expects this + 2 bytes
+
 
 def open_link(url: str, system_id: int, component_id: int, dialect: ModuleType | None = None) -> Any:
     """Open a pymavlink connection (udpin:, udpout:, tcp:, tcpin:, serial) speaking the saa dialect."""
@@ -50,7 +52,22 @@ def local_port(conn: Any) -> int:
 
 
 def receive(conn: Any, max_messages: int = 1000) -> tuple[list[Any], int]:
-    """Drain what is waiting on ``conn``: (decoded messages, frames rejected as bad or badly signed)."""
+    """Drain what is waiting on ``conn``: (decoded messages, frames rejected as bad or badly signed).
+
+    Rejected: garbage, truncated or oversized frames, wrong CRCs, unsigned or badly signed frames on a signed
+    link, and frames of an unknown message id (their CRC cannot be checked); a run of garbage bytes counts
+    once. At most ``max_messages`` reads per call, so a flood cannot hold the caller; what is left waits for
+    the next call (and the kernel drops what overflows the socket buffer, so memory stays bounded).
+
+    UDP links are parsed one datagram at a time: a MAVLink frame never spans datagrams, so the incomplete
+    frame a truncated or oversized datagram leaves behind is rejected instead of swallowing the datagrams
+    after it (pymavlink's own UDP reader keeps one byte stream across datagrams, and its ``recv_msg``
+    returns None after such a datagram though more are waiting).
+    """
+    from pymavlink import mavutil
+
+    if isinstance(conn, mavutil.mavudp):
+        return _receive_datagrams(conn, max_messages)
     msgs: list[Any] = []
     bad = 0
     for _ in range(max_messages):
@@ -58,13 +75,46 @@ def receive(conn: Any, max_messages: int = 1000) -> tuple[list[Any], int]:
             m = conn.recv_msg()
         except (OSError, ConnectionError):
             break
-        if m is None:  # recv_msg parses what is buffered before reading, so None means drained
+        if m is None:  # stream links (TCP, serial) read until a message or nothing is left: drained
             break
-        if m.get_type() == "BAD_DATA":
+        if m.get_msgId() < 0:  # BAD_DATA (-1) or UNKNOWN_<id> (-2)
             bad += 1
             continue
         msgs.append(m)
     return msgs, bad
+
+
+def _receive_datagrams(conn: Any, max_datagrams: int) -> tuple[list[Any], int]:
+    mav = conn.mav
+    msgs: list[Any] = []
+    bad = 0
+    for _ in range(max_datagrams):
+        try:
+            data = conn.recv()  # one datagram; "" when none is waiting (also keeps udpin's peer list)
+        except (OSError, ConnectionError):
+            break
+        if not data:
+            break
+        m = mav.parse_char(data)
+        while m is not None:
+            if m.get_msgId() < 0:
+                bad += 1
+            else:
+                conn.post_message(m)  # pymavlink's per-system bookkeeping, as its recv_msg does
+                msgs.append(m)
+            m = mav.parse_char(b"")
+        if mav.buf_len() > 0:  # the start of a frame whose rest will never come
+            bad += 1
+            _reset_parser(mav)
+    return msgs, bad
+
+
+def _reset_parser(mav: Any) -> None:
+    """Forget a partial frame: the parser state of a freshly made pymavlink ``MAVLink`` object."""
+    mav.buf = bytearray()
+    mav.buf_index = 0
+    mav.expected_length = MAVLINK_V1_HEADER_LEN + 2
+    mav.have_prefix_error = False
 
 
 class TlogWriter:

@@ -4,6 +4,11 @@ One pymavlink connection per configured output link; each link says which messag
 ADSB_VEHICLE is opt-in per link because an autopilot with avoidance enabled acts on it. With a signing key
 every frame sent is signed and every unsigned, wrongly signed or replayed frame received is dropped and
 counted; the signing timestamp is persisted so a restart continues above it.
+
+What arrives on the links is counted for health reporting: messages decoded, frames rejected (garbage,
+truncated, wrong CRC, unsigned or badly signed) and messages from unexpected system ids (not in
+``peer_system_ids`` when that is set, and always anything claiming the companion's own system and component
+id); the latter are not handed to ``on_message``.
 """
 
 from __future__ import annotations
@@ -22,7 +27,8 @@ from typing import Any
 
 from mavlink_bridge.config import BridgeConfig, OutputLinkConfig, validate
 from mavlink_bridge.dialect import load_dialect
-from mavlink_bridge.link import open_link, receive
+from mavlink_bridge.errors import LinkError
+from mavlink_bridge.link import local_port, open_link, receive
 from mavlink_bridge.messages import (
     DetectionReport,
     TrafficReport,
@@ -65,13 +71,24 @@ class AlertLimiter:
         self._last.pop(track_id, None)
 
 
+MAX_FOREIGN_IDS = 32  # distinct unexpected system ids remembered for the health report
+
+
 @dataclass(frozen=True)
 class PublisherStats:
-    """Counters for health reporting."""
+    """Counters for health reporting.
+
+    ``received_incoming`` counts decoded messages (from expected and unexpected systems alike),
+    ``rejected_incoming`` frames that did not decode or failed signing (a run of garbage bytes counts once),
+    ``foreign_incoming`` messages from unexpected system ids, whose first ids are in ``foreign_system_ids``.
+    """
 
     sent: dict[str, int]
     rejected_incoming: int
     suppressed_alerts: int
+    received_incoming: int = 0
+    foreign_incoming: int = 0
+    foreign_system_ids: tuple[int, ...] = ()
 
 
 class Publisher:
@@ -101,6 +118,10 @@ class Publisher:
         self._last_adsb: dict[int, float] = {}
         self._sent: Counter[str] = Counter()
         self.rejected_incoming = 0
+        self.received_incoming = 0
+        self.foreign_incoming = 0
+        self._foreign_ids: set[int] = set()
+        self._peers = frozenset(cfg.peer_system_ids)
         self.suppressed_alerts = 0
 
     @property
@@ -200,20 +221,52 @@ class Publisher:
     # -- receiving -------------------------------------------------------------------------------------
 
     def poll(self) -> list[Any]:
-        """Read what the links received; badly signed or unsigned frames (with signing on) are counted."""
+        """Read what the links received: the messages from expected systems. Garbage, badly signed or
+        unsigned frames (with signing on) and messages from unexpected system ids are counted and dropped."""
         out: list[Any] = []
         for _, conn in self._links:
             msgs, bad = receive(conn)
             self.rejected_incoming += bad
-            out.extend(msgs)
+            self.received_incoming += len(msgs)
+            for m in msgs:
+                if self._expected(m):
+                    out.append(m)
+                else:
+                    self.foreign_incoming += 1
+                    if len(self._foreign_ids) < MAX_FOREIGN_IDS:
+                        self._foreign_ids.add(m.get_srcSystem())
         if self._on_message is not None:
             for m in out:
                 self._on_message(m)
         return out
 
+    def _expected(self, m: Any) -> bool:
+        """From a peer: not claiming to be this companion, and in ``peer_system_ids`` when that is set."""
+        sysid = m.get_srcSystem()
+        if sysid == self.cfg.system_id and m.get_srcComponent() == self.cfg.component_id:
+            return False  # an echo of our own frames, or someone speaking as us
+        return not self._peers or sysid in self._peers
+
     def stats(self) -> PublisherStats:
         """Counters so far."""
-        return PublisherStats(dict(self._sent), self.rejected_incoming, self.suppressed_alerts)
+        return PublisherStats(
+            dict(self._sent),
+            self.rejected_incoming,
+            self.suppressed_alerts,
+            self.received_incoming,
+            self.foreign_incoming,
+            tuple(sorted(self._foreign_ids)),
+        )
+
+    def local_ports(self) -> list[int | None]:
+        """The local port each output link's socket is bound to (None for links without one, e.g. serial)."""
+        ports: list[int | None] = []
+        for _, conn in self._links:
+            try:
+                ports.append(local_port(conn))
+            except LinkError:
+                ports.append(None)
+        return ports
 
     async def run(self, stop: asyncio.Event, persist_every_s: float = 10.0) -> None:
         """Heartbeat at ``heartbeat_hz``, read incoming frames, persist the signing timestamp; until stop."""

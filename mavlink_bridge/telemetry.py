@@ -11,6 +11,11 @@ in the Python binding, so it is enabled only for the autopilot's benefit.
 
 MAVSDK's async subscriptions queue without bound and its C callbacks swallow exceptions, so each consumer
 here does nothing but stamp, convert and append to a bounded ring (:class:`AttitudeBuffer`).
+
+Other systems. MAVSDK keeps a System per system id and feeds a plugin only its own system's messages, so
+ATTITUDE or GLOBAL_POSITION_INT from another vehicle (or a spoofer) on the link never reaches the autopilot's
+subscriptions. The link uses ``telemetry.autopilot_system_id`` when set (else the first autopilot MAVSDK
+discovers) and reports the ids of the other systems it sees (``TelemetryHealth.other_systems``).
 """
 
 from __future__ import annotations
@@ -47,13 +52,23 @@ class TimeMapper:
         self.window_us = int(window_s * 1e6)
         self._samples: collections.deque[tuple[int, int]] = collections.deque()  # (arrival_us, delta_us)
         self._min: collections.deque[tuple[int, int]] = collections.deque()  # monotone queue of minima
+        self._last_autopilot_us: int | None = None
         self.reboots = 0
 
     def update(self, autopilot_us: int, arrival_us: int) -> None:
-        """Add one sample stamped ``autopilot_us`` by the autopilot that arrived at ``arrival_us``."""
+        """Add one sample stamped ``autopilot_us`` by the autopilot that arrived at ``arrival_us``.
+
+        A reboot (the autopilot's clock starting again from zero) starts the estimate over. It shows as the
+        offset growing by more than 5 s (the autopilot was up for longer than that before it rebooted), or
+        as the autopilot's own timestamps going back by more than 1 s: that catches a reboot after a short
+        uptime, which would otherwise leave every new sample mapped seconds into the past (and dropped)
+        until the old minimum left the window.
+        """
         delta = arrival_us - autopilot_us
-        if self._min and delta > self._min[0][1] + 5_000_000:
-            # The autopilot clock jumped back by seconds: a reboot. Start over rather than mix clocks.
+        back = self._last_autopilot_us is not None and autopilot_us < self._last_autopilot_us - 1_000_000
+        self._last_autopilot_us = autopilot_us
+        if self._min and (back or delta > self._min[0][1] + 5_000_000):
+            # The autopilot clock jumped back: a reboot. Start over rather than mix clocks.
             self._min.clear()
             self.reboots += 1
         while self._min and self._min[-1][1] >= delta:
@@ -129,6 +144,10 @@ class TelemetryHealth:
     time_offset_us: int | None
     quaternion_stream: bool
     last_error: str | None
+    autopilot_system_id: int | None = None  # the system whose telemetry is used
+    other_systems: tuple[int, ...] = ()  # other system ids seen on the link; their telemetry is ignored
+    clock_resets: int = 0  # autopilot clock jumps (reboots) after which the time mapping started over
+    attitude_received: int = 0  # attitude samples taken into the ring since start
 
 
 class TelemetryLink:
@@ -153,6 +172,9 @@ class TelemetryLink:
         self._last_quat_arrival_us: int | None = None
         self._sessions = 0
         self._last_error: str | None = None
+        self._autopilot_id: int | None = None
+        self._other_systems: tuple[int, ...] = ()
+        self._attitude_received = 0
         self.connected_event = asyncio.Event()
 
     # -- what the service reads ------------------------------------------------------------------------
@@ -180,7 +202,7 @@ class TelemetryLink:
         )
         return TelemetryHealth(
             self._connected, age, len(self.buffer), max(0, self._sessions - 1), self.mapper.offset_us, quat,
-            self._last_error,
+            self._last_error, self._autopilot_id, self._other_systems, self.mapper.reboots, self._attitude_received,
         )  # fmt: skip
 
     # -- feeding (also used directly by tests) ---------------------------------------------------------
@@ -206,7 +228,8 @@ class TelemetryLink:
 
     def _add(self, q: tuple[float, float, float, float], autopilot_us: int, arrival_us: int) -> None:
         self.mapper.update(autopilot_us, arrival_us)
-        self.buffer.add(Attitude(q, self.mapper.to_local(autopilot_us)))
+        if self.buffer.add(Attitude(q, self.mapper.to_local(autopilot_us))):
+            self._attitude_received += 1
 
     # -- the link --------------------------------------------------------------------------------------
 
@@ -251,9 +274,8 @@ class TelemetryLink:
                 await mavsdk.add_any_connection(self.cfg.url)
             except Exception as e:
                 raise LinkError(f"{self.cfg.url}: cannot open ({e})") from None
-            system = await mavsdk.first_autopilot(self.cfg.connect_timeout_s)
-            if system is None:
-                raise LinkError(f"{self.cfg.url}: no autopilot within {self.cfg.connect_timeout_s:g} s")
+            system = await self._find_autopilot(mavsdk)
+            self._autopilot_id = await system.get_system_id()
             if self.cfg.timesync:
                 await system.enable_timesync()
             from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
@@ -266,16 +288,18 @@ class TelemetryLink:
                 asyncio.create_task(self._consume_position(tel), name="mavsdk-position"),
                 asyncio.create_task(self._consume_velocity(tel), name="mavsdk-velocity"),
                 asyncio.create_task(self._watch(system, lost), name="mavsdk-connection"),
+                asyncio.create_task(self._watch_systems(mavsdk), name="mavsdk-systems"),
             ]
+            workers = list(tasks)
             self._set_connected(await system.is_connected())
             self._last_error = None
             stop_task = asyncio.create_task(stop.wait())
             lost_task = asyncio.create_task(lost.wait())
             tasks += [stop_task, lost_task]
-            await asyncio.wait([stop_task, lost_task, *tasks[:5]], return_when=asyncio.FIRST_COMPLETED)
+            await asyncio.wait([stop_task, lost_task, *workers], return_when=asyncio.FIRST_COMPLETED)
             if lost.is_set() and not stop.is_set():
                 raise LinkError(f"{self.cfg.url}: autopilot lost for {self.cfg.connect_timeout_s:g} s")
-            for t in tasks[:5]:
+            for t in workers:
                 if t.done() and t.exception() is not None:
                     raise LinkError(f"{self.cfg.url}: {t.get_name()} failed ({t.exception()})")
         finally:
@@ -284,6 +308,41 @@ class TelemetryLink:
             # Unsubscribe (the generators' finally blocks) before the C library goes away.
             await asyncio.gather(*tasks, return_exceptions=True)
             mavsdk.destroy()
+
+    async def _find_autopilot(self, mavsdk: Any) -> Any:
+        """The configured autopilot (``autopilot_system_id``), else the first one MAVSDK discovers."""
+        want, timeout = self.cfg.autopilot_system_id, self.cfg.connect_timeout_s
+        if want is None:
+            system = await mavsdk.first_autopilot(timeout)
+            if system is None:
+                raise LinkError(f"{self.cfg.url}: no autopilot within {timeout:g} s")
+            return system
+        deadline = time.monotonic() + timeout
+        while True:
+            seen = []
+            for s in await mavsdk.get_systems():
+                sid = await s.get_system_id()
+                seen.append(sid)
+                if sid == want and await s.has_autopilot() and await s.is_connected():
+                    return s
+            if time.monotonic() >= deadline:
+                others = f" (systems seen: {', '.join(map(str, sorted(seen)))})" if seen else ""
+                raise LinkError(f"{self.cfg.url}: no autopilot with system id {want} within {timeout:g} s{others}")
+            await asyncio.sleep(0.1)
+
+    async def _watch_systems(self, mavsdk: Any, period_s: float = 1.0) -> None:
+        """Keep :attr:`TelemetryHealth.other_systems` current; warn once per system id that appears."""
+        warned: set[int] = set()
+        while True:
+            ids = {await s.get_system_id() for s in await mavsdk.get_systems()}
+            ids.discard(self._autopilot_id)
+            ids.discard(self.system_id)  # ourselves (another of our components)
+            self._other_systems = tuple(sorted(ids))
+            for sid in sorted(ids - warned):
+                log.warning("autopilot link %s: system %d is also on the link; only system %s's attitude and "
+                            "position are used", self.cfg.url, sid, self._autopilot_id)  # fmt: skip
+            warned |= ids
+            await asyncio.sleep(period_s)
 
     async def _watch(self, system: Any, lost: asyncio.Event) -> None:
         # MAVSDK reconnects by itself when heartbeats return; a session is only torn down (and rebuilt)
