@@ -138,6 +138,19 @@ class WindowTracker:
         return [(st.track_id, st.x, st.y) for st in self._tracks
                 if st.confirmed_frame == frame_index and st.misses == 0]  # fmt: skip
 
+    def update_runs(
+        self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None = None
+    ) -> list[tuple[int, float, float, int]]:
+        """Like :meth:`update` but returns (id, x, y, consecutive hits) of each track hit in this frame.
+
+        Under the ``consecutive`` rule without coasting or ``window_s``, which candidate joins which track
+        does not depend on the window W (a track ends at its first miss whatever W is), so one pass gives
+        the confirmations of every W: a track is confirmed at window W in the frame where its run reaches W.
+        """
+        self._step(candidates, frame_index, timestamp_us)
+        self.ended = []
+        return [(st.track_id, st.x, st.y, st.consecutive) for st in self._tracks if st.misses == 0]
+
     def _step(self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None) -> list[_State]:
         if self._last_frame is not None and frame_index <= self._last_frame:
             raise ValueError(f"frame_index must increase: got {frame_index} after {self._last_frame}")
@@ -152,8 +165,7 @@ class WindowTracker:
             for st in self._tracks:
                 for _ in range(gap):
                     self._miss(st)
-            ended += [st for st in self._tracks if self._dead(st)]
-            self._tracks = [st for st in self._tracks if not self._dead(st)]
+            self._tracks = self._prune(self._tracks, ended)
 
         # Nearest-first greedy pairing inside the gate; ties prefer the track with more hits.
         used_t: set[int] = set()
@@ -185,8 +197,7 @@ class WindowTracker:
         for ti, st in enumerate(self._tracks):
             if ti not in used_t:
                 self._miss(st)
-        ended += [st for st in self._tracks if self._dead(st)]
-        self._tracks = [st for st in self._tracks if not self._dead(st)]
+        self._tracks = self._prune(self._tracks, ended)
 
         for ci, c in enumerate(candidates):
             if ci in used_c:
@@ -232,6 +243,13 @@ class WindowTracker:
             ok = t0 is not None and t1 is not None and (t1 - t0) / 1e6 >= cfg.window_s
         if ok:
             st.confirmed_frame = frame
+
+    def _prune(self, tracks: list[_State], ended: list[_State]) -> list[_State]:
+        """The live tracks; the dead ones are appended to ``ended``."""
+        live = []
+        for st in tracks:
+            (ended if self._dead(st) else live).append(st)
+        return live
 
     def _dead(self, st: _State) -> bool:
         cfg = self.cfg

@@ -14,6 +14,7 @@ from detector.evaluation.metrics import (
     category_point,
     mean_seom,
     rule_config,
+    score_consecutive_windows,
     score_encounter,
     score_tracks,
     zfa_window,
@@ -91,6 +92,31 @@ def test_cached_sweep_equals_running_the_tracker_directly(tmp_path):
         s = res.scores[("segnet", "consecutive", w)][0]
         assert s.detection_frame[1] == direct[0][0]
         assert s.false_tracks == len(direct) - 1
+
+
+def test_one_pass_consecutive_sweep_equals_one_tracker_run_per_window():
+    """The single-pass W-in-a-row sweep gives exactly the per-window tracker's scores on a cluttered,
+    flickering record: several targets with drop-outs, clutter appearing and vanishing, crowded gates."""
+    rng = np.random.default_rng(3)
+    frames = []
+    for i in range(240):
+        ac = TruthAircraft(1, 4000.0 - 12 * i, 500.0 + 0.3 * i, 300.0, (496, 298, 9, 5), True)
+        cands = []
+        if rng.random() < 0.85:
+            cands.append(cand(500.0 + 0.3 * i + rng.normal(0, 1.5), 300.0 + rng.normal(0, 1.5)))
+        for _ in range(rng.integers(0, 12)):  # clutter, some of it persistent near fixed spots
+            if rng.random() < 0.5:
+                x, y = rng.choice([(100, 700), (108, 704), (900, 650)], axis=0) + rng.normal(0, 2, 2)
+            else:
+                x, y = rng.uniform(0, 1280), rng.uniform(0, 960)
+            cands.append(cand(float(x), float(y)))
+        frames.append(FrameRecord(i, 1_000_000 + i * 66_667, tuple(cands), (ac,), ((90, 690, 20, 20),)))
+    rec = EncounterRecord("T1", "head-on", "segnet", 15.0, tuple(frames))
+    windows = list(range(1, 41))
+    one_pass = score_consecutive_windows(rec, windows)
+    for w in windows:
+        assert one_pass[w] == score_encounter(rec, rule_config("consecutive", w)), w
+    assert any(one_pass[w].false_tracks for w in windows) and one_pass[5].detection_range_m[1] is not None
 
 
 def test_report_files_are_written(tmp_path):

@@ -116,6 +116,25 @@ def score_encounter(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 10
     return score_tracks(rec, events, tol_px)
 
 
+def score_consecutive_windows(
+    rec: EncounterRecord, windows: Sequence[int], tol_px: float = 10.0, region_px: float = 10.0
+) -> dict[int, EncounterScore]:
+    """``score_encounter(rec, rule_config("consecutive", w))`` for every w in ``windows``, in one tracker pass.
+
+    The paper's W-in-a-row tracker associates candidates the same way for every W (see
+    :meth:`detector.tracker.WindowTracker.update_runs`), so each track's run length per frame gives its
+    confirmation for every window at once; the result equals running the tracker once per window.
+    """
+    wanted = set(windows)
+    tracker = WindowTracker(rule_config("consecutive", max(wanted, default=1), region_px))
+    events: dict[int, list[tuple[int, int, float, float]]] = {w: [] for w in wanted}
+    for pos, fr in enumerate(rec.frames):
+        for tid, x, y, run in tracker.update_runs(list(fr.candidates), pos, fr.t_us):
+            if run in wanted:
+                events[run].append((pos, tid, x, y))
+    return {w: score_tracks(rec, events[w], tol_px) for w in windows}
+
+
 def mean_seom(values: Sequence[float]) -> tuple[float, float]:
     """Mean and standard error of the mean (sample std / sqrt n); (nan, nan) for no values."""
     n = len(values)

@@ -14,6 +14,7 @@ from detector.evaluation.metrics import (
     category_point,
     mean_seom,
     rule_config,
+    score_consecutive_windows,
     score_encounter,
     zfa_window,
 )
@@ -38,24 +39,69 @@ class SweepResult:
     seconds_per_frame: dict[str, float]
 
 
+_RECORDS: dict[str, list[EncounterRecord]] = {}  # what forked sweep workers read (inherited, not pickled)
+
+
+def _score_window(task: tuple[str, str, int, float]) -> tuple[tuple[str, str, int], tuple[EncounterScore, ...]]:
+    method, rule, w, tol_px = task
+    cfg = rule_config(rule, w)
+    return (method, rule, w), tuple(score_encounter(r, cfg, tol_px) for r in _RECORDS[method])
+
+
+def _score_all(
+    records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float,
+    workers: int,
+) -> dict[tuple[str, str, int], tuple[EncounterScore, ...]]:  # fmt: skip
+    """Scores of every (method, rule, window): W-in-a-row in one pass per encounter, the other rules one
+    tracker run per window, spread over ``workers`` forked processes (0: one per core)."""
+    import os
+
+    scores: dict[tuple[str, str, int], tuple[EncounterScore, ...]] = {}
+    tasks = []
+    for method, recs in records.items():
+        for rule in rules:
+            if rule == "consecutive":
+                one_pass = [score_consecutive_windows(r, windows, tol_px) for r in recs]
+                for w in windows:
+                    scores[(method, rule, w)] = tuple(by_w[w] for by_w in one_pass)
+            else:
+                tasks += [(method, rule, w, tol_px) for w in windows]
+    n = workers or (os.cpu_count() or 1)
+    _RECORDS.clear()
+    _RECORDS.update(records)
+    try:
+        if n > 1 and len(tasks) > 1 and hasattr(os, "fork"):
+            import multiprocessing as mp
+            from concurrent.futures import ProcessPoolExecutor
+
+            # Longest first (the window does not change the work much; the method does): even loads.
+            tasks.sort(key=lambda t: -sum(len(fr.candidates) for r in records[t[0]] for fr in r.frames))
+            with ProcessPoolExecutor(max_workers=min(n, len(tasks)), mp_context=mp.get_context("fork")) as pool:
+                scores.update(pool.map(_score_window, tasks, chunksize=1))
+        else:
+            scores.update(map(_score_window, tasks))
+    finally:
+        _RECORDS.clear()
+    return scores
+
+
 def sweep(
-    records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float = 10.0
-) -> SweepResult:
+    records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float = 10.0,
+    workers: int = 0,
+) -> SweepResult:  # fmt: skip
     """Replay cached candidates through the tracker for every window and rule, and score them."""
     cats: list[str] = []
     for recs in records.values():
         for r in recs:
             if r.category not in cats:
                 cats.append(r.category)
-    scores: dict[tuple[str, str, int], tuple[EncounterScore, ...]] = {}
+    scores = _score_all(records, windows, rules, tol_px, workers)
     points: dict[tuple[str, str, str], tuple[CategoryPoint, ...]] = {}
-    for method, recs in records.items():
+    for method in records:
         for rule in rules:
             per_cat: dict[str, list[CategoryPoint]] = {c: [] for c in [*cats, "all"]}
             for w in windows:
-                cfg = rule_config(rule, w)
-                s = tuple(score_encounter(r, cfg, tol_px) for r in recs)
-                scores[(method, rule, w)] = s
+                s = scores[(method, rule, w)]
                 for c in cats:
                     per_cat[c].append(category_point(w, [x for x in s if x.category == c]))
                 per_cat["all"].append(category_point(w, list(s)))

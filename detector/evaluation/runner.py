@@ -67,17 +67,15 @@ def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[En
     import json
 
     from detector.config import to_dict
-    from detector.sim.encounter import Simulation
+    from detector.sim.encounter import Simulation, frame_count
     from detector.sim.io import truth_record
 
     out = []
     for p in params_list:
-        sim = Simulation(p)
-        n = len(sim.frame_times_s) if max_frames is None else min(max_frames, len(sim.frame_times_s))
-        built = [sim]  # the first pass reuses the world built here; a second pass builds its own
+        n = frame_count(p) if max_frames is None else min(max_frames, frame_count(p))
 
-        def frames(p=p, n=n, built=built):
-            s = built.pop() if built else Simulation(p)
+        def frames(p=p, n=n):
+            s = Simulation(p)  # the world is built only when frames are needed (not for cached encounters)
             for sf in itertools.islice(s.frames(), n):
                 yield sf.frame, truth_record(sf)
 

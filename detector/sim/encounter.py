@@ -114,6 +114,15 @@ class SimFrame:
     clean: np.ndarray | None = None
 
 
+def frame_count(params: SimParams, encounter: Encounter | None = None) -> int:
+    """How many frames the encounter has, without building its world (cheap)."""
+    enc = encounter or build_encounter(params)
+    n = int(math.floor(enc.duration_s * params.camera.fps)) + 1
+    if params.encounter.max_frames is not None:
+        n = min(n, params.encounter.max_frames)
+    return max(1, n)
+
+
 class Simulation:
     """One encounter set up for rendering: trajectories, world, sensor and the frame clock."""
 
@@ -121,10 +130,7 @@ class Simulation:
         self.params = params
         self.encounter: Encounter = build_encounter(params)
         cam = params.camera
-        n = int(math.floor(self.encounter.duration_s * cam.fps)) + 1
-        if params.encounter.max_frames is not None:
-            n = min(n, params.encounter.max_frames)
-        self.n_frames = max(1, n)
+        self.n_frames = frame_count(params, self.encounter)
         rng = np.random.default_rng([params.encounter.seed, 4])
         jitter = rng.normal(0.0, cam.jitter_ms * 1e-3, self.n_frames).clip(
             -3e-3 * cam.jitter_ms, 3e-3 * cam.jitter_ms
