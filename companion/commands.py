@@ -95,6 +95,9 @@ def register_soak(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenario", default=None, help="flight directory (default: the demo flight)")
     p.add_argument("--weights", default=None, help="detector weights (default: the shipped ones)")
     p.add_argument("--out", default="runs/soak", help="where scenarios and run state go")
+    p.add_argument("--speed", type=float, default=1.0,
+                   help="camera rate factor (2: frames arrive at 30 Hz from a 15 Hz flight; shows the end-to-end "
+                        "capacity in processed_fps)")  # fmt: skip
     p.set_defaults(func=_soak)
 
 
@@ -107,8 +110,12 @@ def _soak(args: argparse.Namespace) -> int:
         from detector.errors import ConfigError
 
         raise ConfigError(f"--minutes: {args.minutes} is not allowed (must be > 0)")
+    if not 0.1 <= args.speed <= 10.0:
+        from detector.errors import ConfigError
+
+        raise ConfigError(f"--speed: {args.speed} is not allowed (0.1 to 10)")
     logging.basicConfig(level=logging.WARNING)
-    soak(args.minutes, args.scenario, args.out, args.weights)
+    soak(args.minutes, args.scenario, args.out, args.weights, speed=args.speed)
     return 0
 
 

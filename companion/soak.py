@@ -40,9 +40,13 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     rss0 = rss_mb()
     passes, lat, inf = [], [], []
     frames_in = processed = dropped = detections = 0
-    print(f"soak: {minutes:g} min of replays of {scen}; memory at start {rss0:.0f} MB")
+    wall_s = 0.0
+    print(f"soak: {minutes:g} min of replays of {scen} at {speed:g}x the camera rate, detector "
+          f"{det.backend_name}; memory at start {rss0:.0f} MB")
     while time.monotonic() < t_end or not passes:
+        t_pass = time.monotonic()
         res = replay(scen, speed=speed, out=out, quiet=True, detector=det)
+        wall_s += time.monotonic() - t_pass
         h = res.health
         frames_in += h.frames_in
         processed += h.processed
@@ -60,6 +64,8 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     summary = {
         "passes": len(passes), "frames_in": frames_in, "processed": processed, "dropped": dropped,
         "detections_received": detections,
+        "input_fps": frames_in / wall_s if wall_s else float("nan"),
+        "processed_fps": processed / wall_s if wall_s else float("nan"),
         "latency_ms_p50": pct(lat, 50), "latency_ms_p99": pct(lat, 99),
         "latency_ms_max": max(lat, default=float("nan")),
         "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),

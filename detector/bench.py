@@ -515,24 +515,44 @@ def format_extras(res: BenchResult) -> str:
     return "\n\n".join(out)
 
 
+E2E_MARKER = "## End to end"
+
+
 def write_docs(res: BenchResult, path: Path, command: str) -> Path:
     """Write ``docs/performance.md``: machine, command, tables."""
+    busy = bool(res.load) and max(res.load) > 1.5
+    load = " -> ".join(f"{x:.1f}" for x in res.load) or "unknown"
+    conditions = (
+        f"The figures were taken on a shared machine (other jobs ran beside the benchmark: 1-minute load average\n"
+        f"{load} at start -> end, on {os.cpu_count()} cores), so absolute times are noisy and slower than on an\n"
+        f"idle machine; read the medians and the ratios against torch eager fp32, measured in the same run."
+        if busy
+        else f"Nothing else ran beside the benchmark (1-minute load average {load} at start -> end, on\n"
+        f"{os.cpu_count()} cores); the ratios against torch eager fp32 were measured in the same run."
+    )
+    tail = ""
+    if path.is_file():  # the end-to-end section comes from another command (companion soak): keep it
+        old = path.read_text()
+        if E2E_MARKER in old:
+            tail = "\n" + old[old.index(E2E_MARKER):].rstrip() + "\n"
     text = f"""# Performance
 
 Measured by `{command}` ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}), one process, one run.
 
 Machine: {machine_description()}.
-The figures were taken on a shared machine (other jobs ran beside the benchmark: 1-minute load average
-{' -> '.join(f'{x:.1f}' for x in res.load) or 'unknown'} at start -> end, on {os.cpu_count()} cores), so absolute
-times are noisy and slower than on an idle machine; read the medians and the ratios against torch eager fp32,
-which were measured in the same run on the same cores.
+{conditions}
 
 Each row times `Detector.detect` on a whole {res.width_px}x{res.height} simulator frame: uint8 in,
 pre-processing, the network, float32 softmax, 0.999 threshold, connected components. Weights:
-{res.weights}; speed does not depend on the weight values, accuracy does (INT8 must be re-checked on trained
-weights). The INT8 model is NNCF post-training quantization calibrated on simulator frames.
+{res.weights}; speed does not depend on the weight values, accuracy does. The INT8 model is NNCF
+post-training quantization calibrated on simulator frames; its unquantized layers run in f32.
 Peak RSS is the whole process's resident memory while that backend was built and ran (models built earlier
 in the run are included).
+
+The exported graphs (OpenVINO, ONNX) unpool with a mask built from max pooling, nearest upsampling and a
+fixed position priority (`detector.segnet.pool_argmax`, exact: the index `max_pool2d` picks, ties included),
+and OpenVINO compiles each input size as a static shape: together about twice as fast as the
+`pixel_unshuffle`/argmax form with dynamic sizes that they replace.
 
 {format_table(res)}
 
@@ -552,7 +572,7 @@ detector export --format onnx --weights W.pt --out exported/              # expo
 
 ```yaml
 detector:
-  backend: openvino              # torch | openvino | onnxruntime
+  backend: auto                  # the service default: openvino where installed; or torch, openvino, onnxruntime
   model_file: exported/segnet.xml  # null: convert detector.weights in memory at start-up
   precision: auto                # openvino: bf16 where the CPU has it (AMX / AVX-512 bf16)
   threads: 0                     # 0: all cores
@@ -562,7 +582,7 @@ detector:
 rows far above the horizon, known from attitude, cannot hold a below-horizon aircraft), and
 `detector.cascade.Cascade` runs a narrow model on the band and the full model on windows around its
 proposals.
-"""
+{tail}"""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
     return path

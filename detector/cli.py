@@ -17,6 +17,7 @@ SUBCOMMAND_MODULES: list[str] = [
     "detector.commands",
     "detector.training.commands",
     "detector.evaluation.commands",
+    "detector.evaluation.clutter",
     "detector.training.card",
     "detector.sim.cli",
     "detector.export_commands",

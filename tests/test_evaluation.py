@@ -175,3 +175,38 @@ def test_close_minus_open_finds_small_dark_and_bright_blobs():
     cands = CloseMinusOpen()(f)
     centres = sorted((round(c.centroid_x_px), round(c.centroid_y_px)) for c in cands)
     assert centres == [(31, 31), (61, 70)]
+
+
+class _DarkBlobs:
+    """A stand-in detector for the counting logic: every dark blob is a candidate."""
+
+    def detect(self, frame):
+        from detector.candidates import candidates_from_mask
+
+        return candidates_from_mask(frame < 50)
+
+
+def test_clutter_counts_false_candidates_off_the_object_box_and_splits_held_out_frames(tmp_path):
+    """detector clutter's arithmetic: a blob on the flying object's box is a found object, any other one a
+    false candidate; with holdout_every=3 the third frame is reported as held out; bad input is named."""
+    import json
+
+    from detector.evaluation.clutter import clutter_stats, format_table
+    from detector.training.data import LabelError
+
+    entries = []
+    for i, blobs in enumerate([[(100, 60)], [(20, 20), (150, 100)], [(30, 90), (120, 30), (60, 60)]]):
+        f = np.full((128, 192), 128, np.uint8)
+        for x, y in blobs:
+            f[y : y + 4, x : x + 4] = 10
+        cv2.imwrite(str(tmp_path / f"f{i}.png"), f)
+        entries.append({"file": f"f{i}.png", "flying_object_box_xywh": [98, 58, 8, 8] if i == 0 else None})
+    (tmp_path / "index.json").write_text(json.dumps(entries))
+    stats = clutter_stats(_DarkBlobs(), tmp_path, holdout_every=3)
+    assert stats["all"].false_candidates == [0, 2, 3] and stats["all"].objects_found == 1
+    assert stats["held-out"].false_candidates == [3] and stats["trained-on"].false_candidates == [0, 2]
+    assert stats["all"].false_pixels == 5 * 16
+    assert "| held-out | 1 | 3.0 / 3 | 1 |" in format_table(stats)
+    (tmp_path / "index.json").write_text("[{")
+    with pytest.raises(LabelError, match="index.json:1"):
+        clutter_stats(_DarkBlobs(), tmp_path)

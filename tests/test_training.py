@@ -251,3 +251,26 @@ def test_two_process_gloo_ddp_agrees(tmp_path):
     digests = dict(re.findall(r"rank (\d) parameters sha256 ([0-9a-f]+)", r.stdout))
     assert set(digests) == {"0", "1"} and digests["0"] == digests["1"]
     assert (tmp_path / "run" / "weights.pt").is_file()
+
+
+def test_real_negatives_avoid_the_object_box_and_skip_held_out_frames(tmp_path):
+    """Real clutter crops never overlap the flying object's box (grown by 10 px), and
+    negatives_holdout_every=K leaves every K-th frame out of training."""
+    import json
+
+    import cv2
+
+    from detector.training.data import real_negative_crops
+
+    entries = []
+    for i in range(4):
+        f = np.full((120, 160), 100 + 20 * i, np.uint8)
+        f[50:60, 70:80] = 255  # the "drone"
+        cv2.imwrite(str(tmp_path / f"f{i}.png"), f)
+        entries.append({"file": f"f{i}.png", "flying_object_box_xywh": [70, 50, 10, 10]})
+    (tmp_path / "index.json").write_text(json.dumps(entries))
+    all_ = real_negative_crops(tmp_path, 6, 32, seed=1)
+    assert len(all_.images) == 24 and all_.images.max() < 255 and not all_.masks.any()
+    kept = real_negative_crops(tmp_path, 6, 32, seed=1, holdout_every=2)
+    assert len(kept.images) == 12
+    assert set(np.unique(kept.images)) <= {100, 140}  # frames 0 and 2 only: 1 and 3 are held out

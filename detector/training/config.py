@@ -28,6 +28,9 @@ class DataConfig:
     user_data: str | None = None  # folder of the user's labelled frames (see docs/training.md)
     negatives_dir: str | None = None  # real frames without aircraft (index.json boxes masked out): clutter
     negatives_per_frame: int = check(in_range(0, 1000), 20)
+    # Hold every K-th frame of negatives_dir's index.json out of training (0: use all), so `detector clutter
+    # --holdout-every K` measures false candidates on real frames the model has not seen.
+    negatives_holdout_every: int = check(at_least(0), 0)
     user_ratio: float = check(in_range(0.0, 1.0), 0.5)  # share of user crops in the training mix
     cache_dir: str | None = None  # default: OUT/data
     workers: int = check(at_least(0), 2)  # processes that render encounters for the cache

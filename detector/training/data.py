@@ -40,6 +40,7 @@ __all__ = [
     "KIND_CLUTTER",
     "KIND_REAL",
     "real_negative_crops",
+    "is_held_out",
     "extract_crops",
     "clutter_points",
     "mask_from_box",
@@ -363,12 +364,19 @@ def class_weights(masks: np.ndarray, mode: str = "median_frequency") -> np.ndarr
     return (np.median(freq) / freq).astype(np.float32)
 
 
-def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int = 0) -> CropSet:
+def is_held_out(i: int, holdout_every: int) -> bool:
+    """Whether entry ``i`` of a negatives index is held out of training (every K-th, 0: none)."""
+    return holdout_every > 0 and i % holdout_every == holdout_every - 1
+
+
+def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int = 0,
+                        holdout_every: int = 0) -> CropSet:  # fmt: skip
     """Background-only crops from real frames (e.g. the real-backgrounds folder): trees, buildings, masts.
 
     ``index.json`` lists each frame (``file``) and the box of any flying object in it
     (``flying_object_box_xywh`` or ``box``, or null); crops overlapping that box (grown by 10 px) are not
     taken, so every crop is truly aircraft-free. Frames smaller than a crop are padded by reflection.
+    ``holdout_every`` K > 0 skips every K-th entry (see :func:`is_held_out`).
     """
     root = Path(root)
     index = root / "index.json"
@@ -383,6 +391,8 @@ def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int
     for i, e in enumerate(entries):
         if not isinstance(e, dict) or "file" not in e:
             raise LabelError(f"{index}: entry {i}: expected an object with 'file'")
+        if is_held_out(i, holdout_every):
+            continue
         frame = cv2.imread(str(root / e["file"]), cv2.IMREAD_GRAYSCALE)
         if frame is None:
             raise LabelError(f"{root / e['file']}: not an image OpenCV can read")

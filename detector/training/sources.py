@@ -78,9 +78,11 @@ def _render_job(job: tuple) -> tuple[int, str]:
 
 def _cache_key(cfg: TrainConfig, suite_text: str) -> str:
     d = to_dict(cfg.data)
-    d.pop("workers", None)
-    d.pop("cache_dir", None)
-    d.pop("user_ratio", None)
+    # Only what shapes the simulator crops: not the workers, the cache's place, the user's data or the real
+    # negatives (those are read fresh every run).
+    for k in ("workers", "cache_dir", "user_ratio", "user_data", "negatives_dir", "negatives_per_frame",
+              "negatives_holdout_every"):  # fmt: skip
+        d.pop(k, None)
     blob = json.dumps({"data": d, "translate": cfg.augment.translate_px, "seed": cfg.runtime.seed, "suite": suite_text})
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
@@ -178,7 +180,8 @@ def build_crops(
     if cfg.data.negatives_dir:
         from detector.training.data import real_negative_crops
 
-        real = real_negative_crops(cfg.data.negatives_dir, cfg.data.negatives_per_frame, size, cfg.runtime.seed)
+        real = real_negative_crops(cfg.data.negatives_dir, cfg.data.negatives_per_frame, size, cfg.runtime.seed,
+                                   holdout_every=cfg.data.negatives_holdout_every)  # fmt: skip
         train = CropSet.concat([train, real], size)
     val = CropSet.concat([sim_val, user_val], size)
     return train, val

@@ -1,0 +1,136 @@
+"""``detector clutter``: what the detector finds on real aircraft-free clutter frames (false candidates).
+
+The simulator's ground is smoother than real low-altitude clutter (docs/simulator.md), so its zero false
+alarms say little about trees, buildings, masts and parked cars. This command runs the detector on real
+frames listed in an ``index.json`` (``file`` and the box of any flying object, ``flying_object_box_xywh`` or
+``box``, or null; the format of ``detector train --negatives``) and counts candidates off that box: each is
+a false candidate, which the tracker confirms as a false alarm if it persists for W frames (a fixed
+structure on the ground does, in video). Candidates on the box are counted apart (a drone or bird: an
+object a sense-and-avoid system may well report). ``--holdout-every K`` reports the frames that
+``data.negatives_holdout_every: K`` kept out of training separately, so the figure is not a training one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from detector.errors import ConfigError
+
+__all__ = ["ClutterStats", "clutter_stats", "register"]
+
+
+@dataclass
+class ClutterStats:
+    """False candidates over a set of real frames."""
+
+    frames: int = 0
+    false_candidates: list[int] = field(default_factory=list)  # per frame, off the flying object's box
+    false_pixels: int = 0
+    objects: int = 0  # frames with a flying object box
+    objects_found: int = 0  # ... where a candidate lies on it
+
+    def add(self, n_false: int, false_px: int, has_object: bool, found: bool) -> None:
+        """Count one frame."""
+        self.frames += 1
+        self.false_candidates.append(n_false)
+        self.false_pixels += false_px
+        self.objects += has_object
+        self.objects_found += found
+
+    def row(self) -> dict[str, Any]:
+        """The figures of this set."""
+        fc = self.false_candidates
+        return {
+            "frames": self.frames,
+            "false_per_frame_mean": statistics.fmean(fc) if fc else float("nan"),
+            "false_per_frame_median": statistics.median(fc) if fc else float("nan"),
+            "frames_with_false": sum(1 for n in fc if n),
+            "false_pixels_per_frame": self.false_pixels / self.frames if self.frames else float("nan"),
+            "objects_found": f"{self.objects_found}/{self.objects}",
+        }
+
+
+def _on_box(c: Any, box: list[float] | None, tol_px: float) -> bool:
+    if box is None:
+        return False
+    bx, by, bw, bh = box
+    return bx - tol_px <= c.centroid_x_px <= bx + bw + tol_px and by - tol_px <= c.centroid_y_px <= by + bh + tol_px
+
+
+def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_px: float = 5.0
+                  ) -> dict[str, ClutterStats]:  # fmt: skip
+    """Run ``detector`` on every frame of ``root/index.json``: stats for ``all`` frames and, with
+    ``holdout_every`` K > 0, for the ``held-out`` and ``trained-on`` ones."""
+    import cv2
+
+    from detector.training.data import LabelError, is_held_out
+
+    root = Path(root)
+    index = root / "index.json"
+    if not index.is_file():
+        raise LabelError(f"{root}: no index.json listing the frames and their flying-object boxes")
+    try:
+        entries = json.loads(index.read_text())
+    except json.JSONDecodeError as e:
+        raise LabelError(f"{index}:{e.lineno}: not valid JSON ({e.msg})") from None
+    if not isinstance(entries, list):
+        raise LabelError(f"{index}: expected a list of frames")
+    out = {"all": ClutterStats()}
+    if holdout_every:
+        out["held-out"], out["trained-on"] = ClutterStats(), ClutterStats()
+    for i, e in enumerate(entries):
+        if not isinstance(e, dict) or "file" not in e:
+            raise LabelError(f"{index}: entry {i}: expected an object with 'file'")
+        frame = cv2.imread(str(root / e["file"]), cv2.IMREAD_GRAYSCALE)
+        if frame is None:
+            raise LabelError(f"{root / e['file']}: not an image OpenCV can read")
+        box = e.get("flying_object_box_xywh", e.get("box"))
+        cands = detector.detect(frame)
+        false = [c for c in cands if not _on_box(c, box, tol_px)]
+        args = (len(false), sum(c.pixel_count for c in false), box is not None, len(false) < len(cands))
+        out["all"].add(*args)
+        if holdout_every:
+            out["held-out" if is_held_out(i, holdout_every) else "trained-on"].add(*args)
+    return out
+
+
+def format_table(stats: dict[str, ClutterStats]) -> str:
+    """A markdown table, one row per set."""
+    lines = ["| frames | n | false candidates per frame, mean / median | frames with any | false pixels per frame "
+             "| flying objects found |", "|---|---:|---:|---:|---:|---:|"]  # fmt: skip
+    for name, s in stats.items():
+        r = s.row()
+        mean_median = f"{r['false_per_frame_mean']:.1f} / {r['false_per_frame_median']:g}"
+        lines.append(f"| {name} | {r['frames']} | {mean_median} | {r['frames_with_false']} | "
+                     f"{r['false_pixels_per_frame']:.0f} | {r['objects_found']} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``clutter`` to the ``detector`` command."""
+    p = sub.add_parser("clutter", help="false candidates of the detector on real aircraft-free clutter frames")
+    p.add_argument("--negatives", required=True, help="folder of real frames with index.json (as for train)")
+    p.add_argument("--weights", default=None, help="SegNet weights (default: the shipped ones)")
+    p.add_argument("--config", default=None, help="detector config (threshold, backend, precision)")
+    p.add_argument("--holdout-every", type=int, default=0,
+                   help="also report the frames data.negatives_holdout_every kept out of training")  # fmt: skip
+    p.set_defaults(func=_clutter)
+
+
+def _clutter(args: argparse.Namespace) -> int:
+    from detector.config import Config, load_config
+    from detector.inference import Detector
+
+    if args.holdout_every < 0:
+        raise ConfigError(f"--holdout-every: {args.holdout_every} is not allowed (must be >= 0)")
+    cfg = load_config(args.config, Config) if args.config else Config()
+    det = Detector.from_config(cfg, args.weights)
+    stats = clutter_stats(det, args.negatives, args.holdout_every)
+    print(f"clutter: {det.weights_path} on {det.backend_name}, threshold {det.cfg.threshold:g}, {args.negatives}")
+    print(format_table(stats))
+    return 0
