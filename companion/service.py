@@ -98,6 +98,7 @@ class Health:
     corrupt: int = 0
     wrong_size: int = 0
     detector_errors: int = 0
+    send_errors: int = 0  # messages a link or an encoder refused (logged each time; detection goes on)
     confirmed_tracks: int = 0
     messages: dict[str, int] = field(default_factory=dict)
     inference_ms: deque = field(default_factory=lambda: deque(maxlen=512))
@@ -351,13 +352,18 @@ class Service:
             self._snapshot(frame, r)
         if self.publisher is None:
             return
-        try:
-            self.publisher.send_detection(r.detection)
-            if r.traffic is not None:
-                self.publisher.send_traffic(r.traffic)
-            self.publisher.send_alert(tid, r.alert_text, r.alert_severity)
-        except Exception as e:  # a link failure must not stop detection or logging
-            log.error("sending track %d failed: %s", tid, e)
+        # Each message on its own: one that fails (a link error, a value its field cannot hold) must not
+        # keep the others from going out, nor stop detection or logging.
+        sends = [("SAA_DETECTION", lambda: self.publisher.send_detection(r.detection))]
+        if r.traffic is not None:
+            sends.append(("ADSB_VEHICLE", lambda: self.publisher.send_traffic(r.traffic)))
+        sends.append(("STATUSTEXT", lambda: self.publisher.send_alert(tid, r.alert_text, r.alert_severity)))
+        for name, send in sends:
+            try:
+                send()
+            except Exception as e:
+                self.health.send_errors += 1
+                log.error("sending %s for track %d failed: %s", name, tid, e)
 
     def _snapshot(self, frame: Frame, r: TrackReport) -> None:
         import cv2

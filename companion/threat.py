@@ -166,13 +166,20 @@ def alert_severity(collision: bool, tau: float | None = None) -> int:
     return 4
 
 
+MAX_TRAFFIC_SPEED_M_S = 300.0  # faster than any traffic below 10,000 ft (250 kt limit, with margin)
+MAX_TRAFFIC_CLIMB_M_S = 100.0
+
+
 def traffic_motion(
     history: Sequence[tuple[float, float, float, float]], min_samples: int = 5, min_span_s: float = 1.0
 ) -> tuple[float, float, float] | None:
     """(heading_deg, ground speed m/s, climb rate m/s) from a track's (t_s, lat, lon, alt) history.
 
-    None when there are too few points or too short a span to estimate it: the ADS-B heading and
-    velocity flags then stay clear (ArduPilot only avoids traffic that has them).
+    None when there are too few points or too short a span to estimate it, or when the estimate is not
+    physically plausible for traffic at low altitude (faster than ``MAX_TRAFFIC_SPEED_M_S`` or climbing
+    faster than ``MAX_TRAFFIC_CLIMB_M_S``: ranges from angular size are noisy, the more so when frames are
+    dropped): the ADS-B heading and velocity flags then stay clear (ArduPilot only avoids traffic that has
+    them) instead of a wild velocity going out, or failing to encode.
     """
     if len(history) < min_samples or history[-1][0] - history[0][0] < min_span_s:
         return None
@@ -185,4 +192,8 @@ def traffic_motion(
     if fn is None or fe is None or fu is None:
         return None
     vn, ve = fn[1], fe[1]
-    return math.degrees(math.atan2(ve, vn)) % 360.0, math.hypot(vn, ve), fu[1]
+    speed, climb = math.hypot(vn, ve), fu[1]
+    plausible = speed <= MAX_TRAFFIC_SPEED_M_S and abs(climb) <= MAX_TRAFFIC_CLIMB_M_S  # False for NaN too
+    if not plausible:
+        return None
+    return math.degrees(math.atan2(ve, vn)) % 360.0, speed, climb

@@ -188,6 +188,12 @@ def test_traffic_motion_from_history():
     assert speed == pytest.approx(50.0, rel=1e-3)
     assert climb == pytest.approx(2.0, rel=1e-6)
     assert traffic_motion(hist[:3]) is None
+    # A range jumping by kilometres between frames (angular-size noise, dropped frames) gives a "speed" of
+    # 686 m/s, past ADSB_VEHICLE's 655.34 m/s field: no velocity goes out rather than a wild or failing one.
+    wild = [(i * 0.25, *destination_point(47.0, 8.0, 0.0, 45.0, 0.0, 686.0 * i * 0.25)[:2], 1000.0) for i in range(6)]
+    assert traffic_motion(wild) is None
+    fast_climb = [(t, la, lo, 1000.0 + 150.0 * t) for t, la, lo, _ in hist]
+    assert traffic_motion(fast_climb) is None
 
 
 def test_agrees_with_the_simulators_camera():
