@@ -269,12 +269,14 @@ def synthetic_frames(width: int, height: int, fps: float, seed: int = 0) -> Iter
         i += 1
 
 
-def _angle_deg(q1: Sequence[float], q2: Sequence[float]) -> float:
+def angle_deg(q1: Sequence[float], q2: Sequence[float]) -> float:
+    """The rotation angle between two unit quaternions (w, x, y, z), degrees."""
     dot = abs(sum(a * b for a, b in zip(q1, q2, strict=True)))
     return math.degrees(2 * math.acos(min(1.0, dot)))
 
 
-async def _until(pred: Callable[[], bool], timeout_s: float) -> bool:
+async def wait_until(pred: Callable[[], bool], timeout_s: float) -> bool:
+    """Poll ``pred`` every 50 ms until it holds or ``timeout_s`` passes; its last value."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         if pred():
@@ -334,11 +336,11 @@ async def _flood_async(seconds: float, rate_hz: float, detect: Callable | None, 
         def sample() -> None:
             t = time.monotonic()
             a = tel.attitude_at(monotonic_us() - 50_000)
-            err = None if a is None else _angle_deg(a.q, fake.truth_attitude(t - 0.05))
+            err = None if a is None else angle_deg(a.q, fake.truth_attitude(t - 0.05))
             samples.append((t, svc.health.processed, rss_mb(), err, tel.health().attitude_received))
 
         try:
-            ok = await _until(lambda: tel.health().connected and svc.health.processed >= 10
+            ok = await wait_until(lambda: tel.health().connected and svc.health.processed >= 10
                               and tel.attitude_at(monotonic_us() - 50_000) is not None, 30.0)  # fmt: skip
             if not ok:
                 raise RuntimeError("flood check: the service did not start processing with attitude within 30 s")

@@ -6,10 +6,10 @@ import asyncio
 import hashlib
 import math
 import os
-import time
 
 import pytest
 
+from companion.flood import wait_until as _until
 from companion.geometry import CameraIntrinsics, CameraMount, pixel_bearing
 from mavlink_bridge.attitude import quaternion_to_matrix
 from mavlink_bridge.config import TelemetryConfig
@@ -30,13 +30,6 @@ def _threads() -> int:
     return len(os.listdir("/proc/self/task"))
 
 
-async def _until(pred, timeout_s: float) -> bool:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        await asyncio.sleep(0.05)
-    return pred()
 
 
 class Running:

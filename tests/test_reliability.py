@@ -17,7 +17,8 @@ import pytest
 
 from companion.config import CompanionConfig, ServiceConfig
 from companion.detlog import DetectionLog, read_log
-from companion.flood import GroundStation, flood_check
+from companion.flood import GroundStation, angle_deg, flood_check
+from companion.flood import wait_until as until
 from companion.sdnotify import Notifier
 from companion.service import Service, read_status
 from companion.sources import IterableSource
@@ -78,17 +79,6 @@ def cfg_for(tmp_path, window=3, telemetry=None, outputs=(), **service) -> Compan
                    service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2, **service))  # fmt: skip
 
 
-def angle_deg(q1, q2) -> float:
-    return math.degrees(2 * math.acos(min(1.0, abs(sum(a * b for a, b in zip(q1, q2, strict=True))))))
-
-
-async def until(pred, timeout_s: float) -> bool:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        await asyncio.sleep(0.05)
-    return pred()
 
 
 class RecordingLink(TelemetryLink):

@@ -13,7 +13,6 @@ object a sense-and-avoid system may well report). ``--holdout-every K`` reports 
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -68,18 +67,10 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
     ``holdout_every`` K > 0, for the ``held-out`` and ``trained-on`` ones."""
     import cv2
 
-    from detector.training.data import LabelError, is_held_out
+    from detector.training.data import LabelError, is_held_out, read_negatives_index
 
     root = Path(root)
-    index = root / "index.json"
-    if not index.is_file():
-        raise LabelError(f"{root}: no index.json listing the frames and their flying-object boxes")
-    try:
-        entries = json.loads(index.read_text())
-    except json.JSONDecodeError as e:
-        raise LabelError(f"{index}:{e.lineno}: not valid JSON ({e.msg})") from None
-    if not isinstance(entries, list):
-        raise LabelError(f"{index}: expected a list of frames")
+    index, entries = read_negatives_index(root)
     out = {"all": ClutterStats()}
     if holdout_every:
         out["held-out"], out["trained-on"] = ClutterStats(), ClutterStats()

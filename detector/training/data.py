@@ -41,6 +41,7 @@ __all__ = [
     "KIND_REAL",
     "real_negative_crops",
     "is_held_out",
+    "read_negatives_index",
     "extract_crops",
     "clutter_points",
     "mask_from_box",
@@ -364,6 +365,20 @@ def class_weights(masks: np.ndarray, mode: str = "median_frequency") -> np.ndarr
     return (np.median(freq) / freq).astype(np.float32)
 
 
+def read_negatives_index(root: Path) -> tuple[Path, list]:
+    """``root/index.json`` of a real-frames folder: (its path, its list of entries); bad files raise LabelError."""
+    index = root / "index.json"
+    if not index.is_file():
+        raise LabelError(f"{root}: no index.json listing the frames and their flying-object boxes")
+    try:
+        entries = json.loads(index.read_text())
+    except json.JSONDecodeError as e:
+        raise LabelError(f"{index}:{e.lineno}: not valid JSON ({e.msg})") from None
+    if not isinstance(entries, list):
+        raise LabelError(f"{index}: expected a list of frames")
+    return index, entries
+
+
 def is_held_out(i: int, holdout_every: int) -> bool:
     """Whether entry ``i`` of a negatives index is held out of training (every K-th, 0: none)."""
     return holdout_every > 0 and i % holdout_every == holdout_every - 1
@@ -379,13 +394,7 @@ def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int
     ``holdout_every`` K > 0 skips every K-th entry (see :func:`is_held_out`).
     """
     root = Path(root)
-    index = root / "index.json"
-    if not index.is_file():
-        raise LabelError(f"{root}: no index.json listing the frames and their flying-object boxes")
-    try:
-        entries = json.loads(index.read_text())
-    except json.JSONDecodeError as e:
-        raise LabelError(f"{index}:{e.lineno}: not valid JSON ({e.msg})") from None
+    index, entries = read_negatives_index(root)
     rng = np.random.default_rng([seed, 4242])
     imgs = []
     for i, e in enumerate(entries):
