@@ -208,7 +208,20 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
     assert "| 16 | torch-fp32 |" in text and "| 16 | openvino-fp32 |" in text and "| 16 | onnxruntime-fp32 |" in text
     assert "1.0x" in text
     doc = out.read_text()
-    assert "detector bench --quick" in doc and "cores" in doc and "shared machine" in doc
+    assert "detector bench --quick" in doc and "cores" in doc and "1-minute load average" in doc
+
+
+def test_performance_page_says_whether_the_machine_was_shared(tmp_path):
+    """The page states the load the figures were taken under: a busy run says its times are noisy, a quiet one
+    does not claim so."""
+    from detector.bench import BenchResult, write_docs
+
+    busy, quiet = BenchResult(height=480, width_px=640), BenchResult(height=480, width_px=640)
+    busy.load, quiet.load = [3.2, 2.9], [0.2, 0.4]
+    busy_doc = write_docs(busy, tmp_path / "busy.md", "detector bench").read_text()
+    quiet_doc = write_docs(quiet, tmp_path / "quiet.md", "detector bench").read_text()
+    assert "shared machine" in busy_doc and "3.2 -> 2.9" in busy_doc
+    assert "shared machine" not in quiet_doc and "Nothing else ran" in quiet_doc and "0.2 -> 0.4" in quiet_doc
 
 
 class _BrightnessNet(torch.nn.Module):
