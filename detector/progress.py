@@ -12,8 +12,11 @@ __all__ = ["Progress"]
 class Progress:
     """``with Progress(total, "epoch 3") as bar: bar.update(n, loss=0.1)``; redraws at most 5 times/s.
 
-    On a terminal the bar redraws in place; otherwise (logs, CI) it prints a line every 10%.
+    On a terminal the bar redraws in place; otherwise (logs, CI, a service's journal) it prints a line every
+    10% and at least every ``LOG_EVERY_S`` seconds, so a slow stretch still shows that the run is alive.
     """
+
+    LOG_EVERY_S = 60.0
 
     def __init__(self, total: int, desc: str = "", unit: str = "it", stream: TextIO | None = None) -> None:
         self.total = max(int(total), 0)
@@ -24,6 +27,7 @@ class Progress:
         self.t0 = time.monotonic()
         self._last_draw = 0.0
         self._last_decile = -1
+        self._last_line = self.t0
         self.fields: dict[str, float | str] = {}
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
 
@@ -51,8 +55,9 @@ class Progress:
                 self.stream.flush()
         elif self.total:
             decile = int(10 * self.n / self.total)
-            if decile != self._last_decile:
+            if decile != self._last_decile or now - self._last_line >= self.LOG_EVERY_S:
                 self._last_decile = decile
+                self._last_line = now
                 self.stream.write(self._line() + "\n")
                 self.stream.flush()
 

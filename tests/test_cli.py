@@ -65,3 +65,24 @@ def test_detect_prints_candidates_as_json(tmp_path):
     assert r.returncode == 0, r.stderr
     for line in r.stdout.splitlines():
         assert {"centroid_x_px", "pixel_count", "peak_probability"} <= set(json.loads(line))
+
+
+def test_progress_in_a_log_prints_every_tenth_and_at_least_once_a_minute(monkeypatch):
+    """Off a terminal the bar prints a line per 10%, and a slow stretch inside one 10% still prints a line
+    every LOG_EVERY_S so a long evaluation's log shows that it is alive."""
+    import io
+
+    from detector import progress
+
+    clock = [1000.0]
+    monkeypatch.setattr(progress.time, "monotonic", lambda: clock[0])
+    out = io.StringIO()
+    bar = progress.Progress(1000, "evaluating", unit="frames", stream=out)
+    for _ in range(100):  # 10% in quick steps: one line at the start, one on reaching 10%
+        bar.update(1)
+    assert len(out.getvalue().splitlines()) == 2
+    for _ in range(5):  # 5 slow frames, 61 s apart, all inside the second decile
+        clock[0] += 61.0
+        bar.update(1)
+    lines = out.getvalue().splitlines()
+    assert len(lines) == 7 and "105/1000" in lines[-1]
