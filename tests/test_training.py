@@ -274,3 +274,34 @@ def test_real_negatives_avoid_the_object_box_and_skip_held_out_frames(tmp_path):
     kept = real_negative_crops(tmp_path, 6, 32, seed=1, holdout_every=2)
     assert len(kept.images) == 12
     assert set(np.unique(kept.images)) <= {100, 140}  # frames 0 and 2 only: 1 and 3 are held out
+
+
+def test_real_composites_set_a_simulated_aircraft_into_real_clutter():
+    """A composite keeps the real crop away from the aircraft, carries the simulated aircraft's contrast
+    against its own background onto the real one inside the mask, and is labelled with the simulated mask."""
+    from detector.training.data import KIND_AIRCRAFT, KIND_REAL, CropSet, real_composites
+
+    rng = np.random.default_rng(3)
+    s, n = 48, 10
+    real_imgs = (rng.integers(0, 60, (n, s, s)) + np.linspace(60, 140, s)[None, None, :]).astype(np.uint8)
+    real = CropSet(real_imgs, np.zeros((n, s, s), np.uint8), np.full(n, KIND_REAL, np.int8), np.zeros(n, np.int32))
+    sim_img = np.full((1, s, s), 200, np.uint8)
+    sim_mask = np.zeros((1, s, s), np.uint8)
+    sim_img[0, 20:26, 18:30] = 120  # an aircraft 80 grey levels darker than its sky
+    sim_mask[0, 20:26, 18:30] = 1
+    air = CropSet(sim_img, sim_mask, np.full(1, KIND_AIRCRAFT, np.int8), np.zeros(1, np.int32))
+
+    comp = real_composites(real, air, 0.5, seed=0)
+    assert len(comp) == 5 and (comp.kinds == KIND_AIRCRAFT).all()
+    assert (comp.masks == sim_mask[0]).all()
+    far = np.ones((s, s), bool)
+    far[14:32, 12:36] = False
+    for img in comp.images:
+        src = [r for r in real_imgs if (r[far] == img[far]).all()]
+        assert len(src) == 1  # untouched away from the aircraft: it is one of the real crops
+        ring = np.zeros((s, s), bool)
+        ring[14:32, 12:36] = True
+        ring[18:28, 16:32] = False
+        bg = float(np.median(src[0][ring]))
+        assert abs(float(img[22:24, 20:28].mean()) - (bg - 80)) < 3  # the aircraft's contrast, on real clutter
+    assert len(real_composites(real, air, 0.0)) == 0

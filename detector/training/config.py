@@ -31,6 +31,9 @@ class DataConfig:
     # Hold every K-th frame of negatives_dir's index.json out of training (0: use all), so `detector clutter
     # --holdout-every K` measures false candidates on real frames the model has not seen.
     negatives_holdout_every: int = check(at_least(0), 0)
+    # Share of the real crops that also receive a simulated aircraft (data.real_composites), so the network
+    # sees aircraft in real clutter as well as real clutter without aircraft (0: negatives only).
+    negatives_composite_fraction: float = check(in_range(0.0, 1.0), 0.0)
     user_ratio: float = check(in_range(0.0, 1.0), 0.5)  # share of user crops in the training mix
     cache_dir: str | None = None  # default: OUT/data
     workers: int = check(at_least(0), 2)  # processes that render encounters for the cache

@@ -40,6 +40,7 @@ __all__ = [
     "KIND_CLUTTER",
     "KIND_REAL",
     "real_negative_crops",
+    "real_composites",
     "is_held_out",
     "read_negatives_index",
     "extract_crops",
@@ -424,3 +425,51 @@ def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int
     n = len(imgs)
     return CropSet(np.stack(imgs), np.zeros((n, size, size), np.uint8), np.full(n, KIND_REAL, np.int8),
                    np.full(n, 20_000, np.int32))  # fmt: skip
+
+
+def real_composites(real: CropSet, aircraft: CropSet, fraction: float, seed: int = 0) -> CropSet:
+    """Simulated aircraft set into real clutter crops: positives on real backgrounds.
+
+    Training on real clutter as negatives only teaches the network that real texture is never an aircraft,
+    and it loses recall on real footage. Here a ``fraction`` of the ``real`` crops each receive the
+    aircraft of a random simulated aircraft crop: the aircraft's contrast against its own local background
+    (the median of a ring around its mask) is laid over the real crop's local background with a soft alpha,
+    so the aircraft occludes the clutter the way a real one would. The label is the simulated mask. A
+    crop where the aircraft ends up with less than 4 grey levels of contrast is dropped (nothing to learn).
+    """
+    size = real.images.shape[1] if len(real) else aircraft.images.shape[1] if len(aircraft) else 0
+    pos = [i for i in range(len(aircraft)) if aircraft.masks[i].any()]
+    if not len(real) or not pos or fraction <= 0:
+        return CropSet.concat([], size)
+    if aircraft.images.shape[1] != size:
+        raise ValueError(f"crop sizes differ: real {size} px, simulated {aircraft.images.shape[1]} px")
+    rng = np.random.default_rng([seed, 4343])
+    n = int(round(len(real) * min(fraction, 1.0)))
+    picks = rng.choice(len(real), size=n, replace=False)
+    k3 = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+    k9 = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (13, 13))
+    imgs, masks = [], []
+    for r in picks:
+        a = int(pos[int(rng.integers(len(pos)))])
+        sim = aircraft.images[a].astype(np.float32)
+        m = aircraft.masks[a].astype(np.uint8)
+        inner = cv2.dilate(m, k3)
+        ring = cv2.dilate(m, k9) > inner
+        if not ring.any():  # the aircraft fills the crop: no background around it to measure
+            continue
+        bg_sim = float(np.median(sim[ring]))
+        bg = real.images[r].astype(np.float32)
+        bg_real = float(np.median(bg[ring]))
+        alpha = np.clip(cv2.GaussianBlur(m.astype(np.float32), (0, 0), 0.8) * 1.5, 0.0, 1.0)
+        alpha = np.maximum(alpha, m.astype(np.float32)) * inner
+        out = bg * (1 - alpha) + (bg_real + (sim - bg_sim)) * alpha
+        out = np.clip(np.rint(out), 0, 255).astype(np.uint8)
+        if np.abs(out[m > 0].astype(np.float32) - bg_real).max() < 4:
+            continue
+        imgs.append(out)
+        masks.append(m)
+    if not imgs:
+        return CropSet.concat([], size)
+    k = len(imgs)
+    return CropSet(np.stack(imgs), np.stack(masks), np.full(k, KIND_AIRCRAFT, np.int8),
+                   np.full(k, 20_001, np.int32))  # fmt: skip

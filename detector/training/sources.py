@@ -81,7 +81,7 @@ def _cache_key(cfg: TrainConfig, suite_text: str) -> str:
     # Only what shapes the simulator crops: not the workers, the cache's place, the user's data or the real
     # negatives (those are read fresh every run).
     for k in ("workers", "cache_dir", "user_ratio", "user_data", "negatives_dir", "negatives_per_frame",
-              "negatives_holdout_every"):  # fmt: skip
+              "negatives_holdout_every", "negatives_composite_fraction"):  # fmt: skip
         d.pop(k, None)
     blob = json.dumps({"data": d, "translate": cfg.augment.translate_px, "seed": cfg.runtime.seed, "suite": suite_text})
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
@@ -178,10 +178,15 @@ def build_crops(
         user_train, user_val = _user_crops(cfg)
     train = _mix(sim_train, user_train, cfg.data.user_ratio, cfg.runtime.seed)
     if cfg.data.negatives_dir:
-        from detector.training.data import real_negative_crops
+        from detector.training.data import KIND_AIRCRAFT, real_composites, real_negative_crops
 
         real = real_negative_crops(cfg.data.negatives_dir, cfg.data.negatives_per_frame, size, cfg.runtime.seed,
                                    holdout_every=cfg.data.negatives_holdout_every)  # fmt: skip
-        train = CropSet.concat([train, real], size)
+        parts = [train, real]
+        if cfg.data.negatives_composite_fraction > 0:
+            air = train.kinds == KIND_AIRCRAFT
+            sim_air = CropSet(train.images[air], train.masks[air], train.kinds[air], train.groups[air])
+            parts.append(real_composites(real, sim_air, cfg.data.negatives_composite_fraction, cfg.runtime.seed))
+        train = CropSet.concat(parts, size)
     val = CropSet.concat([sim_val, user_val], size)
     return train, val
