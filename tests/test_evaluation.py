@@ -210,3 +210,25 @@ def test_clutter_counts_false_candidates_off_the_object_box_and_splits_held_out_
     (tmp_path / "index.json").write_text("[{")
     with pytest.raises(LabelError, match="index.json:1"):
         clutter_stats(_DarkBlobs(), tmp_path)
+
+
+def test_evaluate_command_writes_the_results_page_and_keeps_the_clutter_section(tmp_path):
+    """`detector evaluate --write-docs PATH` writes the page with the command that regenerates it, what ran and
+    the summary tables; a second run from the cache says nothing ran, and a hand-written '## Real clutter'
+    section survives both."""
+    from detector.cli import main
+
+    doc = tmp_path / "docs" / "results.md"
+    doc.parent.mkdir()
+    doc.write_text("# old\n\n## Real clutter\n\nmeasured by detector clutter: 2.2 per frame\n")
+    args = ["evaluate", "--only", "T1", "--max-frames", "12", "--methods", "framediff", "--max-window", "5",
+            "--out", str(tmp_path / "rep"), "--write-docs", str(doc)]
+    assert main(args) == 0
+    text = doc.read_text()
+    assert "detector evaluate --methods framediff --max-window 5 --only T1 --max-frames 12" in text
+    assert "1 encounters (T1), 12 frames; methods framediff" in text and "not already cached" in text
+    assert "| framediff | consecutive |" in text and "## Real clutter\n\nmeasured by detector clutter" in text
+    assert (doc.parent / "results-soc.png").is_file() and (doc.parent / "results-zfa-ranges.png").is_file()
+    assert main(args) == 0
+    again = doc.read_text()
+    assert "came from the report's cache" in again and again.count("## Real clutter") == 1

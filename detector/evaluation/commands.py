@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import os
+import shlex
+import shutil
 import time
 from pathlib import Path
 
@@ -32,7 +35,76 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-frames", type=int, default=None, help="truncate each encounter (quick looks)")
     p.add_argument("--edr-range-m", type=float, default=300.0, help="range for the encounter detection rate")
     p.add_argument("--untrained", action="store_true", help="use He-initialised SegNet weights (smoke tests)")
+    p.add_argument("--write-docs", nargs="?", const="docs/results.md", default=None, metavar="PATH",
+                   help="also write the summary, the command and the run's conditions to docs/results.md (or "
+                   "PATH), with the plots beside it; a hand-written '## Real clutter' section there is kept")
     p.set_defaults(func=_evaluate)
+
+
+CLUTTER_MARKER = "## Real clutter"
+
+
+def _command(args: argparse.Namespace) -> str:
+    """The command line that reproduces this run (options that differ from the defaults)."""
+    parts = ["detector", "evaluate"]
+    defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo",
+                "rules": "consecutive,m_of_n", "max_window": 40, "edr_range_m": 300.0}  # fmt: skip
+    for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m"):
+        v = getattr(args, opt)
+        if v is not None and v != defaults.get(opt):
+            parts += [f"--{opt.replace('_', '-')}", str(v)]
+    for d in args.recorded:
+        parts += ["--recorded", str(d)]
+    if args.untrained:
+        parts.append("--untrained")
+    parts += ["--out", str(args.out), "--write-docs"]
+    if args.write_docs != "docs/results.md":
+        parts.append(args.write_docs)
+    return " ".join(shlex.quote(x) for x in parts)
+
+
+def write_results_page(path: str | Path, out: Path, command: str, *, encounters: list[str], frames: int,
+                       methods: list[str], weights: str, backend: str, t_run_s: float, computed: int,
+                       load: list[float]) -> Path:  # fmt: skip
+    """``docs/results.md``: how the figures were made, then the report's summary.md, then the plots."""
+    path = Path(path)
+    body = (out / "summary.md").read_text().split("\n", 1)[1].strip()
+    kept = ""
+    if path.is_file():
+        old = path.read_text()
+        if CLUTTER_MARKER in old:
+            kept = "\n\n" + old[old.index(CLUTTER_MARKER):].rstrip()
+    stem = path.stem
+    for name in ("soc.png", "zfa_ranges.png"):
+        if (out / name).is_file():
+            shutil.copy(out / name, path.parent / f"{stem}-{name.replace('_', '-')}")
+    loads = " -> ".join(f"{x:.1f}" for x in load) or "unknown"
+    timing = (f"The methods ran in {t_run_s / 60:.1f} min on {os.cpu_count()} cores for the {computed} of these "
+              f"frames that were not already cached (1-minute load average {loads} at start -> end)"
+              if computed else "Every encounter came from the report's cache (no method ran in this run)")
+    text = f"""# Evaluation results
+
+Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
+run computes only what is missing):
+
+```sh
+{command}
+```
+
+{len(encounters)} encounters ({", ".join(encounters)}), {frames:,} frames; methods {", ".join(methods)}; SegNet
+weights `{weights}` on {backend}. {timing}. The per-frame times below are the mean over each encounter's run.
+All figures are on simulated encounters (docs/simulator.md): the simulated targets are probably more
+conspicuous than real ones, so the ranges are not comparable one-to-one with the paper's flight data (its
+head-on ZFA mean was 1560 m +- 109 m at W=31).
+
+{body}
+
+Plots: `{stem}-soc.png` (SOC curves) and `{stem}-zfa-ranges.png` (per-encounter ZFA ranges), copied from the
+report directory.{kept}
+"""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
 
 
 def _file_key(path: str | Path) -> str:
@@ -92,9 +164,15 @@ def _evaluate(args: argparse.Namespace) -> int:
         keys["cmo"] = "v1"
 
     out = Path(args.out)
+    load = [os.getloadavg()[0]] if hasattr(os, "getloadavg") else []
+    cached_before = {p.name for p in (out / "cache").glob("*/*.json.gz")}
     t0 = time.monotonic()
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
+    if hasattr(os, "getloadavg"):
+        load.append(os.getloadavg()[0])
+    new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before
+    computed = sum(s.n_frames for s in sources if any(n.startswith(f"{s.name}-{s.key}-") for n in new))
     t1 = time.monotonic()
     res = sweep(records, list(range(1, args.max_window + 1)), rules)
     paths = write_report(out, res, args.edr_range_m)
@@ -107,4 +185,12 @@ def _evaluate(args: argparse.Namespace) -> int:
     for name, p in paths.items():
         if name in ("results", "summary", "soc", "zfa"):
             print(f"evaluate: wrote {p}")
+    if args.write_docs:
+        seg = next((m for m in methods if m.name == "segnet"), None)
+        weights = "untrained" if args.untrained else (seg.detector.weights_path if seg else "-")
+        doc = write_results_page(args.write_docs, out, _command(args), encounters=[s.name for s in sources],
+                                 frames=frames, methods=[m.name for m in methods], weights=str(weights),
+                                 backend=seg.detector.backend_name if seg else "-", t_run_s=t_run,
+                                 computed=computed, load=load)  # fmt: skip
+        print(f"evaluate: wrote {doc}")
     return 0
