@@ -581,7 +581,9 @@ detector:
 `Detector.detect(frame, roi=(y0, y1))` runs the network on a band of rows only (the horizon band above:
 rows far above the horizon, known from attitude, cannot hold a below-horizon aircraft), and
 `detector.cascade.Cascade` runs a narrow model on the band and the full model on windows around its
-proposals.
+proposals. The service runs whole frames all the same: an aircraft above the horizon is a threat too (one
+100 m above at 1 km sits 5.7 degrees above it, about 320 rows at a 3200 px focal length, far outside the
+band's margin of one receptive field), so the band's gain is not worth the sky it leaves unwatched.
 {tail}"""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
