@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["rss_mb", "soak"]
+__all__ = ["rss_mb", "soak", "write_e2e_section"]
 
 
 def rss_mb() -> float:
@@ -28,7 +28,7 @@ def rss_mb() -> float:
 
 
 def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
-         speed: float = 1.0) -> dict:  # fmt: skip
+         speed: float = 1.0, write_docs: str | None = None, command: str = "companion soak") -> dict:  # fmt: skip
     """Run replay passes until ``minutes`` have passed; print one line per pass and a summary."""
     from companion.app import build_detector
     from companion.config import CompanionConfig
@@ -71,7 +71,42 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
         "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),
         "rss_start_mb": rss0, "rss_end_mb": rss_mb(), "rss_after_first_pass_mb": passes[0],
     }  # fmt: skip
+    summary["backend"] = det.backend_name
+    summary["speed"] = speed
     print(
         "soak summary: " + ", ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items())
     )
+    if write_docs:
+        print(f"soak: wrote {write_e2e_section(write_docs, summary, command)}")
     return summary
+
+
+def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
+    """Replace (or append) the end-to-end section of ``docs/performance.md`` with this run's figures."""
+    import os
+
+    from detector.bench import E2E_MARKER, machine_description  # the section of the page this command owns
+
+    path = Path(path)
+    old = path.read_text() if path.is_file() else "# Performance\n"
+    head = old[: old.index(E2E_MARKER)].rstrip() if E2E_MARKER in old else old.rstrip()
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    cam = summary["input_fps"]
+    section = f"""{E2E_MARKER}
+
+Measured by `{command}` ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; machine: {machine_description()};
+1-minute load average {load:.1f} at the end, on {os.cpu_count()} cores). The whole service runs: the
+simulated camera delivers frames at {summary['speed']:g}x the flight's 15 frames/s, the fake autopilot
+streams attitude over MAVSDK, and each detection goes out as MAVLink; the detector ({summary['backend']}) takes
+the newest frame whenever it is free and the rest are dropped, so processed frames/s is the service's
+end-to-end capacity.
+
+| passes | frames in | in frames/s | processed | processed frames/s | dropped | detections | latency p50 / p99 / max ms | network p50 ms | RSS start / end MB |
+|---:|---:|---:|---:|---:|---:|---:|---|---:|---|
+| {summary['passes']} | {summary['frames_in']} | {cam:.1f} | {summary['processed']} | {summary['processed_fps']:.1f} | {summary['dropped']} | {summary['detections_received']} | {summary['latency_ms_p50']:.0f} / {summary['latency_ms_p99']:.0f} / {summary['latency_ms_max']:.0f} | {summary['inference_ms_p50']:.0f} | {summary['rss_start_mb']:.0f} / {summary['rss_end_mb']:.0f} |
+
+Latency runs from the frame's capture to its MAVLink message leaving the service.
+"""  # noqa: E501
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(head + "\n\n" + section)
+    return path

@@ -84,3 +84,27 @@ def test_no_false_alarm_and_bounded_latency(result):
     assert result.false_tracks == 0
     h = result.health
     assert h.processed > 5 and h.processed + h.dropped == h.frames_in
+
+
+def test_short_soak_reports_every_figure_and_writes_the_end_to_end_section(scenario, tmp_path, capsys):
+    """The CI-sized soak: two passes of a short flight through the whole service; frames, drops, detections,
+    latency and memory are reported, memory does not grow between passes, and --write-docs replaces only
+    the end-to-end section of the performance page."""
+    from companion.cli import main
+
+    page = tmp_path / "performance.md"
+    page.write_text("# Performance\n\nbench tables\n\n## End to end\n\nold figures\n")
+    weights = shipped_weights("fast")
+    rc = main(["soak", "--minutes", "0.25", "--scenario", str(scenario), "--weights", str(weights),
+               "--out", str(tmp_path), "--write-docs", str(page)])
+    assert rc == 0
+    out = capsys.readouterr().out
+    summary = dict(kv.rsplit(" ", 1) for kv in out.split("soak summary: ", 1)[1].splitlines()[0].split(", "))
+    assert int(summary["passes"]) >= 2 and int(summary["processed"]) > 0
+    assert int(summary["frames_in"]) == int(summary["processed"]) + int(summary["dropped"])
+    assert int(summary["detections_received"]) > 0
+    assert float(summary["latency_ms_p99"]) < 5000
+    assert float(summary["rss_end_mb"]) - float(summary["rss_after_first_pass_mb"]) < 100
+    text = page.read_text()
+    assert text.startswith("# Performance\n\nbench tables") and "old figures" not in text
+    assert text.count("## End to end") == 1 and "companion soak --minutes 0.25 --speed 1" in text
