@@ -232,3 +232,29 @@ def test_evaluate_command_writes_the_results_page_and_keeps_the_clutter_section(
     assert main(args) == 0
     again = doc.read_text()
     assert "came from the report's cache" in again and again.count("## Real clutter") == 1
+
+
+def test_prefetch_keeps_order_raises_where_the_source_failed_and_stops_when_closed():
+    """Frames rendered ahead in a thread come out in order; a failing source raises at its failure; a consumer
+    that stops early leaves no producer running."""
+    import threading
+
+    from detector.evaluation.runner import prefetch
+
+    assert list(prefetch(iter(range(50)), depth=3)) == list(range(50))
+
+    def broken():
+        yield 1
+        yield 2
+        raise ValueError("frame 3 unreadable")
+
+    got = []
+    with pytest.raises(ValueError, match="frame 3 unreadable"):
+        for x in prefetch(broken()):
+            got.append(x)
+    assert got == [1, 2]
+
+    it = prefetch(iter(range(10_000)), depth=2)
+    assert next(it) == 0
+    it.close()
+    assert not any(t.name == "prefetch" and t.is_alive() for t in threading.enumerate())

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import hashlib
+import queue
+import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
@@ -15,7 +17,7 @@ from detector.candidates import Candidate
 from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
 from detector.progress import Progress
 
-__all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite"]
+__all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite", "prefetch"]
 
 CATEGORY = {"head-on": "head-on", "stationary": "stationary", "ground-vehicles": "ground-vehicles",
             "multiple": "multiple"}  # fmt: skip
@@ -115,6 +117,51 @@ def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[
     return aircraft, vehicles  # type: ignore[return-value]
 
 
+def prefetch(items: Iterable[Any], depth: int = 2) -> Iterator[Any]:
+    """``items`` in order, produced by a background thread up to ``depth`` ahead.
+
+    The simulator renders the next frame (numpy and OpenCV, which release the GIL) while the methods run
+    on this one. An exception in the producer is raised here, at the item where it happened; closing the
+    iterator early stops the producer.
+    """
+    q: queue.Queue = queue.Queue(maxsize=max(1, depth))
+    stop = threading.Event()
+    done = object()
+
+    def produce() -> None:
+        try:
+            for item in items:
+                while not stop.is_set():
+                    try:
+                        q.put((None, item), timeout=0.1)
+                        break
+                    except queue.Full:
+                        continue
+                if stop.is_set():
+                    return
+            q.put((None, done))
+        except BaseException as e:  # handed to the consumer
+            q.put((e, None))
+
+    t = threading.Thread(target=produce, name="prefetch", daemon=True)
+    t.start()
+    try:
+        while True:
+            err, item = q.get()
+            if err is not None:
+                raise err
+            if item is done:
+                return
+            yield item
+    finally:
+        stop.set()
+        while t.is_alive():
+            try:
+                q.get_nowait()
+            except queue.Empty:
+                t.join(timeout=0.05)
+
+
 def run_suite(
     sources: list[EncounterSource], methods: list[Method], cache_dir: str | Path, method_keys: dict[str, str]
 ) -> dict[str, list[EncounterRecord]]:
@@ -141,7 +188,7 @@ def run_suite(
                 m.reset()
             frames: dict[str, list[FrameRecord]] = {m.name: [] for m in todo}
             spent = {m.name: 0.0 for m in todo}
-            for frame, truth in src.frames():
+            for frame, truth in prefetch(src.frames()):
                 aircraft, vehicles = _truth(truth)
                 for m in todo:
                     t0 = time.perf_counter()
