@@ -305,3 +305,23 @@ def test_real_composites_set_a_simulated_aircraft_into_real_clutter():
         bg = float(np.median(src[0][ring]))
         assert abs(float(img[22:24, 20:28].mean()) - (bg - 80)) < 3  # the aircraft's contrast, on real clutter
     assert len(real_composites(real, air, 0.0)) == 0
+
+
+def test_a_fine_tune_records_its_start_and_the_model_card_says_how_to_reproduce_it(tmp_path):
+    """--init and the config file are kept in the checkpoint; the model card's reproduce line names both (with
+    the starting weights' digest), and a run from scratch names no --init."""
+    import hashlib
+
+    from detector.training.card import model_card
+
+    cfg = tiny_cfg()
+    cfg = TrainConfig(cfg.model, cfg.data, OptimConfig(lr=0.01, epochs=1, batch_size=4), cfg.augment, cfg.runtime)
+    data = (crops(4), crops(2))
+    base = main(cfg, tmp_path / "base", data=data, show_progress=False, config_file="configs/train/a.yaml")
+    main(cfg, tmp_path / "tuned", data=data, init=str(base), show_progress=False, config_file="configs/train/b.yaml")
+    ck = torch.load(tmp_path / "tuned" / "checkpoint.pt", weights_only=True)
+    digest = hashlib.sha256(base.read_bytes()).hexdigest()[:16]
+    assert ck["init"] == {"path": str(base), "sha256": digest} and ck["config_file"] == "configs/train/b.yaml"
+    card = model_card([tmp_path / "base", tmp_path / "tuned"])
+    assert "`detector train --config configs/train/a.yaml --out runs/base --epochs 1`" in card
+    assert "--config configs/train/b.yaml --out runs/tuned --epochs 1 --init W`" in card and digest in card

@@ -63,7 +63,10 @@ def model_card(runs: list[Path]) -> str:
                   f"- Data: simulator suite `{cfg.data.suite}` (seeds {min(seeds) if seeds else '-'}-"
                   f"{max(seeds) if seeds else '-'}; the last {cfg.data.val_fraction:.0%} of encounters held out for "
                   f"validation)" + (f", real clutter negatives from `{Path(cfg.data.negatives_dir).name}`"
-                                    if cfg.data.negatives_dir else "") + ".",
+                                    if cfg.data.negatives_dir else "")
+                  + (f", {cfg.data.negatives_composite_fraction:.0%} of those real crops"
+                     " with a simulated aircraft set in"
+                     if cfg.data.negatives_dir and cfg.data.negatives_composite_fraction else "") + ".",
                   f"- Epochs: {last['epoch']} of {cfg.optim.epochs}; {float(last['epoch_s']):.0f} s per epoch "
                   f"({float(last['crops_per_s']):.0f} crops/s) on the machine that trained it; git revision "
                   f"{ck.get('git_revision', 'unknown')}.",
@@ -74,12 +77,16 @@ def model_card(runs: list[Path]) -> str:
                          f"{float(r['val_iou']):.3f} | {float(r['val_precision']):.3f} | "
                          f"{float(r['val_recall']):.3f} | "
                          f"{float(r['crops_per_s']):.0f} |")  # fmt: skip
-        cfg_name = "configs/train/fast.yaml" if m.width == 16 else "configs/train/cpu.yaml"
-        lines += ["", f"Reproduce: `detector train --config {cfg_name} --out runs/{run.name} --negatives "
-                      f"../shared/real-backgrounds --epochs {last['epoch']}`.", ""]  # fmt: skip
+        cfg_name = ck.get("config_file") or ("configs/train/fast.yaml" if m.width == 16 else "configs/train/cpu.yaml")
+        init = ck.get("init")
+        neg = f" --negatives {cfg.data.negatives_dir}" if cfg.data.negatives_dir else ""
+        lines += ["", f"Reproduce: `detector train --config {cfg_name} --out runs/{run.name}{neg} --epochs "
+                      f"{last['epoch']}" + (f" --init W`, where W is the weights it was fine-tuned from "
+                                            f"(`{init['path']}` then, sha256 {init['sha256']})." if init else "`."),
+                  ""]  # fmt: skip
     lines += ["## Limitations", "",
-              "- Trained on simulated encounters (plus real clutter as negatives only): no real aircraft footage was "
-              "available. The simulator's ground is less contrasty than real low-altitude clutter "
+              "- Trained on simulated aircraft only (real clutter frames serve as backgrounds): no real aircraft "
+              "footage was available. The simulator's ground is less contrasty than real low-altitude clutter "
               "(docs/simulator.md), so real-world false alarms and detection ranges will differ.",
               "- The class-weighted loss makes the masks generous (a halo around the aircraft): recall is high, "
               "pixel precision lower; the tracker works on component centroids, so this costs little.",

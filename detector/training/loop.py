@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import hashlib
 import os
 import subprocess
 import time
@@ -270,7 +271,6 @@ def parameter_digest(model: nn.Module) -> str:
     Batch-norm running statistics are left out: DDP broadcasts them from rank 0 before each forward, so
     after the last step each rank holds its own; rank 0's, the ones saved, are the reference.
     """
-    import hashlib
 
     h = hashlib.sha256()
     for k, v in model.named_parameters():
@@ -323,11 +323,13 @@ def main(
     init: str | None = None,
     data: tuple[CropSet, CropSet] | None = None,
     show_progress: bool = True,
+    config_file: str | None = None,
 ) -> Path:
     """Train per ``cfg`` into ``out``; returns the path of the final weights (``OUT/weights.pt``).
 
     ``data`` (train, val) crops may be given directly (tests); otherwise they are built or read from the
-    cache by :func:`detector.training.sources.build_crops`.
+    cache by :func:`detector.training.sources.build_crops`. The checkpoint records ``config_file`` and the
+    ``init`` weights (path and sha256) so that the model card can say how to reproduce a fine-tune.
     """
     out = Path(out)
     rank, world, local_rank = _dist_env()
@@ -364,6 +366,8 @@ def main(
                     f"--init {init}: its model shape {to_dict(src.cfg)} differs from model: {to_dict(cfg.model)}"
                 )
             model.load_state_dict(src.state_dict())
+        provenance = {"config_file": config_file, "init": None if init is None else {
+            "path": str(init), "sha256": hashlib.sha256(Path(init).read_bytes()).hexdigest()[:16]}}
         model.to(device)
         if cfg.runtime.channels_last:
             model = model.to(memory_format=torch.channels_last)
@@ -434,7 +438,7 @@ def main(
             }
             history.append(row)
             if is_main:
-                save_checkpoint(ckpt_path, model, opt, sched, epoch, cfg, {"history": history})
+                save_checkpoint(ckpt_path, model, opt, sched, epoch, cfg, {"history": history, **provenance})
                 _write_log(out, history)
                 save_weights(
                     _unwrap(model),
