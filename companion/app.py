@@ -26,7 +26,8 @@ log = logging.getLogger("companion")
 
 
 def build_detector(cfg: CompanionConfig, weights: str | None = None):
-    """Load the detector (config weights, else the shipped ones) and warm it up on a blank frame."""
+    """Load the detector (config weights, else the shipped ones), wrapped in a
+    :class:`detector.keyframe.KeyframeDetector` when ``detector.keyframe_every`` > 1, and warm it up."""
     from detector.config import Config
     from detector.inference import Detector
     from detector.weights import shipped_weights
@@ -41,6 +42,13 @@ def build_detector(cfg: CompanionConfig, weights: str | None = None):
             raise WeightsError("detector.weights: no weights given and no shipped weights are installed")
         path = str(found)
     det = Detector.from_config(Config(cfg.model, cfg.detector, cfg.tracker), path)
+    d = cfg.detector
+    if d.keyframe_every > 1:
+        from detector.keyframe import KeyframeDetector
+
+        kf = KeyframeDetector(det, d.keyframe_every, d.keyframe_window_px, d.keyframe_max_windows)
+        kf.warmup(cfg.camera.height_px, cfg.camera.width_px)  # the whole frame's and the window's sizes
+        return kf
     det.detect(np.zeros((cfg.camera.height_px, cfg.camera.width_px), np.uint8))  # warm-up
     return det
 

@@ -98,6 +98,7 @@ def register_soak(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--speed", type=float, default=1.0,
                    help="camera rate factor (2: frames arrive at 30 Hz from a 15 Hz flight; shows the end-to-end "
                         "capacity in processed_fps)")  # fmt: skip
+    p.add_argument("--config", default=None, help="companion config to start from (detector, tracker, ...)")
     p.add_argument("--write-docs", nargs="?", const="docs/performance.md", default=None, metavar="PATH",
                    help="write the figures as the end-to-end section of docs/performance.md (or PATH)")
     p.set_defaults(func=_soak)
@@ -118,14 +119,19 @@ def _soak(args: argparse.Namespace) -> int:
         raise ConfigError(f"--speed: {args.speed} is not allowed (0.1 to 10)")
     logging.basicConfig(level=logging.WARNING)
     command = f"companion soak --minutes {args.minutes:g} --speed {args.speed:g}"
+    if args.config:
+        command += f" --config {args.config}"
     if args.scenario:
         command += f" --scenario {args.scenario}"
     if args.weights:
         command += f" --weights {args.weights}"
     if args.write_docs:
         command += " --write-docs" + (f" {args.write_docs}" if args.write_docs != "docs/performance.md" else "")
+    from companion.config import load_companion_config
+
+    cfg = load_companion_config(args.config) if args.config else None
     soak(args.minutes, args.scenario, args.out, args.weights, speed=args.speed, write_docs=args.write_docs,
-         command=command)
+         command=command, config=cfg)
     return 0
 
 

@@ -263,6 +263,8 @@ def replay(
                                                           state_dir=str(run_dir), ready_timeout_s=10.0,
                                                           health_interval_s=5.0))  # fmt: skip
     det = detector or build_detector(cfg, weights)
+    if hasattr(det, "reset"):
+        det.reset()  # a detector kept across replays (soak) starts each flight with a whole frame
     if not quiet:
         print(f"replay: {scen_data.get('name', scen.name)} ({scen_data['encounter']['kind']}), "
               f"{scen_data.get('n_frames', '?')} frames at {camera.fps:g} Hz, speed x{speed:g}, "

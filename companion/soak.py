@@ -28,14 +28,16 @@ def rss_mb() -> float:
 
 
 def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
-         speed: float = 1.0, write_docs: str | None = None, command: str = "companion soak") -> dict:  # fmt: skip
+         speed: float = 1.0, write_docs: str | None = None, command: str = "companion soak",
+         config=None) -> dict:  # fmt: skip
     """Run replay passes until ``minutes`` have passed; print one line per pass and a summary."""
     from companion.app import build_detector
     from companion.config import CompanionConfig
     from companion.replay import demo_params, ensure_scenario, replay
 
     scen = scenario or str(ensure_scenario(demo_params(), Path(out) / "scenarios"))
-    det = build_detector(CompanionConfig(), weights)
+    cfg = config or CompanionConfig()
+    det = build_detector(cfg, weights)
     t_end = time.monotonic() + minutes * 60
     rss0 = rss_mb()
     passes, lat, inf = [], [], []
@@ -45,7 +47,7 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
           f"{det.backend_name}; memory at start {rss0:.0f} MB")
     while time.monotonic() < t_end or not passes:
         t_pass = time.monotonic()
-        res = replay(scen, speed=speed, out=out, quiet=True, detector=det)
+        res = replay(scen, speed=speed, out=out, quiet=True, detector=det, config=config)
         wall_s += time.monotonic() - t_pass
         h = res.health
         frames_in += h.frames_in
@@ -71,7 +73,7 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
         "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),
         "rss_start_mb": rss0, "rss_end_mb": rss_mb(), "rss_after_first_pass_mb": passes[0],
     }  # fmt: skip
-    summary["backend"] = det.backend_name
+    summary["backend"] = det.backend_name + (f", whole frame every {det.plan.every}" if hasattr(det, "plan") else "")
     summary["speed"] = speed
     print(
         "soak summary: " + ", ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items())

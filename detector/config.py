@@ -116,6 +116,13 @@ class DetectorConfig:
     model_file: str | None = None
     # Inference threads for openvino/onnxruntime (0: the library's default, all cores).
     threads: int = check(at_least(0), 0)
+    # The whole frame every k-th frame and, in between, only windows of keyframe_window_px around the
+    # candidates of the last two frames (detector.keyframe; 1: the whole frame every frame, as the paper).
+    # A new object is found at most k - 1 frames late; more than keyframe_max_windows windows and the frame
+    # is processed whole. The window must exceed the network's receptive field (~70 px) twice over.
+    keyframe_every: int = check(in_range(1, 30), 1)
+    keyframe_window_px: int = check(in_range(144, 1024), 192)
+    keyframe_max_windows: int = check(in_range(1, 64), 8)
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,8 @@ def test_shipped_companion_config_loads():
         ("threat:\n  assumed_span_m: -1\n", r"threat\.assumed_span_m: -1 is not allowed"),
         ("service:\n  snapshots: 3\n", r"service\.snapshots: 3 is not allowed \(must be true or false\)"),
         ("tracker:\n  window_s: 0\n", r"tracker\.window_s: 0 is not allowed"),
+        ("detector:\n  keyframe_every: 0\n", r"detector\.keyframe_every: 0 is not allowed \(must be in \[1, 30\]\)"),
+        ("detector:\n  keyframe_window_px: 64\n", r"detector\.keyframe_window_px: 64 is not allowed"),
     ],
 )
 def test_bad_values_in_every_section(tmp_path, text, match):

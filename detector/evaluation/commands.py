@@ -35,6 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-frames", type=int, default=None, help="truncate each encounter (quick looks)")
     p.add_argument("--edr-range-m", type=float, default=300.0, help="range for the encounter detection rate")
     p.add_argument("--untrained", action="store_true", help="use He-initialised SegNet weights (smoke tests)")
+    p.add_argument("--keyframes", default="", help="comma list of k: also score SegNet run on whole frames every "
+                   "k-th frame and on windows around the last candidates between (detector.keyframe), from the "
+                   "cached whole-frame candidates")
     p.add_argument("--write-docs", nargs="?", const="docs/results.md", default=None, metavar="PATH",
                    help="also write the summary, the command and the run's conditions to docs/results.md (or "
                    "PATH), with the plots beside it; a hand-written '## Real clutter' section there is kept")
@@ -48,8 +51,9 @@ def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces this run (options that differ from the defaults)."""
     parts = ["detector", "evaluate"]
     defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo",
-                "rules": "consecutive,m_of_n", "max_window": 40, "edr_range_m": 300.0}  # fmt: skip
-    for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m"):
+                "rules": "consecutive,m_of_n", "max_window": 40, "edr_range_m": 300.0, "keyframes": ""}  # fmt: skip
+    for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m",
+                "keyframes"):
         v = getattr(args, opt)
         if v is not None and v != defaults.get(opt):
             parts += [f"--{opt.replace('_', '-')}", str(v)]
@@ -116,7 +120,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from detector.evaluation.baselines import CloseMinusOpen, FrameDifferencing
     from detector.evaluation.metrics import RULES
     from detector.evaluation.report import sweep, write_report
-    from detector.evaluation.runner import SegNetMethod, recorded_source, run_suite, sim_sources
+    from detector.evaluation.runner import SegNetMethod, keyframe_records, recorded_source, run_suite, sim_sources
 
     methods_wanted = [m.strip() for m in args.methods.split(",") if m.strip()]
     bad = [m for m in methods_wanted if m not in ("segnet", "framediff", "cmo")]
@@ -129,6 +133,13 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError(f"--rules: {args.rules!r} is not allowed (allowed: {', '.join(RULES)})")
     if args.max_window < 1:
         raise ConfigError(f"--max-window: {args.max_window} is not allowed (must be >= 1)")
+    try:
+        keyframes = [int(k) for k in args.keyframes.split(",") if k.strip()]
+    except ValueError:
+        keyframes = [0]
+    if any(k < 2 for k in keyframes) or (keyframes and "segnet" not in methods_wanted):
+        raise ConfigError(f"--keyframes: {args.keyframes!r} is not allowed (a comma list of integers >= 2, "
+                          "with segnet among --methods)")
 
     sources = []
     if args.suite:
@@ -169,6 +180,9 @@ def _evaluate(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
+    for k in keyframes:
+        seg = next(m for m in methods if m.name == "segnet")
+        records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=seg.detector.stride)
     if hasattr(os, "getloadavg"):
         load.append(os.getloadavg()[0])
     new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before
@@ -189,7 +203,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         seg = next((m for m in methods if m.name == "segnet"), None)
         weights = "untrained" if args.untrained else (seg.detector.weights_path if seg else "-")
         doc = write_results_page(args.write_docs, out, _command(args), encounters=[s.name for s in sources],
-                                 frames=frames, methods=[m.name for m in methods], weights=str(weights),
+                                 frames=frames, methods=list(records), weights=str(weights),
                                  backend=seg.detector.backend_name if seg else "-", t_run_s=t_run,
                                  computed=computed, load=load)  # fmt: skip
         print(f"evaluate: wrote {doc}")

@@ -17,7 +17,8 @@ from detector.candidates import Candidate
 from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
 from detector.progress import Progress
 
-__all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite", "prefetch"]
+__all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite", "prefetch",
+           "keyframe_records"]
 
 CATEGORY = {"head-on": "head-on", "stationary": "stationary", "ground-vehicles": "ground-vehicles",
             "multiple": "multiple"}  # fmt: skip
@@ -61,6 +62,7 @@ class EncounterSource:
     n_frames: int
     frames: Callable[[], Iterator[tuple[np.ndarray, dict[str, Any]]]]
     key: str  # what the encounter's content depends on (parameters), for the cache
+    size: tuple[int, int] | None = None  # frame (height, width) where known
 
 
 def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[EncounterSource]:
@@ -83,7 +85,8 @@ def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[En
 
         key = hashlib.sha256(json.dumps([to_dict(p), n], sort_keys=True, default=str).encode()).hexdigest()[:12]
         category = CATEGORY.get(p.encounter.kind, p.encounter.kind)
-        out.append(EncounterSource(p.name, category, p.camera.fps, n, frames, key))
+        out.append(EncounterSource(p.name, category, p.camera.fps, n, frames, key,
+                                   (p.camera.height_px, p.camera.width_px)))
     return out
 
 
@@ -104,7 +107,9 @@ def recorded_source(directory: str | Path, category: str | None = None) -> Encou
             yield rf.frame, rf.truth
 
     key = hashlib.sha256((d / "truth.jsonl").read_bytes()).hexdigest()[:12]
-    return EncounterSource(scenario.get("name", d.name), cat, fps, n, frames, key)
+    cam = scenario.get("camera", {})
+    size = (int(cam["height_px"]), int(cam["width_px"])) if "height_px" in cam and "width_px" in cam else None
+    return EncounterSource(scenario.get("name", d.name), cat, fps, n, frames, key, size)
 
 
 def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[int, int, int, int], ...]]:
@@ -115,6 +120,25 @@ def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[
     )  # fmt: skip
     vehicles = tuple(tuple(int(v) for v in veh["bbox"]) for veh in rec.get("vehicles", []) if veh.get("bbox"))
     return aircraft, vehicles  # type: ignore[return-value]
+
+
+def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSource], every: int, *,
+                     window_px: int = 192, max_windows: int = 8, stride: int = 8) -> list[EncounterRecord]:
+    """A method's records as :class:`detector.keyframe.KeyframeDetector` would have produced them (whole
+    frames every ``every``-th frame, windows between), computed from its cached whole-frame candidates."""
+    from dataclasses import replace
+
+    from detector.keyframe import emulate
+
+    sizes = {s.name: s.size for s in sources}
+    out = []
+    for rec in records:
+        h, w = sizes.get(rec.name) or (1 << 20, 1 << 20)  # unknown size: windows are never clipped
+        cands = emulate((fr.candidates for fr in rec.frames), every, height=h, width=w, window_px=window_px,
+                        max_windows=max_windows, stride=stride)  # fmt: skip
+        frames = tuple(replace(fr, candidates=c) for fr, c in zip(rec.frames, cands, strict=True))
+        out.append(replace(rec, method=f"{rec.method}-k{every}", frames=frames))
+    return out
 
 
 def prefetch(items: Iterable[Any], depth: int = 2) -> Iterator[Any]:

@@ -1,0 +1,164 @@
+"""Whole frames every k-th frame, and in between only windows around the last frame's candidates.
+
+The paper's temporal filter confirms an aircraft after it persists for W frames within a 10 px region, so
+between two whole-frame passes the network only needs to look where something was: a window around each
+of the last frame's candidates (big enough that the network sees there what it would see in the whole
+frame). A new object is then found at the next whole frame, at most ``every - 1`` frames late (at 15
+frames/s and a 140 m/s closing speed, 9 m of range for every = 2), while frames in between cost a few
+windows, or nothing when the scene is empty.
+
+Exactness: SegNet (depth 3, two 3x3 convolutions per stage) sees about 70 px around a pixel. Windows are
+``window_px`` square, aligned to the network's stride (so the pooling grid is the whole frame's) and only
+candidates whose centroid lies in a window's core (``window_px / 4`` from its edges, more than the
+receptive field's half) are kept: there the window's probabilities equal the whole frame's. So the
+candidates on an in-between frame are exactly the whole-frame candidates in the cores, which is what
+:func:`emulate` computes from cached whole-frame candidates for the evaluation.
+
+contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory).detect(frame) -> list[Candidate]``
+like ``Detector.detect``; ``reset()`` starts over (the next frame is a whole frame). ``every = 1`` is the
+paper's whole frame every frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+
+from detector.candidates import Candidate, candidates_from_probability
+from detector.cascade import windows_for
+
+__all__ = ["KeyframeDetector", "KeyframePlan", "in_core", "emulate"]
+
+Window = tuple[int, int, int, int]  # y0, y1, x0, x1
+
+
+def in_core(c: Candidate, windows: Sequence[Window]) -> bool:
+    """Whether the candidate's centroid lies in some window's core (a quarter of its size from each edge)."""
+    for y0, y1, x0, x1 in windows:
+        my, mx = (y1 - y0) // 4, (x1 - x0) // 4
+        if y0 + my <= c.centroid_y_px < y1 - my and x0 + mx <= c.centroid_x_px < x1 - mx:
+            return True
+    return False
+
+
+class KeyframePlan:
+    """What to run on the next frame: the whole frame, windows, or nothing (shared by detector and emulation).
+
+    Windows go around the candidates of the last ``memory`` frames, so a target that flickers out for a
+    frame (a dim aircraft at long range) is still looked at in the next. ``max_windows``: more candidates
+    than this and the next frame is a whole frame (windows would cost about as much, and none is dropped).
+    """
+
+    def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 2) -> None:
+        if every < 1:
+            raise ValueError(f"every must be >= 1, got {every}")
+        if memory < 1:
+            raise ValueError(f"memory must be >= 1, got {memory}")
+        self.every, self.window_px, self.max_windows, self.stride = every, window_px, max_windows, stride
+        self.memory = memory
+        self.reset()
+
+    def reset(self) -> None:
+        """The next frame is a whole frame."""
+        self.n = 0
+        self.recent: list[list[Candidate]] = []
+
+    @property
+    def prev(self) -> list[Candidate]:
+        """The candidates of the last ``memory`` frames, newest first."""
+        return [c for cands in reversed(self.recent) for c in cands]
+
+    def next(self, height: int, width: int) -> str | list[Window]:
+        """``"full"``, ``"none"`` (nothing to look at), or the windows for this frame."""
+        i = self.n
+        self.n += 1
+        if i % self.every == 0:
+            return "full"
+        prev = self.prev
+        if not prev:
+            return "none"
+        wins = windows_for(prev, height, width, self.window_px, self.stride)
+        return "full" if len(wins) > self.max_windows else wins
+
+    def done(self, cands: list[Candidate]) -> None:
+        """This frame's candidates (they place the next frames' windows)."""
+        self.recent = (self.recent + [list(cands)])[-self.memory:]
+
+
+class KeyframeDetector:
+    """A :class:`detector.inference.Detector` run on whole frames every ``every``-th frame, windows between.
+
+    Other attributes (``cfg``, ``backend_name``, ``weights_path``, ``probability``) are the wrapped
+    detector's. ``whole_frames`` and ``window_frames`` count what ran.
+    """
+
+    def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
+                 memory: int = 2) -> None:  # fmt: skip
+        self.detector = detector
+        self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory)
+        self.whole_frames = 0
+        self.window_frames = 0
+        self.windows_run = 0
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.detector, name)
+
+    def reset(self) -> None:
+        """Start over: the next frame is a whole frame."""
+        self.plan.reset()
+
+    def warmup(self, height: int, width: int) -> None:
+        """Run a blank whole frame and a blank window (compiles both input sizes where the engine needs it)."""
+        self.detector.detect(np.zeros((height, width), np.uint8))
+        s = self.plan.window_px
+        self.detector.probability(np.zeros((min(s, height), min(s, width)), np.uint8))
+
+    def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None) -> list[Candidate]:
+        """The candidates of this frame (``roi`` is passed on for whole frames; windows ignore it)."""
+        self.detector._check(frame)
+        h, w = frame.shape
+        what = self.plan.next(h, w)
+        if what == "full":
+            cands = self.detector.detect(frame, roi=roi)
+            self.whole_frames += 1
+        elif what == "none":
+            cands = []
+            self.window_frames += 1
+        else:
+            canvas = np.zeros((h, w), np.float32)
+            for y0, y1, x0, x1 in what:
+                p = self.detector.probability(frame[y0:y1, x0:x1])
+                np.maximum(canvas[y0:y1, x0:x1], p, out=canvas[y0:y1, x0:x1])
+            cfg = self.detector.cfg
+            cands = [c for c in candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
+                                                            max_candidates=cfg.max_candidates)
+                     if in_core(c, what)]  # fmt: skip
+            self.window_frames += 1
+            self.windows_run += len(what)
+        self.plan.done(cands)
+        return cands
+
+
+def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 192,
+            max_windows: int = 8, stride: int = 8, memory: int = 2) -> list[tuple[Candidate, ...]]:  # fmt: skip
+    """What :class:`KeyframeDetector` would have returned, from each frame's whole-frame candidates.
+
+    Exact where the module docstring's argument holds (candidates in window cores); used by the evaluation
+    to measure the scheme's detection ranges from the cached whole-frame candidates without running the
+    network again.
+    """
+    plan = KeyframePlan(every, window_px, max_windows, stride, memory)
+    out: list[tuple[Candidate, ...]] = []
+    for cands in frames:
+        what = plan.next(height, width)
+        if what == "full":
+            cur = list(cands)
+        elif what == "none":
+            cur = []
+        else:
+            cur = [c for c in cands if in_core(c, what)]
+        plan.done(cur)
+        out.append(tuple(cur))
+    return out

@@ -1,0 +1,94 @@
+"""Whole frames every k-th frame, windows around the last candidates in between (detector.keyframe)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from detector.candidates import Candidate
+from detector.config import Config, DetectorConfig
+from detector.inference import Detector
+from detector.keyframe import KeyframeDetector, KeyframePlan, emulate
+from detector.sim.encounter import simulate
+from detector.sim.params import load_suite, replace
+from detector.weights import shipped_weights
+
+
+def cand(x: float, y: float) -> Candidate:
+    return Candidate(x, y, int(x) - 1, int(y) - 1, 3, 3, 9, 0.9999, 0.9995)
+
+
+def test_plan_runs_whole_frames_every_kth_frame_windows_between_and_nothing_on_an_empty_scene():
+    plan = KeyframePlan(every=4, window_px=64, max_windows=2, stride=8, memory=2)
+    assert plan.next(480, 640) == "full"
+    plan.done([cand(100, 100)])
+    wins = plan.next(480, 640)
+    assert isinstance(wins, list) and len(wins) == 1
+    y0, y1, x0, x1 = wins[0]
+    assert y1 - y0 == 64 and x1 - x0 == 64 and y0 % 8 == 0 and x0 % 8 == 0 and y0 <= 100 < y1 and x0 <= 100 < x1
+    plan.done([])  # the target flickered out for a frame: its window stays for `memory` frames
+    assert plan.next(480, 640) == wins
+    plan.done([])
+    assert plan.next(480, 640) == "none"  # nothing seen for two frames: nothing to look at until a whole frame
+    plan.done([])
+    assert plan.next(480, 640) == "full"
+    plan.done([cand(10, 10), cand(200, 200), cand(400, 400)])
+    assert plan.next(480, 640) == "full"  # more windows than max_windows: the whole frame, none dropped
+
+
+def test_emulation_keeps_whole_frame_candidates_in_window_cores():
+    frames = [[cand(100, 100), cand(300, 50)], [cand(102, 101), cand(500, 400)], [cand(104, 102)], [cand(9, 9)]]
+    got = emulate(frames, 2, height=480, width=640, window_px=64, stride=8, memory=1)
+    assert got[0] == tuple(frames[0])
+    assert got[1] == (frames[1][0],)  # the new object at (500, 400) waits for the next whole frame
+    assert got[2] == tuple(frames[2]) and got[3] == ()
+
+
+@pytest.fixture(scope="module")
+def clip():
+    """Six frames of T1 from 2 km, cut to 384x512 around the aircraft (fixed cut for all frames)."""
+    t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
+    frames = [f for f in simulate(replace(t1, encounter={"start_range_m": 2000.0, "max_frames": 6}))]
+    a = frames[0].truth.aircraft[0]
+    cy = int(np.clip(a.centroid_y_px - 192, 0, 960 - 384)) // 8 * 8
+    cx = int(np.clip(a.centroid_x_px - 256, 0, 1280 - 512)) // 8 * 8
+    return [np.ascontiguousarray(f.frame[cy:cy + 384, cx:cx + 512]) for f in frames]
+
+
+def test_keyframe_detector_gives_the_whole_frame_candidates_in_the_windows(clip):
+    """With trained weights on simulated frames, the windows' candidates equal the whole frame's candidates in
+    the window cores (what the evaluation's emulation assumes), and the in-between frames ran windows only."""
+    path = shipped_weights("fast")
+    cfg = Config(detector=DetectorConfig(backend="torch", precision="fp32"))
+    det = Detector.from_config(cfg, path)
+    whole = [det.detect(f) for f in clip]
+    assert all(whole), "the aircraft should be a candidate in every frame"
+    kf = KeyframeDetector(det, every=3, window_px=192, max_windows=8)
+    got = [tuple(kf.detect(f)) for f in clip]
+    want = emulate(whole, 3, height=384, width=512, window_px=192, stride=det.stride)
+    assert kf.whole_frames == 2 and kf.window_frames == 4 and kf.windows_run >= 4
+    for g, w in zip(got, want, strict=True):
+        assert [(round(c.centroid_x_px, 3), round(c.centroid_y_px, 3), c.pixel_count) for c in g] == \
+               [(round(c.centroid_x_px, 3), round(c.centroid_y_px, 3), c.pixel_count) for c in w]
+    assert all(got)  # the aircraft stays in its window between whole frames
+    kf.reset()
+    assert kf.plan.next(384, 512) == "full"
+
+
+def test_the_service_builds_a_keyframe_detector_from_config():
+    """detector.keyframe_every > 1 in the companion config wraps the detector; it keeps the wrapped one's name
+    and weights, and a blank frame gives nothing."""
+    from dataclasses import replace as dc_replace
+
+    from companion.app import build_detector
+    from companion.config import CompanionConfig
+
+    cfg = CompanionConfig()
+    cfg = dc_replace(cfg, detector=dc_replace(cfg.detector, backend="torch", keyframe_every=3),
+                     camera=dc_replace(cfg.camera, width_px=320, height_px=240))
+    det = build_detector(cfg)
+    assert isinstance(det, KeyframeDetector) and det.plan.every == 3
+    assert det.backend_name.startswith("torch") and det.weights_path.endswith("segnet16.pt")
+    assert det.detect(np.zeros((240, 320), np.uint8)) == []
+    plain = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_every=1)))
+    assert not isinstance(plain, KeyframeDetector)
