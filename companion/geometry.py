@@ -205,3 +205,19 @@ def ned_offset_m(lat0_deg: float, lon0_deg: float, lat_deg: float, lon_deg: floa
     return math.radians(lat_deg - lat0_deg) * m, math.radians(lon_deg - lon0_deg) * n * math.cos(
         math.radians(lat0_deg)
     )
+
+
+def image_motion(before: Attitude, after: Attitude, k: CameraIntrinsics, mount: CameraMount):
+    """Where a distant object's pixel moves when the airframe turns from ``before`` to ``after``.
+
+    contract: returns ``f(u, v) -> (u', v') | None`` (None: the direction is now behind the camera). Only
+    the rotation counts: for aircraft and ground a kilometre or more away, the own ship's travel between two
+    frames shifts the image by well under a pixel.
+    """
+    cam_to_body = mount_matrix(mount)
+    m = cam_to_body.T @ quaternion_to_matrix(after.q).T @ quaternion_to_matrix(before.q) @ cam_to_body
+
+    def move(u: float, v: float) -> tuple[float, float] | None:
+        return camera_ray_to_pixel(m @ pixel_to_camera_ray(u, v, k), k)
+
+    return move

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import functools
+import inspect
 import json
 import logging
 import os
@@ -29,6 +31,7 @@ import numpy as np
 
 from companion.config import CompanionConfig
 from companion.detlog import DetectionLog
+from companion.geometry import image_motion
 from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_at
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
@@ -187,6 +190,11 @@ class Service:
         self.health = Health()
         self.slot = LatestSlot()
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="detector")
+        try:
+            self._detect_takes_shift = "shift" in inspect.signature(detect).parameters
+        except (TypeError, ValueError):
+            self._detect_takes_shift = False
+        self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._in_flight: asyncio.Future | None = None
         self._announced: set[int] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -275,7 +283,14 @@ class Service:
             if self.telemetry is not None:
                 pos = position_at(self.telemetry.position, self.telemetry.velocity, frame.t_us)
             t0 = time.perf_counter()
-            self._in_flight = loop.run_in_executor(self._executor, self.detect, frame.image)
+            detect = self.detect
+            if self._detect_takes_shift:  # a keyframe detector: tell it how the image moved since last time
+                before, self._motion_attitude = self._motion_attitude, att
+                shift = None
+                if before is not None and att is not None:
+                    shift = image_motion(before, att, self.pipeline.k, self.pipeline.mount)
+                detect = functools.partial(self.detect, shift=shift)
+            self._in_flight = loop.run_in_executor(self._executor, detect, frame.image)
             try:
                 cands = await asyncio.shield(self._in_flight)
             except asyncio.CancelledError:

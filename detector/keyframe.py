@@ -21,7 +21,8 @@ paper's whole frame every frame.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -32,6 +33,22 @@ from detector.cascade import windows_for
 __all__ = ["KeyframeDetector", "KeyframePlan", "in_core", "emulate"]
 
 Window = tuple[int, int, int, int]  # y0, y1, x0, x1
+# Where a pixel of the previous processed frame is in this one (the airframe turned), None: out of view.
+Shift = Callable[[float, float], "tuple[float, float] | None"]
+
+
+def _moved(cands: list[Candidate], shift: Shift | None) -> list[Candidate]:
+    if shift is None:
+        return cands
+    out = []
+    for c in cands:
+        p = shift(c.centroid_x_px, c.centroid_y_px)
+        if p is None:
+            continue
+        dx, dy = p[0] - c.centroid_x_px, p[1] - c.centroid_y_px
+        out.append(replace(c, centroid_x_px=p[0], centroid_y_px=p[1], bbox_x_px=int(round(c.bbox_x_px + dx)),
+                           bbox_y_px=int(round(c.bbox_y_px + dy))))  # fmt: skip
+    return out
 
 
 def in_core(c: Candidate, windows: Sequence[Window]) -> bool:
@@ -70,8 +87,14 @@ class KeyframePlan:
         """The candidates of the last ``memory`` frames, newest first."""
         return [c for cands in reversed(self.recent) for c in cands]
 
-    def next(self, height: int, width: int) -> str | list[Window]:
-        """``"full"``, ``"none"`` (nothing to look at), or the windows for this frame."""
+    def next(self, height: int, width: int, shift: Shift | None = None) -> str | list[Window]:
+        """``"full"``, ``"none"`` (nothing to look at), or the windows for this frame.
+
+        ``shift`` moves the remembered candidates into this frame first (the image motion since the last
+        processed frame, from attitude): between two processed frames far apart in time (a busy CPU drops
+        camera frames) the airframe's rotation moves everything by more than a window's margin.
+        """
+        self.recent = [_moved(cands, shift) for cands in self.recent]
         i = self.n
         self.n += 1
         if i % self.every == 0:
@@ -115,11 +138,15 @@ class KeyframeDetector:
         s = self.plan.window_px
         self.detector.probability(np.zeros((min(s, height), min(s, width)), np.uint8))
 
-    def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None) -> list[Candidate]:
-        """The candidates of this frame (``roi`` is passed on for whole frames; windows ignore it)."""
+    def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None, shift: Shift | None = None
+               ) -> list[Candidate]:  # fmt: skip
+        """The candidates of this frame (``roi`` is passed on for whole frames; windows ignore it).
+
+        ``shift``: the image motion since the last processed frame (see :meth:`KeyframePlan.next`).
+        """
         self.detector._check(frame)
         h, w = frame.shape
-        what = self.plan.next(h, w)
+        what = self.plan.next(h, w, shift)
         if what == "full":
             cands = self.detector.detect(frame, roi=roi)
             self.whole_frames += 1

@@ -221,3 +221,24 @@ def test_agrees_with_the_simulators_camera():
         az_true, el_true = sim.az_el_deg(target, "ned")
         assert b.azimuth_deg == pytest.approx(az_true, abs=1e-7)
         assert b.elevation_deg == pytest.approx(el_true, abs=1e-7)
+
+
+def test_image_motion_follows_the_airframe_rotation():
+    """Yawing 1 deg right moves a distant object at the image centre 1 deg left (f * tan 1 deg px); a pitch-up
+    moves it down; the same attitude moves nothing; the mapped pixel has the same earth bearing."""
+    from companion.geometry import image_motion
+
+    centre = (639.5, 479.5)
+    yaw = image_motion(LEVEL, Attitude(euler_to_quaternion(0, 0, 1), 0), K, CameraMount())
+    u, v = yaw(*centre)
+    assert u == pytest.approx(centre[0] - K.fx_px * math.tan(math.radians(1)), abs=1e-6)
+    assert v == pytest.approx(centre[1], abs=1e-6)
+    _, v = image_motion(LEVEL, Attitude(euler_to_quaternion(0, 2, 0), 0), K, CameraMount())(*centre)
+    assert v > centre[1] + 100
+    assert image_motion(LEVEL, LEVEL, K, CameraMount())(900.0, 300.0) == pytest.approx((900.0, 300.0))
+    before, after = Attitude(euler_to_quaternion(3, -2, 40), 0), Attitude(euler_to_quaternion(-4, 1, 42), 0)
+    mount = CameraMount(0.0, -3.0, 0.0)
+    u, v = image_motion(before, after, K, mount)(1000.0, 700.0)
+    b0, b1 = pixel_bearing(1000.0, 700.0, K, mount, before), pixel_bearing(u, v, K, mount, after)
+    assert b1.azimuth_deg == pytest.approx(b0.azimuth_deg, abs=1e-6)
+    assert b1.elevation_deg == pytest.approx(b0.elevation_deg, abs=1e-6)
