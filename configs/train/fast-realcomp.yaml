@@ -1,9 +1,11 @@
 # Fine-tuning of the shipped fast model on real clutter, as negatives and with simulated aircraft set into
-# it (data.real_composites): the fast.yaml recipe started from detector/weights/segnet16.pt (--init), with
+# it (data.real_composites): the fast.yaml recipe started from its 8-epoch run (--init runs/fast/weights.pt,
+# the weights shipped before this fine-tune, sha256 f6579b451e9a54db), with
 # dense real negatives (150 crops of 96 px per real frame, about four times each frame's area) and every 3rd
 # real frame held out, so `detector clutter --holdout-every 3` measures false candidates on real frames the
 # model has not seen. Run:
-#   detector train --config configs/train/fast-realcomp.yaml --init detector/weights/segnet16.pt \
+#   detector train --config configs/train/fast.yaml --out runs/fast --negatives ../shared/real-backgrounds --epochs 8
+#   detector train --config configs/train/fast-realcomp.yaml --init runs/fast/weights.pt \
 #       --negatives ../shared/real-backgrounds --out runs/fast-realcomp
 model: {width: 16, depth: 3, convs_per_stage: 2}
 data:

@@ -25,6 +25,28 @@ def _card(args: argparse.Namespace) -> int:
     return 0
 
 
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+
+
+def _role(digest: str, run: Path, runs: list[Path]) -> str:
+    """Whether the run's weights are the ones shipped, or the start of another listed run's fine-tune."""
+    import torch
+
+    from detector.weights import SHIPPED_DIR
+
+    shipped = [f for f in sorted(SHIPPED_DIR.glob("*.pt")) if _digest(f) == digest]
+    if shipped:
+        return f"shipped as `detector/weights/{shipped[0].name}`"
+    for r in runs:
+        ck = r / "checkpoint.pt"
+        if r != run and ck.is_file():
+            init = torch.load(ck, map_location="cpu", weights_only=True).get("init") or {}
+            if init.get("sha256") == digest:
+                return f"not shipped: {r.name} was fine-tuned from it"
+    return "not shipped"
+
+
 def model_card(runs: list[Path]) -> str:
     """Markdown describing each run: recipe, data seeds, epochs, curves, validation, size, reproduction."""
     import torch
@@ -43,7 +65,7 @@ def model_card(runs: list[Path]) -> str:
         with open(run / "log.csv") as f:
             rows = list(csv.DictReader(f))
         w = run / "weights.pt"
-        digest = hashlib.sha256(w.read_bytes()).hexdigest()[:16]
+        digest = _digest(w)
         n_params = sum(v.numel() for k, v in ck["model_state"].items() if not k.endswith(("running_mean",
                        "running_var", "num_batches_tracked")))  # fmt: skip
         seeds = []
@@ -51,7 +73,8 @@ def model_card(runs: list[Path]) -> str:
             seeds = [p.encounter.seed for p in load_suite(cfg.data.suite)]
         m = cfg.model
         last = rows[-1]
-        lines += [f"## SegNet width {m.width} ({run.name})", "",
+        role = _role(digest, run, runs)
+        lines += [f"## SegNet width {m.width} ({run.name}; {role})", "",
                   f"- Architecture: {m.depth} encoder + {m.depth} decoder stages, {m.convs_per_stage} x (3x3 conv, "
                   f"{m.width} filters, batch norm, ReLU) per stage, max-pool-index unpooling, softmax over 2 classes; "
                   f"{n_params:,} parameters; weights file {w.stat().st_size / 1e6:.2f} MB (sha256 {digest}).",
