@@ -220,7 +220,8 @@ def test_evaluate_command_writes_the_results_page_and_keeps_the_clutter_section(
 
     doc = tmp_path / "docs" / "results.md"
     doc.parent.mkdir()
-    doc.write_text("# old\n\n## Real clutter\n\nmeasured by detector clutter: 2.2 per frame\n")
+    doc.write_text("# old\n\n## Real clutter\n\nmeasured by detector clutter: 2.2 per frame\n\n"
+                   "## head-on\n\nold table\n")
     args = ["evaluate", "--only", "T1", "--max-frames", "12", "--methods", "framediff", "--max-window", "5",
             "--out", str(tmp_path / "rep"), "--write-docs", str(doc)]
     assert main(args) == 0
@@ -228,6 +229,7 @@ def test_evaluate_command_writes_the_results_page_and_keeps_the_clutter_section(
     assert "detector evaluate --methods framediff --max-window 5 --only T1 --max-frames 12" in text
     assert "1 encounters (T1), 12 frames; methods framediff" in text and "not already cached" in text
     assert "| framediff | consecutive |" in text and "## Real clutter\n\nmeasured by detector clutter" in text
+    assert "old table" not in text
     assert (doc.parent / "results-soc.png").is_file() and (doc.parent / "results-zfa-ranges.png").is_file()
     assert main(args) == 0
     again = doc.read_text()

@@ -76,8 +76,10 @@ def write_results_page(path: str | Path, out: Path, command: str, *, encounters:
     kept = ""
     if path.is_file():
         old = path.read_text()
-        if CLUTTER_MARKER in old:
-            kept = "\n\n" + old[old.index(CLUTTER_MARKER):].rstrip()
+        if CLUTTER_MARKER in old:  # the section runs to the next level-2 heading or the end
+            rest = old[old.index(CLUTTER_MARKER):]
+            nxt = rest.find("\n## ", len(CLUTTER_MARKER))
+            kept = "\n\n" + (rest if nxt < 0 else rest[:nxt]).rstrip()
     stem = path.stem
     for name in ("soc.png", "zfa_ranges.png"):
         if (out / name).is_file():
