@@ -83,8 +83,13 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     return summary
 
 
+E2E_HEADER = ("| command | detector | load | frames in | in frames/s | processed | processed frames/s | detections | "
+              "latency p50 / p99 / max ms | network p50 ms | RSS start / end MB |")
+
+
 def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
-    """Replace (or append) the end-to-end section of ``docs/performance.md`` with this run's figures."""
+    """Put this run's row into the end-to-end section of ``docs/performance.md`` (one row per command: a run
+    of the same command replaces its row, other commands' rows stay)."""
     import os
 
     from detector.bench import E2E_MARKER, machine_description  # the section of the page this command owns
@@ -92,23 +97,29 @@ def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
     path = Path(path)
     old = path.read_text() if path.is_file() else "# Performance\n"
     head = old[: old.index(E2E_MARKER)].rstrip() if E2E_MARKER in old else old.rstrip()
+    rows = []
+    if E2E_MARKER in old:
+        rows = [ln for ln in old[old.index(E2E_MARKER):].splitlines()
+                if ln.startswith("| `") and not ln.startswith(f"| `{command}` |")]  # fmt: skip
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    cam = summary["input_fps"]
+    s = summary
+    rows.append(f"| `{command}` | {s['backend']} | {load:.1f} | {s['frames_in']} | {s['input_fps']:.1f} | "
+                f"{s['processed']} | {s['processed_fps']:.1f} | {s['detections_received']} | "
+                f"{s['latency_ms_p50']:.0f} / {s['latency_ms_p99']:.0f} / {s['latency_ms_max']:.0f} | "
+                f"{s['inference_ms_p50']:.0f} | {s['rss_start_mb']:.0f} / {s['rss_end_mb']:.0f} |")  # fmt: skip
     section = f"""{E2E_MARKER}
 
-Measured by `{command}` ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; machine: {machine_description()};
-1-minute load average {load:.1f} at the end, on {os.cpu_count()} cores). The whole service runs: the
-simulated camera delivers frames at {summary['speed']:g}x the flight's 15 frames/s, the fake autopilot
-streams attitude over MAVSDK, and each detection goes out as MAVLink; the detector ({summary['backend']}) takes
-the newest frame whenever it is free and the rest are dropped, so processed frames/s is the service's
-end-to-end capacity.
+Measured by `companion soak` (each row is one run, the command in its first column; machine:
+{machine_description()}; load: the 1-minute load average at the end of the run, on {os.cpu_count()} cores).
+The whole service runs: the simulated camera delivers the demo flight's frames at the given speed times its
+15 frames/s, the fake autopilot streams attitude over MAVSDK, and each detection goes out as MAVLink. The
+detector takes the newest frame whenever it is free and the rest are dropped, so processed frames/s is the
+service's end-to-end capacity; latency runs from a frame's capture to its MAVLink message. "whole frame every
+k": `detector.keyframe_every` (detector/keyframe.py), windows around the last candidates in between.
 
-| passes | frames in | in frames/s | processed | processed frames/s | dropped | detections | latency p50 / p99 / max ms | network p50 ms | RSS start / end MB |
-|---:|---:|---:|---:|---:|---:|---:|---|---:|---|
-| {summary['passes']} | {summary['frames_in']} | {cam:.1f} | {summary['processed']} | {summary['processed_fps']:.1f} | {summary['dropped']} | {summary['detections_received']} | {summary['latency_ms_p50']:.0f} / {summary['latency_ms_p99']:.0f} / {summary['latency_ms_max']:.0f} | {summary['inference_ms_p50']:.0f} | {summary['rss_start_mb']:.0f} / {summary['rss_end_mb']:.0f} |
-
-Latency runs from the frame's capture to its MAVLink message leaving the service.
-"""  # noqa: E501
+{E2E_HEADER}
+|---|---|---:|---:|---:|---:|---:|---:|---|---:|---|
+""" + "\n".join(rows) + "\n"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(head + "\n\n" + section)
     return path

@@ -107,4 +107,23 @@ def test_short_soak_reports_every_figure_and_writes_the_end_to_end_section(scena
     assert float(summary["rss_end_mb"]) - float(summary["rss_after_first_pass_mb"]) < 100
     text = page.read_text()
     assert text.startswith("# Performance\n\nbench tables") and "old figures" not in text
-    assert text.count("## End to end") == 1 and "companion soak --minutes 0.25 --speed 1" in text
+    assert text.count("## End to end") == 1 and "| `companion soak --minutes 0.25 --speed 1" in text
+    assert text.count("| `companion soak") == 1
+
+
+def test_end_to_end_section_keeps_one_row_per_command(tmp_path):
+    """A soak run replaces its own command's row and keeps the others', under the bench's tables."""
+    from companion.soak import write_e2e_section
+
+    page = tmp_path / "performance.md"
+    page.write_text("# Performance\n\nbench tables\n")
+    s = {"backend": "openvino-bf16", "frames_in": 100, "input_fps": 30.0, "processed": 50, "processed_fps": 15.0,
+         "detections_received": 3, "latency_ms_p50": 90.0, "latency_ms_p99": 200.0, "latency_ms_max": 250.0,
+         "inference_ms_p50": 60.0, "rss_start_mb": 500.0, "rss_end_mb": 510.0}
+    write_e2e_section(page, s, "companion soak --speed 2")
+    write_e2e_section(page, {**s, "processed": 70}, "companion soak --speed 2 --config k3.yaml")
+    write_e2e_section(page, {**s, "processed": 60}, "companion soak --speed 2")
+    text = page.read_text()
+    assert text.startswith("# Performance\n\nbench tables\n\n## End to end")
+    rows = [ln for ln in text.splitlines() if ln.startswith("| `companion soak")]
+    assert len(rows) == 2 and "| 70 |" in rows[0] and "| 60 |" in rows[1]
