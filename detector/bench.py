@@ -584,6 +584,14 @@ rows far above the horizon, known from attitude, cannot hold a below-horizon air
 proposals. The service runs whole frames all the same: an aircraft above the horizon is a threat too (one
 100 m above at 1 km sits 5.7 degrees above it, about 320 rows at a 3200 px focal length, far outside the
 band's margin of one receptive field), so the band's gain is not worth the sky it leaves unwatched.
+
+What the service uses instead is time: `detector.keyframe_every: k` (detector/keyframe.py) runs the whole
+frame every k-th processed frame and, in between, only 192 px windows around the candidates of the last two
+frames, moved by the airframe's rotation since the last processed frame (from attitude). Candidates in the
+windows' cores equal the whole frame's (tested); a new object is found at most k - 1 processed frames late.
+Its detection ranges on the evaluation suite are in docs/results.md (`segnet-k2`, `segnet-k3`, scored from
+the cached whole-frame candidates by `detector evaluate --keyframes 2,3`) and its service rate in the
+end-to-end section below.
 {tail}"""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
