@@ -115,7 +115,9 @@ The whole service runs: the simulated camera delivers the demo flight's frames a
 15 frames/s, the fake autopilot streams attitude over MAVSDK, and each detection goes out as MAVLink. The
 detector takes the newest frame whenever it is free and the rest are dropped, so processed frames/s is the
 service's end-to-end capacity; latency runs from a frame's capture to its MAVLink message. "whole frame every
-k": `detector.keyframe_every` (detector/keyframe.py), windows around the last candidates in between.
+k": `detector.keyframe_every` (detector/keyframe.py), windows around the last candidates in between. "in
+frames/s" below the requested rate means the replayed camera itself fell behind (it decodes PNG files on the
+same cores, and counts the service's start-up in each pass); latency then includes that lag.
 
 {E2E_HEADER}
 |---|---|---:|---:|---:|---:|---:|---:|---|---:|---|
