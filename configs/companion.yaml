@@ -15,6 +15,8 @@ detector:
   backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch
   threshold: 0.999
   precision: auto
+  keyframe_every: 3          # whole frame every 3rd processed frame, windows around the last candidates between
+                             # (docs/performance.md: 2.7x the frames; docs/results.md: segnet-k3 ranges)
 tracker:
   rule: consecutive          # the paper's W-in-a-row; m_of_n for intermittent targets
   window: 31
