@@ -4,7 +4,6 @@ detection log after SIGTERM, a vanished camera retried, and a watchdog fed only 
 from __future__ import annotations
 
 import asyncio
-import os
 import signal
 import socket
 import subprocess
@@ -128,7 +127,8 @@ def test_sigterm_leaves_a_complete_log(tmp_path):
 
         async def main():
             loop = asyncio.get_running_loop()
-            loop.call_later(1.5, os.kill, os.getpid(), signal.SIGTERM)
+            # raise_signal: delivered to this (the main) thread, not to whichever native thread an earlier test left
+            loop.call_later(1.5, signal.raise_signal, signal.SIGTERM)
             return await run_until_signalled(svc)
 
         health = asyncio.run(main())
