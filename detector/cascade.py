@@ -13,12 +13,14 @@ like ``Detector.detect``.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from detector.candidates import Candidate, candidates_from_probability
 from detector.inference import Detector, align_roi
 
-__all__ = ["Cascade", "windows_for"]
+__all__ = ["Cascade", "windows_for", "candidates_in_windows"]
 
 
 def windows_for(
@@ -39,6 +41,28 @@ def windows_for(
         x0 -= x0 % stride
         out.append((y0, min(height, y0 + size_y), x0, min(width, x0 + size_x)))
     return out
+
+
+def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, int, int, int]]) -> list[Candidate]:
+    """``detector``'s candidates from its probabilities on the windows (y0, y1, x0, x1) only, in frame
+    coordinates: overlapping windows take the larger probability. The components are found over the
+    windows' bounding box, not the whole frame (this runs on every frame that is not processed whole)."""
+    if not windows:
+        return []
+    by0, by1 = min(w[0] for w in windows), max(w[1] for w in windows)
+    bx0, bx1 = min(w[2] for w in windows), max(w[3] for w in windows)
+    canvas = np.zeros((by1 - by0, bx1 - bx0), np.float32)
+    for y0, y1, x0, x1 in windows:
+        p = detector.probability(frame[y0:y1, x0:x1])
+        view = canvas[y0 - by0:y1 - by0, x0 - bx0:x1 - bx0]
+        np.maximum(view, p, out=view)
+    cfg = detector.cfg
+    cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
+                                        max_candidates=cfg.max_candidates)  # fmt: skip
+    if not (by0 or bx0):
+        return cands
+    return [replace(c, centroid_x_px=c.centroid_x_px + bx0, centroid_y_px=c.centroid_y_px + by0,
+                    bbox_x_px=c.bbox_x_px + bx0, bbox_y_px=c.bbox_y_px + by0) for c in cands]  # fmt: skip
 
 
 class Cascade:
@@ -78,11 +102,4 @@ class Cascade:
         stride = self.full.stride
         wins = windows_for(proposals, band.shape[0], w, self.window_px, stride)
         self.last_windows = [(a + y0, b + y0, c, d) for a, b, c, d in wins]
-        canvas = np.zeros((h, w), np.float32)
-        for wy0, wy1, wx0, wx1 in self.last_windows:
-            p = self.full.probability(frame[wy0:wy1, wx0:wx1])
-            np.maximum(canvas[wy0:wy1, wx0:wx1], p, out=canvas[wy0:wy1, wx0:wx1])
-        cfg = self.full.cfg
-        return candidates_from_probability(
-            canvas, cfg.threshold, min_pixels=cfg.min_pixels, max_candidates=cfg.max_candidates
-        )
+        return candidates_in_windows(self.full, frame, self.last_windows)

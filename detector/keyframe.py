@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from detector.candidates import Candidate, candidates_from_probability
-from detector.cascade import windows_for
+from detector.candidates import Candidate
+from detector.cascade import candidates_in_windows, windows_for
 
 __all__ = ["KeyframeDetector", "KeyframePlan", "in_core", "emulate"]
 
@@ -154,14 +154,7 @@ class KeyframeDetector:
             cands = []
             self.window_frames += 1
         else:
-            canvas = np.zeros((h, w), np.float32)
-            for y0, y1, x0, x1 in what:
-                p = self.detector.probability(frame[y0:y1, x0:x1])
-                np.maximum(canvas[y0:y1, x0:x1], p, out=canvas[y0:y1, x0:x1])
-            cfg = self.detector.cfg
-            cands = [c for c in candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
-                                                            max_candidates=cfg.max_candidates)
-                     if in_core(c, what)]  # fmt: skip
+            cands = [c for c in candidates_in_windows(self.detector, frame, what) if in_core(c, what)]
             self.window_frames += 1
             self.windows_run += len(what)
         self.plan.done(cands)

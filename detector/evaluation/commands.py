@@ -182,9 +182,13 @@ def _evaluate(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
-    for k in keyframes:
+    if keyframes:  # scored with the detector config's windows, as the service would run them
         seg = next(m for m in methods if m.name == "segnet")
-        records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=seg.detector.stride)
+        dc = seg.detector.cfg
+        for k in keyframes:
+            records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=seg.detector.stride,
+                                                       window_px=dc.keyframe_window_px,
+                                                       max_windows=dc.keyframe_max_windows)  # fmt: skip
     if hasattr(os, "getloadavg"):
         load.append(os.getloadavg()[0])
     new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before

@@ -277,12 +277,7 @@ def _read_box_labels(root: Path) -> dict[str, list[Box]]:
                 if box is not None:
                     labels[row[0].strip()].append(box)
     elif json_path.is_file():
-        try:
-            data = json.loads(json_path.read_text())
-        except json.JSONDecodeError as e:
-            raise LabelError(f"{json_path}:{e.lineno}: not valid JSON ({e.msg})") from None
-        if not isinstance(data, dict):
-            raise LabelError(f"{json_path}: expected an object mapping frame names to lists of boxes")
+        data = _read_json(json_path, dict, "an object mapping frame names to lists of boxes")
         for name, boxes in data.items():
             if not isinstance(boxes, list):
                 raise LabelError(f"{json_path}: {name!r}: expected a list of [x, y, w, h] boxes")
@@ -371,13 +366,18 @@ def read_negatives_index(root: Path) -> tuple[Path, list]:
     index = root / "index.json"
     if not index.is_file():
         raise LabelError(f"{root}: no index.json listing the frames and their flying-object boxes")
+    return index, _read_json(index, list, "a list of frames")
+
+
+def _read_json(path: Path, kind: type, what: str) -> object:
+    """A JSON label file whose top level is ``kind``; bad JSON or the wrong shape raise LabelError naming it."""
     try:
-        entries = json.loads(index.read_text())
+        data = json.loads(path.read_text())
     except json.JSONDecodeError as e:
-        raise LabelError(f"{index}:{e.lineno}: not valid JSON ({e.msg})") from None
-    if not isinstance(entries, list):
-        raise LabelError(f"{index}: expected a list of frames")
-    return index, entries
+        raise LabelError(f"{path}:{e.lineno}: not valid JSON ({e.msg})") from None
+    if not isinstance(data, kind):
+        raise LabelError(f"{path}: expected {what}")
+    return data
 
 
 def is_held_out(i: int, holdout_every: int) -> bool:
