@@ -4,6 +4,7 @@ detection log after SIGTERM, a vanished camera retried, and a watchdog fed only 
 from __future__ import annotations
 
 import asyncio
+import json
 import signal
 import socket
 import subprocess
@@ -11,6 +12,7 @@ import sys
 import threading
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -115,33 +117,47 @@ def test_slow_detector_keeps_heartbeats_and_bounds_latency(tmp_path):
     assert gcs.of("SAA_DETECTION")  # and detections still went out
 
 
+def _service_until_signalled(state_dir: str, port: int) -> int:
+    """The child of the SIGTERM test: the service with a slow detector, run until a signal arrives."""
+    tmp = Path(state_dir)
+    svc = Service(cfg_for(tmp, window=2), slow_detector(0.02), IterableSource(frames(10_000), clock_for()),
+                  publisher=publisher_to(port, tmp), detlog=DetectionLog(tmp / "log"))  # fmt: skip
+    health = asyncio.run(run_until_signalled(svc))
+    print(json.dumps({"processed": health.processed}), flush=True)
+    return 0
+
+
 def test_sigterm_leaves_a_complete_log(tmp_path):
-    """SIGTERM mid-run: the frame in flight finishes, the log syncs and closes, every detection sent is
-    in it with contiguous sequence numbers, and the service ends with a service_stop record."""
-    cfg = cfg_for(tmp_path, window=2)
+    """SIGTERM from outside (as systemd sends it) mid-run: the frame in flight finishes, the log syncs and
+    closes, every detection sent is in it with contiguous sequence numbers, the service ends with a
+    service_stop record and a stop alert, and the process exits 0."""
     gcs = Listener()
     try:
-        pub = publisher_to(gcs.port, tmp_path)
-        src = IterableSource(frames(10_000), clock_for())
-        svc = Service(cfg, slow_detector(0.02), src, publisher=pub, detlog=DetectionLog(tmp_path / "log"))
-
-        async def main():
-            loop = asyncio.get_running_loop()
-            # raise_signal: delivered to this (the main) thread, not to whichever native thread an earlier test left
-            loop.call_later(1.5, signal.raise_signal, signal.SIGTERM)
-            return await run_until_signalled(svc)
-
-        health = asyncio.run(main())
+        child = subprocess.Popen([sys.executable, "-X", "faulthandler", __file__, str(tmp_path), str(gcs.port)],
+                                 cwd=Path(__file__).resolve().parents[1], stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True)  # fmt: skip
+        try:
+            deadline = time.monotonic() + 30
+            while len(gcs.of("SAA_DETECTION")) < 6 and time.monotonic() < deadline and child.poll() is None:
+                time.sleep(0.05)
+            assert child.poll() is None, "the service ended before the signal"
+            child.send_signal(signal.SIGTERM)
+            out, err = child.communicate(timeout=20)
+        finally:
+            if child.poll() is None:
+                child.kill()
+                child.communicate()
         time.sleep(0.2)
     finally:
         gcs.close()
+    assert child.returncode == 0, err
     res = read_log(tmp_path / "log")
     seqs = [r["seq"] for r in res.records]
     assert seqs == list(range(1, len(seqs) + 1)) and not res.torn_tail and res.corrupt_lines == 0
     assert res.records[0]["event"] == "service_start" and res.records[-1]["event"] == "service_stop"
     logged = [r for r in res.records if r["event"] in ("track_confirmed", "detection")]
     assert len(logged) == len(gcs.of("SAA_DETECTION")) > 5
-    assert health.processed > 10
+    assert json.loads(out.splitlines()[-1])["processed"] > 5
     texts = [m.text for _, m in gcs.of("STATUSTEXT")]
     assert "SAA companion stopped" in texts
 
@@ -244,3 +260,7 @@ def test_vanished_camera_is_reported_to_the_operator(tmp_path):
     assert gcs.of("HEARTBEAT")
     assert any(r["event"] == "camera_error" for r in read_log(tmp_path / "log").records)
     assert health.camera_error and "cannot open" in health.camera_error
+
+
+if __name__ == "__main__":  # the SIGTERM test's service process
+    sys.exit(_service_until_signalled(sys.argv[1], int(sys.argv[2])))
