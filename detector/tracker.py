@@ -138,19 +138,6 @@ class WindowTracker:
         return [(st.track_id, st.x, st.y) for st in self._tracks
                 if st.confirmed_frame == frame_index and st.misses == 0]  # fmt: skip
 
-    def update_runs(
-        self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None = None
-    ) -> list[tuple[int, float, float, int]]:
-        """Like :meth:`update` but returns (id, x, y, consecutive hits) of each track hit in this frame.
-
-        Under the ``consecutive`` rule without coasting or ``window_s``, which candidate joins which track
-        does not depend on the window W (a track ends at its first miss whatever W is), so one pass gives
-        the confirmations of every W: a track is confirmed at window W in the frame where its run reaches W.
-        """
-        self._step(candidates, frame_index, timestamp_us)
-        self.ended = []
-        return [(st.track_id, st.x, st.y, st.consecutive) for st in self._tracks if st.misses == 0]
-
     def _step(self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None) -> list[_State]:
         if self._last_frame is not None and frame_index <= self._last_frame:
             raise ValueError(f"frame_index must increase: got {frame_index} after {self._last_frame}")

@@ -3,24 +3,27 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import cv2
 import numpy as np
 import pytest
 
 from detector.candidates import Candidate
+from detector.config import TrackerConfig
 from detector.evaluation.baselines import CloseMinusOpen, FrameDifferencing
 from detector.evaluation.metrics import (
     category_point,
     mean_seom,
     rule_config,
-    score_consecutive_windows,
     score_encounter,
     score_tracks,
+    score_windows,
     zfa_window,
 )
 from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
 from detector.evaluation.report import sweep, write_report
+from detector.evaluation.sweeptrack import candidate_arrays, confirmations_by_window, supported
 from detector.tracker import WindowTracker
 
 
@@ -94,12 +97,11 @@ def test_cached_sweep_equals_running_the_tracker_directly(tmp_path):
         assert s.false_tracks == len(direct) - 1
 
 
-def test_one_pass_consecutive_sweep_equals_one_tracker_run_per_window():
-    """The single-pass W-in-a-row sweep gives exactly the per-window tracker's scores on a cluttered,
-    flickering record: several targets with drop-outs, clutter appearing and vanishing, crowded gates."""
-    rng = np.random.default_rng(3)
+def cluttered_record(n=240, seed=3) -> EncounterRecord:
+    """A flickering target, clutter that appears and vanishes, persistent clutter spots with crowded gates."""
+    rng = np.random.default_rng(seed)
     frames = []
-    for i in range(240):
+    for i in range(n):
         ac = TruthAircraft(1, 4000.0 - 12 * i, 500.0 + 0.3 * i, 300.0, (496, 298, 9, 5), True)
         cands = []
         if rng.random() < 0.85:
@@ -111,12 +113,39 @@ def test_one_pass_consecutive_sweep_equals_one_tracker_run_per_window():
                 x, y = rng.uniform(0, 1280), rng.uniform(0, 960)
             cands.append(cand(float(x), float(y)))
         frames.append(FrameRecord(i, 1_000_000 + i * 66_667, tuple(cands), (ac,), ((90, 690, 20, 20),)))
-    rec = EncounterRecord("T1", "head-on", "segnet", 15.0, tuple(frames))
+    return EncounterRecord("T1", "head-on", "segnet", 15.0, tuple(frames))
+
+
+@pytest.mark.parametrize("rule", ["consecutive", "m_of_n"])
+def test_windows_replay_equals_the_tracker_run_once_per_window(rule):
+    """The sweep's replay (every window with the same miss allowance in one pass) confirms exactly the
+    tracks the tracker confirms, same frame, id and position, for W = 1..40, also when clutter fills the
+    track limit; and the scores equal one tracker run per window."""
+    rec = cluttered_record()
     windows = list(range(1, 41))
-    one_pass = score_consecutive_windows(rec, windows)
+    arrays = candidate_arrays(rec.frames)
+    for max_tracks in (256, 6):
+        cfgs = [replace(rule_config(rule, w), max_tracks=max_tracks) for w in windows]
+        replayed = confirmations_by_window(arrays, cfgs)
+        for cfg, got in zip(cfgs, replayed, strict=True):
+            t = WindowTracker(cfg)
+            want = [(pos, *c) for pos, fr in enumerate(rec.frames)
+                    for c in t.update_confirmations(list(fr.candidates), pos)]  # fmt: skip
+            assert got == want, (rule, cfg.window, cfg.m, max_tracks)
+    scores = score_windows(rec, rule, windows)
     for w in windows:
-        assert one_pass[w] == score_encounter(rec, rule_config("consecutive", w)), w
-    assert any(one_pass[w].false_tracks for w in windows) and one_pass[5].detection_range_m[1] is not None
+        assert scores[w] == score_encounter(rec, rule_config(rule, w)), w
+    assert any(scores[w].false_tracks for w in windows) and scores[5].detection_range_m[1] is not None
+
+
+def test_replay_refuses_what_it_does_not_reproduce():
+    """Coasting, time windows and a growing region change a track's life with its confirmation or its
+    timestamps: the replay refuses them rather than answer differently from the tracker."""
+    for cfg in (TrackerConfig(coast_frames=3), TrackerConfig(window_s=1.0), TrackerConfig(region_px_per_s=150.0)):
+        assert not supported(cfg)
+        with pytest.raises(ValueError, match="not covered"):
+            confirmations_by_window([], [cfg])
+    assert supported(rule_config("m_of_n", 40)) and supported(rule_config("consecutive", 40))
 
 
 def test_report_files_are_written(tmp_path):

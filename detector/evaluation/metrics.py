@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 from detector.config import TrackerConfig
 from detector.evaluation.records import EncounterRecord, TruthAircraft
+from detector.evaluation.sweeptrack import Frames, candidate_arrays, confirmations_by_window, supported
 from detector.tracker import WindowTracker
 
 __all__ = [
@@ -30,6 +31,7 @@ __all__ = [
     "CategoryPoint",
     "rule_config",
     "score_encounter",
+    "score_windows",
     "score_tracks",
     "mean_seom",
     "category_point",
@@ -116,23 +118,27 @@ def score_encounter(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 10
     return score_tracks(rec, events, tol_px)
 
 
-def score_consecutive_windows(
-    rec: EncounterRecord, windows: Sequence[int], tol_px: float = 10.0, region_px: float = 10.0
-) -> dict[int, EncounterScore]:
-    """``score_encounter(rec, rule_config("consecutive", w))`` for every w in ``windows``, in one tracker pass.
+def score_windows(
+    rec: EncounterRecord, rule: str, windows: Sequence[int], tol_px: float = 10.0, region_px: float = 10.0,
+    arrays: Frames | None = None,
+) -> dict[int, EncounterScore]:  # fmt: skip
+    """``score_encounter(rec, rule_config(rule, w))`` for every w in ``windows``.
 
-    The paper's W-in-a-row tracker associates candidates the same way for every W (see
-    :meth:`detector.tracker.WindowTracker.update_runs`), so each track's run length per frame gives its
-    confirmation for every window at once; the result equals running the tracker once per window.
+    Replayed on arrays, windows with the same miss allowance in one pass (:mod:`detector.evaluation.
+    sweeptrack`, which equals the tracker); ``arrays`` are the record's :func:`candidate_arrays` when the
+    caller has them already. Settings the replay does not cover run the tracker once per window.
     """
-    wanted = set(windows)
-    tracker = WindowTracker(rule_config("consecutive", max(wanted, default=1), region_px))
-    events: dict[int, list[tuple[int, int, float, float]]] = {w: [] for w in wanted}
-    for pos, fr in enumerate(rec.frames):
-        for tid, x, y, run in tracker.update_runs(list(fr.candidates), pos, fr.t_us):
-            if run in wanted:
-                events[run].append((pos, tid, x, y))
-    return {w: score_tracks(rec, events[w], tol_px) for w in windows}
+    cfgs = [rule_config(rule, w, region_px) for w in windows]
+    fast = [c for c in cfgs if supported(c)]
+    out: dict[int, EncounterScore] = {}
+    if fast:
+        events = confirmations_by_window(arrays if arrays is not None else candidate_arrays(rec.frames), fast)
+        out.update({c.window if rule == "consecutive" else c.m: score_tracks(rec, ev, tol_px)
+                    for c, ev in zip(fast, events, strict=True)})  # fmt: skip
+    for w, c in zip(windows, cfgs, strict=True):
+        if w not in out:
+            out[w] = score_encounter(rec, c, tol_px)
+    return {w: out[w] for w in windows}
 
 
 def mean_seom(values: Sequence[float]) -> tuple[float, float]:

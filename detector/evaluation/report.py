@@ -14,11 +14,11 @@ from detector.evaluation.metrics import (
     category_point,
     mean_seom,
     rule_config,
-    score_consecutive_windows,
-    score_encounter,
+    score_windows,
     zfa_window,
 )
 from detector.evaluation.records import EncounterRecord
+from detector.evaluation.sweeptrack import Frames, candidate_arrays
 from detector.plot import line_plot
 
 __all__ = ["SweepResult", "sweep", "write_report", "REFERENCE_W"]
@@ -40,48 +40,58 @@ class SweepResult:
 
 
 _RECORDS: dict[str, list[EncounterRecord]] = {}  # what forked sweep workers read (inherited, not pickled)
+_ARRAYS: dict[str, list[Frames]] = {}
 
 
-def _score_window(task: tuple[str, str, int, float]) -> tuple[tuple[str, str, int], tuple[EncounterScore, ...]]:
-    method, rule, w, tol_px = task
-    cfg = rule_config(rule, w)
-    return (method, rule, w), tuple(score_encounter(r, cfg, tol_px) for r in _RECORDS[method])
+Scores = dict[tuple[str, str, int], tuple[EncounterScore, ...]]  # (method, rule, W) -> per encounter
+
+
+def _score_group(task: tuple[str, str, tuple[int, ...], float]) -> Scores:
+    method, rule, ws, tol_px = task
+    per_rec = [score_windows(r, rule, ws, tol_px, arrays=a)
+               for r, a in zip(_RECORDS[method], _ARRAYS[method], strict=True)]  # fmt: skip
+    return {(method, rule, w): tuple(s[w] for s in per_rec) for w in ws}
 
 
 def _score_all(
     records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float,
     workers: int,
 ) -> dict[tuple[str, str, int], tuple[EncounterScore, ...]]:  # fmt: skip
-    """Scores of every (method, rule, window): W-in-a-row in one pass per encounter, the other rules one
-    tracker run per window, spread over ``workers`` forked processes (0: one per core)."""
+    """Scores of every (method, rule, window). Windows whose tracks evolve alike (the same miss allowance:
+    every W of W-in-a-row, pairs of W for M-of-N) share one replay; the replays are spread over ``workers``
+    forked processes (0: one per core)."""
     import os
 
-    scores: dict[tuple[str, str, int], tuple[EncounterScore, ...]] = {}
     tasks = []
-    for method, recs in records.items():
+    for method in records:
         for rule in rules:
-            if rule == "consecutive":
-                one_pass = [score_consecutive_windows(r, windows, tol_px) for r in recs]
-                for w in windows:
-                    scores[(method, rule, w)] = tuple(by_w[w] for by_w in one_pass)
-            else:
-                tasks += [(method, rule, w, tol_px) for w in windows]
+            groups: dict[int, list[int]] = {}
+            for w in windows:
+                c = rule_config(rule, w)
+                groups.setdefault(0 if rule == "consecutive" else c.n - c.m, []).append(w)
+            tasks += [(method, rule, tuple(ws), tol_px) for ws in groups.values()]
     n = workers or (os.cpu_count() or 1)
     _RECORDS.clear()
     _RECORDS.update(records)
+    _ARRAYS.clear()
+    _ARRAYS.update({m: [candidate_arrays(r.frames) for r in recs] for m, recs in records.items()})
+    scores: dict[tuple[str, str, int], tuple[EncounterScore, ...]] = {}
     try:
         if n > 1 and len(tasks) > 1 and hasattr(os, "fork"):
             import multiprocessing as mp
             from concurrent.futures import ProcessPoolExecutor
 
-            # Longest first (the window does not change the work much; the method does): even loads.
+            # Most candidates first (the method sets the work, the window barely does): even loads.
             tasks.sort(key=lambda t: -sum(len(fr.candidates) for r in records[t[0]] for fr in r.frames))
             with ProcessPoolExecutor(max_workers=min(n, len(tasks)), mp_context=mp.get_context("fork")) as pool:
-                scores.update(pool.map(_score_window, tasks, chunksize=1))
+                for part in pool.map(_score_group, tasks, chunksize=1):
+                    scores.update(part)
         else:
-            scores.update(map(_score_window, tasks))
+            for part in map(_score_group, tasks):
+                scores.update(part)
     finally:
         _RECORDS.clear()
+        _ARRAYS.clear()
     return scores
 
 
