@@ -160,15 +160,29 @@ def _evaluate(args: argparse.Namespace) -> int:
     if not sources:
         raise ConfigError("nothing to evaluate: give --suite and/or --recorded")
 
-    methods, keys = [], {}
+    methods, keys, det = [], {}, None
     if "segnet" in methods_wanted:
         from detector.inference import Detector
 
         cfg = load_config(args.config)
         det = Detector.untrained(cfg.model, cfg.detector) if args.untrained else Detector.from_config(cfg, args.weights)
-        methods.append(SegNetMethod(det))
         wkey = "untrained" if args.untrained else _file_key(det.weights_path)
-        keys["segnet"] = hashlib.sha256(f"{wkey}-{det.cfg.threshold}-{det.backend_name}".encode()).hexdigest()[:12]
+        dc = det.cfg
+        if dc.keyframe_every > 1:  # run as the service runs: whole frames every k-th frame, windows between
+            if keyframes:
+                raise ConfigError(f"--keyframes: {args.keyframes!r} is not allowed with a config that runs "
+                                  f"keyframes itself (detector.keyframe_every: {dc.keyframe_every}); --keyframes "
+                                  "scores them from whole-frame candidates, so give a config with keyframe_every: 1")
+            from detector.keyframe import KeyframeDetector
+
+            kd = KeyframeDetector(det, dc.keyframe_every, dc.keyframe_window_px, dc.keyframe_max_windows)
+            name = f"segnet-k{dc.keyframe_every}"
+            methods.append(SegNetMethod(kd, name))
+            wkey += f"-k{dc.keyframe_every}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}"
+        else:
+            name = "segnet"
+            methods.append(SegNetMethod(det))
+        keys[name] = hashlib.sha256(f"{wkey}-{dc.threshold}-{det.backend_name}".encode()).hexdigest()[:12]
     if "framediff" in methods_wanted:
         methods.append(FrameDifferencing())
         keys["framediff"] = "v1"
@@ -183,10 +197,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
     if keyframes:  # scored with the detector config's windows, as the service would run them
-        seg = next(m for m in methods if m.name == "segnet")
-        dc = seg.detector.cfg
         for k in keyframes:
-            records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=seg.detector.stride,
+            records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=det.stride,
                                                        window_px=dc.keyframe_window_px,
                                                        max_windows=dc.keyframe_max_windows)  # fmt: skip
     if hasattr(os, "getloadavg"):
@@ -206,11 +218,11 @@ def _evaluate(args: argparse.Namespace) -> int:
         if name in ("results", "summary", "soc", "zfa"):
             print(f"evaluate: wrote {p}")
     if args.write_docs:
-        seg = next((m for m in methods if m.name == "segnet"), None)
-        weights = "untrained" if args.untrained else (seg.detector.weights_path if seg else "-")
+        seg = det if "segnet" in methods_wanted else None
+        weights = "untrained" if args.untrained else (seg.weights_path if seg else "-")
         doc = write_results_page(args.write_docs, out, _command(args), encounters=[s.name for s in sources],
                                  frames=frames, methods=list(records), weights=str(weights),
-                                 backend=seg.detector.backend_name if seg else "-", t_run_s=t_run,
+                                 backend=seg.backend_name if seg else "-", t_run_s=t_run,
                                  computed=computed, load=load)  # fmt: skip
         print(f"evaluate: wrote {doc}")
     return 0

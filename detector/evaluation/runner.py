@@ -42,7 +42,9 @@ class SegNetMethod:
         self.name = name
 
     def reset(self) -> None:
-        """The network has no state between frames."""
+        """A new encounter: the network has no state, a keyframe detector starts on a whole frame."""
+        if hasattr(self.detector, "reset"):
+            self.detector.reset()
 
     def __call__(self, frame: np.ndarray) -> list[Candidate]:
         """Candidates of one frame."""
