@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 from dataclasses import replace
 
 import cv2
@@ -289,3 +291,80 @@ def test_prefetch_keeps_order_raises_where_the_source_failed_and_stops_when_clos
     assert next(it) == 0
     it.close()
     assert not any(t.name == "prefetch" and t.is_alive() for t in threading.enumerate())
+
+
+TINY_SUITE = """\
+defaults:
+  camera: {width_px: 640, height_px: 480, fps: 15.0, focal_mm: 8.0}
+  own_ship: {agl_m: 870.0, speed_m_s: 55.0}
+  encounter: {start_range_m: 1500.0}
+encounters:
+  T1:
+    own_ship: {heading_deg: 225.0, agl_m: 850.0}
+    target: {albedo: 0.1}
+    scene: {visibility_km: 50.0, sun_elevation_deg: 35.0, sun_azimuth_deg: 0.0, cloud_cover: 0.4}
+    encounter: {kind: head-on, seed: 101, closing_speed_m_s: 140.0, vertical_sep_m: 120.0, miss_distance_m: 40.0}
+"""  # a small-frame head-on encounter from 1.5 km: quick to build and render, the aircraft seen from frame 0
+
+
+def _two_then_fail(n):
+    """A rendering process's generator that fails at its third item (module level: it must pickle)."""
+    yield 1
+    yield 2
+    raise ValueError(f"frame 3 of {n} unreadable")
+
+
+def test_rendering_in_a_process_gives_the_same_frames_raises_its_errors_and_stops_when_closed(tmp_path):
+    """The suite's encounters render in a process of their own: the frames and truth equal rendering them
+    here, bit for bit; an error there is raised here with its traceback; closing early ends the process."""
+    import hashlib
+    import multiprocessing as mp
+
+    from detector.evaluation.runner import prefetch_process, sim_sources
+    from detector.sim.params import load_suite
+
+    (tmp_path / "suite.yaml").write_text(TINY_SUITE)
+    src = sim_sources(load_suite(tmp_path / "suite.yaml"), 3)[0]
+
+    def digest(items):
+        return [(hashlib.sha256(f.tobytes()).hexdigest(), t) for f, t in items]
+
+    assert digest(prefetch_process(*src.spawn)) == digest(src.frames())
+    assert list(prefetch_process(range, (50,), depth=3)) == list(range(50))
+    got = []
+    with pytest.raises(RuntimeError, match="frame 3 of 9 unreadable") as err:
+        for x in prefetch_process(_two_then_fail, (9,)):
+            got.append(x)
+    assert got == [1, 2] and "Traceback" in str(err.value)
+    it = prefetch_process(range, (10**9,), depth=2)
+    assert next(it) == 0
+    it.close()
+    assert not [c for c in mp.active_children() if c.name == "render"]
+
+
+def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulation(tmp_path):
+    """A detector config with keyframe_every: 3 runs SegNet as the service does (method segnet-k3, its own
+    cache); its scores equal those emulated from whole-frame candidates with --keyframes 3; asking for both
+    is refused with exit status 2, naming the config key."""
+    from detector.cli import main
+
+    kf = tmp_path / "kf.yaml"
+    kf.write_text("detector:\n  backend: openvino\n  keyframe_every: 3\n")
+    whole = tmp_path / "whole.yaml"
+    whole.write_text("detector:\n  backend: openvino\n")
+    (tmp_path / "suite.yaml").write_text(TINY_SUITE)
+    common = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "24", "--methods", "segnet",
+              "--max-window", "6"]  # fmt: skip
+    assert main([*common, "--config", str(kf), "--out", str(tmp_path / "real")]) == 0
+    assert main([*common, "--config", str(whole), "--keyframes", "3", "--out", str(tmp_path / "emul")]) == 0
+    assert [p.name for p in (tmp_path / "real" / "cache").iterdir()] == ["segnet-k3"]
+    real = load_record(next((tmp_path / "real" / "cache" / "segnet-k3").iterdir()))
+    assert all(fr.candidates for fr in real.frames)  # the aircraft, found in the windows between whole frames
+
+    def k3_rows(d):
+        return [r.split(",")[1:] for r in (d / "results.csv").read_text().splitlines() if r.startswith("segnet-k3,")]
+
+    assert k3_rows(tmp_path / "real") == k3_rows(tmp_path / "emul") and k3_rows(tmp_path / "real")
+    r = subprocess.run([sys.executable, "-m", "detector.cli", *common, "--config", str(kf), "--keyframes", "3",
+                        "--out", str(tmp_path / "both")], capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert r.returncode == 2 and "detector.keyframe_every: 3" in r.stderr and "Traceback" not in r.stderr

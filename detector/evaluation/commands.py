@@ -69,7 +69,7 @@ def _command(args: argparse.Namespace) -> str:
 
 def write_results_page(path: str | Path, out: Path, command: str, *, encounters: list[str], frames: int,
                        methods: list[str], weights: str, backend: str, t_run_s: float, computed: int,
-                       load: list[float]) -> Path:  # fmt: skip
+                       load: list[float], t_sweep_s: float | None = None) -> Path:  # fmt: skip
     """``docs/results.md``: how the figures were made, then the report's summary.md, then the plots."""
     path = Path(path)
     body = (out / "summary.md").read_text().split("\n", 1)[1].strip()
@@ -88,6 +88,9 @@ def write_results_page(path: str | Path, out: Path, command: str, *, encounters:
     timing = (f"The methods ran in {t_run_s / 60:.1f} min on {os.cpu_count()} cores for the {computed} of these "
               f"frames that were not already cached (1-minute load average {loads} at start -> end)"
               if computed else "Every encounter came from the report's cache (no method ran in this run)")
+    if t_sweep_s is not None:
+        timing += (f"; the sweep over every window and rule, from the cached candidates, took {t_sweep_s:.0f} s "
+                   "with the report's files")
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
@@ -165,14 +168,14 @@ def _evaluate(args: argparse.Namespace) -> int:
         from detector.inference import Detector
 
         cfg = load_config(args.config)
+        if cfg.detector.keyframe_every > 1 and keyframes:
+            raise ConfigError(f"--keyframes: {args.keyframes!r} is not allowed with a config that runs keyframes "
+                              f"itself (detector.keyframe_every: {cfg.detector.keyframe_every}); --keyframes scores "
+                              "them from whole-frame candidates, so give a config with keyframe_every: 1")
         det = Detector.untrained(cfg.model, cfg.detector) if args.untrained else Detector.from_config(cfg, args.weights)
         wkey = "untrained" if args.untrained else _file_key(det.weights_path)
         dc = det.cfg
         if dc.keyframe_every > 1:  # run as the service runs: whole frames every k-th frame, windows between
-            if keyframes:
-                raise ConfigError(f"--keyframes: {args.keyframes!r} is not allowed with a config that runs "
-                                  f"keyframes itself (detector.keyframe_every: {dc.keyframe_every}); --keyframes "
-                                  "scores them from whole-frame candidates, so give a config with keyframe_every: 1")
             from detector.keyframe import KeyframeDetector
 
             kd = KeyframeDetector(det, dc.keyframe_every, dc.keyframe_window_px, dc.keyframe_max_windows)
@@ -223,6 +226,6 @@ def _evaluate(args: argparse.Namespace) -> int:
         doc = write_results_page(args.write_docs, out, _command(args), encounters=[s.name for s in sources],
                                  frames=frames, methods=list(records), weights=str(weights),
                                  backend=seg.backend_name if seg else "-", t_run_s=t_run,
-                                 computed=computed, load=load)  # fmt: skip
+                                 computed=computed, load=load, t_sweep_s=t_sweep)  # fmt: skip
         print(f"evaluate: wrote {doc}")
     return 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import queue
 import threading
@@ -18,7 +19,7 @@ from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircr
 from detector.progress import Progress
 
 __all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite", "prefetch",
-           "keyframe_records"]
+           "prefetch_process", "keyframe_records"]
 
 CATEGORY = {"head-on": "head-on", "stationary": "stationary", "ground-vehicles": "ground-vehicles",
             "multiple": "multiple"}  # fmt: skip
@@ -65,30 +66,38 @@ class EncounterSource:
     frames: Callable[[], Iterator[tuple[np.ndarray, dict[str, Any]]]]
     key: str  # what the encounter's content depends on (parameters), for the cache
     size: tuple[int, int] | None = None  # frame (height, width) where known
+    # A picklable (generator function, args) giving the same frames in a process of its own, so rendering
+    # runs beside the methods instead of sharing their interpreter; None: frames() in a thread.
+    spawn: tuple[Callable[..., Iterator[tuple[np.ndarray, dict[str, Any]]]], tuple] | None = None
+
+
+def _sim_frames(params: Any, n: int) -> Iterator[tuple[np.ndarray, dict[str, Any]]]:
+    """The first ``n`` frames of a simulated encounter with their truth records (the world is built here,
+    only when frames are needed: not for cached encounters)."""
+    import itertools
+
+    from detector.sim.encounter import Simulation
+    from detector.sim.io import truth_record
+
+    for sf in itertools.islice(Simulation(params).frames(), n):
+        yield sf.frame, truth_record(sf)
 
 
 def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[EncounterSource]:
     """Sources for simulated encounters (rendered on the fly, nothing stored)."""
-    import itertools
+    import functools
     import json
 
     from detector.config import to_dict
-    from detector.sim.encounter import Simulation, frame_count
-    from detector.sim.io import truth_record
+    from detector.sim.encounter import frame_count
 
     out = []
     for p in params_list:
         n = frame_count(p) if max_frames is None else min(max_frames, frame_count(p))
-
-        def frames(p=p, n=n):
-            s = Simulation(p)  # the world is built only when frames are needed (not for cached encounters)
-            for sf in itertools.islice(s.frames(), n):
-                yield sf.frame, truth_record(sf)
-
         key = hashlib.sha256(json.dumps([to_dict(p), n], sort_keys=True, default=str).encode()).hexdigest()[:12]
         category = CATEGORY.get(p.encounter.kind, p.encounter.kind)
-        out.append(EncounterSource(p.name, category, p.camera.fps, n, frames, key,
-                                   (p.camera.height_px, p.camera.width_px)))
+        out.append(EncounterSource(p.name, category, p.camera.fps, n, functools.partial(_sim_frames, p, n), key,
+                                   (p.camera.height_px, p.camera.width_px), (_sim_frames, (p, n))))  # fmt: skip
     return out
 
 
@@ -188,6 +197,49 @@ def prefetch(items: Iterable[Any], depth: int = 2) -> Iterator[Any]:
                 t.join(timeout=0.05)
 
 
+def _produce_into(q: Any, fn: Callable[..., Iterable[Any]], args: tuple) -> None:
+    """The rendering process: every item of ``fn(*args)`` into ``q``, then None; an error as its text."""
+    import traceback
+
+    try:
+        for item in fn(*args):
+            q.put(("item", item))
+        q.put(("done", None))
+    except BaseException:  # handed to the consumer, which raises it
+        q.put(("error", traceback.format_exc()))
+
+
+def prefetch_process(fn: Callable[..., Iterable[Any]], args: tuple, depth: int = 3) -> Iterator[Any]:
+    """``fn(*args)`` in order, produced by a fresh process up to ``depth`` ahead (``fn`` and ``args`` must
+    pickle). The simulator's Python-heavy rendering then runs on the other core instead of holding this
+    interpreter. An error in the producer is raised here with its traceback; closing early stops it."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")  # not fork: the methods' engines run threads that a fork would break
+    q = ctx.Queue(maxsize=max(1, depth))
+    proc = ctx.Process(target=_produce_into, args=(q, fn, args), name="render", daemon=True)
+    proc.start()
+    try:
+        while True:
+            try:
+                kind, item = q.get(timeout=5.0)
+            except queue.Empty:
+                if not proc.is_alive():
+                    raise RuntimeError(f"the rendering process died (exit code {proc.exitcode})") from None
+                continue
+            if kind == "error":
+                raise RuntimeError(f"rendering failed:\n{item}")
+            if kind == "done":
+                return
+            yield item
+    finally:
+        if proc.is_alive():
+            proc.terminate()
+        proc.join(timeout=5.0)
+        q.close()
+        q.cancel_join_thread()
+
+
 def run_suite(
     sources: list[EncounterSource], methods: list[Method], cache_dir: str | Path, method_keys: dict[str, str]
 ) -> dict[str, list[EncounterRecord]]:
@@ -214,15 +266,17 @@ def run_suite(
                 m.reset()
             frames: dict[str, list[FrameRecord]] = {m.name: [] for m in todo}
             spent = {m.name: 0.0 for m in todo}
-            for frame, truth in prefetch(src.frames()):
-                aircraft, vehicles = _truth(truth)
-                for m in todo:
-                    t0 = time.perf_counter()
-                    cands = tuple(m(frame))
-                    spent[m.name] += time.perf_counter() - t0
-                    frames[m.name].append(FrameRecord(int(truth["frame_index"]), int(truth["t_us"]), cands, aircraft,
-                                                      vehicles))  # fmt: skip
-                bar.update(1, encounter=src.name)
+            frames_in = prefetch_process(*src.spawn) if src.spawn is not None else prefetch(src.frames())
+            with contextlib.closing(frames_in):
+                for frame, truth in frames_in:
+                    aircraft, vehicles = _truth(truth)
+                    for m in todo:
+                        t0 = time.perf_counter()
+                        cands = tuple(m(frame))
+                        spent[m.name] += time.perf_counter() - t0
+                        frames[m.name].append(FrameRecord(int(truth["frame_index"]), int(truth["t_us"]), cands,
+                                                          aircraft, vehicles))  # fmt: skip
+                    bar.update(1, encounter=src.name)
             for m in todo:
                 n = max(len(frames[m.name]), 1)
                 rec = EncounterRecord(src.name, src.category, m.name, src.fps, tuple(frames[m.name]),
