@@ -31,12 +31,15 @@ def scenario(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def result(scenario):
-    """The scenario replayed at real time through the service with the shipped fast weights."""
+    """The scenario replayed through the service with the shipped fast weights, paced at half the camera
+    rate: at full rate a 2-core machine processes about 1 frame in 6 on whole frames, and a loaded one so
+    few that the track has too little history for ADS-B; these tests check what is sent, not the rate
+    (docs/performance.md has that)."""
     root = scenario.parent.parent
     scen = scenario
     weights = shipped_weights("fast")
     assert weights is not None, "the shipped fast weights (detector/weights/segnet16.pt) are missing"
-    return replay(str(scen), out=str(root), weights=str(weights), quiet=True)
+    return replay(str(scen), out=str(root), weights=str(weights), quiet=True, speed=0.5)
 
 
 def test_detections_reach_the_autopilot_with_true_bearings(result):
