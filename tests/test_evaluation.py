@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import subprocess
 import sys
@@ -25,7 +26,7 @@ from detector.evaluation.metrics import (
 )
 from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
 from detector.evaluation.report import sweep, write_report
-from detector.evaluation.sweeptrack import candidate_arrays, confirmations_by_window, supported
+from detector.evaluation.sweeptrack import candidate_centroids, confirmations_by_window, supported
 from detector.tracker import WindowTracker
 
 
@@ -125,7 +126,7 @@ def test_windows_replay_equals_the_tracker_run_once_per_window(rule):
     track limit; and the scores equal one tracker run per window."""
     rec = cluttered_record()
     windows = list(range(1, 41))
-    arrays = candidate_arrays(rec.frames)
+    arrays = candidate_centroids(rec.frames)
     for max_tracks in (256, 6):
         cfgs = [replace(rule_config(rule, w), max_tracks=max_tracks) for w in windows]
         replayed = confirmations_by_window(arrays, cfgs)
@@ -329,14 +330,14 @@ def test_rendering_in_a_process_gives_the_same_frames_raises_its_errors_and_stop
     def digest(items):
         return [(hashlib.sha256(f.tobytes()).hexdigest(), t) for f, t in items]
 
-    assert digest(prefetch_process(*src.spawn)) == digest(src.frames())
-    assert list(prefetch_process(range, (50,), depth=3)) == list(range(50))
+    assert src.own_process and digest(prefetch_process(src.frames)) == digest(src.frames())
+    assert list(prefetch_process(functools.partial(range, 50), depth=3)) == list(range(50))
     got = []
     with pytest.raises(RuntimeError, match="frame 3 of 9 unreadable") as err:
-        for x in prefetch_process(_two_then_fail, (9,)):
+        for x in prefetch_process(functools.partial(_two_then_fail, 9)):
             got.append(x)
     assert got == [1, 2] and "Traceback" in str(err.value)
-    it = prefetch_process(range, (10**9,), depth=2)
+    it = prefetch_process(functools.partial(range, 10**9), depth=2)
     assert next(it) == 0
     it.close()
     assert not [c for c in mp.active_children() if c.name == "render"]

@@ -67,6 +67,7 @@ class Listener:
         self.conn = open_link("udpin:127.0.0.1:0", 255, 190)
         self.port = local_port(self.conn)
         self.msgs = []
+        self._arrived = threading.Condition()
         self._stop = threading.Event()
         self._t = threading.Thread(target=self._run, daemon=True)
         self._t.start()
@@ -75,11 +76,24 @@ class Listener:
         while not self._stop.is_set():
             got, _ = receive(self.conn)
             now = time.monotonic()
-            self.msgs += [(now, m) for m in got]
+            with self._arrived:
+                self.msgs += [(now, m) for m in got]
+                self._arrived.notify_all()
             time.sleep(0.01)
 
     def of(self, kind):
         return [(t, m) for t, m in self.msgs if m.get_type() == kind]
+
+    def wait_for(self, kind, n, timeout_s, give_up=lambda: False) -> bool:
+        """Whether ``n`` messages of ``kind`` arrived within ``timeout_s`` (stops early once ``give_up()``)."""
+        deadline = time.monotonic() + timeout_s
+        with self._arrived:
+            while len(self.of(kind)) < n and not give_up():
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._arrived.wait(min(left, 0.5))
+        return len(self.of(kind)) >= n
 
     def close(self):
         self._stop.set()
@@ -137,10 +151,8 @@ def test_sigterm_leaves_a_complete_log(tmp_path):
                                  cwd=Path(__file__).resolve().parents[1], stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True)  # fmt: skip
         try:
-            deadline = time.monotonic() + 30
-            while len(gcs.of("SAA_DETECTION")) < 6 and time.monotonic() < deadline and child.poll() is None:
-                time.sleep(0.05)
-            assert child.poll() is None, "the service ended before the signal"
+            running = gcs.wait_for("SAA_DETECTION", 6, 30, give_up=lambda: child.poll() is not None)
+            assert running and child.poll() is None, "the service ended or sent nothing before the signal"
             child.send_signal(signal.SIGTERM)
             out, err = child.communicate(timeout=20)
         finally:

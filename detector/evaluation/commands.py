@@ -199,11 +199,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
-    if keyframes:  # scored with the detector config's windows, as the service would run them
-        for k in keyframes:
-            records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=det.stride,
-                                                       window_px=dc.keyframe_window_px,
-                                                       max_windows=dc.keyframe_max_windows)  # fmt: skip
+    for k in keyframes:  # scored with the detector config's windows, as the service would run them
+        records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=det.stride,
+                                                   window_px=dc.keyframe_window_px,
+                                                   max_windows=dc.keyframe_max_windows)  # fmt: skip
     if hasattr(os, "getloadavg"):
         load.append(os.getloadavg()[0])
     new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before
@@ -221,11 +220,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         if name in ("results", "summary", "soc", "zfa"):
             print(f"evaluate: wrote {p}")
     if args.write_docs:
-        seg = det if "segnet" in methods_wanted else None
-        weights = "untrained" if args.untrained else (seg.weights_path if seg else "-")
+        weights = "untrained" if args.untrained else (det.weights_path if det else "-")
         doc = write_results_page(args.write_docs, out, _command(args), encounters=[s.name for s in sources],
                                  frames=frames, methods=list(records), weights=str(weights),
-                                 backend=seg.backend_name if seg else "-", t_run_s=t_run,
+                                 backend=det.backend_name if det else "-", t_run_s=t_run,
                                  computed=computed, load=load, t_sweep_s=t_sweep)  # fmt: skip
         print(f"evaluate: wrote {doc}")
     return 0

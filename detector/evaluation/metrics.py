@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 from detector.config import TrackerConfig
 from detector.evaluation.records import EncounterRecord, TruthAircraft
-from detector.evaluation.sweeptrack import Frames, candidate_arrays, confirmations_by_window, supported
+from detector.evaluation.sweeptrack import Frames, candidate_centroids, confirmations_by_window, supported
 from detector.tracker import WindowTracker
 
 __all__ = [
@@ -125,20 +125,17 @@ def score_windows(
     """``score_encounter(rec, rule_config(rule, w))`` for every w in ``windows``.
 
     Replayed on arrays, windows with the same miss allowance in one pass (:mod:`detector.evaluation.
-    sweeptrack`, which equals the tracker); ``arrays`` are the record's :func:`candidate_arrays` when the
-    caller has them already. Settings the replay does not cover run the tracker once per window.
+    sweeptrack`, which equals the tracker); ``arrays`` are the record's :func:`candidate_centroids` when
+    the caller has them already. Settings the replay does not cover run the tracker once per window.
     """
-    cfgs = [rule_config(rule, w, region_px) for w in windows]
-    fast = [c for c in cfgs if supported(c)]
+    cfgs = {w: rule_config(rule, w, region_px) for w in windows}
+    fast = [w for w in windows if supported(cfgs[w])]
     out: dict[int, EncounterScore] = {}
     if fast:
-        events = confirmations_by_window(arrays if arrays is not None else candidate_arrays(rec.frames), fast)
-        out.update({c.window if rule == "consecutive" else c.m: score_tracks(rec, ev, tol_px)
-                    for c, ev in zip(fast, events, strict=True)})  # fmt: skip
-    for w, c in zip(windows, cfgs, strict=True):
-        if w not in out:
-            out[w] = score_encounter(rec, c, tol_px)
-    return {w: out[w] for w in windows}
+        frames = arrays if arrays is not None else candidate_centroids(rec.frames)
+        events = confirmations_by_window(frames, [cfgs[w] for w in fast])
+        out.update({w: score_tracks(rec, ev, tol_px) for w, ev in zip(fast, events, strict=True)})
+    return {w: out[w] if w in out else score_encounter(rec, cfgs[w], tol_px) for w in windows}
 
 
 def mean_seom(values: Sequence[float]) -> tuple[float, float]:

@@ -18,7 +18,7 @@ from detector.evaluation.metrics import (
     zfa_window,
 )
 from detector.evaluation.records import EncounterRecord
-from detector.evaluation.sweeptrack import Frames, candidate_arrays
+from detector.evaluation.sweeptrack import Frames, allowance, candidate_centroids
 from detector.plot import line_plot
 
 __all__ = ["SweepResult", "sweep", "write_report", "REFERENCE_W"]
@@ -67,14 +67,13 @@ def _score_all(
         for rule in rules:
             groups: dict[int, list[int]] = {}
             for w in windows:
-                c = rule_config(rule, w)
-                groups.setdefault(0 if rule == "consecutive" else c.n - c.m, []).append(w)
+                groups.setdefault(allowance(rule_config(rule, w)), []).append(w)
             tasks += [(method, rule, tuple(ws), tol_px) for ws in groups.values()]
     n = workers or (os.cpu_count() or 1)
     _RECORDS.clear()
     _RECORDS.update(records)
     _ARRAYS.clear()
-    _ARRAYS.update({m: [candidate_arrays(r.frames) for r in recs] for m, recs in records.items()})
+    _ARRAYS.update({m: [candidate_centroids(r.frames) for r in recs] for m, recs in records.items()})
     scores: dict[tuple[str, str, int], tuple[EncounterScore, ...]] = {}
     try:
         if n > 1 and len(tasks) > 1 and hasattr(os, "fork"):
@@ -82,7 +81,8 @@ def _score_all(
             from concurrent.futures import ProcessPoolExecutor
 
             # Most candidates first (the method sets the work, the window barely does): even loads.
-            tasks.sort(key=lambda t: -sum(len(fr.candidates) for r in records[t[0]] for fr in r.frames))
+            work = {m: sum(len(xs) for frames in _ARRAYS[m] for xs, _ in frames) for m in records}
+            tasks.sort(key=lambda t: -work[t[0]])
             with ProcessPoolExecutor(max_workers=min(n, len(tasks)), mp_context=mp.get_context("fork")) as pool:
                 for part in pool.map(_score_group, tasks, chunksize=1):
                     scores.update(part)

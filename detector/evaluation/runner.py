@@ -66,9 +66,9 @@ class EncounterSource:
     frames: Callable[[], Iterator[tuple[np.ndarray, dict[str, Any]]]]
     key: str  # what the encounter's content depends on (parameters), for the cache
     size: tuple[int, int] | None = None  # frame (height, width) where known
-    # A picklable (generator function, args) giving the same frames in a process of its own, so rendering
-    # runs beside the methods instead of sharing their interpreter; None: frames() in a thread.
-    spawn: tuple[Callable[..., Iterator[tuple[np.ndarray, dict[str, Any]]]], tuple] | None = None
+    # frames pickles (a module-level generator with its arguments): it renders in a process of its own, beside
+    # the methods instead of sharing their interpreter; False: in a thread of this one.
+    own_process: bool = False
 
 
 def _sim_frames(params: Any, n: int) -> Iterator[tuple[np.ndarray, dict[str, Any]]]:
@@ -97,7 +97,7 @@ def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[En
         key = hashlib.sha256(json.dumps([to_dict(p), n], sort_keys=True, default=str).encode()).hexdigest()[:12]
         category = CATEGORY.get(p.encounter.kind, p.encounter.kind)
         out.append(EncounterSource(p.name, category, p.camera.fps, n, functools.partial(_sim_frames, p, n), key,
-                                   (p.camera.height_px, p.camera.width_px), (_sim_frames, (p, n))))  # fmt: skip
+                                   (p.camera.height_px, p.camera.width_px), own_process=True))  # fmt: skip
     return out
 
 
@@ -197,27 +197,27 @@ def prefetch(items: Iterable[Any], depth: int = 2) -> Iterator[Any]:
                 t.join(timeout=0.05)
 
 
-def _produce_into(q: Any, fn: Callable[..., Iterable[Any]], args: tuple) -> None:
-    """The rendering process: every item of ``fn(*args)`` into ``q``, then None; an error as its text."""
+def _produce_into(q: Any, items: Callable[[], Iterable[Any]]) -> None:
+    """The rendering process: every item of ``items()`` into ``q``, then "done"; an error as its text."""
     import traceback
 
     try:
-        for item in fn(*args):
+        for item in items():
             q.put(("item", item))
         q.put(("done", None))
     except BaseException:  # handed to the consumer, which raises it
         q.put(("error", traceback.format_exc()))
 
 
-def prefetch_process(fn: Callable[..., Iterable[Any]], args: tuple, depth: int = 3) -> Iterator[Any]:
-    """``fn(*args)`` in order, produced by a fresh process up to ``depth`` ahead (``fn`` and ``args`` must
-    pickle). The simulator's Python-heavy rendering then runs on the other core instead of holding this
-    interpreter. An error in the producer is raised here with its traceback; closing early stops it."""
+def prefetch_process(items: Callable[[], Iterable[Any]], depth: int = 3) -> Iterator[Any]:
+    """``items()`` in order, produced by a fresh process up to ``depth`` ahead (``items`` must pickle).
+    The simulator's Python-heavy rendering then runs on the other core instead of holding this interpreter.
+    An error in the producer is raised here with its traceback; closing early stops it."""
     import multiprocessing as mp
 
     ctx = mp.get_context("spawn")  # not fork: the methods' engines run threads that a fork would break
     q = ctx.Queue(maxsize=max(1, depth))
-    proc = ctx.Process(target=_produce_into, args=(q, fn, args), name="render", daemon=True)
+    proc = ctx.Process(target=_produce_into, args=(q, items), name="render", daemon=True)
     proc.start()
     try:
         while True:
@@ -266,7 +266,7 @@ def run_suite(
                 m.reset()
             frames: dict[str, list[FrameRecord]] = {m.name: [] for m in todo}
             spent = {m.name: 0.0 for m in todo}
-            frames_in = prefetch_process(*src.spawn) if src.spawn is not None else prefetch(src.frames())
+            frames_in = prefetch_process(src.frames) if src.own_process else prefetch(src.frames())
             with contextlib.closing(frames_in):
                 for frame, truth in frames_in:
                     aircraft, vehicles = _truth(truth)

@@ -25,12 +25,12 @@ from collections.abc import Iterable, Sequence
 
 from detector.config import TrackerConfig
 
-__all__ = ["Frames", "candidate_arrays", "supported", "confirmations_by_window"]
+__all__ = ["Frames", "candidate_centroids", "supported", "allowance", "confirmations_by_window"]
 
 Frames = list[tuple[list[float], list[float]]]  # per frame: candidate centroids x and y, candidate order
 
 
-def candidate_arrays(frames: Iterable) -> Frames:
+def candidate_centroids(frames: Iterable) -> Frames:
     """Per-frame candidate centroids of records' frames (anything with ``.candidates``), for the replay."""
     return [([float(c.centroid_x_px) for c in fr.candidates], [float(c.centroid_y_px) for c in fr.candidates])
             for fr in frames]  # fmt: skip
@@ -41,7 +41,8 @@ def supported(cfg: TrackerConfig) -> bool:
     return cfg.coast_frames == 0 and cfg.window_s is None and cfg.region_px_per_s is None
 
 
-def _allowance(cfg: TrackerConfig) -> int:
+def allowance(cfg: TrackerConfig) -> int:
+    """The misses a track survives: windows with the same allowance share one replay."""
     return 0 if cfg.rule == "consecutive" else cfg.n - cfg.m
 
 
@@ -64,7 +65,7 @@ def confirmations_by_window(
             raise ValueError("configs must share rule, region_px and max_tracks")
     groups: dict[int, list[int]] = {}
     for i, c in enumerate(cfgs):
-        groups.setdefault(_allowance(c), []).append(i)
+        groups.setdefault(allowance(c), []).append(i)
     for allowed, idx in groups.items():
         events = _one_pass(frames, [cfgs[i] for i in idx], allowed)
         for i, ev in zip(idx, events, strict=True):
@@ -92,7 +93,7 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
 
     Per frame the work is proportional to candidates, hits and deaths, not to live tracks: misses are
     ``now - last hit``, a track is looked up for its death only in the frame it would die, and a grid of
-    region-sized cells gives each candidate the few tracks whose gate can hold it.
+    cells twice the gate gives each candidate the few tracks whose gate can hold it.
     """
     rule = cfgs[0].rule
     half = cfgs[0].region_px / 2.0
