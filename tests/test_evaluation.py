@@ -343,6 +343,69 @@ def test_rendering_in_a_process_gives_the_same_frames_raises_its_errors_and_stop
     assert not [c for c in mp.active_children() if c.name == "render"]
 
 
+def _marking_frames(marker, n):
+    """A rendering process's frames (module level: it must pickle): it marks that it started, then yields
+    ``n`` blank frames with their truth records."""
+    from pathlib import Path
+
+    Path(marker).write_text("started")
+    for i in range(n):
+        yield np.full((8, 8), i, np.uint8), {"frame_index": i, "t_us": 1_000_000 + i, "aircraft": []}
+
+
+class _WaitsForNext:
+    """A method that, on the first encounter's last frame, waits for the second encounter's process to
+    have started (or raises, to end the suite early)."""
+
+    name = "waits"
+
+    def __init__(self, marker, n, fail=False):
+        self.marker, self.n, self.fail, self.calls, self.saw_next = marker, n, fail, 0, False
+
+    def reset(self):
+        pass
+
+    def __call__(self, frame):
+        import time
+
+        self.calls += 1
+        if self.calls == self.n:
+            if self.fail:
+                raise ValueError("the method failed")
+            deadline = time.monotonic() + 60.0
+            while not self.marker.exists() and time.monotonic() < deadline:
+                time.sleep(0.05)
+            self.saw_next = self.marker.exists()
+        return []
+
+
+def test_the_next_encounter_starts_rendering_while_this_one_is_detected_and_none_is_left_running(tmp_path):
+    """run_suite starts the next encounter's rendering process (which first builds its world) as this one
+    starts, so the methods never wait for a world build between encounters; when a method fails, the
+    process started ahead is stopped too."""
+    import multiprocessing as mp
+
+    from detector.evaluation.runner import EncounterSource, run_suite
+
+    for fail in (False, True):
+        d = tmp_path / str(fail)
+        d.mkdir()
+        marker = d / "second-started"
+        first = EncounterSource("A", "head-on", 15.0, 4, functools.partial(_marking_frames, str(d / "a"), 4), "ka",
+                                (8, 8), own_process=True)  # fmt: skip
+        second = EncounterSource("B", "head-on", 15.0, 3, functools.partial(_marking_frames, str(marker), 3),
+                                 "kb", (8, 8), own_process=True)  # fmt: skip
+        method = _WaitsForNext(marker, 4, fail=fail)
+        if fail:
+            with pytest.raises(ValueError, match="the method failed"):
+                run_suite([first, second], [method], d / "cache", {})
+        else:
+            out = run_suite([first, second], [method], d / "cache", {})
+            assert method.saw_next, "the second encounter's process had not started during the first one"
+            assert [len(r.frames) for r in out["waits"]] == [4, 3] and method.calls == 7
+        assert not [c for c in mp.active_children() if c.name == "render"]
+
+
 def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulation(tmp_path):
     """A detector config with keyframe_every: 3 runs SegNet as the service does (method segnet-k3, its own
     cache); its scores equal those emulated from whole-frame candidates with --keyframes 3; asking for both

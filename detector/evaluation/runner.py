@@ -202,6 +202,12 @@ def _produce_into(q: Any, items: Callable[[], Iterable[Any]]) -> None:
     import traceback
 
     try:
+        import cv2
+
+        cv2.setNumThreads(1)  # the producer has one core; the methods' engines use the others
+    except ImportError:
+        pass
+    try:
         for item in items():
             q.put(("item", item))
         q.put(("done", None))
@@ -209,35 +215,63 @@ def _produce_into(q: Any, items: Callable[[], Iterable[Any]]) -> None:
         q.put(("error", traceback.format_exc()))
 
 
-def prefetch_process(items: Callable[[], Iterable[Any]], depth: int = 3) -> Iterator[Any]:
+class prefetch_process:  # noqa: N801 (used as a function: it returns the iterator)
     """``items()`` in order, produced by a fresh process up to ``depth`` ahead (``items`` must pickle).
-    The simulator's Python-heavy rendering then runs on the other core instead of holding this interpreter.
-    An error in the producer is raised here with its traceback; closing early stops it."""
-    import multiprocessing as mp
 
-    ctx = mp.get_context("spawn")  # not fork: the methods' engines run threads that a fork would break
-    q = ctx.Queue(maxsize=max(1, depth))
-    proc = ctx.Process(target=_produce_into, args=(q, items), name="render", daemon=True)
-    proc.start()
-    try:
-        while True:
+    The process starts here, not at the first ``next``: the suite starts the next encounter's (which first
+    builds its world, many seconds) while this one's frames are still being detected. The simulator's
+    Python-heavy rendering then runs on the other core instead of holding this interpreter. An error in the
+    producer is raised here with its traceback; ``close()`` (or leaving a ``with`` block) stops it.
+    """
+
+    def __init__(self, items: Callable[[], Iterable[Any]], depth: int = 3) -> None:
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")  # not fork: the methods' engines run threads that a fork would break
+        self._q = ctx.Queue(maxsize=max(1, depth))
+        self._proc = ctx.Process(target=_produce_into, args=(self._q, items), name="render", daemon=True)
+        self._proc.start()
+        self._finished = False
+
+    def __iter__(self) -> prefetch_process:
+        return self
+
+    def __next__(self) -> Any:
+        while not self._finished:
             try:
-                kind, item = q.get(timeout=5.0)
+                kind, item = self._q.get(timeout=5.0)
             except queue.Empty:
-                if not proc.is_alive():
-                    raise RuntimeError(f"the rendering process died (exit code {proc.exitcode})") from None
+                if not self._proc.is_alive():
+                    self.close()
+                    raise RuntimeError(f"the rendering process died (exit code {self._proc.exitcode})") from None
                 continue
+            if kind == "item":
+                return item
+            self.close()
             if kind == "error":
                 raise RuntimeError(f"rendering failed:\n{item}")
-            if kind == "done":
-                return
-            yield item
-    finally:
-        if proc.is_alive():
-            proc.terminate()
-        proc.join(timeout=5.0)
-        q.close()
-        q.cancel_join_thread()
+        raise StopIteration
+
+    def close(self) -> None:
+        """Stop the process (if it still runs) and release the queue; idempotent."""
+        if self._finished:
+            return
+        self._finished = True
+        if self._proc.is_alive():
+            self._proc.terminate()
+        self._proc.join(timeout=5.0)
+        self._q.close()
+        self._q.cancel_join_thread()
+
+    def __enter__(self) -> prefetch_process:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        with contextlib.suppress(Exception):
+            self.close()
 
 
 def run_suite(
@@ -251,36 +285,53 @@ def run_suite(
     cache = Path(cache_dir)
     results: dict[str, list[EncounterRecord]] = {m.name: [] for m in methods}
     total = sum(s.n_frames for s in sources)
-    with Progress(total, "evaluating", unit="frames") as bar:
-        for src in sources:
-            paths = {m.name: cache / m.name / f"{src.name}-{src.key}-{method_keys.get(m.name, '')}.json.gz"
-                     for m in methods}  # fmt: skip
-            todo = [m for m in methods if not paths[m.name].is_file()]
-            for m in methods:
-                if m not in todo:
-                    results[m.name].append(load_record(paths[m.name]))
-            if not todo:
-                bar.update(src.n_frames, encounter=src.name)
-                continue
-            for m in todo:
-                m.reset()
-            frames: dict[str, list[FrameRecord]] = {m.name: [] for m in todo}
-            spent = {m.name: 0.0 for m in todo}
-            frames_in = prefetch_process(src.frames) if src.own_process else prefetch(src.frames())
-            with contextlib.closing(frames_in):
-                for frame, truth in frames_in:
-                    aircraft, vehicles = _truth(truth)
-                    for m in todo:
-                        t0 = time.perf_counter()
-                        cands = tuple(m(frame))
-                        spent[m.name] += time.perf_counter() - t0
-                        frames[m.name].append(FrameRecord(int(truth["frame_index"]), int(truth["t_us"]), cands,
-                                                          aircraft, vehicles))  # fmt: skip
-                    bar.update(1, encounter=src.name)
-            for m in todo:
-                n = max(len(frames[m.name]), 1)
-                rec = EncounterRecord(src.name, src.category, m.name, src.fps, tuple(frames[m.name]),
-                                      spent[m.name] / n)  # fmt: skip
-                save_record(rec, paths[m.name])
-                results[m.name].append(rec)
+    paths = [{m.name: cache / m.name / f"{src.name}-{src.key}-{method_keys.get(m.name, '')}.json.gz" for m in methods}
+             for src in sources]  # fmt: skip
+    todo = [[m for m in methods if not p[m.name].is_file()] for p in paths]
+    # The next encounter that needs rendering in a process of its own starts it as this one starts: its world
+    # builds while this one's frames are detected, instead of leaving the methods idle at every encounter.
+    started: dict[int, prefetch_process] = {}
+
+    def start_next_after(i: int) -> None:
+        nxt = next((j for j in range(i + 1, len(sources)) if todo[j] and sources[j].own_process), None)
+        if nxt is not None and nxt not in started:
+            started[nxt] = prefetch_process(sources[nxt].frames)
+
+    try:
+        with Progress(total, "evaluating", unit="frames") as bar:
+            for i, src in enumerate(sources):
+                for m in methods:
+                    if m not in todo[i]:
+                        results[m.name].append(load_record(paths[i][m.name]))
+                if not todo[i]:
+                    bar.update(src.n_frames, encounter=src.name)
+                    continue
+                if src.own_process:
+                    frames_in = started.pop(i, None) or prefetch_process(src.frames)
+                else:
+                    frames_in = prefetch(src.frames())
+                start_next_after(i)
+                for m in todo[i]:
+                    m.reset()
+                frames: dict[str, list[FrameRecord]] = {m.name: [] for m in todo[i]}
+                spent = {m.name: 0.0 for m in todo[i]}
+                with contextlib.closing(frames_in):
+                    for frame, truth in frames_in:
+                        aircraft, vehicles = _truth(truth)
+                        for m in todo[i]:
+                            t0 = time.perf_counter()
+                            cands = tuple(m(frame))
+                            spent[m.name] += time.perf_counter() - t0
+                            frames[m.name].append(FrameRecord(int(truth["frame_index"]), int(truth["t_us"]), cands,
+                                                              aircraft, vehicles))  # fmt: skip
+                        bar.update(1, encounter=src.name)
+                for m in todo[i]:
+                    n = max(len(frames[m.name]), 1)
+                    rec = EncounterRecord(src.name, src.category, m.name, src.fps, tuple(frames[m.name]),
+                                          spent[m.name] / n)  # fmt: skip
+                    save_record(rec, paths[i][m.name])
+                    results[m.name].append(rec)
+    finally:
+        for it in started.values():
+            it.close()
     return results
