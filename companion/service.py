@@ -191,10 +191,13 @@ class Service:
         self.slot = LatestSlot()
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="detector")
         try:
-            self._detect_takes_shift = "shift" in inspect.signature(detect).parameters
+            params = inspect.signature(detect).parameters
         except (TypeError, ValueError):
-            self._detect_takes_shift = False
+            params = {}
+        self._detect_takes_shift = "shift" in params
+        self._detect_takes_gap = "gap_s" in params
         self._motion_attitude = None  # the attitude of the last frame given to the detector
+        self._motion_t_us: int | None = None  # and its capture time
         self._in_flight: asyncio.Future | None = None
         self._announced: set[int] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -284,12 +287,19 @@ class Service:
                 pos = position_at(self.telemetry.position, self.telemetry.velocity, frame.t_us)
             t0 = time.perf_counter()
             detect = self.detect
-            if self._detect_takes_shift:  # a keyframe detector: tell it how the image moved since last time
+            # A keyframe detector: tell it how the image moved since the last processed frame, and how long
+            # ago that was (after a long gap it looks at the whole frame).
+            extra: dict = {}
+            if self._detect_takes_shift:
                 before, self._motion_attitude = self._motion_attitude, att
-                shift = None
+                extra["shift"] = None
                 if before is not None and att is not None:
-                    shift = image_motion(before, att, self.pipeline.k, self.pipeline.mount)
-                detect = functools.partial(self.detect, shift=shift)
+                    extra["shift"] = image_motion(before, att, self.pipeline.k, self.pipeline.mount)
+            if self._detect_takes_gap:
+                last, self._motion_t_us = self._motion_t_us, frame.t_us
+                extra["gap_s"] = None if last is None else (frame.t_us - last) / 1e6
+            if extra:
+                detect = functools.partial(self.detect, **extra)
             self._in_flight = loop.run_in_executor(self._executor, detect, frame.image)
             try:
                 cands = await asyncio.shield(self._in_flight)

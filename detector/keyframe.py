@@ -14,9 +14,14 @@ receptive field's half) are kept: there the window's probabilities equal the who
 candidates on an in-between frame are exactly the whole-frame candidates in the cores, which is what
 :func:`emulate` computes from cached whole-frame candidates for the evaluation.
 
-contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory).detect(frame) -> list[Candidate]``
-like ``Detector.detect``; ``reset()`` starts over (the next frame is a whole frame). ``every = 1`` is the
-paper's whole frame every frame.
+A processed frame that comes more than ``max_gap_s`` after the last one (a busy CPU dropped camera
+frames) is always a whole frame: the windows' cores cover a limited image motion of the target since the
+last candidates, so under load the scheme falls back to the paper's whole frames instead of looking in the
+wrong place.
+
+contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory, max_gap_s).detect(frame, roi,
+shift, gap_s) -> list[Candidate]`` like ``Detector.detect``; ``reset()`` starts over (the next frame is a
+whole frame). ``every = 1`` is the paper's whole frame every frame.
 """
 
 from __future__ import annotations
@@ -68,13 +73,17 @@ class KeyframePlan:
     than this and the next frame is a whole frame (windows would cost about as much, and none is dropped).
     """
 
-    def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 2) -> None:
+    def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 2,
+                 max_gap_s: float | None = None) -> None:  # fmt: skip
         if every < 1:
             raise ValueError(f"every must be >= 1, got {every}")
         if memory < 1:
             raise ValueError(f"memory must be >= 1, got {memory}")
+        if max_gap_s is not None and not max_gap_s > 0:
+            raise ValueError(f"max_gap_s must be > 0 or None, got {max_gap_s}")
         self.every, self.window_px, self.max_windows, self.stride = every, window_px, max_windows, stride
         self.memory = memory
+        self.max_gap_s = max_gap_s
         self.reset()
 
     def reset(self) -> None:
@@ -87,14 +96,24 @@ class KeyframePlan:
         """The candidates of the last ``memory`` frames, newest first."""
         return [c for cands in reversed(self.recent) for c in cands]
 
-    def next(self, height: int, width: int, shift: Shift | None = None) -> str | list[Window]:
+    def next(self, height: int, width: int, shift: Shift | None = None, gap_s: float | None = None
+             ) -> str | list[Window]:  # fmt: skip
         """``"full"``, ``"none"`` (nothing to look at), or the windows for this frame.
 
         ``shift`` moves the remembered candidates into this frame first (the image motion since the last
         processed frame, from attitude): between two processed frames far apart in time (a busy CPU drops
         camera frames) the airframe's rotation moves everything by more than a window's margin.
+
+        ``gap_s``, the time since the last processed frame: beyond ``max_gap_s`` this frame is a whole frame
+        (and starts a new cycle of ``every``). The shift covers the airframe's rotation, not the target's
+        own motion across the image, which grows as it closes (an aircraft 120 m below, 900 m out at
+        140 m/s, moves about 60 px/s at 3200 px focal length): after a long gap it may have left the
+        window's core, and a track would end on a frame where the network never looked at it.
         """
         self.recent = [_moved(cands, shift) for cands in self.recent]
+        if gap_s is not None and self.max_gap_s is not None and gap_s > self.max_gap_s:
+            self.n = 1
+            return "full"
         i = self.n
         self.n += 1
         if i % self.every == 0:
@@ -118,9 +137,10 @@ class KeyframeDetector:
     """
 
     def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
-                 memory: int = 2) -> None:  # fmt: skip
+                 memory: int = 2, max_gap_s: float | None = None) -> None:  # fmt: skip
         self.detector = detector
-        self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory)
+        self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
+                                 max_gap_s)  # fmt: skip
         self.whole_frames = 0
         self.window_frames = 0
         self.windows_run = 0
@@ -138,15 +158,16 @@ class KeyframeDetector:
         s = self.plan.window_px
         self.detector.probability(np.zeros((min(s, height), min(s, width)), np.uint8))
 
-    def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None, shift: Shift | None = None
-               ) -> list[Candidate]:  # fmt: skip
+    def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None, shift: Shift | None = None,
+               gap_s: float | None = None) -> list[Candidate]:  # fmt: skip
         """The candidates of this frame (``roi`` is passed on for whole frames; windows ignore it).
 
-        ``shift``: the image motion since the last processed frame (see :meth:`KeyframePlan.next`).
+        ``shift``: the image motion since the last processed frame; ``gap_s``: the time since it (see
+        :meth:`KeyframePlan.next`).
         """
         self.detector._check(frame)
         h, w = frame.shape
-        what = self.plan.next(h, w, shift)
+        what = self.plan.next(h, w, shift, gap_s)
         if what == "full":
             cands = self.detector.detect(frame, roi=roi)
             self.whole_frames += 1

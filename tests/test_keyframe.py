@@ -92,3 +92,92 @@ def test_the_service_builds_a_keyframe_detector_from_config():
     assert det.detect(np.zeros((240, 320), np.uint8)) == []
     plain = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_every=1)))
     assert not isinstance(plain, KeyframeDetector)
+
+
+def test_after_a_long_gap_the_plan_looks_at_the_whole_frame():
+    """A processed frame more than max_gap_s after the last one is a whole frame (the target may have moved
+    out of its window's core), and starts a new cycle; without the limit the cycle is as before."""
+    plan = KeyframePlan(every=3, window_px=64, max_windows=4, stride=8, memory=2, max_gap_s=0.3)
+    assert plan.next(480, 640) == "full"
+    plan.done([cand(100, 100)])
+    assert isinstance(plan.next(480, 640, gap_s=0.07), list)
+    plan.done([cand(101, 100)])
+    assert plan.next(480, 640, gap_s=0.5) == "full"  # would have been windows: frame 2 of the cycle
+    plan.done([cand(103, 100)])
+    assert isinstance(plan.next(480, 640, gap_s=0.07), list) and isinstance(plan.next(480, 640, gap_s=0.07), list)
+    assert plan.next(480, 640, gap_s=0.07) == "full"
+    plan.done([])
+    plan.next(480, 640, gap_s=0.07)
+    plan.done([])
+    assert plan.next(480, 640, gap_s=0.07) == "none"
+    assert plan.next(480, 640, gap_s=1.0) == "full"  # nothing to look at, but it has been a while
+    free = KeyframePlan(every=3, window_px=64, max_windows=4, stride=8)
+    free.next(480, 640)
+    free.done([cand(100, 100)])
+    assert isinstance(free.next(480, 640, gap_s=5.0), list)
+    with pytest.raises(ValueError, match="max_gap_s"):
+        KeyframePlan(every=3, window_px=64, max_windows=4, stride=8, max_gap_s=0.0)
+
+
+class _SlowWholeFrames:
+    """A network double: whole frames take ``delay_s`` and show one candidate; windows show nothing."""
+
+    stride = 8
+    cfg = DetectorConfig()
+
+    def __init__(self, delay_s: float) -> None:
+        self.delay_s = delay_s
+
+    def _check(self, frame):
+        pass
+
+    def detect(self, frame, roi=None):
+        import time
+
+        time.sleep(self.delay_s)
+        return [cand(30, 20)]
+
+    def probability(self, frame):
+        return np.zeros(frame.shape, np.float32)
+
+
+@pytest.mark.timeout(60)
+def test_the_service_tells_the_keyframe_detector_the_gap_and_a_slow_cpu_runs_whole_frames(tmp_path):
+    """The service passes each frame's time since the last processed one: when whole frames take longer
+    than keyframe_max_gap_s (a loaded CPU), every processed frame is a whole frame, so no frame looks only
+    at windows placed from stale candidates; when the CPU keeps up, the frames in between run windows."""
+    import asyncio
+    import time
+    from dataclasses import replace as dc_replace
+
+    from companion.config import CompanionConfig, ServiceConfig
+    from companion.service import Service
+    from companion.sources import IterableSource
+
+    def frames(n, fps=15.0):
+        t0 = time.monotonic() + 0.2
+        for i in range(n):
+            yield np.full((48, 64), i % 255, np.uint8), int((t0 + i / fps) * 1e6)
+
+    base = CompanionConfig()
+    cfg = dc_replace(base, camera=dc_replace(base.camera, width_px=64, height_px=48, focal_px=100.0),
+                     service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2))  # fmt: skip
+    seen = {}
+    for delay in (0.0, 0.4):
+        kf = KeyframeDetector(_SlowWholeFrames(delay), every=3, window_px=192, max_windows=8,
+                              max_gap_s=base.detector.keyframe_max_gap_s)  # fmt: skip
+        log = seen[delay] = []
+
+        def detect(frame, roi=None, shift=None, gap_s=None, kf=kf, log=log):
+            before = kf.whole_frames
+            out = kf.detect(frame, roi, shift, gap_s)
+            log.append((gap_s, kf.whole_frames > before))
+            return out
+
+        src = IterableSource(frames(45), lambda t_us: t_us / 1e6)
+        health = asyncio.run(Service(cfg, detect, src).run(asyncio.Event()))
+        assert health.processed == len(log)
+    late = [whole for gap, whole in seen[0.4] if gap is not None and gap > 0.3]
+    assert len(late) >= 5 and all(late), seen[0.4]  # every frame after a long gap ran whole
+    assert all(gap is not None and gap < 0.1 for gap, _ in seen[0.0][1:])
+    assert sum(not whole for _, whole in seen[0.0]) >= len(seen[0.0]) // 2, seen[0.0]  # keeping up: windows
