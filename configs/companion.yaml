@@ -17,12 +17,16 @@ detector:
   precision: auto
   keyframe_every: 3          # whole frame every 3rd processed frame, windows around the last candidates between
                              # (docs/performance.md: 2.7x the frames; docs/results.md: segnet-k3 ranges)
+  keyframe_max_gap_s: 0.3    # a frame more than 0.3 s after the last processed one runs whole (a loaded CPU:
+                             # the target may have moved out of its window)
 tracker:
   rule: consecutive          # the paper's W-in-a-row; m_of_n for intermittent targets
   window: 31
   window_s: 2.0              # also confirm after 2 s of consecutive hits when frames are dropped
   region_px: 10
   region_px_per_s: 150       # the region grows by 10 px per 1/15 s since the last hit when frames are dropped
+  fragments_start_no_track: true  # a second blob in the region of a track continued in that frame is part
+                             # of the same object (a near aircraft seen as two blobs), not a new track
 threat:
   assumed_span_m: 10.0       # light aircraft; range = span / angular size
 service:

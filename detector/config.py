@@ -123,6 +123,10 @@ class DetectorConfig:
     keyframe_every: int = check(in_range(1, 30), 1)
     keyframe_window_px: int = check(in_range(144, 1024), 192)
     keyframe_max_windows: int = check(in_range(1, 64), 8)
+    # A processed frame more than this after the last one is a whole frame: a window's core (a quarter of
+    # the window from each edge, 48 px at 192) holds the target only while its image motion since the last
+    # candidates stays below that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth).
+    keyframe_max_gap_s: float = check(in_range(0.0, 60.0, lo_open=True), 0.3)
 
 
 @dataclass(frozen=True)
@@ -147,6 +151,13 @@ class TrackerConfig:
     # frames still associates a target that moved (own-ship turbulence) between processed frames.
     # None: the fixed region (the paper's rule). Needs timestamps.
     region_px_per_s: float | None = check(in_range(0.0, 1e5, lo_open=True), None)
+    # An unpaired candidate inside the gate of a track that another candidate continued in this frame is a
+    # fragment of that object (an aircraft a kilometre out spans tens of pixels and often comes as two or
+    # three blobs that change from frame to frame): it starts no track. Otherwise the fragment's new track
+    # can take the next frame's candidate from the older track, which ends the older one (one miss ends an
+    # unconfirmed W-in-a-row track) and restarts the count. False: the paper's rule, every unpaired
+    # candidate starts a track.
+    fragments_start_no_track: bool = True
 
     def __post_init__(self) -> None:
         if self.rule == "m_of_n" and self.m > self.n:

@@ -3,7 +3,9 @@
 A candidate continues a track when its centroid lies inside the ``region_px`` x ``region_px`` square
 centred on the track's last centroid (the paper: 10x10 px). Tracks and candidates are paired nearest
 first, one candidate per track, so several aircraft are tracked at once. Unpaired candidates start new
-tracks. Two persistence rules:
+tracks, except candidates inside the gate of a track that another candidate continued in this frame
+(``fragments_start_no_track``: fragments of one object, such as a near aircraft seen as two blobs). Two
+persistence rules:
 
 - ``consecutive`` (the paper's): confirmed when present in ``window`` (W) successive frames; one missed
   frame ends an unconfirmed track.
@@ -186,8 +188,10 @@ class WindowTracker:
                 self._miss(st)
         self._tracks = self._prune(self._tracks, ended)
 
+        fragment = (inside[sorted(used_t)].any(axis=0) if cfg.fragments_start_no_track and used_t
+                    else None)  # fmt: skip
         for ci, c in enumerate(candidates):
-            if ci in used_c:
+            if ci in used_c or (fragment is not None and fragment[ci]):
                 continue
             if len(self._tracks) >= cfg.max_tracks:
                 break  # candidates come strongest first; the weakest are not tracked under clutter

@@ -123,18 +123,24 @@ def cluttered_record(n=240, seed=3) -> EncounterRecord:
 def test_windows_replay_equals_the_tracker_run_once_per_window(rule):
     """The sweep's replay (every window with the same miss allowance in one pass) confirms exactly the
     tracks the tracker confirms, same frame, id and position, for W = 1..40, also when clutter fills the
-    track limit; and the scores equal one tracker run per window."""
+    track limit and with fragments starting no track (crowded gates make them matter here); and the scores
+    equal one tracker run per window."""
     rec = cluttered_record()
     windows = list(range(1, 41))
     arrays = candidate_centroids(rec.frames)
+    by_fragments = {}
     for max_tracks in (256, 6):
-        cfgs = [replace(rule_config(rule, w), max_tracks=max_tracks) for w in windows]
-        replayed = confirmations_by_window(arrays, cfgs)
-        for cfg, got in zip(cfgs, replayed, strict=True):
-            t = WindowTracker(cfg)
-            want = [(pos, *c) for pos, fr in enumerate(rec.frames)
-                    for c in t.update_confirmations(list(fr.candidates), pos)]  # fmt: skip
-            assert got == want, (rule, cfg.window, cfg.m, max_tracks)
+        for fragments in (False, True):
+            cfgs = [replace(rule_config(rule, w), max_tracks=max_tracks, fragments_start_no_track=fragments)
+                    for w in windows]  # fmt: skip
+            replayed = confirmations_by_window(arrays, cfgs)
+            for cfg, got in zip(cfgs, replayed, strict=True):
+                t = WindowTracker(cfg)
+                want = [(pos, *c) for pos, fr in enumerate(rec.frames)
+                        for c in t.update_confirmations(list(fr.candidates), pos)]  # fmt: skip
+                assert got == want, (rule, cfg.window, cfg.m, max_tracks, fragments)
+            by_fragments[(max_tracks, fragments)] = replayed
+    assert by_fragments[(256, True)] != by_fragments[(256, False)]  # the record exercises the rule
     scores = score_windows(rec, rule, windows)
     for w in windows:
         assert scores[w] == score_encounter(rec, rule_config(rule, w)), w

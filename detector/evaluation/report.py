@@ -189,7 +189,9 @@ def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) 
     # summary.md
     lines = ["# Evaluation summary", ""]
     lines.append(f"Windows W = {res.windows[0]}..{res.windows[-1]}; rules: `consecutive` = the paper's W successive "
-                 "frames, `m_of_n` = W hits in the last ceil(1.5 W) frames. A confirmation is a true detection when "
+                 "frames, `m_of_n` = W hits in the last ceil(1.5 W) frames, both in the paper's 10 px region; a "
+                 "candidate in the region of a track that another candidate continued in that frame is a fragment of "
+                 "it and starts no track (`tracker.fragments_start_no_track`). A confirmation is a true detection when "
                  "its centroid lies in the aircraft's true box grown by 10 px. ZFA W = smallest W without a false "
                  f"alarm in the category; FA/h at W={REFERENCE_W} for comparison with the paper's head-on figure.")
     lines.append("")

@@ -61,8 +61,9 @@ def confirmations_by_window(
     for c in cfgs:
         if not supported(c):
             raise ValueError(f"tracker settings not covered by the replay: {c}")
-        if (c.rule, c.region_px, c.max_tracks) != (first.rule, first.region_px, first.max_tracks):
-            raise ValueError("configs must share rule, region_px and max_tracks")
+        if (c.rule, c.region_px, c.max_tracks, c.fragments_start_no_track) != (
+                first.rule, first.region_px, first.max_tracks, first.fragments_start_no_track):
+            raise ValueError("configs must share rule, region_px, max_tracks and fragments_start_no_track")
     groups: dict[int, list[int]] = {}
     for i, c in enumerate(cfgs):
         groups.setdefault(allowance(c), []).append(i)
@@ -99,6 +100,7 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
     half = cfgs[0].region_px / 2.0
     cell_px = 4.0 * half  # two gates wide: a gate spans one or two cells along each axis
     max_tracks = cfgs[0].max_tracks
+    fragments = cfgs[0].fragments_start_no_track
     k = len(cfgs)
     consecutive = rule == "consecutive"
     by_window = {c.window: j for j, c in enumerate(cfgs)}  # W-in-a-row: the config a run of W confirms
@@ -128,9 +130,9 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
                                 pairs.append((dx * dx + dy * dy, -t.hits, t.id, ci, t))
         hit: list[_Track] = []
         used_c: set[int] = set()
+        used_t: set[int] = set()
         if pairs:
             pairs.sort()  # nearest first; ties: more hits, then track order, then candidate (never the track)
-            used_t: set[int] = set()
             for _, _, tid, ci, t in pairs:
                 if tid in used_t or ci in used_c:
                     continue
@@ -153,8 +155,10 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
             if t.last + allowed + 1 == pos and t.id in tracks:
                 del tracks[t.id]
                 grid[t.cell].remove(t)
+        # Candidates in the gate of a track hit in this frame are its fragments: they start no track.
+        frag = {ci for _, _, tid, ci, _ in pairs if tid in used_t} if fragments and pairs else ()
         for ci, (x, y) in enumerate(zip(xs, ys, strict=True)):
-            if ci in used_c:
+            if ci in used_c or ci in frag:
                 continue
             if len(tracks) >= max_tracks:
                 break
