@@ -105,6 +105,26 @@ def test_close_pair_associates_nearest_first():
     assert by_id[a.track_id].centroid_x_px < 100 and by_id[b.track_id].centroid_x_px > 106
 
 
+def test_a_fragment_of_a_tracked_object_starts_no_track():
+    """A near aircraft seen as two blobs: the second blob, inside the region of the track the first one
+    continued, starts no track, so the next frame's candidate continues the old track. Under the paper's
+    rule (every unpaired candidate starts a track) the fragment's new track, being nearer, takes that
+    candidate and the old track ends after six hits."""
+    frames = [[cand(100 + 0.5 * i, 100)] for i in range(5)]
+    frames += [[cand(102.5, 100), cand(106.5, 100)], [cand(106.0, 100)]]
+    for fragments in (True, False):
+        t = WindowTracker(TrackerConfig(window=8, region_px=10, fragments_start_no_track=fragments))
+        out = run(t, frames)
+        first = out[0][0].track_id
+        if fragments:
+            assert len(out[5]) == 1  # the fragment started nothing
+            (tr,) = out[6]
+            assert tr.track_id == first and tr.hits == 7 and tr.consecutive_hits == 7
+        else:
+            assert len(out[5]) == 2
+            assert [tr.track_id for tr in out[6]] != [first] and all(tr.hits <= 2 for tr in out[6])
+
+
 def test_jump_beyond_the_region_breaks_association():
     """A candidate more than half the region away (here 6 px > 5 px) starts a new track."""
     t = WindowTracker(TrackerConfig(window=3, region_px=10))
