@@ -99,6 +99,9 @@ def register_soak(sub: argparse._SubParsersAction) -> None:
                    help="camera rate factor (2: frames arrive at 30 Hz from a 15 Hz flight; shows the end-to-end "
                         "capacity in processed_fps)")  # fmt: skip
     p.add_argument("--config", default=None, help="companion config to start from (detector, tracker, ...)")
+    p.add_argument("--preload", action="store_true",
+                   help="decode each pass's frames before it starts, as a camera delivers them (the service's "
+                        "own rate, without a PNG decode per frame; memory: the whole flight)")  # fmt: skip
     p.add_argument("--write-docs", nargs="?", const="docs/performance.md", default=None, metavar="PATH",
                    help="write the figures as the end-to-end section of docs/performance.md (or PATH)")
     p.set_defaults(func=_soak)
@@ -125,13 +128,15 @@ def _soak(args: argparse.Namespace) -> int:
         command += f" --scenario {args.scenario}"
     if args.weights:
         command += f" --weights {args.weights}"
+    if args.preload:
+        command += " --preload"
     if args.write_docs:
         command += " --write-docs" + (f" {args.write_docs}" if args.write_docs != "docs/performance.md" else "")
     from companion.config import load_companion_config
 
     cfg = load_companion_config(args.config) if args.config else None
     soak(args.minutes, args.scenario, args.out, args.weights, speed=args.speed, write_docs=args.write_docs,
-         command=command, config=cfg)
+         command=command, config=cfg, preload=args.preload)
     return 0
 
 

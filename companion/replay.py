@@ -120,7 +120,7 @@ def _lead_in(rows, seconds: float):
 
 async def _replay_async(
     scenario_dir: Path, cfg: CompanionConfig, detector, speed: float, mavlink: list[str], video: str | None,
-    quiet: bool,
+    quiet: bool, preload: bool = False,
 ) -> ReplayResult:
     from companion.app import build_service, run_until_signalled
     from detector.sim.io import read_scenario
@@ -128,7 +128,9 @@ async def _replay_async(
     from mavlink_bridge.fake_autopilot import FakeAutopilot
     from mavlink_bridge.trajectory import read_telemetry
 
-    scenario, frames_it = read_scenario(scenario_dir)
+    scenario, frames_it = read_scenario(scenario_dir, masks=False)
+    if preload:  # decoded now, before the clock starts: the camera then costs what a real one does
+        frames_it = iter(list(frames_it))
     truth: list[dict[str, Any]] = []
     rows = _lead_in(read_telemetry(scenario_dir / "telemetry.csv"), LEAD_IN_S)
     run_dir = Path(cfg.service.state_dir)
@@ -233,8 +235,13 @@ def replay(
     config: CompanionConfig | None = None,
     quiet: bool = False,
     detector=None,
+    preload: bool = False,
 ) -> ReplayResult:
-    """Run a replay and print its alerts and summary; returns what it found."""
+    """Run a replay and print its alerts and summary; returns what it found.
+
+    ``preload``: decode every frame before the replay starts (memory: the whole flight), so the replayed
+    camera costs what a real one does instead of a PNG decode per frame on the service's cores.
+    """
     from companion.app import build_detector
 
     if not speed > 0:
@@ -270,7 +277,7 @@ def replay(
               f"{scen_data.get('n_frames', '?')} frames at {camera.fps:g} Hz, speed x{speed:g}, "
               f"weights {getattr(det, 'weights_path', None) or 'given'}")  # fmt: skip
         print(f"replay: fake autopilot on UDP loopback; service state and logs in {run_dir}")
-    res = asyncio.run(_replay_async(scen, cfg, det, speed, list(mavlink or []), video, quiet))
+    res = asyncio.run(_replay_async(scen, cfg, det, speed, list(mavlink or []), video, quiet, preload))
     if not quiet:
         print_summary(res, cfg)
     return res

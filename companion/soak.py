@@ -29,8 +29,12 @@ def rss_mb() -> float:
 
 def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
          speed: float = 1.0, write_docs: str | None = None, command: str = "companion soak",
-         config=None) -> dict:  # fmt: skip
-    """Run replay passes until ``minutes`` have passed; print one line per pass and a summary."""
+         config=None, preload: bool = False) -> dict:  # fmt: skip
+    """Run replay passes until ``minutes`` have passed; print one line per pass and a summary.
+
+    ``preload``: each pass decodes its frames before it starts (see :func:`companion.replay.replay`): the
+    end-to-end rate of the service alone, without a PNG decode per frame beside it.
+    """
     from companion.app import build_detector
     from companion.config import CompanionConfig
     from companion.replay import demo_params, ensure_scenario, replay
@@ -43,13 +47,17 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     passes, lat, inf = [], [], []
     frames_in = processed = dropped = detections = 0
     wall_s = 0.0
+    span_s, span_frames = 0.0, 0
     print(f"soak: {minutes:g} min of replays of {scen} at {speed:g}x the camera rate, detector "
           f"{det.backend_name}; memory at start {rss0:.0f} MB")
     while time.monotonic() < t_end or not passes:
         t_pass = time.monotonic()
-        res = replay(scen, speed=speed, out=out, quiet=True, detector=det, config=config)
+        res = replay(scen, speed=speed, out=out, quiet=True, detector=det, config=config, preload=preload)
         wall_s += time.monotonic() - t_pass
         h = res.health
+        if h.first_processed_mono is not None and h.last_processed_mono is not None and h.processed > 1:
+            span_s += h.last_processed_mono - h.first_processed_mono  # frames flowing: no start-up, no preload
+            span_frames += h.processed - 1
         frames_in += h.frames_in
         processed += h.processed
         dropped += h.dropped
@@ -66,8 +74,9 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     summary = {
         "passes": len(passes), "frames_in": frames_in, "processed": processed, "dropped": dropped,
         "detections_received": detections,
-        "input_fps": frames_in / wall_s if wall_s else float("nan"),
-        "processed_fps": processed / wall_s if wall_s else float("nan"),
+        "input_fps": frames_in / span_s if span_s else float("nan"),
+        "processed_fps": span_frames / span_s if span_s else float("nan"),
+        "wall_s": wall_s,
         "latency_ms_p50": pct(lat, 50), "latency_ms_p99": pct(lat, 99),
         "latency_ms_max": max(lat, default=float("nan")),
         "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),
@@ -114,10 +123,12 @@ Measured by `companion soak` (each row is one run, the command in its first colu
 The whole service runs: the simulated camera delivers the demo flight's frames at the given speed times its
 15 frames/s, the fake autopilot streams attitude over MAVSDK, and each detection goes out as MAVLink. The
 detector takes the newest frame whenever it is free and the rest are dropped, so processed frames/s is the
-service's end-to-end capacity; latency runs from a frame's capture to its MAVLink message. "whole frame every
-k": `detector.keyframe_every` (detector/keyframe.py), windows around the last candidates in between. "in
-frames/s" below the requested rate means the replayed camera itself fell behind (it decodes PNG files on the
-same cores, and counts the service's start-up in each pass); latency then includes that lag.
+service's end-to-end capacity; latency runs from a frame's capture to its MAVLink message. Rates are over
+each pass's span from its first to its last processed frame (the service's start-up is not counted). "whole
+frame every k": `detector.keyframe_every` (detector/keyframe.py), windows around the last candidates in
+between. Without `--preload` the replayed camera decodes a PNG file per frame on the same cores as the
+service, which a real camera does not; with it, each pass decodes its frames before it starts. "in frames/s"
+below the requested rate means the replayed camera itself fell behind; latency then includes that lag.
 
 {E2E_HEADER}
 |---|---|---:|---:|---:|---:|---:|---:|---|---:|---|

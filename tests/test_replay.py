@@ -34,12 +34,12 @@ def result(scenario):
     """The scenario replayed through the service with the shipped fast weights, paced at half the camera
     rate: at full rate a 2-core machine processes about 1 frame in 6 on whole frames, and a loaded one so
     few that the track has too little history for ADS-B; these tests check what is sent, not the rate
-    (docs/performance.md has that)."""
+    (docs/performance.md has that). The frames are decoded before the replay starts (``preload``)."""
     root = scenario.parent.parent
     scen = scenario
     weights = shipped_weights("fast")
     assert weights is not None, "the shipped fast weights (detector/weights/segnet16.pt) are missing"
-    return replay(str(scen), out=str(root), weights=str(weights), quiet=True, speed=0.5)
+    return replay(str(scen), out=str(root), weights=str(weights), quiet=True, speed=0.5, preload=True)
 
 
 def test_detections_reach_the_autopilot_with_true_bearings(result):

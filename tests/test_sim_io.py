@@ -98,6 +98,9 @@ def test_directory_round_trip(tmp_path: Path) -> None:
             "el_ned_deg",
             "visible",
         } <= keys
+    _, frames_only = read_scenario(tmp_path, masks=False)  # what a replay reads: no masks decoded
+    for b, c in zip(back, frames_only, strict=True):
+        assert np.array_equal(b.frame, c.frame) and c.truth == b.truth and c.mask is None and c.ids is None
     with open(tmp_path / "telemetry.csv", newline="") as fh:
         assert next(csv.reader(fh)) == TELEMETRY_HEADER
     rows = read_telemetry(tmp_path)

@@ -85,16 +85,20 @@ def _fmt(v: Any) -> str:
 
 @dataclass(frozen=True)
 class RecordedFrame:
-    """A frame read back from a directory: image, mask, id map and its truth record (plain JSON)."""
+    """A frame read back from a directory: image, mask, id map and its truth record (plain JSON).
+
+    ``mask`` and ``ids`` are None when read with ``masks=False`` (ids also where none were written)."""
 
     frame: np.ndarray
-    mask: np.ndarray
+    mask: np.ndarray | None
     ids: np.ndarray | None
     truth: dict[str, Any]
 
 
-def read_scenario(directory: str | Path) -> tuple[dict[str, Any], Iterator[RecordedFrame]]:
-    """Open an encounter directory: (scenario dict, iterator over its frames in order)."""
+def read_scenario(directory: str | Path, masks: bool = True) -> tuple[dict[str, Any], Iterator[RecordedFrame]]:
+    """Open an encounter directory: (scenario dict, iterator over its frames in order).
+
+    ``masks=False`` skips decoding the masks and id maps (a replay needs the frames and truth only)."""
     d = Path(directory)
     if not (d / "scenario.json").is_file():
         raise FileNotFoundError(f"{d}: not an encounter directory (no scenario.json)")
@@ -114,6 +118,11 @@ def read_scenario(directory: str | Path) -> tuple[dict[str, Any], Iterator[Recor
                     raise DetectorError(f"{d / 'truth.jsonl'}:{line_no}: not valid JSON") from None
                 name = f"{rec['frame_index']:06d}.png"
                 img = cv2.imread(str(d / "frames" / name), cv2.IMREAD_UNCHANGED)
+                if not masks:
+                    if img is None:
+                        raise DetectorError(f"{d}: frame {name} is missing or unreadable")
+                    yield RecordedFrame(img, None, None, rec)
+                    continue
                 mask = cv2.imread(str(d / "masks" / name), cv2.IMREAD_UNCHANGED)
                 if img is None or mask is None:
                     raise DetectorError(f"{d}: frame or mask {name} is missing or unreadable")
