@@ -589,7 +589,12 @@ What the service uses instead is time: `detector.keyframe_every: k` (detector/ke
 frame every k-th processed frame and, in between, only 192 px windows around the candidates of the last two
 frames, moved by the airframe's rotation since the last processed frame (from attitude). Candidates in the
 windows' cores equal the whole frame's (tested); a new object is found at most k - 1 processed frames late.
-Its detection ranges on the evaluation suite are in docs/results.md (`segnet-k2`, `segnet-k3`, scored from
+A processed frame more than `detector.keyframe_max_gap_s` (0.3 s) after the last one runs whole: the
+rotation is corrected, but the target's own motion across the image (about 60 px/s for an aircraft 120 m
+below at 900 m, closing at 140 m/s) can carry it out of a window's 48 px core over a long gap, and a
+loaded CPU that spends 0.4 s or more on each whole frame then runs whole frames only (the paper's scheme)
+instead of windows that miss the target (`tests/test_keyframe.py`).
+The scheme's detection ranges on the evaluation suite are in docs/results.md (`segnet-k2`, `segnet-k3`, scored from
 the cached whole-frame candidates by `detector evaluate --keyframes 2,3`) and its service rate in the
 end-to-end section below.
 {tail}"""
