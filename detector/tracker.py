@@ -188,8 +188,8 @@ class WindowTracker:
                 self._miss(st)
         self._tracks = self._prune(self._tracks, ended)
 
-        fragment = (inside[sorted(used_t)].any(axis=0) if cfg.fragments_start_no_track and used_t
-                    else None)  # fmt: skip
+        # rows of tracks hit in this frame (indices into the list paired above): their gates hold fragments
+        fragment = inside[list(used_t)].any(axis=0) if cfg.fragments_start_no_track and used_t else None
         for ci, c in enumerate(candidates):
             if ci in used_c or (fragment is not None and fragment[ci]):
                 continue

@@ -327,7 +327,7 @@ def test_rendering_in_a_process_gives_the_same_frames_raises_its_errors_and_stop
     import hashlib
     import multiprocessing as mp
 
-    from detector.evaluation.runner import prefetch_process, sim_sources
+    from detector.evaluation.runner import PrefetchProcess, sim_sources
     from detector.sim.params import load_suite
 
     (tmp_path / "suite.yaml").write_text(TINY_SUITE)
@@ -336,14 +336,14 @@ def test_rendering_in_a_process_gives_the_same_frames_raises_its_errors_and_stop
     def digest(items):
         return [(hashlib.sha256(f.tobytes()).hexdigest(), t) for f, t in items]
 
-    assert src.own_process and digest(prefetch_process(src.frames)) == digest(src.frames())
-    assert list(prefetch_process(functools.partial(range, 50), depth=3)) == list(range(50))
+    assert src.own_process and digest(PrefetchProcess(src.frames)) == digest(src.frames())
+    assert list(PrefetchProcess(functools.partial(range, 50), depth=3)) == list(range(50))
     got = []
     with pytest.raises(RuntimeError, match="frame 3 of 9 unreadable") as err:
-        for x in prefetch_process(functools.partial(_two_then_fail, 9)):
+        for x in PrefetchProcess(functools.partial(_two_then_fail, 9)):
             got.append(x)
     assert got == [1, 2] and "Traceback" in str(err.value)
-    it = prefetch_process(functools.partial(range, 10**9), depth=2)
+    it = PrefetchProcess(functools.partial(range, 10**9), depth=2)
     assert next(it) == 0
     it.close()
     assert not [c for c in mp.active_children() if c.name == "render"]

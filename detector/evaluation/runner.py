@@ -19,7 +19,7 @@ from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircr
 from detector.progress import Progress
 
 __all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite", "prefetch",
-           "prefetch_process", "keyframe_records"]
+           "PrefetchProcess", "keyframe_records"]
 
 CATEGORY = {"head-on": "head-on", "stationary": "stationary", "ground-vehicles": "ground-vehicles",
             "multiple": "multiple"}  # fmt: skip
@@ -113,7 +113,7 @@ def recorded_source(directory: str | Path, category: str | None = None) -> Encou
     cat = category or CATEGORY.get(scenario.get("encounter", {}).get("kind", ""), "recorded")
 
     def frames():
-        _, it = read_scenario(d)
+        _, it = read_scenario(d, masks=False)  # the methods need the frames and truth only
         for rf in it:
             yield rf.frame, rf.truth
 
@@ -201,12 +201,9 @@ def _produce_into(q: Any, items: Callable[[], Iterable[Any]]) -> None:
     """The rendering process: every item of ``items()`` into ``q``, then "done"; an error as its text."""
     import traceback
 
-    try:
-        import cv2
+    import cv2
 
-        cv2.setNumThreads(1)  # the producer has one core; the methods' engines use the others
-    except ImportError:
-        pass
+    cv2.setNumThreads(1)  # one thread for the producer: the methods' engines use the cores
     try:
         for item in items():
             q.put(("item", item))
@@ -215,13 +212,13 @@ def _produce_into(q: Any, items: Callable[[], Iterable[Any]]) -> None:
         q.put(("error", traceback.format_exc()))
 
 
-class prefetch_process:  # noqa: N801 (used as a function: it returns the iterator)
+class PrefetchProcess:
     """``items()`` in order, produced by a fresh process up to ``depth`` ahead (``items`` must pickle).
 
     The process starts here, not at the first ``next``: the suite starts the next encounter's (which first
     builds its world, many seconds) while this one's frames are still being detected. The simulator's
     Python-heavy rendering then runs on the other core instead of holding this interpreter. An error in the
-    producer is raised here with its traceback; ``close()`` (or leaving a ``with`` block) stops it.
+    producer is raised here with its traceback; ``close()`` stops it.
     """
 
     def __init__(self, items: Callable[[], Iterable[Any]], depth: int = 3) -> None:
@@ -233,7 +230,7 @@ class prefetch_process:  # noqa: N801 (used as a function: it returns the iterat
         self._proc.start()
         self._finished = False
 
-    def __iter__(self) -> prefetch_process:
+    def __iter__(self) -> PrefetchProcess:
         return self
 
     def __next__(self) -> Any:
@@ -263,12 +260,6 @@ class prefetch_process:  # noqa: N801 (used as a function: it returns the iterat
         self._q.close()
         self._q.cancel_join_thread()
 
-    def __enter__(self) -> prefetch_process:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
     def __del__(self) -> None:
         with contextlib.suppress(Exception):
             self.close()
@@ -290,12 +281,12 @@ def run_suite(
     todo = [[m for m in methods if not p[m.name].is_file()] for p in paths]
     # The next encounter that needs rendering in a process of its own starts it as this one starts: its world
     # builds while this one's frames are detected, instead of leaving the methods idle at every encounter.
-    started: dict[int, prefetch_process] = {}
+    started: dict[int, PrefetchProcess] = {}
 
     def start_next_after(i: int) -> None:
         nxt = next((j for j in range(i + 1, len(sources)) if todo[j] and sources[j].own_process), None)
         if nxt is not None and nxt not in started:
-            started[nxt] = prefetch_process(sources[nxt].frames)
+            started[nxt] = PrefetchProcess(sources[nxt].frames)
 
     try:
         with Progress(total, "evaluating", unit="frames") as bar:
@@ -307,7 +298,7 @@ def run_suite(
                     bar.update(src.n_frames, encounter=src.name)
                     continue
                 if src.own_process:
-                    frames_in = started.pop(i, None) or prefetch_process(src.frames)
+                    frames_in = started.pop(i, None) or PrefetchProcess(src.frames)
                 else:
                     frames_in = prefetch(src.frames())
                 start_next_after(i)

@@ -118,17 +118,14 @@ def read_scenario(directory: str | Path, masks: bool = True) -> tuple[dict[str, 
                     raise DetectorError(f"{d / 'truth.jsonl'}:{line_no}: not valid JSON") from None
                 name = f"{rec['frame_index']:06d}.png"
                 img = cv2.imread(str(d / "frames" / name), cv2.IMREAD_UNCHANGED)
-                if not masks:
-                    if img is None:
-                        raise DetectorError(f"{d}: frame {name} is missing or unreadable")
-                    yield RecordedFrame(img, None, None, rec)
-                    continue
-                mask = cv2.imread(str(d / "masks" / name), cv2.IMREAD_UNCHANGED)
-                if img is None or mask is None:
-                    raise DetectorError(f"{d}: frame or mask {name} is missing or unreadable")
+                mask = cv2.imread(str(d / "masks" / name), cv2.IMREAD_UNCHANGED) if masks else None
+                if img is None or (masks and mask is None):
+                    what = "frame or mask" if masks else "frame"
+                    raise DetectorError(f"{d}: {what} {name} is missing or unreadable")
                 ids = (
-                    cv2.imread(str(d / "ids" / name), cv2.IMREAD_UNCHANGED) if (d / "ids").is_dir() else None
-                )
+                    cv2.imread(str(d / "ids" / name), cv2.IMREAD_UNCHANGED)
+                    if masks and (d / "ids").is_dir() else None
+                )  # fmt: skip
                 yield RecordedFrame(img, mask, ids, rec)
 
     return scenario, frames()
