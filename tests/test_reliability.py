@@ -280,21 +280,24 @@ async def test_autopilot_reboot_time_mapping_recovers(tmp_path):
         t_reboot = time.monotonic()
         fake.reboot(offline_s=1.0)
         await asyncio.sleep(4.0)
+        # A loaded machine processes fewer frames per second: wait for enough of them, not a fixed time.
+        await until(lambda: sum(t / 1e6 > t_reboot + 1.5 for t, _ in link.used) > 30, 15)
     finally:
         stop.set()
         await asyncio.wait_for(task, 15)
         fake.stop()
     back = t_reboot + 1.0
     status = read_status(tmp_path)
-    assert status["link"]["clock_resets"] == 1
+    assert status["link"]["clock_resets"] == 1, status["link"]
     before = [(t, a) for t, a in link.used if t / 1e6 < t_reboot - 0.1 and a is not None]
     after = [(t, a) for t, a in link.used if t / 1e6 > back + 0.5]
-    assert len(before) > 10 and len(after) > 30  # ~15 Hz throughout
-    assert all(a is not None for _, a in after)
+    assert len(before) > 10 and len(after) > 30, (len(before), len(after))  # ~15 Hz throughout
+    untagged = [round(t / 1e6 - t_reboot, 3) for t, a in after if a is None]
+    assert not untagged, f"frames without attitude at these seconds after the reboot: {untagged}"
     err = lambda ta: angle_deg(ta[1].q, fake.truth_attitude(ta[0] / 1e6))  # noqa: E731
-    assert max(map(err, before)) < 0.2 and max(map(err, after)) < 0.2
-    gap = [a for t, a in link.used if t_reboot + 0.3 < t / 1e6 < back - 0.05]
-    assert gap and all(a is None for a in gap)  # held for stale_attitude_s, then unknown: never a wrong one
+    assert max(map(err, before)) < 0.2 and max(map(err, after)) < 0.2, (max(map(err, before)), max(map(err, after)))
+    gap = [(round(t / 1e6 - t_reboot, 3), a) for t, a in link.used if t_reboot + 0.3 < t / 1e6 < back - 0.05]
+    assert gap and all(a is None for _, a in gap), gap  # held for stale_attitude_s, then unknown: never a wrong one
     none = [t for t, a in link.used if a is None and t / 1e6 > t_reboot]
     print(
         f"\nreboot: clock_resets {status['link']['clock_resets']}; frames without attitude {len(none)} (from "
