@@ -49,7 +49,9 @@ __all__ = [
 ]
 
 WIDTHS = (16, 32, 64)
-VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "onnxruntime-fp32")
+VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "onnxruntime-fp32",
+            "torch-cuda-fp32", "torch-cuda-bf16", "torch-cuda-compile")
+CUDA_VARIANTS = ("torch-cuda-fp32", "torch-cuda-bf16", "torch-cuda-compile")
 
 
 # -- measuring ------------------------------------------------------------------------------------------
@@ -122,6 +124,7 @@ class BenchResult:
     tracks: dict[str, Any] | None = None
     weights: str = "untrained (He init, seed 0)"
     load: list[float] = field(default_factory=list)  # 1-minute load average at start and end
+    gpu: list[dict[str, Any]] = field(default_factory=list)  # CUDA variants: the network alone, batch 1
 
 
 def time_calls(fn: Callable[[], Any], *, min_iters: int, max_iters: int, budget_s: float) -> list[float]:
@@ -165,6 +168,13 @@ def _available(variant: str) -> str | None:
     from detector.backends.onnx_backend import onnxruntime_available
     from detector.backends.openvino_backend import openvino_available
 
+    if variant in CUDA_VARIANTS:
+        import torch
+
+        if not torch.cuda.is_available():
+            built = "built without CUDA" if torch.version.cuda is None else f"CUDA {torch.version.cuda} build"
+            return f"no CUDA device (torch {torch.__version__}, {built})"
+        return None
     if variant == "torch-bf16":
         from detector.inference import _cpu_bf16_ok
 
@@ -209,6 +219,18 @@ def build_variant(
         return Detector(model, DetectorConfig(precision="fp32", channels_last=False, threshold=threshold))
     if variant == "torch-bf16":
         return Detector(model, DetectorConfig(precision="bf16", channels_last=True, threshold=threshold))
+    if variant == "torch-cuda-fp32":
+        return Detector(model, DetectorConfig(device="cuda", precision="fp32", channels_last=False,
+                                              threshold=threshold))
+    if variant in ("torch-cuda-bf16", "torch-cuda-compile"):
+        # auto on CUDA: bf16 where the GPU has it (Ampere and later), else fp16; channels_last for the tensor cores
+        det = Detector(model, DetectorConfig(device="cuda", precision="auto", channels_last=True, threshold=threshold))
+        if variant == "torch-cuda-compile":
+            import torch
+
+            det.model = torch.compile(det.model)
+            det.probability(np.zeros((64, 64), np.uint8))  # compile now: the build time includes it
+        return det
     backend, precision = variant.rsplit("-", 1)
     if backend == "openvino":
         from detector.backends.openvino_backend import OpenVINOBackend
@@ -229,6 +251,28 @@ def build_variant(
         cfg = DetectorConfig(backend="openvino", precision=precision, threads=threads, threshold=threshold)
         return Detector(model, cfg, backend=OpenVINOBackend(cache["ov"], precision=precision, threads=threads))
     return Detector(model, DetectorConfig(backend=backend, precision=precision, threads=threads, threshold=threshold))
+
+
+def cuda_network_ms(det: Any, height: int, width: int, *, min_iters: int, max_iters: int,
+                    budget_s: float) -> tuple[list[float], float]:
+    """The network alone on the GPU, batch 1, input already on the device (each call synchronised):
+    latencies in ms and the peak GPU memory allocated (MiB). ``Detector.detect`` adds the frame's upload,
+    the probability map's download and the components on the CPU; this is the engine's own rate."""
+    import torch
+
+    x = torch.rand(1, 1, height, width, device=det.device)
+    if det.cfg.channels_last:
+        x = x.contiguous(memory_format=torch.channels_last)
+    amp = torch.autocast("cuda", dtype=det.dtype) if det.dtype != torch.float32 else contextlib.nullcontext()
+    torch.cuda.reset_peak_memory_stats(det.device)
+
+    def call() -> None:
+        with torch.inference_mode(), amp:
+            det.model(x)
+        torch.cuda.synchronize(det.device)
+
+    lat = time_calls(call, min_iters=min_iters, max_iters=max_iters, budget_s=budget_s)
+    return [v * 1e3 for v in lat], torch.cuda.max_memory_allocated(det.device) / 2**20
 
 
 def _model(width: int, weights_dir: Path | None):
@@ -342,11 +386,20 @@ def run_bench(
                 res.weights = str(weights_dir)
             ref_p = None
             cache: dict[str, Any] = {}
-            for v in todo:
+            for v in list(todo):
                 gc.collect()
                 with PeakRSS() as mem:
                     t0 = time.perf_counter()
-                    det = build_variant(v, model, threads, Path(d), calibration, cache=cache)
+                    try:
+                        det = build_variant(v, model, threads, Path(d), calibration, cache=cache)
+                    except Exception as e:
+                        if v not in CUDA_VARIANTS:
+                            raise
+                        # A GPU stack problem (a driver, torch.compile's toolchain) drops that variant, not the run
+                        first = (str(e).strip().splitlines() or [""])[0][:200]
+                        res.skipped.append(f"{v}: could not be built ({type(e).__name__}: {first})")
+                        todo.remove(v)
+                        continue
                     build_s = time.perf_counter() - t0
                     lat = time_calls(lambda det=det: det.detect(frame), min_iters=min_iters,
                                      max_iters=max_iters, budget_s=budget_s)
@@ -354,6 +407,12 @@ def run_bench(
                 p50 = statistics.median(lat) * 1e3
                 row = BenchRow(w, v, det.backend_name, len(lat), build_s, p50, _percentile(lat, 99) * 1e3,
                                1.0 / statistics.median(lat), mem.peak / 2**20)
+                if v in CUDA_VARIANTS:
+                    net, gpu_mib = cuda_network_ms(det, height, width_px, min_iters=min_iters,
+                                                   max_iters=max(max_iters, 200), budget_s=budget_s)
+                    res.gpu.append({"width": w, "variant": v, "backend": det.backend_name,
+                                    "p50_ms": statistics.median(net), "p99_ms": _percentile(net, 99),
+                                    "runs": len(net), "peak_gpu_mib": gpu_mib, "detect_ms": p50})
                 if v == "torch-fp32":
                     ref_p, ref_ms = p, p50
                 if ref_p is not None:
@@ -451,6 +510,8 @@ def machine_description() -> str:
     import torch
 
     versions = [f"torch {torch.__version__}"]
+    if torch.cuda.is_available():
+        versions.append(f"GPU {torch.cuda.get_device_name(0)} (CUDA {torch.version.cuda})")
     for mod in ("openvino", "onnxruntime", "nncf"):
         with contextlib.suppress(ImportError):
             versions.append(f"{mod} {__import__(mod).__version__}")
@@ -510,6 +571,13 @@ def format_extras(res: BenchResult) -> str:
         out.append(f"Confirmed tracks, width {t['width']}, {t['frames']} simulated frames, W={t['window']}, "
                    f"threshold {t['threshold']:.6g} "
                    f"({len(ref)} tracks with torch fp32): {same}.")
+    for g in res.gpu:
+        out.append(
+            f"GPU, width {g['width']} {g['backend']}: the network alone (batch 1, input on the device) "
+            f"{g['p50_ms']:.2f} ms p50, {g['p99_ms']:.2f} ms p99 over {g['runs']} runs: {1e3 / g['p50_ms']:.0f} "
+            f"frames/s; peak GPU memory {g['peak_gpu_mib']:.0f} MiB; with upload, download and components "
+            f"(`Detector.detect`) {g['detect_ms']:.1f} ms."
+        )
     if res.skipped:
         out.append("Skipped: " + "; ".join(res.skipped) + ".")
     return "\n\n".join(out)
@@ -548,6 +616,14 @@ pre-processing, the network, float32 softmax, 0.999 threshold, connected compone
 post-training quantization calibrated on simulator frames; its unquantized layers run in f32.
 Peak RSS is the whole process's resident memory while that backend was built and ran (models built earlier
 in the run are included).
+
+On a machine with a CUDA GPU the same command also runs `torch-cuda-fp32`, `torch-cuda-bf16` (bf16 where
+the GPU has it, else fp16; channels_last) and `torch-cuda-compile` (the same under `torch.compile`), each
+with a line for the network alone at batch 1 with its input on the device (the figure to hold against the
+200 frames/s GPU target); `Detector.detect` there adds the frame's upload, the probability map's download
+and the components on the CPU. A GPU run writes its own page:
+`detector bench --widths 16 64 --backends torch-fp32 torch-cuda-fp32 torch-cuda-bf16 torch-cuda-compile
+--weights-dir detector/weights --track-frames 30 --write-docs docs/performance-gpu.md`.
 
 The exported graphs (OpenVINO, ONNX) unpool with a mask built from max pooling, nearest upsampling and a
 fixed position priority (`detector.segnet.pool_argmax`, exact: the index `max_pool2d` picks, ties included),

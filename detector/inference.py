@@ -108,7 +108,9 @@ class Detector:
         """Which engine and precision runs the network, e.g. ``torch-bf16`` or ``openvino-int8``."""
         if self.backend is not None:
             return self.backend.name
-        return f"torch-{str(self.dtype).removeprefix('torch.').replace('float32', 'fp32').replace('bfloat16', 'bf16')}"
+        precision = str(self.dtype).removeprefix("torch.").replace("float32", "fp32").replace("bfloat16", "bf16")
+        device = "" if self.device.type == "cpu" else f"{self.device.type}-"  # e.g. torch-cuda-bf16
+        return f"torch-{device}{precision}"
 
     @classmethod
     def from_config(cls, cfg: Config | None = None, weights: str | Path | None = None) -> Detector:

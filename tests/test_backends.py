@@ -211,6 +211,21 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
     assert "detector bench --quick" in doc and "cores" in doc and "1-minute load average" in doc
 
 
+def test_bench_runs_the_gpu_variants_where_there_is_a_gpu_and_says_why_not_elsewhere(capsys):
+    """The CUDA variants (torch fp32, bf16/fp16 with channels_last, torch.compile) run in the same bench:
+    with a GPU, each gets a row and a line with the network's own rate at batch 1; without one, the run
+    goes on and says which variant was skipped and why."""
+    rc = main(["bench", "--quick", "--backends", "torch-fp32", "torch-cuda-bf16", "--track-frames", "0"])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "| 16 | torch-fp32 |" in text
+    if torch.cuda.is_available():
+        assert "| 16 | torch-cuda-" in text and "GPU, width 16 torch-cuda-" in text and "frames/s" in text
+    else:
+        assert "Skipped: torch-cuda-bf16: no CUDA device (torch " in text
+        assert "torch-cuda" not in text.split("Skipped:")[0]
+
+
 def test_performance_page_says_whether_the_machine_was_shared(tmp_path):
     """The page states the load the figures were taken under: a busy run says its times are noisy, a quiet one
     does not claim so."""
