@@ -438,3 +438,78 @@ def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulatio
     r = subprocess.run([sys.executable, "-m", "detector.cli", *common, "--config", str(kf), "--keyframes", "3",
                         "--out", str(tmp_path / "both")], capture_output=True, text=True, timeout=120)  # fmt: skip
     assert r.returncode == 2 and "detector.keyframe_every: 3" in r.stderr and "Traceback" not in r.stderr
+
+
+def _turbulent_params(n_frames=90):
+    from detector.sim.params import make_params
+
+    return make_params(camera={"width_px": 1280, "height_px": 960},
+                       own_ship={"roll_turb_deg": 4.0, "pitch_turb_deg": 2.0, "yaw_turb_deg": 2.0},
+                       encounter={"seed": 7, "max_frames": n_frames})  # fmt: skip
+
+
+def test_the_angular_frame_keeps_an_earth_fixed_direction_where_it_is_while_the_camera_turns():
+    """A direction fixed in NED maps to the same tracking-frame point in every frame, though its pixel
+    moves with the airframe's turbulence; near the image centre a tracking-frame unit is a pixel."""
+    from detector.evaluation.stabilise import AngularFrame, sim_poses
+
+    views = sim_poses(_turbulent_params(), 90)
+    ray = np.array([-3000.0, -2800.0, 150.0])  # a direction (not a point: no parallax), in view
+    px = [v.project(v.pos_ned_m + ray)[0] for v in views]
+    frame = AngularFrame(views[0].k[0, 0], 225.0)
+    mapped = np.array([np.ravel(frame.map(v, [p[0]], [p[1]])) for v, p in zip(views, px, strict=True)])
+    pixel_steps = np.hypot(*np.diff(np.array(px)[:, :2], axis=0).T)
+    assert pixel_steps.max() > 5.0  # the turbulence moves it out of the paper's 10 px region at times
+    assert np.abs(mapped - mapped[0]).max() < 1e-6
+    centre = views[0].k[:2, 2]
+    a = np.ravel(frame.map(views[0], [centre[0]], [centre[1]]))
+    b = np.ravel(frame.map(views[0], [centre[0] + 1.0], [centre[1] + 1.0]))
+    assert np.hypot(*(b - a)) == pytest.approx(math.sqrt(2.0), rel=0.02)
+
+
+def test_a_steady_target_under_turbulence_is_confirmed_in_the_tracking_frame_and_lost_in_pixels():
+    """The same candidates (an aircraft at a fixed bearing, found in every frame) scored in pixels and in
+    the service's tracking frame: the turbulence breaks the paper's 10 px region in pixels, so W = 30 never
+    confirms it there; stabilised, it is confirmed at frame 29 and the truth moved with it scores it as a
+    true detection, not a false alarm."""
+    from detector.evaluation.stabilise import sim_poses, stabilised_records
+
+    views = sim_poses(_turbulent_params(), 90)
+    frames = []
+    for i, v in enumerate(views):
+        u, w, _ = v.project(v.pos_ned_m + np.array([-2200.0, -2000.0, 100.0]))[0]  # a fixed bearing, ahead
+        ac = TruthAircraft(1, 3000.0, float(u), float(w), (int(u) - 4, int(w) - 2, 9, 5), True)
+        frames.append(FrameRecord(i, 1_000_000 + i * 66_667, (cand(float(u), float(w)),), (ac,), ()))
+    rec = EncounterRecord("X1", "head-on", "segnet", 15.0, tuple(frames))
+    (stab,) = stabilised_records([rec], {"X1": views})
+    assert stab.method == "segnet-stab" and len(stab.frames) == len(rec.frames)
+    assert all(0 <= fr.candidates[0].centroid_x_px < 1280 and 0 <= fr.candidates[0].centroid_y_px < 960
+               for fr in rec.frames)  # in view throughout
+    w30 = rule_config("consecutive", 30)
+    raw, steady = score_encounter(rec, w30), score_encounter(stab, w30)
+    assert raw.detection_range_m[1] is None
+    assert steady.detection_frame[1] == 29 and steady.false_tracks == 0
+    assert stabilised_records([rec], {}) == []  # no poses, no record
+
+
+def test_evaluate_stabilised_adds_each_methods_tracking_frame_rows_and_refuses_recorded_flights(tmp_path):
+    """--stabilised scores every method (and the keyframe emulation) again as <method>-stab; a recorded
+    flight has no camera poses, so asking for both is refused with exit status 2 naming the flight."""
+    from detector.cli import main
+
+    (tmp_path / "suite.yaml").write_text(TINY_SUITE)
+    args = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "12", "--methods", "framediff",
+            "--max-window", "4", "--stabilised", "--out", str(tmp_path / "rep")]  # fmt: skip
+    assert main(args) == 0
+    methods = {r.split(",")[0] for r in (tmp_path / "rep" / "results.csv").read_text().splitlines()[1:]}
+    assert methods == {"framediff", "framediff-stab"}
+    assert "| framediff-stab | consecutive |" in (tmp_path / "rep" / "summary.md").read_text()
+    rec_dir = tmp_path / "flight"
+    (rec_dir / "frames").mkdir(parents=True)
+    cv2.imwrite(str(rec_dir / "frames" / "000000.png"), np.zeros((48, 64), np.uint8))
+    (rec_dir / "scenario.json").write_text('{"name": "F1", "camera": {"fps": 15.0}}')
+    (rec_dir / "truth.jsonl").write_text('{"frame_index": 0, "t_us": 1000000, "aircraft": [], "vehicles": []}\n')
+    r = subprocess.run([sys.executable, "-m", "detector.cli", "evaluate", "--suite", "", "--recorded", str(rec_dir),
+                        "--methods", "framediff", "--stabilised", "--out", str(tmp_path / "rep2")],
+                       capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert r.returncode == 2 and "--stabilised: 'F1' has no camera poses" in r.stderr and "Traceback" not in r.stderr

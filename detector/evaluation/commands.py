@@ -38,6 +38,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--keyframes", default="", help="comma list of k: also score SegNet run on whole frames every "
                    "k-th frame and on windows around the last candidates between (detector.keyframe), from the "
                    "cached whole-frame candidates")
+    p.add_argument("--stabilised", action="store_true", help="also score every method in the service's tracking "
+                   "frame (NED azimuth and elevation from attitude, detector.evaluation.stabilise) as <method>-stab: "
+                   "the airframe's rotation then moves no target between frames; simulated encounters only")
     p.add_argument("--write-docs", nargs="?", const="docs/results.md", default=None, metavar="PATH",
                    help="also write the summary, the command and the run's conditions to docs/results.md (or "
                    "PATH), with the plots beside it; a hand-written '## Real clutter' section there is kept")
@@ -61,6 +64,8 @@ def _command(args: argparse.Namespace) -> str:
         parts += ["--recorded", str(d)]
     if args.untrained:
         parts.append("--untrained")
+    if args.stabilised:
+        parts.append("--stabilised")
     parts += ["--out", str(args.out), "--write-docs"]
     if args.write_docs != "docs/results.md":
         parts.append(args.write_docs)
@@ -162,6 +167,11 @@ def _evaluate(args: argparse.Namespace) -> int:
         sources.append(recorded_source(d))
     if not sources:
         raise ConfigError("nothing to evaluate: give --suite and/or --recorded")
+    no_poses = [s.name for s in sources if s.poses is None]
+    if args.stabilised and no_poses:
+        raise ConfigError(f"--stabilised: {no_poses[0]!r} has no camera poses (only simulated encounters give them; "
+                          "a recorded flight's attitude is not read for this yet): leave out --stabilised or its "
+                          "--recorded flights")
 
     methods, keys, det = [], {}, None
     if "segnet" in methods_wanted:
@@ -203,6 +213,12 @@ def _evaluate(args: argparse.Namespace) -> int:
         records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=det.stride,
                                                    window_px=dc.keyframe_window_px,
                                                    max_windows=dc.keyframe_max_windows)  # fmt: skip
+    if args.stabilised:
+        from detector.evaluation.stabilise import SUFFIX, stabilised_records
+
+        poses = {s.name: s.poses() for s in sources if s.poses is not None}
+        for name in list(records):
+            records[f"{name}{SUFFIX}"] = stabilised_records(records[name], poses)
     if hasattr(os, "getloadavg"):
         load.append(os.getloadavg()[0])
     new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before

@@ -16,6 +16,7 @@ import numpy as np
 
 from detector.candidates import Candidate
 from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
+from detector.evaluation.stabilise import sim_poses
 from detector.progress import Progress
 
 __all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite", "prefetch",
@@ -69,6 +70,9 @@ class EncounterSource:
     # frames pickles (a module-level generator with its arguments): it renders in a process of its own, beside
     # the methods instead of sharing their interpreter; False: in a thread of this one.
     own_process: bool = False
+    # The camera pose of each frame (detector.evaluation.stabilise), for scoring in the service's tracking
+    # frame; None where the source cannot give them.
+    poses: Callable[[], list[Any]] | None = None
 
 
 def _sim_frames(params: Any, n: int) -> Iterator[tuple[np.ndarray, dict[str, Any]]]:
@@ -97,7 +101,8 @@ def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[En
         key = hashlib.sha256(json.dumps([to_dict(p), n], sort_keys=True, default=str).encode()).hexdigest()[:12]
         category = CATEGORY.get(p.encounter.kind, p.encounter.kind)
         out.append(EncounterSource(p.name, category, p.camera.fps, n, functools.partial(_sim_frames, p, n), key,
-                                   (p.camera.height_px, p.camera.width_px), own_process=True))  # fmt: skip
+                                   (p.camera.height_px, p.camera.width_px), own_process=True,
+                                   poses=functools.partial(sim_poses, p, n)))  # fmt: skip
     return out
 
 

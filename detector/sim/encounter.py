@@ -30,6 +30,7 @@ __all__ = [
     "FrameTruth",
     "SimFrame",
     "Simulation",
+    "frame_times_s",
     "simulate",
     "T0_US",
 ]
@@ -123,21 +124,25 @@ def frame_count(params: SimParams, encounter: Encounter | None = None) -> int:
     return max(1, n)
 
 
+def frame_times_s(params: SimParams, n_frames: int) -> np.ndarray:
+    """Capture times (s after the start) of the first ``n_frames`` frames: the frame period with the
+    camera's timing jitter, never going back (cheap: no world is built)."""
+    cam = params.camera
+    rng = np.random.default_rng([params.encounter.seed, 4])
+    jitter = rng.normal(0.0, cam.jitter_ms * 1e-3, n_frames).clip(-3e-3 * cam.jitter_ms, 3e-3 * cam.jitter_ms)
+    t = np.arange(n_frames) / cam.fps + jitter
+    t[0] = max(t[0], 0.0)
+    return np.maximum.accumulate(t)
+
+
 class Simulation:
     """One encounter set up for rendering: trajectories, world, sensor and the frame clock."""
 
     def __init__(self, params: SimParams):
         self.params = params
         self.encounter: Encounter = build_encounter(params)
-        cam = params.camera
         self.n_frames = frame_count(params, self.encounter)
-        rng = np.random.default_rng([params.encounter.seed, 4])
-        jitter = rng.normal(0.0, cam.jitter_ms * 1e-3, self.n_frames).clip(
-            -3e-3 * cam.jitter_ms, 3e-3 * cam.jitter_ms
-        )
-        t = np.arange(self.n_frames) / cam.fps + jitter
-        t[0] = max(t[0], 0.0)
-        self.frame_times_s = np.maximum.accumulate(t)
+        self.frame_times_s = frame_times_s(params, self.n_frames)
         self.world = World(params, self.encounter, self.frame_times_s)
         self.meshes = {a.id: trinidad_mesh(a.span_m, a.length_m) for a in self.encounter.aircraft}
         self.vehicle_meshes = {

@@ -1,0 +1,126 @@
+"""Scoring in the service's tracking frame: every position of a record moved into an earth-fixed frame.
+
+The paper's temporal filter works in image pixels: a candidate continues a track when it lies in the
+10 px region around the track's last centroid. The camera turns with the airframe, and in the simulator's
+light turbulence the whole image moves by 5-11 px between two 15 Hz frames at times (T1 near 2.6 km),
+so the region loses a target that the network found in every frame, and a large W then confirms late or
+never. The service does not track in pixels: ``companion.pipeline`` turns each candidate into its NED
+azimuth and elevation (from the frame's attitude) times the focal length, a frame in which a fixed
+direction keeps its coordinates whatever the airframe does, and the tracker runs there.
+
+:func:`stabilised_records` gives the evaluation that frame: the candidates' centroids and boxes, the true
+aircraft and the vehicle boxes of each frame are mapped through the frame's camera pose (for simulated
+encounters, computed from the encounter's parameters without rendering); the tracker and the scoring then
+run unchanged, in pixels of the same size, and the report shows the method as ``<method>-stab``. A box is
+moved by the shift of its centre (the rotation of one frame is, over a box, a shift to well under a pixel).
+
+contract: ``sim_poses(params, n) -> list[CameraView]`` (one per frame); ``AngularFrame(f_px, az_ref_deg)
+.map(view, xs, ys) -> (xs', ys')``; ``stabilised_records(records, poses) -> list[EncounterRecord]`` for
+the records whose encounter has poses (``poses``: name -> list of CameraView).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from detector.evaluation.records import EncounterRecord, FrameRecord
+
+__all__ = ["AngularFrame", "sim_poses", "stabilised_records", "SUFFIX"]
+
+SUFFIX = "-stab"
+
+
+def sim_poses(params: Any, n: int) -> list[Any]:
+    """The camera pose (``detector.sim.world.CameraView``: K, R_cam_ned) of each of the first ``n`` frames of
+    a simulated encounter, from its trajectories alone (no world is built, nothing is rendered)."""
+    from detector.sim.encounter import frame_count, frame_times_s
+    from detector.sim.motion import build_encounter
+    from detector.sim.world import camera_view
+
+    enc = build_encounter(params)
+    times = frame_times_s(params, frame_count(params, enc))[:n]
+    return [camera_view(params, enc.own.state(float(t))) for t in times]
+
+
+class AngularFrame:
+    """Pixel -> (f * azimuth, -f * elevation) of its ray in NED, azimuth from ``az_ref_deg``.
+
+    The frame of ``companion.pipeline``'s stabiliser: at the image centre a pixel of it is a pixel of the
+    camera, and a direction fixed in the earth keeps its coordinates while the camera turns.
+    """
+
+    def __init__(self, f_px: float, az_ref_deg: float) -> None:
+        self.f = float(f_px)
+        self.az_ref = float(az_ref_deg)
+
+    def map(self, view: Any, xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Map pixel coordinates (arrays of one frame) through ``view`` (K, R_cam_ned)."""
+        xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+        pix = np.stack([xs, ys, np.ones_like(xs)])
+        rays = view.r_cam_ned.T @ (np.linalg.inv(view.k) @ pix)  # NED, one column per point
+        az = np.degrees(np.arctan2(rays[1], rays[0]))
+        el = np.degrees(np.arctan2(-rays[2], np.hypot(rays[0], rays[1])))
+        daz = (az - self.az_ref + 180.0) % 360.0 - 180.0
+        return self.f * np.radians(daz), -self.f * np.radians(el)
+
+
+def _frame(fr: FrameRecord, view: Any, frame: AngularFrame) -> FrameRecord:
+    cands = fr.candidates
+    pts = [(c.centroid_x_px, c.centroid_y_px) for c in cands]
+    pts += [(a.centroid_x_px, a.centroid_y_px) for a in fr.aircraft if a.centroid_x_px is not None]
+    pts += [(v[0] + (v[2] - 1) / 2.0, v[1] + (v[3] - 1) / 2.0) for v in fr.vehicles]
+    if not pts:
+        return fr
+    xs, ys = frame.map(view, np.array([p[0] for p in pts]), np.array([p[1] for p in pts]))
+    moved = iter(zip(xs.tolist(), ys.tolist(), [p[0] for p in pts], [p[1] for p in pts], strict=True))
+
+    def box(b: Sequence[int], dx: float, dy: float) -> tuple[int, int, int, int]:
+        return (int(round(b[0] + dx)), int(round(b[1] + dy)), int(b[2]), int(b[3]))
+
+    new_cands = []
+    for c in cands:
+        x, y, x0, y0 = next(moved)
+        bx, by, _, _ = box((c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px), x - x0, y - y0)
+        new_cands.append(replace(c, centroid_x_px=x, centroid_y_px=y, bbox_x_px=bx, bbox_y_px=by))
+    new_air = []
+    for a in fr.aircraft:
+        if a.centroid_x_px is None:
+            new_air.append(a)
+            continue
+        x, y, x0, y0 = next(moved)
+        new_air.append(replace(a, centroid_x_px=x, centroid_y_px=y,
+                               bbox=box(a.bbox, x - x0, y - y0) if a.bbox is not None else None))  # fmt: skip
+    new_veh = []
+    for v in fr.vehicles:
+        x, y, x0, y0 = next(moved)
+        new_veh.append(box(v, x - x0, y - y0))
+    return replace(fr, candidates=tuple(new_cands), aircraft=tuple(new_air), vehicles=tuple(new_veh))
+
+
+def stabilised_records(records: Sequence[EncounterRecord], poses: Mapping[str, Sequence[Any]],
+                       az_ref_deg: Mapping[str, float] | None = None) -> list[EncounterRecord]:  # fmt: skip
+    """Each record whose encounter has camera poses, in the service's tracking frame, named
+    ``<method>-stab``; the azimuth reference is the camera's azimuth at the first frame unless given."""
+    out = []
+    for rec in records:
+        views = poses.get(rec.name)
+        if views is None:
+            continue
+        last = max((fr.frame_index for fr in rec.frames), default=-1)
+        if last >= len(views):
+            raise ValueError(f"{rec.name}: {len(views)} camera poses for frames up to index {last}")
+        v0 = views[0]
+        if az_ref_deg is not None and rec.name in az_ref_deg:
+            ref = az_ref_deg[rec.name]
+        else:
+            axis = v0.r_cam_ned.T @ np.array([0.0, 0.0, 1.0])  # the optical axis in NED
+            ref = math.degrees(math.atan2(axis[1], axis[0]))
+        frame = AngularFrame(float(v0.k[0, 0]), ref)
+        frames = tuple(_frame(fr, views[fr.frame_index], frame) for fr in rec.frames)
+        out.append(replace(rec, method=f"{rec.method}{SUFFIX}", frames=frames))
+    return out
