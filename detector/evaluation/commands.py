@@ -96,6 +96,19 @@ def write_results_page(path: str | Path, out: Path, command: str, *, encounters:
     if t_sweep_s is not None:
         timing += (f"; the sweep over every window and rule, from the cached candidates, took {t_sweep_s:.0f} s "
                    "with the report's files")
+    stab = ""
+    if any(m.endswith("-stab") for m in methods):
+        stab = """
+
+Rows named `<method>-stab` score the same candidates in the service's tracking frame (`--stabilised`,
+detector/evaluation/stabilise.py): each candidate, true aircraft and vehicle box moved to its NED azimuth and
+elevation times the focal length, from the frame's camera pose, as `companion.pipeline` does with the
+autopilot's attitude before its tracker runs. The other rows track in image pixels, as the paper did. The
+simulated camera turns with the airframe's light turbulence, which moves the whole image by several pixels
+between two frames at times: in pixels that breaks the 10 px region around a target that the network found
+in every frame, so long windows confirm late or never, and it breaks the tracks of ground clutter alike; in
+the tracking frame both persist. The service (configs/companion.yaml: W = 31, tracking frame) is what the
+`-stab` rows at that window describe."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
@@ -109,7 +122,7 @@ run computes only what is missing):
 weights `{weights}` on {backend}. {timing}. The per-frame times below are the mean over each encounter's run.
 All figures are on simulated encounters (docs/simulator.md): the simulated targets are probably more
 conspicuous than real ones, so the ranges are not comparable one-to-one with the paper's flight data (its
-head-on ZFA mean was 1560 m +- 109 m at W=31).
+head-on ZFA mean was 1560 m +- 109 m at W=31).{stab}
 
 {body}
 
