@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 MAVPROXY_VENV := .venv-mavproxy
 MAVPROXY_STAMP := $(MAVPROXY_VENV)/.installed
 
-.PHONY: demo test lint clean mavproxy-venv
+.PHONY: demo test lint clean mavproxy-venv gpu-bench
 
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -33,6 +33,13 @@ lint: $(STAMP)
 test: $(STAMP) $(MAVPROXY_STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q
+
+# On a machine with a CUDA GPU whose Python already has torch (the venv pins a CPU build): the GPU rows of
+# the benchmark, beside the CPU reference, written to docs/performance-gpu.md.
+gpu-bench:
+	PYTHONPATH=. $(PYTHON) -m detector.cli bench --widths 16 64 --backends torch-fp32 torch-cuda-fp32 \
+		torch-cuda-bf16 torch-cuda-compile --weights-dir detector/weights --track-frames 30 \
+		--write-docs docs/performance-gpu.md
 
 clean:
 	rm -rf $(VENV) $(MAVPROXY_VENV) .pytest_cache .ruff_cache

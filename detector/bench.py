@@ -621,9 +621,9 @@ On a machine with a CUDA GPU the same command also runs `torch-cuda-fp32`, `torc
 the GPU has it, else fp16; channels_last) and `torch-cuda-compile` (the same under `torch.compile`), each
 with a line for the network alone at batch 1 with its input on the device (the figure to hold against the
 200 frames/s GPU target); `Detector.detect` there adds the frame's upload, the probability map's download
-and the components on the CPU. A GPU run writes its own page:
-`detector bench --widths 16 64 --backends torch-fp32 torch-cuda-fp32 torch-cuda-bf16 torch-cuda-compile
---weights-dir detector/weights --track-frames 30 --write-docs docs/performance-gpu.md`.
+and the components on the CPU. A GPU run writes its own page: `make gpu-bench` (with the Python that has
+the GPU's torch) runs `detector bench --widths 16 64 --backends torch-fp32 torch-cuda-fp32 torch-cuda-bf16
+torch-cuda-compile --weights-dir detector/weights --track-frames 30 --write-docs docs/performance-gpu.md`.
 
 The exported graphs (OpenVINO, ONNX) unpool with a mask built from max pooling, nearest upsampling and a
 fixed position priority (`detector.segnet.pool_argmax`, exact: the index `max_pool2d` picks, ties included),
