@@ -102,10 +102,9 @@ def _frame(fr: FrameRecord, view: Any, frame: AngularFrame) -> FrameRecord:
     return replace(fr, candidates=tuple(new_cands), aircraft=tuple(new_air), vehicles=tuple(new_veh))
 
 
-def stabilised_records(records: Sequence[EncounterRecord], poses: Mapping[str, Sequence[Any]],
-                       az_ref_deg: Mapping[str, float] | None = None) -> list[EncounterRecord]:  # fmt: skip
+def stabilised_records(records: Sequence[EncounterRecord], poses: Mapping[str, Sequence[Any]]) -> list[EncounterRecord]:
     """Each record whose encounter has camera poses, in the service's tracking frame, named
-    ``<method>-stab``; the azimuth reference is the camera's azimuth at the first frame unless given."""
+    ``<method>-stab``; azimuths count from the optical axis's at the first frame."""
     out = []
     for rec in records:
         views = poses.get(rec.name)
@@ -115,11 +114,8 @@ def stabilised_records(records: Sequence[EncounterRecord], poses: Mapping[str, S
         if last >= len(views):
             raise ValueError(f"{rec.name}: {len(views)} camera poses for frames up to index {last}")
         v0 = views[0]
-        if az_ref_deg is not None and rec.name in az_ref_deg:
-            ref = az_ref_deg[rec.name]
-        else:
-            axis = v0.r_cam_ned.T @ np.array([0.0, 0.0, 1.0])  # the optical axis in NED
-            ref = math.degrees(math.atan2(axis[1], axis[0]))
+        axis = v0.r_cam_ned.T @ np.array([0.0, 0.0, 1.0])  # the optical axis in NED
+        ref = math.degrees(math.atan2(axis[1], axis[0]))
         frame = AngularFrame(float(v0.k[0, 0]), ref)
         frames = tuple(_frame(fr, views[fr.frame_index], frame) for fr in rec.frames)
         out.append(replace(rec, method=f"{rec.method}{SUFFIX}", frames=frames))
