@@ -513,3 +513,43 @@ def test_evaluate_stabilised_adds_each_methods_tracking_frame_rows_and_refuses_r
                         "--methods", "framediff", "--stabilised", "--out", str(tmp_path / "rep2")],
                        capture_output=True, text=True, timeout=120)  # fmt: skip
     assert r.returncode == 2 and "--stabilised: 'F1' has no camera poses" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_rendering_process_ends_when_the_evaluation_that_started_it_is_killed(tmp_path):
+    """kill -9 (or SIGTERM) of `detector evaluate` runs no clean-up in it: its rendering process, blocked on a
+    full queue, must notice that it is orphaned and end instead of holding its memory for good."""
+    import os
+    import signal
+    import time
+
+    script = tmp_path / "parent.py"
+    script.write_text(
+        "import itertools, time\n"
+        "from detector.evaluation.runner import PrefetchProcess\n"
+        "if __name__ == '__main__':  # the rendering process is spawned: it imports this file\n"
+        "    p = PrefetchProcess(itertools.count, depth=2)\n"
+        "    next(p)\n"
+        "    print(p._proc.pid, flush=True)\n"
+        "    time.sleep(60)\n"
+    )
+    parent = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        child = int(parent.stdout.readline())
+    finally:
+        parent.send_signal(signal.SIGKILL)
+        parent.wait(timeout=10)
+
+    def alive(pid):
+        try:
+            with open(f"/proc/{pid}/status") as f:
+                return not any(line.startswith("State:") and "Z" in line.split()[1] for line in f)
+        except FileNotFoundError:
+            return False
+
+    deadline = time.monotonic() + 15.0
+    while alive(child) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    still = alive(child)
+    if still:
+        os.kill(child, signal.SIGKILL)
+    assert not still, "the rendering process outlived the evaluation that started it"

@@ -203,18 +203,34 @@ def prefetch(items: Iterable[Any], depth: int = 2) -> Iterator[Any]:
 
 
 def _produce_into(q: Any, items: Callable[[], Iterable[Any]]) -> None:
-    """The rendering process: every item of ``items()`` into ``q``, then "done"; an error as its text."""
+    """The rendering process: every item of ``items()`` into ``q``, then "done"; an error as its text.
+
+    It ends by itself when the process that started it is gone (killed with SIGTERM or SIGKILL, which run
+    no clean-up there): a full queue nobody reads would otherwise hold it, and its memory, for good.
+    """
+    import os
     import traceback
 
     import cv2
 
     cv2.setNumThreads(1)  # one thread for the producer: the methods' engines use the cores
+    parent = os.getppid()
+
+    def put(msg: tuple[str, Any]) -> None:
+        while True:
+            try:
+                q.put(msg, timeout=1.0)
+                return
+            except queue.Full:
+                if os.getppid() != parent:  # orphaned: re-parented to init or a subreaper
+                    os._exit(0)
+
     try:
         for item in items():
-            q.put(("item", item))
-        q.put(("done", None))
+            put(("item", item))
+        put(("done", None))
     except BaseException:  # handed to the consumer, which raises it
-        q.put(("error", traceback.format_exc()))
+        put(("error", traceback.format_exc()))
 
 
 class PrefetchProcess:
