@@ -49,9 +49,9 @@ __all__ = [
 ]
 
 WIDTHS = (16, 32, 64)
-VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "onnxruntime-fp32",
-            "torch-cuda-fp32", "torch-cuda-bf16", "torch-cuda-compile")
 CUDA_VARIANTS = ("torch-cuda-fp32", "torch-cuda-bf16", "torch-cuda-compile")
+VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "onnxruntime-fp32",
+            *CUDA_VARIANTS)
 
 
 # -- measuring ------------------------------------------------------------------------------------------

@@ -180,8 +180,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         sources.append(recorded_source(d))
     if not sources:
         raise ConfigError("nothing to evaluate: give --suite and/or --recorded")
-    no_poses = [s.name for s in sources if s.poses is None]
-    if args.stabilised and no_poses:
+    no_poses = [s.name for s in sources if s.poses is None] if args.stabilised else []
+    if no_poses:
         raise ConfigError(f"--stabilised: {no_poses[0]!r} has no camera poses (only simulated encounters give them; "
                           "a recorded flight's attitude is not read for this yet): leave out --stabilised or its "
                           "--recorded flights")
@@ -229,7 +229,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.stabilised:
         from detector.evaluation.stabilise import SUFFIX, stabilised_records
 
-        poses = {s.name: s.poses() for s in sources if s.poses is not None}
+        poses = {s.name: s.poses() for s in sources}  # every source has them (refused above otherwise)
         for name in list(records):
             records[f"{name}{SUFFIX}"] = stabilised_records(records[name], poses)
     if hasattr(os, "getloadavg"):
