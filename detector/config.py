@@ -32,6 +32,7 @@ __all__ = [
     "DetectorConfig",
     "ModelConfig",
     "TrackerConfig",
+    "GroundConfig",
     "Config",
     "at_least",
     "in_range",
@@ -165,12 +166,27 @@ class TrackerConfig:
 
 
 @dataclass(frozen=True)
+class GroundConfig:
+    """The ground-motion test (``detector.parallax``): a track that moves as a fixed point on the ground does
+    is not confirmed while it does. Needs the tracking frame (attitude), own position and height above ground."""
+
+    reject: bool = True
+    # The parallax a ground point on the track's rays must show over the track's hits for the test to
+    # speak (px of the tracking frame); below it a ground point and a constant bearing look alike.
+    min_motion_px: float = check(in_range(0.0, 1e4, lo_open=True), 4.0)
+    # Ground when the observed motion differs from the ground point's by at most this fraction of it.
+    tolerance: float = check(in_range(0.0, 1.0, lo_open=True), 0.25)
+    min_hits: int = check(at_least(4), 8)  # fewer hits: no verdict (the track confirms as without the test)
+
+
+@dataclass(frozen=True)
 class Config:
     """The detector's whole configuration (``configs/detector.yaml``)."""
 
     model: ModelConfig = field(default_factory=ModelConfig)
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
+    ground: GroundConfig = field(default_factory=GroundConfig)
 
 
 def _odd(v: int) -> None:

@@ -24,12 +24,18 @@ Frame indices count processed frames and must increase; a gap of k indices count
 With ``region_px_per_s`` set (and timestamps given), the region grows with the time since the track's
 last hit, so a target that moved between two processed frames of a slow detector still associates.
 
+A ``confirm_gate`` (the service's ground-motion test, :mod:`detector.parallax`) can hold a confirmation
+back: when the rule is met, the gate is asked with the track's id and history and a False leaves the track
+unconfirmed; it is asked again at each later hit while the rule holds, so the track confirms at the first
+hit the gate allows.
+
 The tracker is pure: no I/O, no clock; feed it frame by frame.
 """
 
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,8 +112,13 @@ class _State:
 class WindowTracker:
     """Window-persistence tracker. One entry point: :meth:`update` (candidates, frame_index) -> tracks."""
 
-    def __init__(self, cfg: TrackerConfig | None = None) -> None:
+    def __init__(
+        self,
+        cfg: TrackerConfig | None = None,
+        confirm_gate: Callable[[int, tuple[TrackPoint, ...]], bool] | None = None,
+    ) -> None:
         self.cfg = cfg or TrackerConfig()
+        self.confirm_gate = confirm_gate  # (track id, history) -> may it confirm now (None: always)
         self._tracks: list[_State] = []
         self._next_id = 1
         self._last_frame: int | None = None
@@ -232,6 +243,8 @@ class WindowTracker:
             run = list(st.history)[-st.consecutive :]
             t0, t1 = run[0].timestamp_us, run[-1].timestamp_us
             ok = t0 is not None and t1 is not None and (t1 - t0) / 1e6 >= cfg.window_s
+        if ok and self.confirm_gate is not None:
+            ok = self.confirm_gate(st.track_id, tuple(st.history))
         if ok:
             st.confirmed_frame = frame
 

@@ -147,6 +147,28 @@ def test_windows_replay_equals_the_tracker_run_once_per_window(rule):
     assert any(scores[w].false_tracks for w in windows) and scores[5].detection_range_m[1] is not None
 
 
+@pytest.mark.parametrize("rule", ["consecutive", "m_of_n"])
+def test_the_replay_under_a_confirmation_gate_equals_the_tracker_under_it(rule):
+    """With a gate (the ground-motion test's place), a track whose rule is met confirms at the first hit the
+    gate allows, in the replay as in the tracker; the gate sees the same track ids and hits."""
+
+    def gate(track_id, pts):  # holds back every third track until it has 12 hits or has moved right of x=110
+        return track_id % 3 != 0 or len(pts) >= 12 or pts[-1][1] > 110.0
+
+    rec = cluttered_record()
+    windows = list(range(1, 41))
+    arrays = candidate_centroids(rec.frames)
+    cfgs = [replace(rule_config(rule, w), max_tracks=64) for w in windows]
+    replayed = confirmations_by_window(arrays, cfgs, gate)
+    plain = confirmations_by_window(arrays, cfgs)
+    for cfg, got in zip(cfgs, replayed, strict=True):
+        t = WindowTracker(cfg, confirm_gate=lambda tid, h: gate(tid, [(p.frame_index, p.x_px, p.y_px) for p in h]))
+        want = [(pos, *c) for pos, fr in enumerate(rec.frames)
+                for c in t.update_confirmations(list(fr.candidates), pos)]  # fmt: skip
+        assert got == want, (rule, cfg.window)
+    assert replayed != plain  # the gate held some confirmations back
+
+
 def test_replay_refuses_what_it_does_not_reproduce():
     """Coasting, time windows and a growing region change a track's life with its confirmation or its
     timestamps: the replay refuses them rather than answer differently from the tracker."""
@@ -492,8 +514,42 @@ def test_a_steady_target_under_turbulence_is_confirmed_in_the_tracking_frame_and
     assert stabilised_records([rec], {}) == []  # no poses, no record
 
 
+def test_ground_clutter_held_still_in_the_tracking_frame_is_rejected_by_its_parallax_and_the_aircraft_kept():
+    """A fixed point on the ground that the detector takes for an aircraft in every frame, and an aircraft
+    on a constant bearing: in the tracking frame both stay within the 10 px region, so W = 20 confirms both
+    (a false alarm). Scored with the ground-motion test, the ground point (which moves as parallax from the
+    own ship's flight says a ground point does) is never confirmed; the aircraft is confirmed at the same
+    frame as without the test."""
+    from detector.config import GroundConfig
+    from detector.evaluation.stabilise import ground_records, sim_poses, stabilised_records
+
+    views = sim_poses(_turbulent_params(), 90)
+    own0 = views[0].pos_ned_m
+    ground_pt = np.array([own0[0] - 2600.0, own0[1] - 2400.0, 0.0])  # on the ground (down = 0), ahead
+    frames = []
+    for i, v in enumerate(views):
+        u, w, _ = v.project(v.pos_ned_m + np.array([-2200.0, -2000.0, 100.0]))[0]  # the aircraft: fixed bearing
+        gu, gw, _ = v.project(ground_pt)[0]
+        ac = TruthAircraft(1, 3000.0, float(u), float(w), (int(u) - 4, int(w) - 2, 9, 5), True)
+        frames.append(FrameRecord(i, 1_000_000 + i * 66_667, (cand(float(u), float(w)), cand(float(gu), float(gw))),
+                                  (ac,), ()))  # fmt: skip
+    rec = EncounterRecord("X1", "head-on", "segnet", 15.0, tuple(frames))
+    poses = {"X1": views}
+    (stab,) = stabilised_records([rec], poses)
+    (gnd,) = ground_records([stab], poses, GroundConfig())
+    assert gnd.method == "segnet-stab-gnd" and gnd.frames == stab.frames
+    w20 = rule_config("consecutive", 20)
+    plain, tested = score_windows(stab, "consecutive", [20])[20], score_windows(gnd, "consecutive", [20])[20]
+    assert plain.false_tracks == 1 and plain.detection_frame[1] == 19
+    assert tested.false_tracks == 0 and tested.detection_frame[1] == 19
+    assert score_encounter(gnd, w20) == tested  # the tracker itself under the gate agrees with the replay
+    (off,) = ground_records([stab], poses, GroundConfig(reject=False))
+    assert score_windows(off, "consecutive", [20])[20].false_tracks == 1
+
+
 def test_evaluate_stabilised_adds_each_methods_tracking_frame_rows_and_refuses_recorded_flights(tmp_path):
-    """--stabilised scores every method (and the keyframe emulation) again as <method>-stab; a recorded
+    """--stabilised scores every method (and the keyframe emulation) again as <method>-stab, and with the
+    ground-motion test as <method>-stab-gnd (unless the config's ground.reject is false); a recorded
     flight has no camera poses, so asking for both is refused with exit status 2 naming the flight."""
     from detector.cli import main
 
@@ -502,8 +558,12 @@ def test_evaluate_stabilised_adds_each_methods_tracking_frame_rows_and_refuses_r
             "--max-window", "4", "--stabilised", "--out", str(tmp_path / "rep")]  # fmt: skip
     assert main(args) == 0
     methods = {r.split(",")[0] for r in (tmp_path / "rep" / "results.csv").read_text().splitlines()[1:]}
+    assert methods == {"framediff", "framediff-stab", "framediff-stab-gnd"}
+    assert "| framediff-stab-gnd | consecutive |" in (tmp_path / "rep" / "summary.md").read_text()
+    (tmp_path / "off.yaml").write_text("ground: {reject: false}\n")
+    assert main([*args[:-1], str(tmp_path / "rep-off"), "--config", str(tmp_path / "off.yaml")]) == 0
+    methods = {r.split(",")[0] for r in (tmp_path / "rep-off" / "results.csv").read_text().splitlines()[1:]}
     assert methods == {"framediff", "framediff-stab"}
-    assert "| framediff-stab | consecutive |" in (tmp_path / "rep" / "summary.md").read_text()
     rec_dir = tmp_path / "flight"
     (rec_dir / "frames").mkdir(parents=True)
     cv2.imwrite(str(rec_dir / "frames" / "000000.png"), np.zeros((48, 64), np.uint8))

@@ -40,7 +40,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "cached whole-frame candidates")
     p.add_argument("--stabilised", action="store_true", help="also score every method in the service's tracking "
                    "frame (NED azimuth and elevation from attitude, detector.evaluation.stabilise) as <method>-stab: "
-                   "the airframe's rotation then moves no target between frames; simulated encounters only")
+                   "the airframe's rotation then moves no target between frames; and as <method>-stab-gnd, with the "
+                   "ground-motion test (detector.parallax, the config's ground section) holding back tracks that move "
+                   "as a fixed ground point; simulated encounters only")
     p.add_argument("--write-docs", nargs="?", const="docs/results.md", default=None, metavar="PATH",
                    help="also write the summary, the command and the run's conditions to docs/results.md (or "
                    "PATH), with the plots beside it; a hand-written '## Real clutter' section there is kept")
@@ -227,11 +229,14 @@ def _evaluate(args: argparse.Namespace) -> int:
                                                    window_px=dc.keyframe_window_px,
                                                    max_windows=dc.keyframe_max_windows)  # fmt: skip
     if args.stabilised:
-        from detector.evaluation.stabilise import SUFFIX, stabilised_records
+        from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 
         poses = {s.name: s.poses() for s in sources}  # every source has them (refused above otherwise)
+        ground_cfg = load_config(args.config).ground
         for name in list(records):
-            records[f"{name}{SUFFIX}"] = stabilised_records(records[name], poses)
+            records[f"{name}{SUFFIX}"] = stab = stabilised_records(records[name], poses)
+            if ground_cfg.reject:
+                records[f"{name}{SUFFIX}{GROUND_SUFFIX}"] = ground_records(stab, poses, ground_cfg)
     if hasattr(os, "getloadavg"):
         load.append(os.getloadavg()[0])
     new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before

@@ -109,8 +109,10 @@ def score_tracks(
 
 
 def score_encounter(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 10.0) -> EncounterScore:
-    """Run the tracker over the cached candidates and score every confirmation."""
-    tracker = WindowTracker(cfg)
+    """Run the tracker over the cached candidates (under the record's ground gate, if any) and score every
+    confirmation."""
+    gate = rec.ground_gate.for_tracker if rec.ground_gate is not None else None
+    tracker = WindowTracker(cfg, confirm_gate=gate)
     events = []
     for pos, fr in enumerate(rec.frames):
         for tid, x, y in tracker.update_confirmations(list(fr.candidates), pos, fr.t_us):
@@ -133,7 +135,7 @@ def score_windows(
     out: dict[int, EncounterScore] = {}
     if fast:
         frames = arrays if arrays is not None else candidate_centroids(rec.frames)
-        events = confirmations_by_window(frames, [cfgs[w] for w in fast])
+        events = confirmations_by_window(frames, [cfgs[w] for w in fast], rec.ground_gate)
         out.update({w: score_tracks(rec, ev, tol_px) for w, ev in zip(fast, events, strict=True)})
     return {w: out[w] if w in out else score_encounter(rec, cfgs[w], tol_px) for w in windows}
 

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import gzip
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from detector.candidates import Candidate
+from detector.parallax import GroundGate
 
 __all__ = ["TruthAircraft", "FrameRecord", "EncounterRecord", "save_record", "load_record"]
 
@@ -49,6 +50,9 @@ class EncounterRecord:
     fps: float
     frames: tuple[FrameRecord, ...]
     seconds_per_frame: float = 0.0  # the method's mean processing time (for the report)
+    # Records in the tracking frame scored with the ground-motion test (detector.evaluation.stabilise): the
+    # tracker's confirmation gate. Not saved: such records are derived from saved ones.
+    ground_gate: GroundGate | None = None
 
     @property
     def hours(self) -> float:
@@ -62,7 +66,9 @@ def save_record(rec: EncounterRecord, path: str | Path) -> Path:
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = p.with_name(p.name + ".tmp")
     with gzip.open(tmp, "wt", encoding="utf-8") as f:
-        json.dump(asdict(rec), f, separators=(",", ":"))
+        d = asdict(replace(rec, ground_gate=None))
+        del d["ground_gate"]
+        json.dump(d, f, separators=(",", ":"))
     tmp.replace(p)
     return p
 

@@ -14,9 +14,15 @@ encounters, computed from the encounter's parameters without rendering); the tra
 run unchanged, in pixels of the same size, and the report shows the method as ``<method>-stab``. A box is
 moved by the shift of its centre (the rotation of one frame is, over a box, a shift to well under a pixel).
 
+In that frame ground clutter near the flight path stays put too; :func:`ground_records` scores the
+tracking-frame records a second time with the service's ground-motion test (:mod:`detector.parallax`) as
+the tracker's confirmation gate, fed with each frame's own position (height above the simulator's flat
+ground), as ``<method>-stab-gnd``.
+
 contract: ``sim_poses(params, n) -> list[CameraView]`` (one per frame); ``AngularFrame(f_px, az_ref_deg)
 .map(view, xs, ys) -> (xs', ys')``; ``stabilised_records(records, poses) -> list[EncounterRecord]`` for
-the records whose encounter has poses (``poses``: name -> list of CameraView).
+the records whose encounter has poses (``poses``: name -> list of CameraView); ``ground_records(
+stabilised, poses, cfg) -> list[EncounterRecord]``.
 """
 
 from __future__ import annotations
@@ -28,11 +34,14 @@ from typing import Any
 
 import numpy as np
 
+from detector.config import GroundConfig
 from detector.evaluation.records import EncounterRecord, FrameRecord
+from detector.parallax import GroundGate
 
-__all__ = ["AngularFrame", "sim_poses", "stabilised_records", "SUFFIX"]
+__all__ = ["AngularFrame", "sim_poses", "stabilised_records", "ground_records", "SUFFIX", "GROUND_SUFFIX"]
 
 SUFFIX = "-stab"
+GROUND_SUFFIX = "-gnd"
 
 
 def sim_poses(params: Any, n: int) -> list[Any]:
@@ -113,10 +122,29 @@ def stabilised_records(records: Sequence[EncounterRecord], poses: Mapping[str, S
         last = max((fr.frame_index for fr in rec.frames), default=-1)
         if last >= len(views):
             raise ValueError(f"{rec.name}: {len(views)} camera poses for frames up to index {last}")
-        v0 = views[0]
-        axis = v0.r_cam_ned.T @ np.array([0.0, 0.0, 1.0])  # the optical axis in NED
-        ref = math.degrees(math.atan2(axis[1], axis[0]))
-        frame = AngularFrame(float(v0.k[0, 0]), ref)
+        frame = _tracking_frame(views)
         frames = tuple(_frame(fr, views[fr.frame_index], frame) for fr in rec.frames)
         out.append(replace(rec, method=f"{rec.method}{SUFFIX}", frames=frames))
+    return out
+
+
+def _tracking_frame(views: Sequence[Any]) -> AngularFrame:
+    """The encounter's tracking frame: azimuths from the optical axis's at the first frame."""
+    v0 = views[0]
+    axis = v0.r_cam_ned.T @ np.array([0.0, 0.0, 1.0])  # the optical axis in NED
+    return AngularFrame(float(v0.k[0, 0]), math.degrees(math.atan2(axis[1], axis[0])))
+
+
+def ground_records(
+    stabilised: Sequence[EncounterRecord], poses: Mapping[str, Sequence[Any]], cfg: GroundConfig
+) -> list[EncounterRecord]:
+    """Tracking-frame records (from :func:`stabilised_records`) to be scored with the ground-motion test,
+    named ``<method>-gnd``; the gate reads each hit's own position from the frame's camera pose."""
+    out = []
+    for rec in stabilised:
+        views = poses[rec.name]
+        frame = _tracking_frame(views)
+        own = np.array([views[fr.frame_index].pos_ned_m for fr in rec.frames], dtype=float).reshape(-1, 3)
+        gate = GroundGate(frame.f, frame.az_ref, own, cfg)
+        out.append(replace(rec, method=f"{rec.method}{GROUND_SUFFIX}", ground_gate=gate))
     return out

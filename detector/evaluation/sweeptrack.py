@@ -12,6 +12,10 @@ The replay here gives the same confirmations with work proportional to candidate
 - Misses are ``now - last hit``; a track is looked at for its death only in the frame it would die; a
   grid of cells twice the gate gives each candidate the few tracks whose gate can hold it.
 
+With a ``gate`` (the ground-motion test) a track whose rule is met confirms at the first hit the gate
+allows, as ``WindowTracker(cfg, confirm_gate)`` does; the gate sees the track's last ``history_len`` hits
+as ``(frame_pos, x, y)``.
+
 It equals ``WindowTracker`` fed frame by frame with frame index = position (tested on cluttered records);
 settings it does not cover (coasting, ``window_s``, a growing region) are refused, and callers fall back
 to the tracker itself.
@@ -21,13 +25,15 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from collections.abc import Iterable, Sequence
+from collections import deque
+from collections.abc import Callable, Iterable, Sequence
 
 from detector.config import TrackerConfig
 
 __all__ = ["Frames", "candidate_centroids", "supported", "allowance", "confirmations_by_window"]
 
 Frames = list[tuple[list[float], list[float]]]  # per frame: candidate centroids x and y, candidate order
+Gate = Callable[[int, Sequence[tuple[int, float, float]]], bool]  # (track id, hits (frame_pos, x, y)) -> may confirm
 
 
 def candidate_centroids(frames: Iterable) -> Frames:
@@ -47,12 +53,12 @@ def allowance(cfg: TrackerConfig) -> int:
 
 
 def confirmations_by_window(
-    frames: Frames, cfgs: Sequence[TrackerConfig]
+    frames: Frames, cfgs: Sequence[TrackerConfig], gate: Gate | None = None
 ) -> list[list[tuple[int, int, float, float]]]:
-    """For each config, the confirmations ``(frame_pos, track_id, x, y)`` that ``WindowTracker(cfg)``
+    """For each config, the confirmations ``(frame_pos, track_id, x, y)`` that ``WindowTracker(cfg, gate)``
     reports when fed these frames with frame index = position (``update_confirmations``).
 
-    The configs must be :func:`supported` and agree on rule, region and track limit.
+    The configs must be :func:`supported` and agree on rule, region, track limit and history length.
     """
     out: list[list[tuple[int, int, float, float]]] = [[] for _ in cfgs]
     if not cfgs:
@@ -61,23 +67,25 @@ def confirmations_by_window(
     for c in cfgs:
         if not supported(c):
             raise ValueError(f"tracker settings not covered by the replay: {c}")
-        if (c.rule, c.region_px, c.max_tracks, c.fragments_start_no_track) != (
-                first.rule, first.region_px, first.max_tracks, first.fragments_start_no_track):
-            raise ValueError("configs must share rule, region_px, max_tracks and fragments_start_no_track")
+        if (c.rule, c.region_px, c.max_tracks, c.fragments_start_no_track, c.history_len) != (
+                first.rule, first.region_px, first.max_tracks, first.fragments_start_no_track, first.history_len):
+            raise ValueError("configs must share rule, region_px, max_tracks, fragments_start_no_track and "
+                             "history_len")
     groups: dict[int, list[int]] = {}
     for i, c in enumerate(cfgs):
         groups.setdefault(allowance(c), []).append(i)
     for allowed, idx in groups.items():
-        events = _one_pass(frames, [cfgs[i] for i in idx], allowed)
+        events = _one_pass(frames, [cfgs[i] for i in idx], allowed, gate)
         for i, ev in zip(idx, events, strict=True):
             out[i] = ev
     return out
 
 
 class _Track:
-    __slots__ = ("id", "x", "y", "hits", "first", "last", "recent", "cell", "done")
+    __slots__ = ("id", "x", "y", "hits", "first", "last", "recent", "cell", "done", "pts", "nconf")
 
-    def __init__(self, tid: int, x: float, y: float, pos: int, cell: tuple[int, int], k: int) -> None:
+    def __init__(self, tid: int, x: float, y: float, pos: int, cell: tuple[int, int], k: int,
+                 history: int | None = None) -> None:  # fmt: skip
         self.id = tid
         self.x = x
         self.y = y
@@ -87,9 +95,16 @@ class _Track:
         self.recent = [pos]  # hit frames, ascending (M-of-N counts those of the last N frames)
         self.cell = cell
         self.done = [False] * k  # confirmed, per config
+        # With a gate: the last hits (frame_pos, x, y), and how many windows (ascending) have confirmed
+        self.pts: deque[tuple[int, float, float]] | None = None
+        if history is not None:
+            self.pts = deque([(pos, x, y)], maxlen=history)
+        self.nconf = 0
 
 
-def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[list[tuple[int, int, float, float]]]:
+def _one_pass(
+    frames: Frames, cfgs: list[TrackerConfig], allowed: int, gate: Gate | None = None
+) -> list[list[tuple[int, int, float, float]]]:
     """One replay for configs that share the miss allowance: the tracker's rules with lazy state.
 
     Per frame the work is proportional to candidates, hits and deaths, not to live tracks: misses are
@@ -105,6 +120,9 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
     consecutive = rule == "consecutive"
     by_window = {c.window: j for j, c in enumerate(cfgs)}  # W-in-a-row: the config a run of W confirms
     mn = [(c.m, c.n) for c in cfgs]
+    history = cfgs[0].history_len if gate is not None else None
+    by_size = sorted(range(k), key=lambda j: cfgs[j].window)  # W-in-a-row with a gate: windows ascending
+    sizes = [cfgs[j].window for j in by_size]
     events: list[list[tuple[int, int, float, float]]] = [[] for _ in range(k)]
 
     tracks: dict[int, _Track] = {}  # live, by id (ids grow with creation: id order is the tracker's order)
@@ -150,6 +168,8 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
                     t.cell = cell
                 if not consecutive:
                     t.recent.append(pos)
+                if t.pts is not None:
+                    t.pts.append((pos, x, y))
                 dies.setdefault(pos + allowed + 1, []).append(t)
         for t in dies.pop(pos, ()):  # misses now exceed the allowance: the tracker prunes them here
             if t.last + allowed + 1 == pos and t.id in tracks:
@@ -162,7 +182,7 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
                 continue
             if len(tracks) >= max_tracks:
                 break
-            t = _Track(next_id, x, y, pos, cell_of(x, y), k)
+            t = _Track(next_id, x, y, pos, cell_of(x, y), k, history)
             next_id += 1
             tracks[t.id] = t
             grid.setdefault(t.cell, []).append(t)
@@ -170,6 +190,9 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
             hit.append(t)
         # Confirmations in this frame, in track order.
         for t in sorted(hit, key=lambda t: t.id):
+            if gate is not None:
+                _gated(t, pos, consecutive, sizes, by_size, mn, gate, events)
+                continue
             if consecutive:
                 j = by_window.get(pos - t.first + 1)
                 if j is not None and not t.done[j]:
@@ -181,3 +204,23 @@ def _one_pass(frames: Frames, cfgs: list[TrackerConfig], allowed: int) -> list[l
                     t.done[j] = True
                     events[j].append((pos, t.id, t.x, t.y))
     return events
+
+
+def _gated(t: _Track, pos: int, consecutive: bool, sizes: list[int], by_size: list[int], mn: list[tuple[int, int]],
+           gate: Gate, events: list[list[tuple[int, int, float, float]]]) -> None:  # fmt: skip
+    """Confirmations of a hit track under a gate: every config whose rule holds and that has not confirmed
+    yet confirms now if the gate (asked once) allows."""
+    if consecutive:
+        run = pos - t.first + 1
+        if t.nconf < len(sizes) and sizes[t.nconf] <= run and gate(t.id, t.pts):
+            while t.nconf < len(sizes) and sizes[t.nconf] <= run:
+                j = by_size[t.nconf]
+                t.done[j] = True
+                events[j].append((pos, t.id, t.x, t.y))
+                t.nconf += 1
+        return
+    due = [j for j, (m, n) in enumerate(mn) if not t.done[j] and len(t.recent) - bisect_right(t.recent, pos - n) >= m]
+    if due and gate(t.id, t.pts):
+        for j in due:
+            t.done[j] = True
+            events[j].append((pos, t.id, t.x, t.y))
