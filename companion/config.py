@@ -10,11 +10,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
-from detector.config import DetectorConfig, ModelConfig, TrackerConfig, check, in_range, load_config
+from detector.config import DetectorConfig, GroundConfig, ModelConfig, TrackerConfig, check, in_range, load_config
 from mavlink_bridge.config import BridgeConfig
 from mavlink_bridge.errors import BridgeConfigError
 
-__all__ = ["CameraConfig", "ThreatConfig", "ServiceConfig", "CompanionConfig", "load_companion_config"]
+__all__ = ["CameraConfig", "ThreatConfig", "ServiceConfig", "ServiceGroundConfig", "CompanionConfig",
+           "load_companion_config"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -79,6 +80,17 @@ class ServiceDetectorConfig(DetectorConfig):
 
 
 @dataclass(frozen=True)
+class ServiceGroundConfig(GroundConfig):
+    """The ground-motion test in the service (``detector.parallax``): as :class:`detector.config.GroundConfig`,
+    with where the height above ground comes from."""
+
+    # The ground's altitude (m AMSL) under the flight, for flat ground of known height (a plain, a lake, the
+    # airfield's elevation); the height above ground is then the position's AMSL altitude minus this.
+    # null: the autopilot's height above home (flat ground at the home's level).
+    ground_amsl_m: float | None = check(in_range(-500.0, 9000.0), None)
+
+
+@dataclass(frozen=True)
 class CompanionConfig:
     """The companion's whole configuration."""
 
@@ -86,6 +98,7 @@ class CompanionConfig:
     model: ModelConfig = field(default_factory=ModelConfig)
     detector: ServiceDetectorConfig = field(default_factory=ServiceDetectorConfig)
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
+    ground: ServiceGroundConfig = field(default_factory=ServiceGroundConfig)
     threat: ThreatConfig = field(default_factory=ThreatConfig)
     mavlink: BridgeConfig = field(default_factory=BridgeConfig)
     service: ServiceConfig = field(default_factory=ServiceConfig)

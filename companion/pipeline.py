@@ -11,8 +11,10 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
-from companion.config import CameraConfig, ThreatConfig
-from companion.geometry import Bearing, CameraIntrinsics, CameraMount, destination_point, pixel_bearing
+import numpy as np
+
+from companion.config import CameraConfig, ServiceGroundConfig, ThreatConfig
+from companion.geometry import Bearing, CameraIntrinsics, CameraMount, destination_point, ned_offset_m, pixel_bearing
 from companion.threat import (
     alert_severity,
     alert_text,
@@ -25,7 +27,8 @@ from companion.threat import (
 )
 from detector.candidates import Candidate
 from detector.config import TrackerConfig
-from detector.tracker import Track, WindowTracker
+from detector.parallax import GroundMotion, ground_motion
+from detector.tracker import Track, TrackPoint, WindowTracker
 from mavlink_bridge.attitude import Attitude, Position
 from mavlink_bridge.messages import DetectionReport, TrafficReport
 
@@ -78,14 +81,31 @@ class _Hist:
 
 
 class Pipeline:
-    """Tracker + bearings + threat for one camera."""
+    """Tracker + bearings + threat for one camera.
 
-    def __init__(self, camera: CameraConfig, tracker: TrackerConfig, threat: ThreatConfig) -> None:
+    With a ground section (``ground.reject``), the tracker's confirmations pass the ground-motion test
+    (:mod:`detector.parallax`): a track that moves in the tracking frame as a fixed point on the ground does,
+    seen from the own positions of its hits and the height above ground, is held back while it does.
+    ``newly_held`` lists the tracks first held back in the last step, with the test's figures (for logs).
+    """
+
+    def __init__(
+        self, camera: CameraConfig, tracker: TrackerConfig, threat: ThreatConfig,
+        ground: ServiceGroundConfig | None = None,
+    ) -> None:  # fmt: skip
         self.camera = camera
         self.threat = threat
+        self.ground = ground
         self.k = intrinsics_for(camera)
         self.mount = mount_for(camera)
-        self.tracker = WindowTracker(tracker)
+        gate = self._ground_gate if ground is not None and ground.reject else None
+        self.tracker = WindowTracker(tracker, confirm_gate=gate)
+        # frame index -> (north, east, down from the ground plane, tracking frame's azimuth reference)
+        self._own: dict[int, tuple[float, float, float, float]] = {}
+        self._origin: tuple[float, float] | None = None  # lat, lon of the local NED frame
+        self._own_keep = 4 * tracker.history_len  # frames of own states kept (a history spans fewer hits)
+        self.held: dict[int, GroundMotion] = {}  # live tracks the ground test holds back now
+        self.newly_held: list[tuple[int, GroundMotion]] = []
         self._hist: dict[int, _Hist] = {}
         self.frame_index = -1
         self.ended: list[Track] = []
@@ -150,12 +170,18 @@ class Pipeline:
         not misses (the effective rate is reported by the service).
         """
         self.frame_index += 1
+        self.newly_held = []
         stab = self._stabilise(candidates, attitude)
+        self._note_own(position, attitude is not None)
         tracks = [self._unstabilise(t, stab) for t in self.tracker.update(list(stab.values()), self.frame_index, t_us)]
         self.ended = [self._unstabilise(t, stab) for t in self.tracker.ended]
         for tr in self.ended:
             self._hist.pop(tr.track_id, None)
             self._last_px.pop(tr.track_id, None)
+            self.held.pop(tr.track_id, None)
+        for tr in tracks:
+            if tr.confirmed:
+                self.held.pop(tr.track_id, None)
         reports = []
         t_s = t_us / 1e6
         for tr in tracks:
@@ -229,6 +255,50 @@ class Pipeline:
         return tracks, reports
 
 
+    # -- ground-motion test ------------------------------------------------------------------------------
+
+    def height_above_ground(self, position: Position | None) -> float | None:
+        """The own height above the ground plane: AMSL minus ``ground.ground_amsl_m`` where configured, else
+        the autopilot's height above home; None where unknown."""
+        if position is None:
+            return None
+        if self.ground is not None and self.ground.ground_amsl_m is not None:
+            h = position.alt_amsl_m - self.ground.ground_amsl_m
+        else:
+            h = position.height_m
+        return h if h is not None and math.isfinite(h) else None
+
+    def _note_own(self, position: Position | None, fresh_attitude: bool) -> None:
+        """This frame's own state for the ground test: only with this frame's attitude (the tracking frame
+        is then this frame's own), a position and a height; frames without give the test no verdict."""
+        if self.ground is None or not self.ground.reject:
+            return
+        self._own.pop(self.frame_index - self._own_keep, None)
+        h = self.height_above_ground(position)
+        if not fresh_attitude or h is None or self._stab.az_ref is None:
+            return
+        if self._origin is None:
+            self._origin = (position.lat_deg, position.lon_deg)
+        north, east = ned_offset_m(self._origin[0], self._origin[1], position.lat_deg, position.lon_deg)
+        self._own[self.frame_index] = (north, east, -h, self._stab.az_ref)
+
+    def _ground_gate(self, track_id: int, history: tuple[TrackPoint, ...]) -> bool:
+        """The tracker's confirmation gate: False while the track moves as a ground point."""
+        own = [self._own.get(p.frame_index) for p in history]
+        if any(o is None for o in own):
+            return True  # a hit without its own state: no verdict
+        f = self.k.fx_px
+        az = [o[3] + math.degrees(p.x_px / f) for p, o in zip(history, own, strict=True)]
+        el = [-math.degrees(p.y_px / f) for p in history]
+        res = ground_motion(np.array(az), np.array(el), np.array([o[:3] for o in own]), f, self.ground)
+        if res is None or not res.ground:
+            return True
+        if track_id not in self.held:
+            self.newly_held.append((track_id, res))
+        self.held[track_id] = res
+        return False
+
+
 def _wrap180(a: float) -> float:
     return (a + 180.0) % 360.0 - 180.0
 
@@ -274,7 +344,8 @@ def position_at(position: Position | None, velocity, t_us: int) -> Position | No
         return position
     lat, lon, _ = destination_point(position.lat_deg, position.lon_deg, 0.0,
                                     math.degrees(math.atan2(east, north)) % 360.0, 0.0, dist)  # fmt: skip
-    return Position(lat, lon, position.alt_amsl_m - down, t_us)
+    height = None if position.height_m is None else position.height_m - down
+    return Position(lat, lon, position.alt_amsl_m - down, t_us, height)
 
 
 def finite_or_none(v: float | None) -> float | None:

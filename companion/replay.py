@@ -135,7 +135,11 @@ async def _replay_async(
     rows = _lead_in(read_telemetry(scenario_dir / "telemetry.csv"), LEAD_IN_S)
     run_dir = Path(cfg.service.state_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    fake = FakeAutopilot(rows, "udpin:127.0.0.1:0", speed=speed, loop=False, tlog=run_dir / "autopilot.tlog").start()
+    # Home on the simulated ground, so the autopilot's height above home is the height above ground, as
+    # for a flight from a field (the ground-motion test reads it).
+    home = scenario.get("own_ship", {}).get("ground_msl_m")
+    fake = FakeAutopilot(rows, "udpin:127.0.0.1:0", speed=speed, loop=False, tlog=run_dir / "autopilot.tlog",
+                         home_alt_m=home).start()  # fmt: skip
     try:
         outputs = [OutputLinkConfig(url=f"udpout:127.0.0.1:{fake.port}", adsb=True)]
         outputs += [OutputLinkConfig(url=u, adsb=True) for u in mavlink]

@@ -103,6 +103,7 @@ class Health:
     detector_errors: int = 0
     send_errors: int = 0  # messages a link or an encoder refused (logged each time; detection goes on)
     confirmed_tracks: int = 0
+    ground_held_tracks: int = 0  # tracks the ground-motion test held back (each counted once)
     messages: dict[str, int] = field(default_factory=dict)
     inference_ms: deque = field(default_factory=lambda: deque(maxlen=512))
     latency_ms: deque = field(default_factory=lambda: deque(maxlen=512))
@@ -186,7 +187,7 @@ class Service:
         self.notifier = notifier or Notifier({})
         self.on_report = on_report
         self.status_dir = Path(status_dir) if status_dir is not None else None
-        self.pipeline = Pipeline(cfg.camera, cfg.tracker, cfg.threat)
+        self.pipeline = Pipeline(cfg.camera, cfg.tracker, cfg.threat, cfg.ground)
         self.health = Health()
         self.slot = LatestSlot()
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="detector")
@@ -333,6 +334,12 @@ class Service:
             h.first_processed_mono = now_mono
         unix_us = int((time.time() - (time.monotonic_ns() // 1000 - frame.t_us) / 1e6) * 1e6)
         tracks, reports = self.pipeline.step(cands, frame.t_us, unix_us, att, pos)
+        for tid, g in self.pipeline.newly_held:
+            h.ground_held_tracks += 1
+            log.info("track %d held back by the ground-motion test: %s", tid, g.describe())
+            self._log_event("track_held_ground", track_id=tid, frame_seq=frame.seq, capture_t_us=frame.t_us,
+                            observed_px=[round(v, 2) for v in g.observed_px],
+                            ground_px=[round(v, 2) for v in g.predicted_px], hits=g.hits)  # fmt: skip
         for tr in self.pipeline.ended:
             if tr.confirmed:
                 self._log_event("track_ended", track_id=tr.track_id, hits=tr.hits, last_frame=tr.last_hit_frame)

@@ -27,6 +27,12 @@ tracker:
   region_px_per_s: 150       # the region grows by 10 px per 1/15 s since the last hit when frames are dropped
   fragments_start_no_track: true  # a second blob in the region of a track continued in that frame is part
                              # of the same object (a near aircraft seen as two blobs), not a new track
+ground:                      # ground-motion test (detector.parallax): a track that moves as a fixed point on the
+  reject: true               # ground does (parallax from the own ship's flight) is not confirmed while it does
+  min_motion_px: 4.0         # below this predicted ground motion over the track's hits the test says nothing
+  tolerance: 0.25            # ground when observed and predicted motion differ by <= 25% of the prediction
+  ground_amsl_m: null        # null: height above ground = the autopilot's height above home (flat ground at
+                             # home's level); a number: AMSL altitude minus this (flat ground of known height)
 threat:
   assumed_span_m: 10.0       # light aircraft; range = span / angular size
 service:

@@ -40,12 +40,14 @@ class Attitude:
 
 @dataclass(frozen=True)
 class Position:
-    """Own-ship position: WGS-84 latitude/longitude, altitude above mean sea level."""
+    """Own-ship position: WGS-84 latitude/longitude, altitude above mean sea level; ``height_m`` the
+    autopilot's height above home (MAVLink GLOBAL_POSITION_INT.relative_alt), None where unknown."""
 
     lat_deg: float
     lon_deg: float
     alt_amsl_m: float
     timestamp_us: int
+    height_m: float | None = None
 
 
 @dataclass(frozen=True)

@@ -55,12 +55,15 @@ class FakeAutopilot:
         send_quaternion: bool = True,
         max_kept: int = 20_000,
         boot_monotonic_s: float | None = None,
+        home_alt_m: float | None = None,
     ) -> None:
         if len(rows) < 2:
             raise ValueError("the fake autopilot needs at least two telemetry rows")
         if not speed > 0:
             raise ValueError("speed must be > 0")
         self.rows = list(rows)
+        # GLOBAL_POSITION_INT.relative_alt is the altitude above this (default: 100 m below the first row)
+        self.home_alt_m = self.rows[0].alt_m - 100.0 if home_alt_m is None else float(home_alt_m)
         self.url = url
         self.speed = speed
         self.loop = loop
@@ -253,7 +256,7 @@ class FakeAutopilot:
                 int(round(r.lat_deg * 1e7)),
                 int(round(r.lon_deg * 1e7)),
                 int(round(r.alt_m * 1000)),
-                int(round((r.alt_m - self.rows[0].alt_m + 100.0) * 1000)),
+                int(round((r.alt_m - self.home_alt_m) * 1000)),
                 int(round(r.vn_m_s * 100)),
                 int(round(r.ve_m_s * 100)),
                 int(round(r.vd_m_s * 100)),

@@ -377,9 +377,9 @@ class TelemetryLink:
     async def _consume_position(self, tel: Any) -> None:
         async for p in tel.subscribe_position():
             if math.isfinite(p.latitude_deg) and math.isfinite(p.longitude_deg):
-                self._position = Position(
-                    p.latitude_deg, p.longitude_deg, p.absolute_altitude_m, self._clock()
-                )
+                rel = p.relative_altitude_m
+                self._position = Position(p.latitude_deg, p.longitude_deg, p.absolute_altitude_m, self._clock(),
+                                          rel if math.isfinite(rel) else None)  # fmt: skip
 
     async def _consume_velocity(self, tel: Any) -> None:
         async for v in tel.subscribe_velocity_ned():

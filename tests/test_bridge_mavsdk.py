@@ -49,13 +49,14 @@ class Running:
 
 
 async def test_attitude_and_position_through_mavsdk():
-    """MAVSDK (component 191) reads ATTITUDE_QUATERNION and GLOBAL_POSITION_INT; the attitude at an
+    """MAVSDK (component 191) reads ATTITUDE_QUATERNION and GLOBAL_POSITION_INT (with the height above
+    home from relative_alt, for the ground-motion test); the attitude at an
     instant between samples is the file's (slerp) within 0.1 deg (ATTITUDE's time_boot_ms has 1 ms
     resolution: at this 63 deg/s roll rate that alone is up to 0.063 deg); the link reports itself healthy;
     and stopping the link leaves no MAVSDK threads behind."""
     threads_before = _threads()
     rows = synth_telemetry(20, roll_amp_deg=20.0, period_s=2.0)  # ~60 deg/s roll rate peaks
-    with FakeAutopilot(rows) as fake:
+    with FakeAutopilot(rows, home_alt_m=35.0) as fake:
         async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
             assert await _until(lambda: len(link.buffer) > 50 and link.position is not None, 15)
             errors = []
@@ -72,6 +73,7 @@ async def test_attitude_and_position_through_mavsdk():
             assert pos.lat_deg == pytest.approx(
                 rows[0].lat_deg, abs=1e-3
             ) and pos.alt_amsl_m == pytest.approx(900)
+            assert pos.height_m == pytest.approx(900 - 35.0)
             assert link.velocity.east_m_s == pytest.approx(55.0, abs=0.01)
         hb = fake.wait_for("HEARTBEAT", lambda m: m.get_srcComponent() == 191)
         assert hb is not None and hb.get_srcSystem() == 1  # MAVSDK speaks as the onboard computer

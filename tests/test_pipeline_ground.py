@@ -1,0 +1,99 @@
+"""The service's pipeline with the ground-motion test: ground clutter held back, aircraft reported."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from companion.config import CameraConfig, ServiceGroundConfig, ThreatConfig, load_companion_config
+from companion.geometry import body_direction_to_pixel, destination_point
+from companion.pipeline import Pipeline, intrinsics_for, mount_for
+from detector.candidates import Candidate
+from detector.config import ConfigError, TrackerConfig
+from mavlink_bridge.attitude import Attitude, Position
+
+FPS = 15.0
+LAT0, LON0, GROUND_AMSL, HEIGHT = 47.0, 8.0, 400.0, 870.0
+
+
+def cand(x: float, y: float) -> Candidate:
+    return Candidate(x, y, int(x) - 2, int(y) - 2, 5, 5, 20, 0.9999, 1.0)
+
+
+def fly(pipeline: Pipeline, n: int = 60, height_m: float | None = HEIGHT):
+    """Level flight north at 55 m/s, 870 m above flat ground, the camera 8 deg down: each frame, a candidate
+    on a fixed ground point ahead and right (4 km) and one on an aircraft at a constant bearing (5 deg right,
+    8 deg down). Returns the track ids reported per candidate role, and the tracks newly held back."""
+    cam = pipeline.camera
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    ground_pt = np.array([4000.0, 500.0, HEIGHT])  # NED from the start position
+    aircraft = np.array([np.cos(np.radians(5)), np.sin(np.radians(5)), np.tan(np.radians(8))])
+    reported: dict[str, set[int]] = {"ground": set(), "aircraft": set()}
+    held = []
+    for i in range(n):
+        t = i / FPS
+        own = np.array([55.0 * t, 0.0, 0.0])
+        lat, lon, _ = destination_point(LAT0, LON0, 0.0, 0.0, 0.0, 55.0 * t)
+        pos = Position(lat, lon, GROUND_AMSL + HEIGHT, int(t * 1e6), height_m)
+        att = Attitude((1.0, 0.0, 0.0, 0.0), int(t * 1e6))  # level, heading north: body = NED
+        g = body_direction_to_pixel(ground_pt - own, k, mount)
+        a = body_direction_to_pixel(aircraft, k, mount)
+        assert g is not None and a is not None and 0 <= g[0] < cam.width_px and 0 <= g[1] < cam.height_px
+        _, reports = pipeline.step([cand(*a), cand(*g)], int(t * 1e6), 1_700_000_000_000_000 + int(t * 1e6), att, pos)
+        held += pipeline.newly_held
+        for r in reports:
+            c = r.track.candidate
+            role = "aircraft" if abs(c.centroid_x_px - a[0]) < 1 and abs(c.centroid_y_px - a[1]) < 1 else "ground"
+            reported[role].add(r.track.track_id)
+    return reported, held
+
+
+def pipeline(ground: ServiceGroundConfig | None) -> Pipeline:
+    return Pipeline(CameraConfig(mount_pitch_deg=-8.0), TrackerConfig(window=16), ThreatConfig(), ground)
+
+
+def test_ground_clutter_is_held_back_and_logged_once_while_the_aircraft_is_reported():
+    """Over 4 s the ground point is never confirmed (the paper's filter confirms it at its 16th frame), the
+    aircraft is; the held track is named once in newly_held, with the figures that held it."""
+    p = pipeline(ServiceGroundConfig())
+    reported, held = fly(p)
+    assert len(reported["aircraft"]) == 1 and reported["ground"] == set()
+    assert len(held) == 1 and list(p.held) == [held[0][0]]
+    g = held[0][1]
+    assert g.ground and g.predicted_len_px > 4.0 and g.residual_px < 0.25 * g.predicted_len_px
+
+
+@pytest.mark.parametrize("ground,height", [(None, HEIGHT), (ServiceGroundConfig(reject=False), HEIGHT),
+                                           (ServiceGroundConfig(), None)])  # fmt: skip
+def test_without_the_test_or_without_a_height_both_are_reported(ground, height):
+    """No ground section, ground.reject false, or no height above ground (the autopilot sends none and no
+    ground altitude is configured): the ground point is confirmed as the paper's filter would."""
+    reported, _ = fly(pipeline(ground), height_m=height)
+    assert len(reported["aircraft"]) == 1 and len(reported["ground"]) == 1
+
+
+def test_a_configured_ground_altitude_gives_the_height_when_the_autopilot_gives_none():
+    reported, _ = fly(pipeline(ServiceGroundConfig(ground_amsl_m=GROUND_AMSL)), height_m=None)
+    assert len(reported["aircraft"]) == 1 and reported["ground"] == set()
+
+
+def test_dead_reckoning_carries_the_height_above_home():
+    from companion.pipeline import position_at
+    from mavlink_bridge.attitude import Velocity
+
+    p = position_at(Position(LAT0, LON0, 1000.0, 0, 600.0), Velocity(10.0, 0.0, -2.0, 0), 1_500_000)
+    assert p.alt_amsl_m == 1003.0 and p.height_m == 603.0
+    assert position_at(Position(LAT0, LON0, 1000.0, 0), Velocity(10.0, 0.0, -2.0, 0), 1_500_000).height_m is None
+
+
+def test_ground_section_is_checked_by_name(tmp_path):
+    f = tmp_path / "c.yaml"
+    f.write_text("ground:\n  ground_amsl_m: 12000\n")
+    with pytest.raises(ConfigError, match="ground.ground_amsl_m"):
+        load_companion_config(f)
+    f.write_text("ground:\n  tolerence: 0.3\n")
+    with pytest.raises(ConfigError, match="tolerence"):
+        load_companion_config(f)
+    f.write_text("ground:\n  reject: false\n  ground_amsl_m: 35.5\n")
+    cfg = load_companion_config(f)
+    assert cfg.ground.reject is False and cfg.ground.ground_amsl_m == 35.5
