@@ -49,7 +49,7 @@ def test_values_load_with_int_to_float_widening(tmp_path):
             r"tracker\.rule: 'fancy' is not allowed \(must be one of 'consecutive', 'm_of_n'\)",
         ),
         ("tracker:\n  windw: 3\n", r"tracker\.windw: unknown key \(allowed in tracker: .*window"),
-        ("trackr:\n  window: 3\n", r"trackr: unknown section \(allowed: detector, model, tracker\)"),
+        ("trackr:\n  window: 3\n", r"trackr: unknown section \(allowed: detector, ground, model, tracker\)"),
         ("tracker: 5\n", r"tracker: 5 is not allowed \(must be a mapping\)"),
         ("model:\n  kernel_size: 4\n", r"model\.kernel_size: 4 is not allowed \(must be a positive odd integer\)"),
         ("detector:\n  threshold: .nan\n", r"detector\.threshold: nan is not allowed"),

@@ -109,8 +109,11 @@ autopilot's attitude before its tracker runs. The other rows track in image pixe
 simulated camera turns with the airframe's light turbulence, which moves the whole image by several pixels
 between two frames at times: in pixels that breaks the 10 px region around a target that the network found
 in every frame, so long windows confirm late or never, and it breaks the tracks of ground clutter alike; in
-the tracking frame both persist. The service (configs/companion.yaml: W = 31, tracking frame) is what the
-`-stab` rows at that window describe."""
+the tracking frame both persist. Rows named `<method>-stab-gnd` score the tracking-frame candidates with the
+service's ground-motion test (detector/parallax.py) as the tracker's confirmation gate: a track that moves
+as a fixed point on the ground does, by the parallax of the own ship's flight (own position and height above
+the simulated flat ground at each frame), is not confirmed while it does. The service (configs/companion.yaml:
+W = 31, tracking frame, ground test on) is what the `-stab-gnd` rows at that window describe."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
