@@ -77,17 +77,25 @@ def sky_points(
     return np.asarray(az_ref_deg, dtype=float) + np.degrees(xs / f_px), -np.degrees(ys / f_px)
 
 
-def _rays(az_deg: np.ndarray, el_deg: np.ndarray) -> np.ndarray:
-    az, el = np.radians(az_deg), np.radians(el_deg)
-    return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), -np.sin(el)], axis=-1)
-
-
-def _frame_px(rays: np.ndarray, az0_deg: float, f_px: float) -> np.ndarray:
-    """Rays (N, 3) -> tracking-frame pixels (N, 2) with azimuth from ``az0_deg``."""
-    az = np.degrees(np.arctan2(rays[:, 1], rays[:, 0]))
-    el = np.degrees(np.arctan2(-rays[:, 2], np.hypot(rays[:, 0], rays[:, 1])))
-    daz = (az - az0_deg + 180.0) % 360.0 - 180.0
-    return np.stack([f_px * np.radians(daz), -f_px * np.radians(el)], axis=1)
+def _motion(
+    az_first: float, el_first: float, az_last: float, el_last: float, p_first: Sequence[float],
+    p_last: Sequence[float], n: int, f_px: float, cfg: GroundConfig,
+) -> GroundMotion | None:  # fmt: skip
+    """The test on the track's mean first and last directions (deg) and the mean own positions then."""
+    if el_first >= -0.006 or -p_first[2] <= 0.0:  # at or above the horizon, or no height above the ground
+        return None
+    az, el = math.radians(az_first), math.radians(el_first)
+    ray = (math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), -math.sin(el))
+    s = -p_first[2] / ray[2]  # along the ray to the ground plane
+    to_g = [p_first[i] + s * ray[i] - p_last[i] for i in range(3)]
+    az_g = math.degrees(math.atan2(to_g[1], to_g[0]))
+    el_g = math.degrees(math.atan2(-to_g[2], math.hypot(to_g[0], to_g[1])))
+    r = f_px * math.pi / 180.0
+    predicted = (r * ((az_g - az_first + 180.0) % 360.0 - 180.0), -r * (el_g - el_first))
+    observed = (r * ((az_last - az_first + 180.0) % 360.0 - 180.0), -r * (el_last - el_first))
+    plen = math.hypot(*predicted)
+    resid = math.hypot(observed[0] - predicted[0], observed[1] - predicted[1])
+    return GroundMotion(observed, predicted, n, plen >= cfg.min_motion_px and resid <= cfg.tolerance * plen)
 
 
 def ground_motion(
@@ -95,7 +103,8 @@ def ground_motion(
 ) -> GroundMotion | None:
     """The ground-motion test over one track's hits (oldest first); None where it cannot say anything:
     fewer than ``cfg.min_hits`` hits, a first ray at or above the horizon, an own height that is not
-    positive, or non-finite input."""
+    positive, or non-finite input. The first and the last third of the hits are each averaged (direction
+    and own position), which also averages out the centroid's jitter."""
     az = np.asarray(az_deg, dtype=float)
     el = np.asarray(el_deg, dtype=float)
     own = np.asarray(own_ned_m, dtype=float).reshape(-1, 3)
@@ -105,25 +114,9 @@ def ground_motion(
     if not (np.isfinite(az).all() and np.isfinite(el).all() and np.isfinite(own).all()):
         return None
     k = max(2, n // 3)
-    az0 = float(az[0])
-    rays = _rays(az, el)
-    first = rays[:k].mean(axis=0)
-    first /= np.linalg.norm(first)
-    p_first = own[:k].mean(axis=0)
-    height = -float(p_first[2])
-    if first[2] <= 1e-4 or height <= 0.0:  # at or above the horizon (depression < 0.006 deg), or no height
-        return None
-    g = p_first + first * (height / first[2])  # where the mean first ray meets the ground plane
-    to_g = g[None, :] - own[n - k:]
-    pred_last = _frame_px(to_g / np.linalg.norm(to_g, axis=1, keepdims=True), az0, f_px).mean(axis=0)
-    obs = _frame_px(rays, az0, f_px)
-    obs_first = obs[:k].mean(axis=0)
-    observed = obs[n - k:].mean(axis=0) - obs_first
-    predicted = pred_last - _frame_px(first[None, :], az0, f_px)[0]
-    plen = float(np.hypot(*predicted))
-    resid = float(np.hypot(*(observed - predicted)))
-    ground = plen >= cfg.min_motion_px and resid <= cfg.tolerance * plen
-    return GroundMotion((float(observed[0]), float(observed[1])), (float(predicted[0]), float(predicted[1])), n, ground)
+    daz = (az - az[0] + 180.0) % 360.0 - 180.0 + az[0]  # unwrapped about the first hit
+    return _motion(float(daz[:k].mean()), float(el[:k].mean()), float(daz[n - k:].mean()), float(el[n - k:].mean()),
+                   own[:k].mean(axis=0).tolist(), own[n - k:].mean(axis=0).tolist(), n, f_px, cfg)  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)
@@ -139,10 +132,23 @@ class GroundGate:
     cfg: GroundConfig
 
     def test(self, pts: Sequence[tuple[int, float, float]]) -> GroundMotion | None:
-        """The test's figures for these hits."""
-        idx = np.array([p[0] for p in pts], dtype=int)
-        az, el = sky_points(np.array([p[1] for p in pts]), np.array([p[2] for p in pts]), self.f_px, self.az_ref_deg)
-        return ground_motion(az, el, self.own_ned_m[idx], self.f_px, self.cfg)
+        """The test's figures for these hits (as :func:`ground_motion` on their azimuths and elevations)."""
+        n = len(pts)
+        if n < self.cfg.min_hits:
+            return None
+        k = max(2, n // 3)
+        seq = list(pts)
+        first, last = seq[:k], seq[n - k:]
+        own = self.own_ned_m
+        p_first = own[[p[0] for p in first]].mean(axis=0).tolist()
+        p_last = own[[p[0] for p in last]].mean(axis=0).tolist()
+        if not all(math.isfinite(v) for v in (*p_first, *p_last)):
+            return None
+        deg = 180.0 / math.pi / self.f_px
+        xf, yf = sum(p[1] for p in first) / k, sum(p[2] for p in first) / k
+        xl, yl = sum(p[1] for p in last) / k, sum(p[2] for p in last) / k
+        return _motion(self.az_ref_deg + xf * deg, -yf * deg, self.az_ref_deg + xl * deg, -yl * deg, p_first, p_last,
+                       n, self.f_px, self.cfg)  # fmt: skip
 
     def __call__(self, track_id: int, pts: Sequence[tuple[int, float, float]]) -> bool:
         if not self.cfg.reject or len(pts) < self.cfg.min_hits:
