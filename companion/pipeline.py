@@ -11,8 +11,6 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
-import numpy as np
-
 from companion.config import CameraConfig, ServiceGroundConfig, ThreatConfig
 from companion.geometry import Bearing, CameraIntrinsics, CameraMount, destination_point, ned_offset_m, pixel_bearing
 from companion.threat import (
@@ -27,7 +25,7 @@ from companion.threat import (
 )
 from detector.candidates import Candidate
 from detector.config import TrackerConfig
-from detector.parallax import GroundMotion, ground_motion
+from detector.parallax import GroundMotion, ground_motion_frame
 from detector.tracker import Track, TrackPoint, WindowTracker
 from mavlink_bridge.attitude import Attitude, Position
 from mavlink_bridge.messages import DetectionReport, TrafficReport
@@ -285,12 +283,10 @@ class Pipeline:
     def _ground_gate(self, track_id: int, history: tuple[TrackPoint, ...]) -> bool:
         """The tracker's confirmation gate: False while the track moves as a ground point."""
         own = [self._own.get(p.frame_index) for p in history]
-        if any(o is None for o in own):
-            return True  # a hit without its own state: no verdict
-        f = self.k.fx_px
-        az = [o[3] + math.degrees(p.x_px / f) for p, o in zip(history, own, strict=True)]
-        el = [-math.degrees(p.y_px / f) for p in history]
-        res = ground_motion(np.array(az), np.array(el), np.array([o[:3] for o in own]), f, self.ground)
+        if any(o is None for o in own) or len({o[3] for o in own}) > 1:
+            return True  # a hit without its own state, or across a reset of the tracking frame: no verdict
+        res = ground_motion_frame([(p.x_px, p.y_px) for p in history], [o[:3] for o in own], self.k.fx_px,
+                                  own[0][3], self.ground)  # fmt: skip
         if res is None or not res.ground:
             return True
         if track_id not in self.held:

@@ -17,18 +17,23 @@ own position and the height above the ground that motion is known. The test:
 Why this holds back clutter and not aircraft: anything on a collision course sits on a constant bearing,
 so its observed motion is near zero while the ground behind it moves (or, when the ground point lies on
 the flight path, the prediction is small and the test says nothing). An object moving with ground
-parallax is passing the own ship, not closing on it. An object low over the ground (a hovering helicopter
-at less than about ``tolerance / (1 + tolerance)`` of the own height, seen off the flight path) moves
-almost as the ground does and is held back too. Errors make the test permissive: attitude noise, a wrong
-height or a wrong position make the observed and predicted motions disagree, and the track confirms as
-it would without the test. The test only delays a confirmation while it holds: it is asked again at every
-hit, so a track that stops moving as ground (or whose prediction becomes uninformative) confirms then.
+parallax is passing the own ship, not closing on it. Two cases move as the ground does and are held back
+while they do: an object low over the ground (a hovering helicopter at less than about ``tolerance / (1 +
+tolerance)`` of the own height, seen off the flight path), and the blind spot: an aircraft overtaken slowly
+below the own ship, when its closing speed over the own speed is about its depth below over the own height.
 
-contract: ``ground_motion(az_deg, el_deg, own_ned_m, f_px, cfg) -> GroundMotion | None``; arrays of one
-track's hits, oldest first, own positions NED with ``down`` measured from the ground plane (the height
-above ground is ``-down``). ``sky_points(xs, ys, f_px, az_ref_deg)`` maps tracking-frame pixels back to
-azimuth and elevation. ``GroundGate(f_px, az_ref_deg, own_ned_m, cfg)`` is the test as a tracker gate
-over hits ``(frame_pos, x, y)`` of frames whose own positions are ``own_ned_m[frame_pos]``.
+Most errors make the test permissive: attitude noise, a wrong position or a height too great make the
+observed and predicted motions disagree, and the track confirms as it would without the test. A height
+too small predicts more parallax than the ground shows, which moves the blind spot to other closing
+speeds: on the simulated suite, 20% too small held back the overtake S2 that the right height confirms.
+The test only delays a confirmation while it holds: it is asked again at every hit, so a track that stops
+moving as ground (or whose prediction becomes uninformative) confirms then.
+
+contract: ``ground_motion_frame(xy, own_ned_m, f_px, az_ref_deg, cfg) -> GroundMotion | None`` over one
+track's hits, oldest first, in tracking-frame pixels, own positions NED with ``down`` measured from the
+ground plane (the height above ground is ``-down``); ``ground_motion(az_deg, el_deg, own_ned_m, f_px, cfg)``
+the same for azimuths and elevations. ``GroundGate(f_px, az_ref_deg, own_ned_m, cfg)`` is the test as a
+tracker gate over hits ``(frame_pos, x, y)`` of frames whose own positions are ``own_ned_m[frame_pos]``.
 """
 
 from __future__ import annotations
@@ -41,7 +46,7 @@ import numpy as np
 
 from detector.config import GroundConfig
 
-__all__ = ["GroundMotion", "GroundGate", "ground_motion", "sky_points"]
+__all__ = ["GroundMotion", "GroundGate", "ground_motion", "ground_motion_frame"]
 
 
 @dataclass(frozen=True)
@@ -69,14 +74,6 @@ class GroundMotion:
                 f"on its rays ({p[0]:+.1f}, {p[1]:+.1f}) px")
 
 
-def sky_points(
-    xs: np.ndarray, ys: np.ndarray, f_px: float, az_ref_deg: np.ndarray | float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Tracking-frame pixels (``x = f * azimuth from az_ref``, ``y = -f * elevation``) -> (az_deg, el_deg)."""
-    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
-    return np.asarray(az_ref_deg, dtype=float) + np.degrees(xs / f_px), -np.degrees(ys / f_px)
-
-
 def _motion(
     az_first: float, el_first: float, az_last: float, el_last: float, p_first: Sequence[float],
     p_last: Sequence[float], n: int, f_px: float, cfg: GroundConfig,
@@ -98,25 +95,46 @@ def _motion(
     return GroundMotion(observed, predicted, n, plen >= cfg.min_motion_px and resid <= cfg.tolerance * plen)
 
 
+def ground_motion_frame(
+    xy: Sequence[tuple[float, float]], own_ned_m: Sequence[Sequence[float]], f_px: float, az_ref_deg: float,
+    cfg: GroundConfig,
+) -> GroundMotion | None:  # fmt: skip
+    """The ground-motion test over one track's hits (oldest first) as tracking-frame pixels (``x = f *
+    azimuth from az_ref``, ``y = -f * elevation``), with the own position (NED, down from the ground plane)
+    at each hit; None where it cannot say anything: fewer than ``cfg.min_hits`` hits, a first ray at or above
+    the horizon, an own height that is not positive, or non-finite input. The first and the last third of the
+    hits are each averaged (direction and own position), which also averages out the centroid's jitter."""
+    n = len(xy)
+    if n < cfg.min_hits or len(own_ned_m) != n:
+        return None
+    k = max(2, n // 3)
+    first, last = slice(0, k), slice(n - k, n)
+
+    def mean(rows: Sequence[Sequence[float]], i: int) -> float:
+        return sum(r[i] for r in rows) / k
+
+    xf, yf, xl, yl = mean(xy[first], 0), mean(xy[first], 1), mean(xy[last], 0), mean(xy[last], 1)
+    p_first = [mean(own_ned_m[first], i) for i in range(3)]
+    p_last = [mean(own_ned_m[last], i) for i in range(3)]
+    if not all(math.isfinite(v) for v in (xf, yf, xl, yl, *p_first, *p_last)):
+        return None
+    deg = 180.0 / math.pi / f_px
+    return _motion(az_ref_deg + xf * deg, -yf * deg, az_ref_deg + xl * deg, -yl * deg, p_first, p_last, n, f_px,
+                   cfg)  # fmt: skip
+
+
 def ground_motion(
     az_deg: np.ndarray, el_deg: np.ndarray, own_ned_m: np.ndarray, f_px: float, cfg: GroundConfig
 ) -> GroundMotion | None:
-    """The ground-motion test over one track's hits (oldest first); None where it cannot say anything:
-    fewer than ``cfg.min_hits`` hits, a first ray at or above the horizon, an own height that is not
-    positive, or non-finite input. The first and the last third of the hits are each averaged (direction
-    and own position), which also averages out the centroid's jitter."""
+    """:func:`ground_motion_frame` for hits given as azimuth and elevation (deg)."""
     az = np.asarray(az_deg, dtype=float)
     el = np.asarray(el_deg, dtype=float)
-    own = np.asarray(own_ned_m, dtype=float).reshape(-1, 3)
-    n = len(az)
-    if n < cfg.min_hits or len(el) != n or len(own) != n:
+    if len(az) == 0 or len(el) != len(az):
         return None
-    if not (np.isfinite(az).all() and np.isfinite(el).all() and np.isfinite(own).all()):
-        return None
-    k = max(2, n // 3)
-    daz = (az - az[0] + 180.0) % 360.0 - 180.0 + az[0]  # unwrapped about the first hit
-    return _motion(float(daz[:k].mean()), float(el[:k].mean()), float(daz[n - k:].mean()), float(el[n - k:].mean()),
-                   own[:k].mean(axis=0).tolist(), own[n - k:].mean(axis=0).tolist(), n, f_px, cfg)  # fmt: skip
+    x = f_px * np.radians((az - az[0] + 180.0) % 360.0 - 180.0)  # tracking frame with azimuths from the first
+    xy = list(zip(x.tolist(), (-f_px * np.radians(el)).tolist(), strict=True))
+    return ground_motion_frame(xy, np.asarray(own_ned_m, dtype=float).reshape(-1, 3).tolist(), f_px, float(az[0]),
+                               cfg)  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,24 +149,14 @@ class GroundGate:
     own_ned_m: np.ndarray  # (frames, 3)
     cfg: GroundConfig
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_rows", np.asarray(self.own_ned_m, dtype=float).reshape(-1, 3).tolist())
+
     def test(self, pts: Sequence[tuple[int, float, float]]) -> GroundMotion | None:
-        """The test's figures for these hits (as :func:`ground_motion` on their azimuths and elevations)."""
-        n = len(pts)
-        if n < self.cfg.min_hits:
-            return None
-        k = max(2, n // 3)
-        seq = list(pts)
-        first, last = seq[:k], seq[n - k:]
-        own = self.own_ned_m
-        p_first = own[[p[0] for p in first]].mean(axis=0).tolist()
-        p_last = own[[p[0] for p in last]].mean(axis=0).tolist()
-        if not all(math.isfinite(v) for v in (*p_first, *p_last)):
-            return None
-        deg = 180.0 / math.pi / self.f_px
-        xf, yf = sum(p[1] for p in first) / k, sum(p[2] for p in first) / k
-        xl, yl = sum(p[1] for p in last) / k, sum(p[2] for p in last) / k
-        return _motion(self.az_ref_deg + xf * deg, -yf * deg, self.az_ref_deg + xl * deg, -yl * deg, p_first, p_last,
-                       n, self.f_px, self.cfg)  # fmt: skip
+        """The test's figures for these hits."""
+        rows = self._rows
+        return ground_motion_frame([(p[1], p[2]) for p in pts], [rows[p[0]] for p in pts], self.f_px,
+                                   self.az_ref_deg, self.cfg)  # fmt: skip
 
     def __call__(self, track_id: int, pts: Sequence[tuple[int, float, float]]) -> bool:
         if not self.cfg.reject or len(pts) < self.cfg.min_hits:

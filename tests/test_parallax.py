@@ -9,7 +9,7 @@ import pytest
 
 from detector.candidates import Candidate
 from detector.config import GroundConfig, TrackerConfig
-from detector.parallax import GroundGate, ground_motion, sky_points
+from detector.parallax import GroundGate, ground_motion
 from detector.tracker import WindowTracker
 
 F_PX = 3200.0
@@ -130,8 +130,6 @@ def test_the_gate_holds_a_ground_track_back_in_the_tracker_and_lets_an_aircraft_
 
     gx, gy = px(gaz, gel)
     ax, ay = px(np.full(n, 15.0), np.full(n, -10.0))
-    ax2, ay2 = sky_points(ax, ay, F_PX, ref)
-    assert np.allclose(ax2, 15.0) and np.allclose(ay2, -10.0)
     for reject, want in ((True, {1: 15}), (False, {1: 15, 2: 15})):
         gate = GroundGate(F_PX, ref, own, GroundConfig(reject=reject))
         tracker = WindowTracker(TrackerConfig(window=16), confirm_gate=gate.for_tracker)

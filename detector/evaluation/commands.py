@@ -191,11 +191,11 @@ def _evaluate(args: argparse.Namespace) -> int:
                           "a recorded flight's attitude is not read for this yet): leave out --stabilised or its "
                           "--recorded flights")
 
+    cfg = load_config(args.config)  # the detector's sections, and the ground test's for --stabilised
     methods, keys, det = [], {}, None
     if "segnet" in methods_wanted:
         from detector.inference import Detector
 
-        cfg = load_config(args.config)
         if cfg.detector.keyframe_every > 1 and keyframes:
             raise ConfigError(f"--keyframes: {args.keyframes!r} is not allowed with a config that runs keyframes "
                               f"itself (detector.keyframe_every: {cfg.detector.keyframe_every}); --keyframes scores "
@@ -235,7 +235,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 
         poses = {s.name: s.poses() for s in sources}  # every source has them (refused above otherwise)
-        ground_cfg = load_config(args.config).ground
+        ground_cfg = cfg.ground
         for name in list(records):
             records[f"{name}{SUFFIX}"] = stab = stabilised_records(records[name], poses)
             if ground_cfg.reject:
