@@ -86,7 +86,8 @@ class ServiceGroundConfig(GroundConfig):
 
     # The ground's altitude (m AMSL) under the flight, for flat ground of known height (a plain, a lake, the
     # airfield's elevation); the height above ground is then the position's AMSL altitude minus this.
-    # null: the autopilot's height above home (flat ground at the home's level).
+    # null: the autopilot's height above terrain where it sends one (MAVLink ALTITUDE), else its height above
+    # home (flat ground at the home's level).
     ground_amsl_m: float | None = check(in_range(-500.0, 9000.0), None)
 
 

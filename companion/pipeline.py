@@ -104,6 +104,7 @@ class Pipeline:
         self._own_keep = 4 * tracker.history_len  # frames of own states kept (a history spans fewer hits)
         self.held: dict[int, GroundMotion] = {}  # live tracks the ground test holds back now
         self.newly_held: list[tuple[int, GroundMotion]] = []
+        self.height_source: str | None = None  # of the last frame's height above ground (for logs)
         self._hist: dict[int, _Hist] = {}
         self.frame_index = -1
         self.ended: list[Track] = []
@@ -255,16 +256,17 @@ class Pipeline:
 
     # -- ground-motion test ------------------------------------------------------------------------------
 
-    def height_above_ground(self, position: Position | None) -> float | None:
-        """The own height above the ground plane: AMSL minus ``ground.ground_amsl_m`` where configured, else
-        the autopilot's height above home; None where unknown."""
+    def height_above_ground(self, position: Position | None) -> tuple[float | None, str | None]:
+        """The own height above the ground plane and where it came from: AMSL minus ``ground.ground_amsl_m``
+        where configured (``"config"``), else the autopilot's (``"terrain"`` or ``"home"``, see
+        :class:`Position`); (None, None) where unknown."""
         if position is None:
-            return None
+            return None, None
         if self.ground is not None and self.ground.ground_amsl_m is not None:
-            h = position.alt_amsl_m - self.ground.ground_amsl_m
+            h, source = position.alt_amsl_m - self.ground.ground_amsl_m, "config"
         else:
-            h = position.height_m
-        return h if h is not None and math.isfinite(h) else None
+            h, source = position.height_m, position.height_source
+        return (h, source) if h is not None and math.isfinite(h) else (None, None)
 
     def _note_own(self, position: Position | None, fresh_attitude: bool) -> None:
         """This frame's own state for the ground test: only with this frame's attitude (the tracking frame
@@ -272,7 +274,7 @@ class Pipeline:
         if self.ground is None or not self.ground.reject:
             return
         self._own.pop(self.frame_index - self._own_keep, None)
-        h = self.height_above_ground(position)
+        h, self.height_source = self.height_above_ground(position)
         if not fresh_attitude or h is None or self._stab.az_ref is None:
             return
         if self._origin is None:
@@ -341,7 +343,7 @@ def position_at(position: Position | None, velocity, t_us: int) -> Position | No
     lat, lon, _ = destination_point(position.lat_deg, position.lon_deg, 0.0,
                                     math.degrees(math.atan2(east, north)) % 360.0, 0.0, dist)  # fmt: skip
     height = None if position.height_m is None else position.height_m - down
-    return Position(lat, lon, position.alt_amsl_m - down, t_us, height)
+    return Position(lat, lon, position.alt_amsl_m - down, t_us, height, position.height_source)
 
 
 def finite_or_none(v: float | None) -> float | None:

@@ -339,7 +339,8 @@ class Service:
             log.info("track %d held back by the ground-motion test: %s", tid, g.describe())
             self._log_event("track_held_ground", track_id=tid, frame_seq=frame.seq, capture_t_us=frame.t_us,
                             observed_px=[round(v, 2) for v in g.observed_px],
-                            ground_px=[round(v, 2) for v in g.predicted_px], hits=g.hits)  # fmt: skip
+                            ground_px=[round(v, 2) for v in g.predicted_px], hits=g.hits,
+                            height_source=self.pipeline.height_source)  # fmt: skip
         for tr in self.pipeline.ended:
             if tr.confirmed:
                 self._log_event("track_ended", track_id=tr.track_id, hits=tr.hits, last_frame=tr.last_hit_frame)

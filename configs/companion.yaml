@@ -31,8 +31,9 @@ ground:                      # ground-motion test (detector.parallax): a track t
   reject: true               # ground does (parallax from the own ship's flight) is not confirmed while it does
   min_motion_px: 4.0         # below this predicted ground motion over the track's hits the test says nothing
   tolerance: 0.25            # ground when observed and predicted motion differ by <= 25% of the prediction
-  ground_amsl_m: null        # null: height above ground = the autopilot's height above home (flat ground at
-                             # home's level); a number: AMSL altitude minus this (flat ground of known height)
+  ground_amsl_m: null        # a number: height above ground = AMSL altitude minus this (flat ground of known
+                             # height); null: the autopilot's height above terrain (MAVLink ALTITUDE) where
+                             # it sends one, else its height above home (flat ground at home's level)
 threat:
   assumed_span_m: 10.0       # light aircraft; range = span / angular size
 service:

@@ -41,13 +41,16 @@ class Attitude:
 @dataclass(frozen=True)
 class Position:
     """Own-ship position: WGS-84 latitude/longitude, altitude above mean sea level; ``height_m`` the
-    autopilot's height above home (MAVLink GLOBAL_POSITION_INT.relative_alt), None where unknown."""
+    autopilot's height above the ground, None where unknown, and where it came from (``height_source``):
+    ``"terrain"`` (MAVLink ALTITUDE.altitude_terrain: a terrain database or a rangefinder) or ``"home"``
+    (GLOBAL_POSITION_INT.relative_alt: above the home position, flat ground assumed)."""
 
     lat_deg: float
     lon_deg: float
     alt_amsl_m: float
     timestamp_us: int
     height_m: float | None = None
+    height_source: str | None = None
 
 
 @dataclass(frozen=True)

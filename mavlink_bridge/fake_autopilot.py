@@ -56,6 +56,7 @@ class FakeAutopilot:
         max_kept: int = 20_000,
         boot_monotonic_s: float | None = None,
         home_alt_m: float | None = None,
+        terrain_amsl_m: float | None = None,
     ) -> None:
         if len(rows) < 2:
             raise ValueError("the fake autopilot needs at least two telemetry rows")
@@ -64,6 +65,9 @@ class FakeAutopilot:
         self.rows = list(rows)
         # GLOBAL_POSITION_INT.relative_alt is the altitude above this (default: 100 m below the first row)
         self.home_alt_m = self.rows[0].alt_m - 100.0 if home_alt_m is None else float(home_alt_m)
+        # With a terrain altitude: ALTITUDE at every row, altitude_terrain = height above it (as PX4 sends
+        # with a terrain estimate); None: no ALTITUDE (as ArduPilot by default)
+        self.terrain_amsl_m = None if terrain_amsl_m is None else float(terrain_amsl_m)
         self.url = url
         self.speed = speed
         self.loop = loop
@@ -263,6 +267,9 @@ class FakeAutopilot:
                 hdg,
             )  # fmt: skip
         )
+        if self.terrain_amsl_m is not None:
+            self._send(mav.altitude_encode(int(ms * 1000), r.alt_m, r.alt_m, r.alt_m, r.alt_m - self.home_alt_m,
+                                           r.alt_m - self.terrain_amsl_m, r.alt_m - self.terrain_amsl_m))  # fmt: skip
 
     def _service(self, timeout_s: float) -> None:
         conn = self._conn

@@ -150,6 +150,11 @@ class TelemetryHealth:
     attitude_received: int = 0  # attitude samples taken into the ring since start
 
 
+# The height above terrain (MAVLink ALTITUDE) is used for the ground-motion test while it is this fresh;
+# older, the height above home takes its place.
+TERRAIN_FRESH_US = 2_000_000
+
+
 class TelemetryLink:
     """The MAVSDK link: :meth:`run` connects, subscribes and reconnects with capped backoff until stopped."""
 
@@ -168,6 +173,7 @@ class TelemetryLink:
         self.buffer = AttitudeBuffer(cfg.ring_size, int(cfg.stale_attitude_s * 1e6))
         self._position: Position | None = None
         self._velocity: Velocity | None = None
+        self._terrain: tuple[float, int] | None = None  # (height above terrain m, arrival us) from ALTITUDE
         self._connected = False
         self._last_quat_arrival_us: int | None = None
         self._sessions = 0
@@ -291,6 +297,8 @@ class TelemetryLink:
                 asyncio.create_task(self._watch_systems(mavsdk), name="mavsdk-systems"),
             ]
             workers = list(tasks)
+            # Optional (ArduPilot sends no ALTITUDE by default): its end or failure does not end the session.
+            tasks.append(asyncio.create_task(self._consume_altitude(tel), name="mavsdk-altitude"))
             self._set_connected(await system.is_connected())
             self._last_error = None
             stop_task = asyncio.create_task(stop.wait())
@@ -377,9 +385,25 @@ class TelemetryLink:
     async def _consume_position(self, tel: Any) -> None:
         async for p in tel.subscribe_position():
             if math.isfinite(p.latitude_deg) and math.isfinite(p.longitude_deg):
-                rel = p.relative_altitude_m
-                self._position = Position(p.latitude_deg, p.longitude_deg, p.absolute_altitude_m, self._clock(),
-                                          rel if math.isfinite(rel) else None)  # fmt: skip
+                now = self._clock()
+                height, source = p.relative_altitude_m, "home"
+                if self._terrain is not None and now - self._terrain[1] <= TERRAIN_FRESH_US:
+                    height, source = self._terrain[0], "terrain"
+                if not math.isfinite(height):
+                    height, source = None, None
+                self._position = Position(p.latitude_deg, p.longitude_deg, p.absolute_altitude_m, now, height,
+                                          source)  # fmt: skip
+
+    async def _consume_altitude(self, tel: Any) -> None:
+        try:
+            async for a in tel.subscribe_altitude():
+                h = a.altitude_terrain_m
+                if math.isfinite(h) and h > -1000.0:  # MAVLink: values below -1000 mean unknown
+                    self._terrain = (h, self._clock())
+        except asyncio.CancelledError:
+            raise
+        except Exception as e:  # the height above home stands in
+            log.warning("%s: no height above terrain (ALTITUDE subscription failed: %s)", self.cfg.url, e)
 
     async def _consume_velocity(self, tel: Any) -> None:
         async for v in tel.subscribe_velocity_ned():

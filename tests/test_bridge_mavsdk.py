@@ -73,13 +73,24 @@ async def test_attitude_and_position_through_mavsdk():
             assert pos.lat_deg == pytest.approx(
                 rows[0].lat_deg, abs=1e-3
             ) and pos.alt_amsl_m == pytest.approx(900)
-            assert pos.height_m == pytest.approx(900 - 35.0)
+            assert pos.height_m == pytest.approx(900 - 35.0) and pos.height_source == "home"
             assert link.velocity.east_m_s == pytest.approx(55.0, abs=0.01)
         hb = fake.wait_for("HEARTBEAT", lambda m: m.get_srcComponent() == 191)
         assert hb is not None and hb.get_srcSystem() == 1  # MAVSDK speaks as the onboard computer
         assert fake.wait_for("TIMESYNC", timeout_s=3) is not None
     await asyncio.sleep(0.5)
     assert _threads() <= threads_before + 2
+
+
+async def test_height_above_terrain_from_altitude_takes_the_place_of_the_height_above_home():
+    """An autopilot that sends ALTITUDE with a height above terrain (PX4 with a terrain estimate): the
+    position's height is that one, named "terrain"; the ground-motion test then needs no flat-ground
+    assumption at home's level."""
+    rows = synth_telemetry(10)
+    with FakeAutopilot(rows, home_alt_m=35.0, terrain_amsl_m=120.0) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
+            assert await _until(lambda: link.position is not None and link.position.height_source == "terrain", 15)
+            assert link.position.height_m == pytest.approx(900.0 - 120.0, abs=0.5)
 
 
 async def test_euler_fallback_without_attitude_quaternion():

@@ -97,3 +97,72 @@ def test_ground_section_is_checked_by_name(tmp_path):
     f.write_text("ground:\n  reject: false\n  ground_amsl_m: 35.5\n")
     cfg = load_companion_config(f)
     assert cfg.ground.reject is False and cfg.ground.ground_amsl_m == 35.5
+
+
+async def test_the_service_logs_a_held_ground_track_once_and_confirms_the_aircraft(tmp_path):
+    """The whole service with real MAVSDK and the fake autopilot (level flight east at 55 m/s, 900 m above
+    home, home on the ground): the detector sees a fixed ground point 2 km ahead and right, and an aircraft
+    on a constant bearing. The detection log names the ground track once as track_held_ground (height from
+    home) and never confirms it; the aircraft is confirmed; health counts one held track."""
+    import asyncio
+    import time
+    from dataclasses import replace
+
+    from companion.config import CompanionConfig, ServiceConfig
+    from companion.detlog import DetectionLog, read_log
+    from companion.flood import wait_until
+    from companion.service import Service
+    from companion.sources import IterableSource
+    from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
+    from mavlink_bridge.config import TelemetryConfig
+    from mavlink_bridge.fake_autopilot import FakeAutopilot
+    from mavlink_bridge.telemetry import TelemetryLink
+    from mavlink_bridge.trajectory import synth_telemetry
+
+    rows = synth_telemetry(60.0, roll_amp_deg=0.0, pitch_amp_deg=0.0, yaw_amp_deg=0.0)  # pitch 2, heading 90
+    r_ned_body = quaternion_to_matrix(euler_to_quaternion(0.0, 2.0, 90.0))
+    base = CompanionConfig()
+    cam = replace(base.camera, width_px=640, height_px=480, focal_px=800.0, mount_pitch_deg=-20.0)
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    ground_pt = np.array([-500.0, 2000.0, 900.0])  # NED from the start: 2 km east, 500 m to the right (south)
+    aircraft = np.array([-0.05, 1.0, 0.3])  # a constant NED direction: ahead, a little right, 17 deg down
+    frames_t0 = time.monotonic() + 3.0  # MAVSDK connects first
+
+    with FakeAutopilot(rows, home_alt_m=0.0) as fake:
+
+        def detect(img):
+            i = int(img[0, 0]) + 256 * int(img[0, 1])
+            t_file = frames_t0 + i / FPS - fake.start_monotonic_s
+            own = np.array([0.0, 55.0 * t_file, 0.0])
+            out = []
+            for d_ned in (aircraft, ground_pt - own):
+                px = body_direction_to_pixel(r_ned_body.T @ d_ned, k, mount)
+                assert px is not None and 0 <= px[0] < 640 and 0 <= px[1] < 480
+                out.append(cand(*px))
+            return out
+
+        def frames():
+            for i in range(15 * 6):
+                img = np.zeros((480, 640), np.uint8)
+                img[0, 0], img[0, 1] = i % 256, i // 256
+                yield img, int((frames_t0 + i / FPS) * 1e6)
+
+        tel = TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=5.0)
+        cfg = replace(base, camera=cam, tracker=TrackerConfig(window=16),
+                      mavlink=replace(base.mavlink, outputs=(), telemetry=tel),
+                      service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2))  # fmt: skip
+        svc = Service(cfg, detect, IterableSource(frames(), lambda t: t / 1e6), telemetry=TelemetryLink(tel),
+                      detlog=DetectionLog(tmp_path / "log"), status_dir=tmp_path)  # fmt: skip
+        stop = asyncio.Event()
+        task = asyncio.create_task(svc.run(stop))
+        try:
+            await wait_until(lambda: task.done(), 30)
+        finally:
+            stop.set()
+            await asyncio.wait_for(task, 15)
+    records = read_log(tmp_path / "log").records
+    held = [r for r in records if r["event"] == "track_held_ground"]
+    confirmed = [r for r in records if r["event"] == "track_confirmed"]
+    assert len(held) == 1 and held[0]["height_source"] == "home", held
+    assert len(confirmed) == 1 and confirmed[0]["track_id"] != held[0]["track_id"], confirmed
+    assert svc.health.ground_held_tracks == 1
