@@ -575,6 +575,49 @@ def test_evaluate_stabilised_adds_each_methods_tracking_frame_rows_and_refuses_r
     assert r.returncode == 2 and "--stabilised: 'F1' has no camera poses" in r.stderr and "Traceback" not in r.stderr
 
 
+def test_a_recorded_flights_poses_come_from_its_telemetry_and_match_the_simulators(tmp_path):
+    """A flight directory with telemetry.csv (here one the simulator wrote): the poses read back from it
+    (attitude and position interpolated to each frame's time, camera from scenario.json) are the simulator's
+    own to a few thousandths of a degree and centimetres; --stabilised then scores it (-stab and -stab-gnd
+    rows). Without the ground's altitude in scenario.json the height is unknown (NaN), not guessed."""
+    import json
+
+    from detector.cli import main
+    from detector.evaluation.runner import recorded_source
+    from detector.evaluation.stabilise import sim_poses
+    from detector.sim.io import write_encounter
+    from detector.sim.params import load_suite
+
+    (tmp_path / "suite.yaml").write_text(TINY_SUITE)
+    (p,) = load_suite(tmp_path / "suite.yaml")
+    p = replace(p, encounter=replace(p.encounter, max_frames=8))
+    write_encounter(p, tmp_path / "T1")
+    got = recorded_source(tmp_path / "T1").poses()
+    want = sim_poses(p, 8)
+    assert len(got) == len(want) == 8
+    for g, w in zip(got, want, strict=True):
+        assert np.allclose(g.k, w.k)
+        angle = math.degrees(math.acos(min(1.0, (np.trace(g.r_cam_ned @ w.r_cam_ned.T) - 1) / 2)))
+        assert angle < 0.005
+        assert np.allclose(g.pos_ned_m - got[0].pos_ned_m, w.pos_ned_m - want[0].pos_ned_m, atol=0.05)
+        assert g.pos_ned_m[2] == pytest.approx(w.pos_ned_m[2], abs=0.05)  # down from the ground: -agl
+    assert main(["evaluate", "--suite", "", "--recorded", str(tmp_path / "T1"), "--methods", "framediff",
+                 "--max-window", "3", "--stabilised", "--out", str(tmp_path / "rep")]) == 0  # fmt: skip
+    methods = {r.split(",")[0] for r in (tmp_path / "rep" / "results.csv").read_text().splitlines()[1:]}
+    assert methods == {"framediff", "framediff-stab", "framediff-stab-gnd"}
+    scen = json.loads((tmp_path / "T1" / "scenario.json").read_text())
+    del scen["own_ship"]["ground_msl_m"]
+    (tmp_path / "T1" / "scenario.json").write_text(json.dumps(scen))
+    assert all(math.isnan(v.pos_ned_m[2]) for v in recorded_source(tmp_path / "T1").poses())
+    tel = tmp_path / "T1" / "telemetry.csv"
+    tel.write_text("".join(tel.read_text().splitlines(keepends=True)[:3]))  # 40 ms of telemetry
+    r = subprocess.run([sys.executable, "-m", "detector.cli", "evaluate", "--suite", "", "--recorded",
+                        str(tmp_path / "T1"), "--methods", "framediff", "--stabilised", "--out", str(tmp_path / "r2")],
+                       capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert r.returncode == 2 and "telemetry.csv: no attitude for the frame" in r.stderr, r.stderr
+    assert not (tmp_path / "r2" / "cache").exists()  # refused before any method ran
+
+
 def test_a_rendering_process_ends_when_the_evaluation_that_started_it_is_killed(tmp_path):
     """kill -9 (or SIGTERM) of `detector evaluate` runs no clean-up in it: its rendering process, blocked on a
     full queue, must notice that it is orphaned and end instead of holding its memory for good."""

@@ -42,7 +42,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "frame (NED azimuth and elevation from attitude, detector.evaluation.stabilise) as <method>-stab: "
                    "the airframe's rotation then moves no target between frames; and as <method>-stab-gnd, with the "
                    "ground-motion test (detector.parallax, the config's ground section) holding back tracks that move "
-                   "as a fixed ground point; simulated encounters only")
+                   "as a fixed ground point; simulated encounters, and recorded flights with a telemetry.csv")
     p.add_argument("--write-docs", nargs="?", const="docs/results.md", default=None, metavar="PATH",
                    help="also write the summary, the command and the run's conditions to docs/results.md (or "
                    "PATH), with the plots beside it; a hand-written '## Real clutter' section there is kept")
@@ -187,9 +187,11 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError("nothing to evaluate: give --suite and/or --recorded")
     no_poses = [s.name for s in sources if s.poses is None] if args.stabilised else []
     if no_poses:
-        raise ConfigError(f"--stabilised: {no_poses[0]!r} has no camera poses (only simulated encounters give them; "
-                          "a recorded flight's attitude is not read for this yet): leave out --stabilised or its "
-                          "--recorded flights")
+        raise ConfigError(f"--stabilised: {no_poses[0]!r} has no camera poses (a recorded flight needs its "
+                          "telemetry.csv and a camera_model in scenario.json): leave out --stabilised or that "
+                          "--recorded flight")
+    # Poses before any method runs: a recorded flight whose telemetry does not cover its frames fails now.
+    poses = {s.name: s.poses() for s in sources} if args.stabilised else {}
 
     cfg = load_config(args.config)  # the detector's sections, and the ground test's for --stabilised
     methods, keys, det = [], {}, None
@@ -234,7 +236,6 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.stabilised:
         from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 
-        poses = {s.name: s.poses() for s in sources}  # every source has them (refused above otherwise)
         ground_cfg = cfg.ground
         for name in list(records):
             records[f"{name}{SUFFIX}"] = stab = stabilised_records(records[name], poses)

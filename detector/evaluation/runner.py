@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import json
 import queue
 import threading
 import time
@@ -16,7 +17,7 @@ import numpy as np
 
 from detector.candidates import Candidate
 from detector.evaluation.records import EncounterRecord, FrameRecord, TruthAircraft, load_record, save_record
-from detector.evaluation.stabilise import sim_poses
+from detector.evaluation.stabilise import recorded_poses, sim_poses
 from detector.progress import Progress
 
 __all__ = ["Method", "SegNetMethod", "EncounterSource", "sim_sources", "recorded_source", "run_suite", "prefetch",
@@ -125,7 +126,19 @@ def recorded_source(directory: str | Path, category: str | None = None) -> Encou
     key = hashlib.sha256((d / "truth.jsonl").read_bytes()).hexdigest()[:12]
     cam = scenario.get("camera", {})
     size = (int(cam["height_px"]), int(cam["width_px"])) if "height_px" in cam and "width_px" in cam else None
-    return EncounterSource(scenario.get("name", d.name), cat, fps, n, frames, key, size)
+    poses = None
+    if (d / "telemetry.csv").is_file() and "camera_model" in scenario:  # attitude and position were recorded
+
+        def poses() -> list[Any]:  # indexed by frame index, as the records are
+            with open(d / "truth.jsonl", encoding="utf-8") as fh:
+                recs = [json.loads(line) for line in fh if line.strip()]
+            views = recorded_poses(d, [int(r["t_us"]) for r in recs])
+            out: list[Any] = [None] * (max(int(r["frame_index"]) for r in recs) + 1 if recs else 0)
+            for r, v in zip(recs, views, strict=True):
+                out[int(r["frame_index"])] = v
+            return out
+
+    return EncounterSource(scenario.get("name", d.name), cat, fps, n, frames, key, size, poses=poses)
 
 
 def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[int, int, int, int], ...]]:

@@ -10,7 +10,8 @@ direction keeps its coordinates whatever the airframe does, and the tracker runs
 
 :func:`stabilised_records` gives the evaluation that frame: the candidates' centroids and boxes, the true
 aircraft and the vehicle boxes of each frame are mapped through the frame's camera pose (for simulated
-encounters, computed from the encounter's parameters without rendering); the tracker and the scoring then
+encounters, computed from the encounter's parameters without rendering; for recorded flights, from their
+``telemetry.csv`` and camera model, :func:`recorded_poses`); the tracker and the scoring then
 run unchanged, in pixels of the same size, and the report shows the method as ``<method>-stab``. A box is
 moved by the shift of its centre (the rotation of one frame is, over a box, a shift to well under a pixel).
 
@@ -19,7 +20,8 @@ tracking-frame records a second time with the service's ground-motion test (:mod
 the tracker's confirmation gate, fed with each frame's own position (height above the simulator's flat
 ground), as ``<method>-stab-gnd``.
 
-contract: ``sim_poses(params, n) -> list[CameraView]`` (one per frame); ``AngularFrame(f_px, az_ref_deg)
+contract: ``sim_poses(params, n) -> list[CameraView]`` (one per frame); ``recorded_poses(directory,
+frame_t_us) -> list[CameraView]``; ``AngularFrame(f_px, az_ref_deg)
 .map(view, xs, ys) -> (xs', ys')``; ``stabilised_records(records, poses) -> list[EncounterRecord]`` for
 the records whose encounter has poses (``poses``: name -> list of CameraView); ``ground_records(
 stabilised, poses, cfg) -> list[EncounterRecord]``.
@@ -30,6 +32,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -38,7 +41,8 @@ from detector.config import GroundConfig
 from detector.evaluation.records import EncounterRecord, FrameRecord
 from detector.parallax import GroundGate
 
-__all__ = ["AngularFrame", "sim_poses", "stabilised_records", "ground_records", "SUFFIX", "GROUND_SUFFIX"]
+__all__ = ["AngularFrame", "sim_poses", "recorded_poses", "stabilised_records", "ground_records", "SUFFIX",
+           "GROUND_SUFFIX"]  # fmt: skip
 
 SUFFIX = "-stab"
 GROUND_SUFFIX = "-gnd"
@@ -54,6 +58,52 @@ def sim_poses(params: Any, n: int) -> list[Any]:
     enc = build_encounter(params)
     times = frame_times_s(params, frame_count(params, enc))[:n]
     return [camera_view(params, enc.own.state(float(t))) for t in times]
+
+
+def recorded_poses(directory: str | Path, frame_t_us: Sequence[int]) -> list[Any]:
+    """The camera pose of each frame of a recorded flight directory from its ``telemetry.csv`` (attitude
+    quaternion, latitude, longitude and altitude, interpolated to each frame's capture time ``frame_t_us``,
+    on the same clock) and ``scenario.json`` (``camera_model``: fx_px, cx_px, cy_px; ``camera``: mount
+    angles). Positions are NED from the first telemetry row, ``down`` from ``own_ship.ground_msl_m`` (the
+    ground's altitude) where the scenario gives it, else NaN (the ground-motion test then gives no verdict).
+    Raises DetectorError naming the file for a frame outside the telemetry's time span."""
+    import bisect
+    import json
+
+    from detector.errors import DetectorError
+    from detector.sim.geometry import intrinsics, latlon_to_ned, mount_dcm, quat_to_dcm
+    from detector.sim.io import read_telemetry
+    from detector.sim.world import CameraView
+
+    d = Path(directory)
+    scenario = json.loads((d / "scenario.json").read_text(encoding="utf-8"))
+    model, cam = scenario["camera_model"], scenario.get("camera", {})
+    k = intrinsics(float(model["fx_px"]), float(model["cx_px"]), float(model["cy_px"]))
+    mount = mount_dcm(float(cam.get("mount_yaw_deg", 0.0)), float(cam.get("mount_pitch_deg", 0.0)),
+                      float(cam.get("mount_roll_deg", 0.0)))  # fmt: skip
+    ground = scenario.get("own_ship", {}).get("ground_msl_m")
+    rows = read_telemetry(d)
+    if len(rows) < 2:
+        raise DetectorError(f"{d / 'telemetry.csv'}: {len(rows)} rows (at least 2 are needed)")
+    ts = [r["t_us"] for r in rows]
+    lat0, lon0 = rows[0]["lat_deg"], rows[0]["lon_deg"]
+    out = []
+    for t in frame_t_us:
+        if not ts[0] <= t <= ts[-1]:
+            raise DetectorError(f"{d / 'telemetry.csv'}: no attitude for the frame at t_us {t} (rows span "
+                                f"{ts[0]}..{ts[-1]})")  # fmt: skip
+        i = min(max(bisect.bisect_right(ts, t) - 1, 0), len(rows) - 2)
+        a, b = rows[i], rows[i + 1]
+        w = (t - a["t_us"]) / max(1, b["t_us"] - a["t_us"])
+        qa = np.array([a["q_w"], a["q_x"], a["q_y"], a["q_z"]])
+        qb = np.array([b["q_w"], b["q_x"], b["q_y"], b["q_z"]])
+        q = (1 - w) * qa + w * (qb if qa @ qb >= 0 else -qb)  # normalised lerp: rows are 20 ms apart or less
+        lat, lon, alt = ((1 - w) * a[f] + w * b[f] for f in ("lat_deg", "lon_deg", "alt_m"))
+        north, east = latlon_to_ned(lat, lon, lat0, lon0)
+        down = -(alt - float(ground)) if ground is not None else math.nan
+        r_ned_cam = quat_to_dcm(q) @ mount
+        out.append(CameraView(k, r_ned_cam.T, np.array([north, east, down])))
+    return out
 
 
 class AngularFrame:
@@ -130,7 +180,7 @@ def stabilised_records(records: Sequence[EncounterRecord], poses: Mapping[str, S
 
 def _tracking_frame(views: Sequence[Any]) -> AngularFrame:
     """The encounter's tracking frame: azimuths from the optical axis's at the first frame."""
-    v0 = views[0]
+    v0 = next(v for v in views if v is not None)
     axis = v0.r_cam_ned.T @ np.array([0.0, 0.0, 1.0])  # the optical axis in NED
     return AngularFrame(float(v0.k[0, 0]), math.degrees(math.atan2(axis[1], axis[0])))
 

@@ -32,6 +32,7 @@ __all__ = [
     "intrinsics",
     "az_el_deg",
     "ned_to_latlon",
+    "latlon_to_ned",
 ]
 
 # Permutation taking a vector from an FRD-like frame (x fwd, y right, z down) to OpenCV (x right, y down,
@@ -139,3 +140,12 @@ def ned_to_latlon(north_m: float, east_m: float, lat0_deg: float, lon0_deg: floa
     lat = lat0_deg + math.degrees(north_m / rm)
     lon = lon0_deg + math.degrees(east_m / (rn * math.cos(lat0)))
     return lat, lon
+
+
+def latlon_to_ned(lat_deg: float, lon_deg: float, lat0_deg: float, lon0_deg: float) -> tuple[float, float]:
+    """The inverse of :func:`ned_to_latlon`: (north_m, east_m) of a point from the origin."""
+    lat0 = math.radians(lat0_deg)
+    s = math.sin(lat0)
+    rn = WGS84_A / math.sqrt(1 - WGS84_E2 * s * s)
+    rm = rn * (1 - WGS84_E2) / (1 - WGS84_E2 * s * s)
+    return math.radians(lat_deg - lat0_deg) * rm, math.radians(lon_deg - lon0_deg) * rn * math.cos(lat0)
