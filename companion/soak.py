@@ -82,7 +82,7 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
         "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),
         "rss_start_mb": rss0, "rss_end_mb": rss_mb(), "rss_after_first_pass_mb": passes[0],
     }  # fmt: skip
-    summary["backend"] = det.backend_name + (f", whole frame every {det.plan.every}" if hasattr(det, "plan") else "")
+    summary["backend"] = det.backend_name + (f", {det.scheme}" if hasattr(det, "scheme") else "")
     summary["speed"] = speed
     print(
         "soak summary: " + ", ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items())

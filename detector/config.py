@@ -122,6 +122,9 @@ class DetectorConfig:
     # A new object is found at most k - 1 frames late; more than keyframe_max_windows windows and the frame
     # is processed whole. The window must exceed the network's receptive field (~70 px) twice over.
     keyframe_every: int = check(in_range(1, 30), 1)
+    # whole: the whole frame every k-th frame. bands: every frame runs one of k horizontal bands in turn
+    # (with a quarter window's margin), so each frame costs about the same (detector.keyframe).
+    keyframe_scan: Literal["whole", "bands"] = "whole"
     keyframe_window_px: int = check(in_range(144, 1024), 192)
     keyframe_max_windows: int = check(in_range(1, 64), 8)
     # A processed frame more than this after the last one is a whole frame: a window's core (a quarter of

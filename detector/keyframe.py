@@ -14,20 +14,30 @@ receptive field's half) are kept: there the window's probabilities equal the who
 candidates on an in-between frame are exactly the whole-frame candidates in the cores, which is what
 :func:`emulate` computes from cached whole-frame candidates for the evaluation.
 
+Bands (``scan="bands"``): instead of the whole frame every k-th frame, every frame runs one of k
+horizontal bands of the frame (in turn, top to bottom), plus the windows. Band i keeps the candidates whose
+centroid lies in its core rows (a k-th of the frame); the network runs on the core and ``margin`` rows above
+and below it (``window_px / 4``, the windows' margin; at the frame's edges the band is moved inside the
+frame), so the core's probabilities are the whole frame's, as in a window's core. Every band has the same
+height (one compiled input size). A new object is still found at most k - 1 frames late, but every frame
+costs about the same (about a k-th of a frame plus the margins, and the windows) instead of one whole frame
+and k - 1 cheap ones: on a CPU that takes longer than a camera frame interval for a whole frame, the
+whole-frame scheme drops the camera frames that arrive meanwhile, and the band scheme processes them all.
+
 A processed frame that comes more than ``max_gap_s`` after the last one (a busy CPU dropped camera
 frames) is always a whole frame: the windows' cores cover a limited image motion of the target since the
 last candidates, so under load the scheme falls back to the paper's whole frames instead of looking in the
 wrong place.
 
-contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory, max_gap_s).detect(frame, roi,
-shift, gap_s) -> list[Candidate]`` like ``Detector.detect``; ``reset()`` starts over (the next frame is a
-whole frame). ``every = 1`` is the paper's whole frame every frame.
+contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory, max_gap_s, scan).detect(frame,
+roi, shift, gap_s) -> list[Candidate]`` like ``Detector.detect``; ``reset()`` starts over (the next frame is
+a whole frame, or the first band). ``every = 1`` is the paper's whole frame every frame.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -35,8 +45,9 @@ import numpy as np
 from detector.candidates import Candidate
 from detector.cascade import candidates_in_windows, windows_for
 
-__all__ = ["KeyframeDetector", "KeyframePlan", "in_core", "emulate"]
+__all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "bands_for", "in_core", "emulate"]
 
+SCANS = ("whole", "bands")
 Window = tuple[int, int, int, int]  # y0, y1, x0, x1
 # Where a pixel of the previous processed frame is in this one (the airframe turned), None: out of view.
 Shift = Callable[[float, float], "tuple[float, float] | None"]
@@ -65,6 +76,53 @@ def in_core(c: Candidate, windows: Sequence[Window]) -> bool:
     return False
 
 
+@dataclass(frozen=True)
+class Band:
+    """Rows [y0, y1) the network runs on (stride-aligned start); candidates are kept in rows [core0, core1)."""
+
+    y0: int
+    y1: int
+    core0: int
+    core1: int
+
+    def holds(self, c: Candidate) -> bool:
+        """Whether the candidate's centroid lies in the core rows."""
+        return self.core0 <= c.centroid_y_px < self.core1
+
+
+@dataclass(frozen=True)
+class Look:
+    """A band-scan frame: one band, and the windows around recent candidates outside its core."""
+
+    band: Band
+    windows: list[Window]
+
+    def holds(self, c: Candidate) -> bool:
+        """Whether the candidate is one this frame keeps: in the band's core or in a window's core."""
+        return self.band.holds(c) or in_core(c, self.windows)
+
+
+def bands_for(height: int, every: int, margin: int, stride: int) -> list[Band]:
+    """The ``every`` bands of a ``height``-row frame: cores that tile the rows, each with ``margin`` rows
+    (rounded up to the stride) around it, all of one height and inside the frame.
+
+    Each core starts at a multiple of the stride, and each band's rows reach ``margin`` past its core on
+    both sides or to the frame's edge, where the whole frame has the same edge.
+    """
+    if every < 1:
+        raise ValueError(f"every must be >= 1, got {every}")
+    margin = -(-max(0, margin) // stride) * stride
+    cuts = [min(height, round(i * height / every / stride) * stride) for i in range(every)] + [height]
+    rows = max(b - a for a, b in zip(cuts, cuts[1:], strict=False)) + 2 * margin
+    rows = min(height, rows)
+    out = []
+    for a, b in zip(cuts, cuts[1:], strict=False):
+        y0 = max(0, min(a - margin, height - rows))
+        y0 -= y0 % stride  # at the bottom edge of a frame whose height is not a multiple of the stride
+        out.append(Band(y0, min(height, y0 + rows), a, b))
+    return out
+
+
 class KeyframePlan:
     """What to run on the next frame: the whole frame, windows, or nothing (shared by detector and emulation).
 
@@ -74,7 +132,9 @@ class KeyframePlan:
     """
 
     def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 2,
-                 max_gap_s: float | None = None) -> None:  # fmt: skip
+                 max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
+        if scan not in SCANS:
+            raise ValueError(f"scan must be one of {', '.join(SCANS)}, got {scan!r}")
         if every < 1:
             raise ValueError(f"every must be >= 1, got {every}")
         if memory < 1:
@@ -84,7 +144,16 @@ class KeyframePlan:
         self.every, self.window_px, self.max_windows, self.stride = every, window_px, max_windows, stride
         self.memory = memory
         self.max_gap_s = max_gap_s
+        self.scan = scan
+        self._bands: dict[int, list[Band]] = {}
         self.reset()
+
+    def bands(self, height: int) -> list[Band]:
+        """The band scan's bands for frames of ``height`` rows (margin: a quarter window)."""
+        got = self._bands.get(height)
+        if got is None:
+            got = self._bands[height] = bands_for(height, self.every, self.window_px // 4, self.stride)
+        return got
 
     def reset(self) -> None:
         """The next frame is a whole frame."""
@@ -97,8 +166,10 @@ class KeyframePlan:
         return [c for cands in reversed(self.recent) for c in cands]
 
     def next(self, height: int, width: int, shift: Shift | None = None, gap_s: float | None = None
-             ) -> str | list[Window]:  # fmt: skip
-        """``"full"``, ``"none"`` (nothing to look at), or the windows for this frame.
+             ) -> str | list[Window] | Look:  # fmt: skip
+        """``"full"``, ``"none"`` (nothing to look at), or the windows for this frame; with bands, a
+        :class:`Look` (this frame's band and the windows around recent candidates outside its core) or
+        ``"full"`` (the first frame, a long gap, or more windows than ``max_windows``).
 
         ``shift`` moves the remembered candidates into this frame first (the image motion since the last
         processed frame, from attitude): between two processed frames far apart in time (a busy CPU drops
@@ -116,6 +187,8 @@ class KeyframePlan:
             return "full"
         i = self.n
         self.n += 1
+        if self.scan == "bands" and self.every > 1:
+            return self._look(i, height, width)
         if i % self.every == 0:
             return "full"
         prev = self.prev
@@ -123,6 +196,14 @@ class KeyframePlan:
             return "none"
         wins = windows_for(prev, height, width, self.window_px, self.stride)
         return "full" if len(wins) > self.max_windows else wins
+
+    def _look(self, i: int, height: int, width: int) -> str | Look:
+        if i == 0:
+            return "full"  # a start (or a restart after a gap) sees everything at once
+        band = self.bands(height)[(i - 1) % self.every]
+        prev = [c for c in self.prev if not band.holds(c)]
+        wins = windows_for(prev, height, width, self.window_px, self.stride)
+        return "full" if len(wins) > self.max_windows else Look(band, wins)
 
     def done(self, cands: list[Candidate]) -> None:
         """This frame's candidates (they place the next frames' windows)."""
@@ -137,13 +218,23 @@ class KeyframeDetector:
     """
 
     def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
-                 memory: int = 2, max_gap_s: float | None = None) -> None:  # fmt: skip
+                 memory: int = 2, max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
         self.detector = detector
         self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
-                                 max_gap_s)  # fmt: skip
+                                 max_gap_s, scan)  # fmt: skip
         self.whole_frames = 0
         self.window_frames = 0
+        self.band_frames = 0
         self.windows_run = 0
+
+    @property
+    def scheme(self) -> str:
+        """What runs, in words (for logs and reports)."""
+        if self.plan.every <= 1:
+            return "whole frames"
+        if self.plan.scan == "bands":
+            return f"one of {self.plan.every} bands per frame"
+        return f"whole frame every {self.plan.every}"
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self.detector, name)
@@ -153,10 +244,15 @@ class KeyframeDetector:
         self.plan.reset()
 
     def warmup(self, height: int, width: int) -> None:
-        """Run a blank whole frame and a blank window (compiles both input sizes where the engine needs it)."""
-        self.detector.detect(np.zeros((height, width), np.uint8))
+        """Run a blank whole frame, a blank window and a blank band (compiles each input size where the
+        engine needs it)."""
+        blank = np.zeros((height, width), np.uint8)
+        self.detector.detect(blank)
         s = self.plan.window_px
         self.detector.probability(np.zeros((min(s, height), min(s, width)), np.uint8))
+        if self.plan.scan == "bands" and self.plan.every > 1:
+            b = self.plan.bands(height)[0]
+            self.detector.detect(blank, roi=(b.y0, b.y1))
 
     def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None, shift: Shift | None = None,
                gap_s: float | None = None) -> list[Candidate]:  # fmt: skip
@@ -174,6 +270,16 @@ class KeyframeDetector:
         elif what == "none":
             cands = []
             self.window_frames += 1
+        elif isinstance(what, Look):
+            band = what.band
+            cands = [c for c in self.detector.detect(frame, roi=(band.y0, band.y1)) if band.holds(c)]
+            cands += [c for c in candidates_in_windows(self.detector, frame, what.windows)
+                      if in_core(c, what.windows) and not band.holds(c)]  # fmt: skip
+            cands.sort(key=lambda c: (-c.peak_probability, -c.pixel_count))  # strongest first, as a whole frame
+            limit = getattr(self.detector.cfg, "max_candidates", None)
+            cands = cands[:limit] if limit else cands
+            self.band_frames += 1
+            self.windows_run += len(what.windows)
         else:
             cands = [c for c in candidates_in_windows(self.detector, frame, what) if in_core(c, what)]
             self.window_frames += 1
@@ -183,14 +289,15 @@ class KeyframeDetector:
 
 
 def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 192,
-            max_windows: int = 8, stride: int = 8, memory: int = 2) -> list[tuple[Candidate, ...]]:  # fmt: skip
+            max_windows: int = 8, stride: int = 8, memory: int = 2, scan: str = "whole"
+            ) -> list[tuple[Candidate, ...]]:  # fmt: skip
     """What :class:`KeyframeDetector` would have returned, from each frame's whole-frame candidates.
 
     Exact where the module docstring's argument holds (candidates in window cores); used by the evaluation
     to measure the scheme's detection ranges from the cached whole-frame candidates without running the
     network again.
     """
-    plan = KeyframePlan(every, window_px, max_windows, stride, memory)
+    plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan)
     out: list[tuple[Candidate, ...]] = []
     for cands in frames:
         what = plan.next(height, width)
@@ -198,6 +305,8 @@ def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, w
             cur = list(cands)
         elif what == "none":
             cur = []
+        elif isinstance(what, Look):
+            cur = [c for c in cands if what.holds(c)]
         else:
             cur = [c for c in cands if in_core(c, what)]
         plan.done(cur)

@@ -436,8 +436,8 @@ def test_the_next_encounter_starts_rendering_while_this_one_is_detected_and_none
 
 def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulation(tmp_path):
     """A detector config with keyframe_every: 3 runs SegNet as the service does (method segnet-k3, its own
-    cache); its scores equal those emulated from whole-frame candidates with --keyframes 3; asking for both
-    is refused with exit status 2, naming the config key."""
+    cache; segnet-b3 with keyframe_scan: bands); its scores equal those emulated from whole-frame candidates
+    with --keyframes 3 and --bands 3; asking for both is refused with exit status 2, naming the config key."""
     from detector.cli import main
 
     kf = tmp_path / "kf.yaml"
@@ -447,8 +447,12 @@ def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulatio
     (tmp_path / "suite.yaml").write_text(TINY_SUITE)
     common = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "24", "--methods", "segnet",
               "--max-window", "6"]  # fmt: skip
+    bands = tmp_path / "bands.yaml"
+    bands.write_text("detector:\n  backend: openvino\n  keyframe_every: 3\n  keyframe_scan: bands\n")
     assert main([*common, "--config", str(kf), "--out", str(tmp_path / "real")]) == 0
-    assert main([*common, "--config", str(whole), "--keyframes", "3", "--out", str(tmp_path / "emul")]) == 0
+    assert main([*common, "--config", str(bands), "--out", str(tmp_path / "real-bands")]) == 0
+    assert main([*common, "--config", str(whole), "--keyframes", "3", "--bands", "3",
+                 "--out", str(tmp_path / "emul")]) == 0  # fmt: skip
     assert [p.name for p in (tmp_path / "real" / "cache").iterdir()] == ["segnet-k3"]
     real = load_record(next((tmp_path / "real" / "cache" / "segnet-k3").iterdir()))
     assert all(fr.candidates for fr in real.frames)  # the aircraft, found in the windows between whole frames
@@ -457,6 +461,13 @@ def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulatio
         return [r.split(",")[1:] for r in (d / "results.csv").read_text().splitlines() if r.startswith("segnet-k3,")]
 
     assert k3_rows(tmp_path / "real") == k3_rows(tmp_path / "emul") and k3_rows(tmp_path / "real")
+    real_bands = load_record(next((tmp_path / "real-bands" / "cache" / "segnet-b3").iterdir()))
+    assert all(fr.candidates for fr in real_bands.frames)  # in its band's core or its window, every frame
+
+    def b3_rows(d):
+        return [r.split(",")[1:] for r in (d / "results.csv").read_text().splitlines() if r.startswith("segnet-b3,")]
+
+    assert b3_rows(tmp_path / "real-bands") == b3_rows(tmp_path / "emul") and b3_rows(tmp_path / "emul")
     r = subprocess.run([sys.executable, "-m", "detector.cli", *common, "--config", str(kf), "--keyframes", "3",
                         "--out", str(tmp_path / "both")], capture_output=True, text=True, timeout=120)  # fmt: skip
     assert r.returncode == 2 and "detector.keyframe_every: 3" in r.stderr and "Traceback" not in r.stderr

@@ -8,7 +8,7 @@ import pytest
 from detector.candidates import Candidate
 from detector.config import Config, DetectorConfig
 from detector.inference import Detector
-from detector.keyframe import KeyframeDetector, KeyframePlan, emulate
+from detector.keyframe import KeyframeDetector, KeyframePlan, Look, bands_for, emulate
 from detector.sim.encounter import simulate
 from detector.sim.params import load_suite, replace
 from detector.weights import shipped_weights
@@ -44,6 +44,53 @@ def test_emulation_keeps_whole_frame_candidates_in_window_cores():
     assert got[2] == tuple(frames[2]) and got[3] == ()
 
 
+@pytest.mark.parametrize("height,every,margin", [(960, 3, 48), (960, 6, 48), (384, 3, 48), (1080, 4, 48),
+                                                 (100, 6, 48), (960, 7, 40)])  # fmt: skip
+def test_bands_tile_the_frame_with_aligned_cores_and_margins_of_one_height(height, every, margin):
+    """Every row is in exactly one core; each band starts on the pooling grid, has one height for all bands
+    (one compiled input size), and runs the margin past its core on both sides or reaches the frame's edge."""
+    bands = bands_for(height, every, margin, 8)
+    assert len(bands) == every
+    covered = [r for b in bands for r in range(b.core0, b.core1)]
+    assert covered == list(range(height))
+    assert len({b.y1 - b.y0 for b in bands}) == 1 or height % 8
+    for b in bands:
+        assert b.y0 % 8 == 0 and b.y0 >= 0 and b.y1 <= height
+        assert b.core0 - b.y0 >= margin or b.y0 == 0, b
+        assert b.y1 - b.core1 >= margin or b.y1 == height, b
+
+
+def test_band_plan_scans_one_band_per_frame_and_keeps_windows_outside_its_core():
+    plan = KeyframePlan(every=3, window_px=64, max_windows=2, stride=8, memory=2, max_gap_s=0.3, scan="bands")
+    assert plan.next(480, 640) == "full"  # the start sees everything
+    plan.done([cand(100, 100)])  # in band 0's core (rows 0-159)
+    looks = []
+    for _ in range(6):
+        look = plan.next(480, 640)
+        assert isinstance(look, Look)
+        looks.append(look)
+        plan.done([cand(100, 100)])
+    assert [lk.band.core0 for lk in looks] == [0, 160, 320, 0, 160, 320]
+    assert looks[0].windows == [] and looks[3].windows == []  # the candidate is in this band's core
+    assert len(looks[1].windows) == 1 and looks[1].holds(cand(101, 100)) and not looks[1].holds(cand(400, 400))
+    assert looks[2].holds(cand(400, 400))  # a new object in band 2's core
+    plan.done([cand(10, 200), cand(200, 200), cand(400, 200)])
+    assert plan.next(480, 640) == "full"  # more windows than max_windows
+    assert plan.next(480, 640, gap_s=1.0) == "full"
+    with pytest.raises(ValueError, match="scan"):
+        KeyframePlan(every=3, window_px=64, max_windows=2, stride=8, scan="rows")
+
+
+def test_band_emulation_keeps_whole_frame_candidates_in_the_band_or_window_cores():
+    frames = [[cand(100, 100)], [cand(100, 101), cand(300, 400)], [cand(100, 102), cand(300, 400)],
+              [cand(100, 103), cand(300, 401), cand(600, 250)]]  # fmt: skip
+    got = emulate(frames, 3, height=480, width=640, window_px=64, stride=8, memory=1, scan="bands")
+    assert got[0] == tuple(frames[0])
+    assert got[1] == (frames[1][0],)  # band 0 holds (100, 101); (300, 400) is in band 2, not yet scanned
+    assert got[2] == (frames[2][0],)  # band 1 (rows 160-319) and the window around (100, 101)
+    assert got[3] == tuple(frames[3][:2])  # band 2 (rows 320-479) and windows; (600, 250) waits for band 1
+
+
 @pytest.fixture(scope="module")
 def clip():
     """Six frames of T1 from 2 km, cut to 384x512 around the aircraft (fixed cut for all frames)."""
@@ -75,6 +122,24 @@ def test_keyframe_detector_gives_the_whole_frame_candidates_in_the_windows(clip)
     assert kf.plan.next(384, 512) == "full"
 
 
+def test_band_scan_gives_the_whole_frame_candidates_in_band_and_window_cores(clip):
+    """With trained weights on simulated frames, each frame's band and windows give exactly the whole frame's
+    candidates in their cores (the evaluation's emulation), and every frame after the first ran one band."""
+    path = shipped_weights("fast")
+    cfg = Config(detector=DetectorConfig(backend="torch", precision="fp32"))
+    det = Detector.from_config(cfg, path)
+    whole = [det.detect(f) for f in clip]
+    kf = KeyframeDetector(det, every=3, window_px=192, max_windows=8, scan="bands")
+    got = [tuple(kf.detect(f)) for f in clip]
+    want = emulate(whole, 3, height=384, width=512, window_px=192, stride=det.stride, scan="bands")
+    assert kf.whole_frames == 1 and kf.band_frames == 5
+    for g, w in zip(got, want, strict=True):
+        assert [(round(c.centroid_x_px, 3), round(c.centroid_y_px, 3), c.pixel_count) for c in g] == \
+               [(round(c.centroid_x_px, 3), round(c.centroid_y_px, 3), c.pixel_count) for c in w]
+    assert all(got)  # the aircraft is seen on every frame: in its band or its window
+    assert kf.scheme == "one of 3 bands per frame"
+
+
 def test_the_service_builds_a_keyframe_detector_from_config():
     """detector.keyframe_every > 1 in the companion config wraps the detector; it keeps the wrapped one's name
     and weights, and a blank frame gives nothing."""
@@ -92,6 +157,8 @@ def test_the_service_builds_a_keyframe_detector_from_config():
     assert det.detect(np.zeros((240, 320), np.uint8)) == []
     plain = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_every=1)))
     assert not isinstance(plain, KeyframeDetector)
+    bands = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_scan="bands")))
+    assert bands.plan.scan == "bands" and bands.detect(np.zeros((240, 320), np.uint8)) == []
 
 
 def test_after_a_long_gap_the_plan_looks_at_the_whole_frame():

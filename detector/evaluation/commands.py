@@ -38,6 +38,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--keyframes", default="", help="comma list of k: also score SegNet run on whole frames every "
                    "k-th frame and on windows around the last candidates between (detector.keyframe), from the "
                    "cached whole-frame candidates")
+    p.add_argument("--bands", default="", help="comma list of k: also score SegNet run on one of k horizontal bands "
+                   "per frame in turn and on windows around the last candidates (detector.keyframe, scan bands), "
+                   "from the cached whole-frame candidates")
     p.add_argument("--stabilised", action="store_true", help="also score every method in the service's tracking "
                    "frame (NED azimuth and elevation from attitude, detector.evaluation.stabilise) as <method>-stab: "
                    "the airframe's rotation then moves no target between frames; and as <method>-stab-gnd, with the "
@@ -55,10 +58,10 @@ CLUTTER_MARKER = "## Real clutter"
 def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces this run (options that differ from the defaults)."""
     parts = ["detector", "evaluate"]
-    defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo",
-                "rules": "consecutive,m_of_n", "max_window": 40, "edr_range_m": 300.0, "keyframes": ""}  # fmt: skip
+    defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo", "rules": "consecutive,m_of_n",
+                "max_window": 40, "edr_range_m": 300.0, "keyframes": "", "bands": ""}  # fmt: skip
     for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m",
-                "keyframes"):
+                "keyframes", "bands"):
         v = getattr(args, opt)
         if v is not None and v != defaults.get(opt):
             parts += [f"--{opt.replace('_', '-')}", str(v)]
@@ -161,13 +164,17 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError(f"--rules: {args.rules!r} is not allowed (allowed: {', '.join(RULES)})")
     if args.max_window < 1:
         raise ConfigError(f"--max-window: {args.max_window} is not allowed (must be >= 1)")
-    try:
-        keyframes = [int(k) for k in args.keyframes.split(",") if k.strip()]
-    except ValueError:
-        keyframes = [0]
-    if any(k < 2 for k in keyframes) or (keyframes and "segnet" not in methods_wanted):
-        raise ConfigError(f"--keyframes: {args.keyframes!r} is not allowed (a comma list of integers >= 2, "
-                          "with segnet among --methods)")
+    schemes = {}  # ("whole" | "bands", k) to score from the whole-frame candidates
+    for opt, scan in (("keyframes", "whole"), ("bands", "bands")):
+        text = getattr(args, opt)
+        try:
+            ks = [int(k) for k in text.split(",") if k.strip()]
+        except ValueError:
+            ks = [0]
+        if any(k < 2 for k in ks) or (ks and "segnet" not in methods_wanted):
+            raise ConfigError(f"--{opt}: {text!r} is not allowed (a comma list of integers >= 2, "
+                              "with segnet among --methods)")
+        schemes.update({(scan, k): opt for k in ks})
 
     sources = []
     if args.suite:
@@ -198,9 +205,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     if "segnet" in methods_wanted:
         from detector.inference import Detector
 
-        if cfg.detector.keyframe_every > 1 and keyframes:
-            raise ConfigError(f"--keyframes: {args.keyframes!r} is not allowed with a config that runs keyframes "
-                              f"itself (detector.keyframe_every: {cfg.detector.keyframe_every}); --keyframes scores "
+        if cfg.detector.keyframe_every > 1 and schemes:
+            opt = next(iter(schemes.values()))
+            raise ConfigError(f"--{opt}: {getattr(args, opt)!r} is not allowed with a config that runs keyframes "
+                              f"itself (detector.keyframe_every: {cfg.detector.keyframe_every}); --{opt} scores "
                               "them from whole-frame candidates, so give a config with keyframe_every: 1")
         det = Detector.untrained(cfg.model, cfg.detector) if args.untrained else Detector.from_config(cfg, args.weights)
         wkey = "untrained" if args.untrained else _file_key(det.weights_path)
@@ -208,10 +216,12 @@ def _evaluate(args: argparse.Namespace) -> int:
         if dc.keyframe_every > 1:  # run as the service runs: whole frames every k-th frame, windows between
             from detector.keyframe import KeyframeDetector
 
-            kd = KeyframeDetector(det, dc.keyframe_every, dc.keyframe_window_px, dc.keyframe_max_windows)
-            name = f"segnet-k{dc.keyframe_every}"
+            kd = KeyframeDetector(det, dc.keyframe_every, dc.keyframe_window_px, dc.keyframe_max_windows,
+                                  scan=dc.keyframe_scan)  # fmt: skip
+            tag = "b" if dc.keyframe_scan == "bands" else "k"
+            name = f"segnet-{tag}{dc.keyframe_every}"
             methods.append(SegNetMethod(kd, name))
-            wkey += f"-k{dc.keyframe_every}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}"
+            wkey += f"-{tag}{dc.keyframe_every}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}"
         else:
             name = "segnet"
             methods.append(SegNetMethod(det))
@@ -229,10 +239,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
-    for k in keyframes:  # scored with the detector config's windows, as the service would run them
-        records[f"segnet-k{k}"] = keyframe_records(records["segnet"], sources, k, stride=det.stride,
-                                                   window_px=dc.keyframe_window_px,
-                                                   max_windows=dc.keyframe_max_windows)  # fmt: skip
+    for scan, k in schemes:  # scored with the detector config's windows, as the service would run them
+        recs = keyframe_records(records["segnet"], sources, k, stride=det.stride, window_px=dc.keyframe_window_px,
+                                max_windows=dc.keyframe_max_windows, scan=scan)  # fmt: skip
+        records[f"segnet-{'b' if scan == 'bands' else 'k'}{k}"] = recs
     if args.stabilised:
         from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 

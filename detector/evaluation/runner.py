@@ -152,9 +152,12 @@ def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[
 
 
 def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSource], every: int, *,
-                     window_px: int = 192, max_windows: int = 8, stride: int = 8) -> list[EncounterRecord]:
+                     window_px: int = 192, max_windows: int = 8, stride: int = 8,
+                     scan: str = "whole") -> list[EncounterRecord]:  # fmt: skip
     """A method's records as :class:`detector.keyframe.KeyframeDetector` would have produced them (whole
-    frames every ``every``-th frame, windows between), computed from its cached whole-frame candidates."""
+    frames every ``every``-th frame, windows between; or with ``scan="bands"`` one of ``every`` bands per
+    frame and windows), computed from its cached whole-frame candidates. Method ``<m>-k<every>`` (whole)
+    or ``<m>-b<every>`` (bands)."""
     from dataclasses import replace
 
     from detector.keyframe import emulate
@@ -164,9 +167,9 @@ def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSour
     for rec in records:
         h, w = sizes.get(rec.name) or (1 << 20, 1 << 20)  # unknown size: windows are never clipped
         cands = emulate((fr.candidates for fr in rec.frames), every, height=h, width=w, window_px=window_px,
-                        max_windows=max_windows, stride=stride)  # fmt: skip
+                        max_windows=max_windows, stride=stride, scan=scan)  # fmt: skip
         frames = tuple(replace(fr, candidates=c) for fr, c in zip(rec.frames, cands, strict=True))
-        out.append(replace(rec, method=f"{rec.method}-k{every}", frames=frames))
+        out.append(replace(rec, method=f"{rec.method}-{'b' if scan == 'bands' else 'k'}{every}", frames=frames))
     return out
 
 
