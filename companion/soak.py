@@ -126,8 +126,10 @@ detector takes the newest frame whenever it is free and the rest are dropped, so
 service's end-to-end capacity; latency runs from a frame's capture to its MAVLink message. Rates are over
 each pass's span from its first to its last processed frame (the service's start-up is not counted). "whole
 frame every k": `detector.keyframe_every` (detector/keyframe.py), windows around the last candidates in
-between. Without `--preload` the replayed camera decodes a PNG file per frame on the same cores as the
-service, which a real camera does not; with it, each pass decodes its frames before it starts. "in frames/s"
+between; "one of k bands per frame": the same with `detector.keyframe_scan: bands`, each frame one band
+of the frame in turn plus the windows. Frames in minus processed are the frames dropped. Without
+`--preload` the replayed camera decodes a PNG file per frame on the same cores as the service, which a real
+camera does not; with it, each pass decodes its frames before it starts. "in frames/s"
 below the requested rate means the replayed camera itself fell behind; latency then includes that lag.
 
 {E2E_HEADER}

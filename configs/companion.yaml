@@ -15,8 +15,10 @@ detector:
   backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch
   threshold: 0.999
   precision: auto
-  keyframe_every: 3          # whole frame every 3rd processed frame, windows around the last candidates between
-                             # (docs/performance.md: 2.7x the frames; docs/results.md: segnet-k3 ranges)
+  keyframe_every: 6          # one of 6 horizontal bands per processed frame in turn, plus windows around the
+  keyframe_scan: bands       # last candidates: every frame costs about the same (docs/performance.md, end to
+                             # end; docs/results.md and docs/results-bands.md: segnet-b6 ranges). whole: the
+                             # whole frame every k-th frame, windows between
   keyframe_max_gap_s: 0.3    # a frame more than 0.3 s after the last processed one runs whole (a loaded CPU:
                              # the target may have moved out of its window)
 tracker:

@@ -670,9 +670,19 @@ rotation is corrected, but the target's own motion across the image (about 60 px
 below at 900 m, closing at 140 m/s) can carry it out of a window's 48 px core over a long gap, and a
 loaded CPU that spends 0.4 s or more on each whole frame then runs whole frames only (the paper's scheme)
 instead of windows that miss the target (`tests/test_keyframe.py`).
-The scheme's detection ranges on the evaluation suite are in docs/results.md (`segnet-k2`, `segnet-k3`, scored from
-the cached whole-frame candidates by `detector evaluate --keyframes 2,3`) and its service rate in the
-end-to-end section below.
+
+The whole-frame scheme's cost comes in bursts: a whole frame takes longer than a 15 Hz camera's frame
+interval on these cores, so the camera frames that arrive meanwhile are dropped, and the frames after it
+wait. With `detector.keyframe_scan: bands` each processed frame instead runs one of k horizontal bands of
+the frame in turn (its core a k-th of the rows, with the windows' 48 px margin above and below, so the
+core's candidates are the whole frame's; every band one height, one compiled input size), plus the windows
+around recent candidates outside that band's core. A new object is again found at most k - 1 processed
+frames late, and every frame costs about the same. The service's configuration (configs/companion.yaml)
+runs bands with k = 6.
+
+The schemes' detection ranges on the evaluation suite are in docs/results.md (`segnet-k3`, `segnet-k6`,
+`segnet-b3`, `segnet-b6`, scored from the cached whole-frame candidates by `detector evaluate --keyframes 3,6
+--bands 3,6`) and their service rates in the end-to-end section below.
 {tail}"""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)

@@ -140,9 +140,10 @@ def test_band_scan_gives_the_whole_frame_candidates_in_band_and_window_cores(cli
     assert kf.scheme == "one of 3 bands per frame"
 
 
-def test_the_service_builds_a_keyframe_detector_from_config():
+def test_the_service_builds_a_keyframe_detector_from_config(caplog):
     """detector.keyframe_every > 1 in the companion config wraps the detector; it keeps the wrapped one's name
-    and weights, and a blank frame gives nothing."""
+    and weights, and a blank frame gives nothing; the start-up log says which scheme runs."""
+    import logging
     from dataclasses import replace as dc_replace
 
     from companion.app import build_detector
@@ -157,8 +158,10 @@ def test_the_service_builds_a_keyframe_detector_from_config():
     assert det.detect(np.zeros((240, 320), np.uint8)) == []
     plain = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_every=1)))
     assert not isinstance(plain, KeyframeDetector)
-    bands = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_scan="bands")))
+    with caplog.at_level(logging.INFO, logger="companion"):
+        bands = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_scan="bands")))
     assert bands.plan.scan == "bands" and bands.detect(np.zeros((240, 320), np.uint8)) == []
+    assert "one of 3 bands per frame" in caplog.text and "segnet16.pt" in caplog.text
 
 
 def test_after_a_long_gap_the_plan_looks_at_the_whole_frame():
