@@ -682,7 +682,9 @@ runs bands with k = 6.
 
 The schemes' detection ranges on the evaluation suite are in docs/results.md (`segnet-k3`, `segnet-k6`,
 `segnet-b3`, `segnet-b6`, scored from the cached whole-frame candidates by `detector evaluate --keyframes 3,6
---bands 3,6`) and their service rates in the end-to-end section below.
+--bands 3,6`) and their service rates in the end-to-end section below. The band scan run as the service runs
+it, over the whole suite, is docs/results-bands.md: every figure there equals the `segnet-b6` rows scored
+from the whole-frame candidates.
 {tail}"""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)

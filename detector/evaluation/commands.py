@@ -116,7 +116,8 @@ the tracking frame both persist. Rows named `<method>-stab-gnd` score the tracki
 service's ground-motion test (detector/parallax.py) as the tracker's confirmation gate: a track that moves
 as a fixed point on the ground does, by the parallax of the own ship's flight (own position and height above
 the simulated flat ground at each frame), is not confirmed while it does. The service (configs/companion.yaml:
-W = 31, tracking frame, ground test on) is what the `-stab-gnd` rows at that window describe."""
+one of 6 bands per frame, W = 31, tracking frame, ground test on) is what the `segnet-b6-stab-gnd` rows at
+that window describe."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
