@@ -45,17 +45,25 @@ def windows_for(
 
 def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, int, int, int]]) -> list[Candidate]:
     """``detector``'s candidates from its probabilities on the windows (y0, y1, x0, x1) only, in frame
-    coordinates: overlapping windows take the larger probability. The components are found over the
-    windows' bounding box, not the whole frame (this runs on every frame that is not processed whole)."""
+    coordinates. Where windows overlap, a pixel in some window's core (a quarter of the window from each
+    edge, where the window's probabilities are the whole frame's) takes that window's value; elsewhere the
+    larger probability. So a window's inexact margin never overwrites another's core. The components are
+    found over the windows' bounding box, not the whole frame (this runs on every frame not processed whole)."""
     if not windows:
         return []
     by0, by1 = min(w[0] for w in windows), max(w[1] for w in windows)
     bx0, bx1 = min(w[2] for w in windows), max(w[3] for w in windows)
     canvas = np.zeros((by1 - by0, bx1 - bx0), np.float32)
+    probs = []
     for y0, y1, x0, x1 in windows:
         p = detector.probability(frame[y0:y1, x0:x1])
+        probs.append(p)
         view = canvas[y0 - by0:y1 - by0, x0 - bx0:x1 - bx0]
         np.maximum(view, p, out=view)
+    if len(windows) > 1:
+        for (y0, y1, x0, x1), p in zip(windows, probs, strict=True):
+            my, mx = (y1 - y0) // 4, (x1 - x0) // 4
+            canvas[y0 + my - by0:y1 - my - by0, x0 + mx - bx0:x1 - mx - bx0] = p[my:p.shape[0] - my, mx:p.shape[1] - mx]
     cfg = detector.cfg
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
                                         max_candidates=cfg.max_candidates)  # fmt: skip

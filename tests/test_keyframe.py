@@ -8,7 +8,7 @@ import pytest
 from detector.candidates import Candidate
 from detector.config import Config, DetectorConfig
 from detector.inference import Detector
-from detector.keyframe import KeyframeDetector, KeyframePlan, Look, bands_for, emulate
+from detector.keyframe import KeyframeDetector, KeyframePlan, Look, bands_for, emulate, in_core
 from detector.sim.encounter import simulate
 from detector.sim.params import load_suite, replace
 from detector.weights import shipped_weights
@@ -251,3 +251,29 @@ def test_the_service_tells_the_keyframe_detector_the_gap_and_a_slow_cpu_runs_who
     assert len(late) >= 5 and all(late), seen[0.4]  # every frame after a long gap ran whole
     assert all(gap is not None and gap < 0.1 for gap, _ in seen[0.0][1:])
     assert sum(not whole for _, whole in seen[0.0]) >= len(seen[0.0]) // 2, seen[0.0]  # keeping up: windows
+
+
+class _EdgeArtefacts:
+    """A network double whose output is wrong near an input's left edge (a blob in its first 8 columns), as a
+    real network's is within its receptive field of an edge; right everywhere else (nothing there)."""
+
+    stride = 8
+    cfg = DetectorConfig()
+
+    def probability(self, frame):
+        p = np.zeros(frame.shape, np.float32)
+        p[24:40, :8] = 1.0
+        return p
+
+
+def test_a_window_margin_never_overwrites_another_window_core():
+    """Two overlapping windows: the second one's left margin lies in the first one's core. That core keeps the
+    first window's (exact) values, so the second window's edge artefact is no candidate there."""
+    from detector.cascade import candidates_in_windows
+
+    frame = np.zeros((64, 128), np.uint8)
+    wins = [(0, 64, 0, 64), (0, 64, 32, 96)]
+    got = [c for c in candidates_in_windows(_EdgeArtefacts(), frame, wins) if in_core(c, wins)]
+    assert got == []
+    alone = candidates_in_windows(_EdgeArtefacts(), frame, wins[1:])  # the artefact itself, outside the core
+    assert len(alone) == 1 and not in_core(alone[0], wins[1:]) and in_core(alone[0], wins[:1])
