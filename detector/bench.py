@@ -50,8 +50,8 @@ __all__ = [
 
 WIDTHS = (16, 32, 64)
 CUDA_VARIANTS = ("torch-cuda-fp32", "torch-cuda-bf16", "torch-cuda-compile")
-VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "onnxruntime-fp32",
-            *CUDA_VARIANTS)
+VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "openvino-int8-bf16",
+            "onnxruntime-fp32", *CUDA_VARIANTS)
 
 
 # -- measuring ------------------------------------------------------------------------------------------
@@ -182,12 +182,12 @@ def _available(variant: str) -> str | None:
     if variant.startswith("openvino"):
         if not openvino_available():
             return "package 'openvino' not installed (pip install 'below-horizon-saa[openvino]')"
-        if variant == "openvino-int8":
+        if variant.startswith("openvino-int8"):
             try:
                 import nncf  # noqa: F401
             except ImportError:
                 return "package 'nncf' not installed (pip install 'below-horizon-saa[int8]')"
-        if variant == "openvino-bf16":
+        if variant in ("openvino-bf16", "openvino-int8-bf16"):
             import openvino as ov
 
             if "BF16" not in ov.Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES"):
@@ -232,13 +232,15 @@ def build_variant(
             det.probability(np.zeros((64, 64), np.uint8))  # compile now: the build time includes it
         return det
     backend, precision = variant.rsplit("-", 1)
+    if variant == "openvino-int8-bf16":  # the INT8 model with its unquantized layers in bf16, not f32
+        backend = "openvino"
     if backend == "openvino":
         from detector.backends.openvino_backend import OpenVINOBackend
         from detector.export import quantize_int8, to_openvino
 
         if "ov" not in cache:
             cache["ov"] = to_openvino(model)
-        if variant == "openvino-int8":
+        if variant.startswith("openvino-int8"):
             if "int8" not in cache:
                 import openvino as ov
 
@@ -246,7 +248,9 @@ def build_variant(
                 ov.save_model(quantize_int8(cache["ov"].clone(), calibration, stride=model.stride), str(path),
                               compress_to_fp16=False)
                 cache["int8"] = str(path)
-            cfg = DetectorConfig(backend="openvino", model_file=cache["int8"], threads=threads, threshold=threshold)
+            rest = "bf16" if variant == "openvino-int8-bf16" else "auto"
+            cfg = DetectorConfig(backend="openvino", model_file=cache["int8"], precision=rest, threads=threads,
+                                 threshold=threshold)  # fmt: skip
             return Detector(None, cfg)
         cfg = DetectorConfig(backend="openvino", precision=precision, threads=threads, threshold=threshold)
         return Detector(model, cfg, backend=OpenVINOBackend(cache["ov"], precision=precision, threads=threads))
@@ -613,7 +617,9 @@ Machine: {machine_description()}.
 Each row times `Detector.detect` on a whole {res.width_px}x{res.height} simulator frame: uint8 in,
 pre-processing, the network, float32 softmax, 0.999 threshold, connected components. Weights:
 {res.weights}; speed does not depend on the weight values, accuracy does. The INT8 model is NNCF
-post-training quantization calibrated on simulator frames; its unquantized layers run in f32.
+post-training quantization calibrated on simulator frames; its unquantized layers (the unpooling masks) run
+in f32. `openvino-int8-bf16` is the same model with them in bf16 (`detector.precision: bf16`): faster, but
+on some models that breaks the masks' exact comparisons (tests/test_backends.py), so `auto` keeps f32.
 Peak RSS is the whole process's resident memory while that backend was built and ran (models built earlier
 in the run are included).
 

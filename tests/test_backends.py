@@ -124,6 +124,11 @@ def test_int8_export_runs_and_stays_close(model, frame, reference, tmp_path):
     p = det.probability(frame)
     assert p.shape == (H, W) and p.min() >= 0.0 and p.max() <= 1.0
     assert np.abs(p - reference).mean() < 0.05
+    # precision bf16 runs the unquantized layers (the unpooling masks) in bf16 and says so in its name; on this
+    # small model that breaks the masks (mean |dp| about 0.15), which is why auto keeps them in f32.
+    if "BF16" in __import__("openvino").Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES"):
+        rest_bf16 = Detector(None, DetectorConfig(backend="openvino", model_file=str(path), precision="bf16"))
+        assert rest_bf16.backend_name == "openvino-int8-bf16"
 
 
 def test_missing_package_names_backend_and_extra(monkeypatch, model):

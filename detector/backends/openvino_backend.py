@@ -77,7 +77,10 @@ class OpenVINOBackend(ArrayBackend):
         self._compiled: OrderedDict[tuple[int, ...], Any] = OrderedDict()
         self.compiles = 0
         self.precision = {"f32": "fp32", "f16": "fp16"}.get(hint, hint)
+        # An INT8 model's name says where its unquantized layers run when that is not f32: openvino-int8-bf16.
         self.name = f"openvino-{'int8' if self.int8 else self.precision}"
+        if self.int8 and hint != "f32":
+            self.name += f"-{self.precision}"
         self._compile(None)  # fail at start-up, not on the first frame, if the device cannot run the model
 
     def _compile(self, shape: tuple[int, ...] | None) -> Any:
