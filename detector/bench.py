@@ -592,15 +592,17 @@ E2E_MARKER = "## End to end"
 
 def write_docs(res: BenchResult, path: Path, command: str) -> Path:
     """Write ``docs/performance.md``: machine, command, tables."""
-    busy = bool(res.load) and max(res.load) > 1.5
+    # The load at the start says whether other jobs ran; by the end the benchmark's own threads are in it.
+    busy = bool(res.load) and res.load[0] > max(1.0, (os.cpu_count() or 2) / 2)
     load = " -> ".join(f"{x:.1f}" for x in res.load) or "unknown"
     conditions = (
         f"The figures were taken on a shared machine (other jobs ran beside the benchmark: 1-minute load average\n"
         f"{load} at start -> end, on {os.cpu_count()} cores), so absolute times are noisy and slower than on an\n"
         f"idle machine; read the medians and the ratios against torch eager fp32, measured in the same run."
         if busy
-        else f"Nothing else ran beside the benchmark (1-minute load average {load} at start -> end, on\n"
-        f"{os.cpu_count()} cores); the ratios against torch eager fp32 were measured in the same run."
+        else f"Nothing else ran when the benchmark started (1-minute load average {load} at start -> end, on\n"
+        f"{os.cpu_count()} cores, the end including the benchmark's own threads); the ratios against torch eager\n"
+        f"fp32 were measured in the same run."
     )
     tail = ""
     if path.is_file():  # the end-to-end section comes from another command (companion soak): keep it
