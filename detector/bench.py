@@ -686,13 +686,14 @@ the frame in turn (its core a k-th of the rows, with the windows' 48 px margin a
 core's candidates are the whole frame's; every band one height, one compiled input size), plus the windows
 around recent candidates outside that band's core. A new object is again found at most k - 1 processed
 frames late, and every frame costs about the same. The service's configuration (configs/companion.yaml)
-runs bands with k = 6.
+runs bands with k = 6, which keeps up with a 15 Hz camera; configs/bands-8.yaml (k = 8) is for a 30 Hz
+camera.
 
 The schemes' detection ranges on the evaluation suite are in docs/results.md (`segnet-k3`, `segnet-k6`,
-`segnet-b3`, `segnet-b6`, scored from the cached whole-frame candidates by `detector evaluate --keyframes 3,6
---bands 3,6`) and their service rates in the end-to-end section below. The band scan run as the service runs
-it, over the whole suite, is docs/results-bands.md: every figure there equals the `segnet-b6` rows scored
-from the whole-frame candidates.
+`segnet-b3`, `segnet-b6`, `segnet-b8`, scored from the cached whole-frame candidates by `detector evaluate
+--keyframes 3,6 --bands 3,6,8`) and their service rates in the end-to-end section below. The band scan run
+as the service runs it, over the whole suite, is docs/results-bands.md: every figure there equals the
+`segnet-b6` rows scored from the whole-frame candidates.
 {tail}"""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
