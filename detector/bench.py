@@ -231,9 +231,7 @@ def build_variant(
             det.model = torch.compile(det.model)
             det.probability(np.zeros((64, 64), np.uint8))  # compile now: the build time includes it
         return det
-    backend, precision = variant.rsplit("-", 1)
-    if variant == "openvino-int8-bf16":  # the INT8 model with its unquantized layers in bf16, not f32
-        backend = "openvino"
+    backend, precision = variant.split("-", 1)[0], variant.rsplit("-", 1)[1]  # openvino-int8-bf16: bf16 rest
     if backend == "openvino":
         from detector.backends.openvino_backend import OpenVINOBackend
         from detector.export import quantize_int8, to_openvino

@@ -78,10 +78,13 @@ def candidates_from_mask(
                 mean_probability=mean,
             )
         )
-    out.sort(key=lambda c: (-c.peak_probability, -c.pixel_count))
-    if max_candidates is not None:
-        out = out[:max_candidates]
-    return out
+    return strongest(out, max_candidates)
+
+
+def strongest(cands: list[Candidate], max_candidates: int | None = None) -> list[Candidate]:
+    """The candidates strongest first (peak probability, then size), at most ``max_candidates`` of them."""
+    out = sorted(cands, key=lambda c: (-c.peak_probability, -c.pixel_count))
+    return out if max_candidates is None else out[:max_candidates]
 
 
 def candidates_from_probability(

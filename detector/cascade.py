@@ -20,7 +20,15 @@ import numpy as np
 from detector.candidates import Candidate, candidates_from_probability
 from detector.inference import Detector, align_roi
 
-__all__ = ["Cascade", "windows_for", "candidates_in_windows"]
+__all__ = ["Cascade", "window_core", "windows_for", "candidates_in_windows"]
+
+
+def window_core(window: tuple[int, int, int, int]) -> tuple[int, int, int, int]:
+    """The core (y0, y1, x0, x1) of a window: a quarter of its size in from each edge, where (the margin
+    exceeding the network's receptive field) its probabilities are the whole frame's."""
+    y0, y1, x0, x1 = window
+    my, mx = (y1 - y0) // 4, (x1 - x0) // 4
+    return y0 + my, y1 - my, x0 + mx, x1 - mx
 
 
 def windows_for(
@@ -32,8 +40,7 @@ def windows_for(
     size_y, size_x = min(size, height), min(size, width)
     for c in cands:
         cx, cy = c.centroid_x_px, c.centroid_y_px
-        if any(y0 + size_y // 4 <= cy < y1 - size_y // 4 and x0 + size_x // 4 <= cx < x1 - size_x // 4
-               for y0, y1, x0, x1 in out):
+        if any(cy0 <= cy < cy1 and cx0 <= cx < cx1 for cy0, cy1, cx0, cx1 in map(window_core, out)):
             continue
         y0 = int(np.clip(round(cy - size_y / 2), 0, height - size_y))
         x0 = int(np.clip(round(cx - size_x / 2), 0, width - size_x))
@@ -61,9 +68,9 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
         view = canvas[y0 - by0:y1 - by0, x0 - bx0:x1 - bx0]
         np.maximum(view, p, out=view)
     if len(windows) > 1:
-        for (y0, y1, x0, x1), p in zip(windows, probs, strict=True):
-            my, mx = (y1 - y0) // 4, (x1 - x0) // 4
-            canvas[y0 + my - by0:y1 - my - by0, x0 + mx - bx0:x1 - mx - bx0] = p[my:p.shape[0] - my, mx:p.shape[1] - mx]
+        for (y0, _, x0, _), p in zip(windows, probs, strict=True):
+            cy0, cy1, cx0, cx1 = window_core((y0, y0 + p.shape[0], x0, x0 + p.shape[1]))
+            canvas[cy0 - by0:cy1 - by0, cx0 - bx0:cx1 - bx0] = p[cy0 - y0:cy1 - y0, cx0 - x0:cx1 - x0]
     cfg = detector.cfg
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
                                         max_candidates=cfg.max_candidates)  # fmt: skip

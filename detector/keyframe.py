@@ -42,12 +42,16 @@ from typing import Any
 
 import numpy as np
 
-from detector.candidates import Candidate
-from detector.cascade import candidates_in_windows, windows_for
+from detector.candidates import Candidate, strongest
+from detector.cascade import candidates_in_windows, window_core, windows_for
 
-__all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "bands_for", "in_core", "emulate"]
+__all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "bands_for", "in_core", "scheme_tag",
+           "emulate"]
 
 SCANS = ("whole", "bands")
+# Bumped when what the scheme returns for the same frames changes (2: overlapping windows keep each core's own
+# values), so the evaluation's cached candidates of a scheme run for real are not reused across the change.
+VERSION = 2
 Window = tuple[int, int, int, int]  # y0, y1, x0, x1
 # Where a pixel of the previous processed frame is in this one (the airframe turned), None: out of view.
 Shift = Callable[[float, float], "tuple[float, float] | None"]
@@ -69,11 +73,15 @@ def _moved(cands: list[Candidate], shift: Shift | None) -> list[Candidate]:
 
 def in_core(c: Candidate, windows: Sequence[Window]) -> bool:
     """Whether the candidate's centroid lies in some window's core (a quarter of its size from each edge)."""
-    for y0, y1, x0, x1 in windows:
-        my, mx = (y1 - y0) // 4, (x1 - x0) // 4
-        if y0 + my <= c.centroid_y_px < y1 - my and x0 + mx <= c.centroid_x_px < x1 - mx:
+    for cy0, cy1, cx0, cx1 in map(window_core, windows):
+        if cy0 <= c.centroid_y_px < cy1 and cx0 <= c.centroid_x_px < cx1:
             return True
     return False
+
+
+def scheme_tag(scan: str, every: int) -> str:
+    """The scheme's suffix in method names: ``k3`` (whole frame every 3rd), ``b6`` (one of 6 bands)."""
+    return f"{'b' if scan == 'bands' else 'k'}{every}"
 
 
 @dataclass(frozen=True)
@@ -275,9 +283,7 @@ class KeyframeDetector:
             cands = [c for c in self.detector.detect(frame, roi=(band.y0, band.y1)) if band.holds(c)]
             cands += [c for c in candidates_in_windows(self.detector, frame, what.windows)
                       if in_core(c, what.windows) and not band.holds(c)]  # fmt: skip
-            cands.sort(key=lambda c: (-c.peak_probability, -c.pixel_count))  # strongest first, as a whole frame
-            limit = getattr(self.detector.cfg, "max_candidates", None)
-            cands = cands[:limit] if limit else cands
+            cands = strongest(cands, getattr(self.detector.cfg, "max_candidates", None))  # as a whole frame
             self.band_frames += 1
             self.windows_run += len(what.windows)
         else:

@@ -434,10 +434,11 @@ def test_the_next_encounter_starts_rendering_while_this_one_is_detected_and_none
         assert not [c for c in mp.active_children() if c.name == "render"]
 
 
-def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulation(tmp_path):
+def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulation(tmp_path, capsys):
     """A detector config with keyframe_every: 3 runs SegNet as the service does (method segnet-k3, its own
     cache; segnet-b3 with keyframe_scan: bands); its scores equal those emulated from whole-frame candidates
-    with --keyframes 3 and --bands 3; asking for both is refused with exit status 2, naming the config key."""
+    with --keyframes 3 and --bands 3; asking for both is refused with exit status 2, naming the config key, and
+    so is a scheme count that is not an integer >= 2."""
     from detector.cli import main
 
     kf = tmp_path / "kf.yaml"
@@ -471,6 +472,9 @@ def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulatio
     r = subprocess.run([sys.executable, "-m", "detector.cli", *common, "--config", str(kf), "--keyframes", "3",
                         "--out", str(tmp_path / "both")], capture_output=True, text=True, timeout=120)  # fmt: skip
     assert r.returncode == 2 and "detector.keyframe_every: 3" in r.stderr and "Traceback" not in r.stderr
+    for opt, bad in (("--bands", "1"), ("--bands", "six"), ("--keyframes", "0")):
+        assert main([*common, "--config", str(whole), opt, bad, "--out", str(tmp_path / "bad")]) == 2
+        assert f"{opt}: {bad!r} is not allowed (a comma list of integers >= 2" in capsys.readouterr().err
 
 
 def _turbulent_params(n_frames=90):

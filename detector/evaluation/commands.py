@@ -215,14 +215,14 @@ def _evaluate(args: argparse.Namespace) -> int:
         wkey = "untrained" if args.untrained else _file_key(det.weights_path)
         dc = det.cfg
         if dc.keyframe_every > 1:  # run as the service runs: whole frames every k-th frame, windows between
-            from detector.keyframe import KeyframeDetector
+            from detector.keyframe import VERSION, KeyframeDetector, scheme_tag
 
             kd = KeyframeDetector(det, dc.keyframe_every, dc.keyframe_window_px, dc.keyframe_max_windows,
                                   scan=dc.keyframe_scan)  # fmt: skip
-            tag = "b" if dc.keyframe_scan == "bands" else "k"
-            name = f"segnet-{tag}{dc.keyframe_every}"
+            tag = scheme_tag(dc.keyframe_scan, dc.keyframe_every)
+            name = f"segnet-{tag}"
             methods.append(SegNetMethod(kd, name))
-            wkey += f"-{tag}{dc.keyframe_every}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}"
+            wkey += f"-{tag}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}-v{VERSION}"
         else:
             name = "segnet"
             methods.append(SegNetMethod(det))
@@ -241,9 +241,11 @@ def _evaluate(args: argparse.Namespace) -> int:
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
     for scan, k in schemes:  # scored with the detector config's windows, as the service would run them
-        recs = keyframe_records(records["segnet"], sources, k, stride=det.stride, window_px=dc.keyframe_window_px,
-                                max_windows=dc.keyframe_max_windows, scan=scan)  # fmt: skip
-        records[f"segnet-{'b' if scan == 'bands' else 'k'}{k}"] = recs
+        from detector.keyframe import scheme_tag
+
+        records[f"segnet-{scheme_tag(scan, k)}"] = keyframe_records(
+            records["segnet"], sources, k, stride=det.stride, window_px=dc.keyframe_window_px,
+            max_windows=dc.keyframe_max_windows, scan=scan)  # fmt: skip
     if args.stabilised:
         from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 

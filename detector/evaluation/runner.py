@@ -160,7 +160,7 @@ def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSour
     or ``<m>-b<every>`` (bands)."""
     from dataclasses import replace
 
-    from detector.keyframe import emulate
+    from detector.keyframe import emulate, scheme_tag
 
     sizes = {s.name: s.size for s in sources}
     out = []
@@ -169,7 +169,7 @@ def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSour
         cands = emulate((fr.candidates for fr in rec.frames), every, height=h, width=w, window_px=window_px,
                         max_windows=max_windows, stride=stride, scan=scan)  # fmt: skip
         frames = tuple(replace(fr, candidates=c) for fr, c in zip(rec.frames, cands, strict=True))
-        out.append(replace(rec, method=f"{rec.method}-{'b' if scan == 'bands' else 'k'}{every}", frames=frames))
+        out.append(replace(rec, method=f"{rec.method}-{scheme_tag(scan, every)}", frames=frames))
     return out
 
 
