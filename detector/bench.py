@@ -165,8 +165,9 @@ def _percentile(xs: Sequence[float], q: float) -> float:
 
 def _available(variant: str) -> str | None:
     """None when the variant can run here, else why not."""
+    from detector.backends.base import BackendUnavailableError
     from detector.backends.onnx_backend import onnxruntime_available
-    from detector.backends.openvino_backend import openvino_available
+    from detector.backends.openvino_backend import import_nncf, import_openvino, openvino_available
 
     if variant in CUDA_VARIANTS:
         import torch
@@ -184,14 +185,12 @@ def _available(variant: str) -> str | None:
             return "package 'openvino' not installed (pip install 'below-horizon-saa[openvino]')"
         if variant.startswith("openvino-int8"):
             try:
-                import nncf  # noqa: F401
-            except ImportError:
+                import_nncf()
+            except BackendUnavailableError:
                 return "package 'nncf' not installed (pip install 'below-horizon-saa[int8]')"
-        if variant in ("openvino-bf16", "openvino-int8-bf16"):
-            import openvino as ov
-
-            if "BF16" not in ov.Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES"):
-                return "this CPU has no bf16 in OpenVINO"
+        bf16 = variant in ("openvino-bf16", "openvino-int8-bf16")
+        if bf16 and "BF16" not in import_openvino().Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES"):
+            return "this CPU has no bf16 in OpenVINO"
     if variant.startswith("onnxruntime") and not onnxruntime_available():
         return "package 'onnxruntime' not installed (pip install 'below-horizon-saa[onnx]')"
     return None
@@ -233,15 +232,14 @@ def build_variant(
         return det
     backend, precision = variant.split("-", 1)[0], variant.rsplit("-", 1)[1]  # openvino-int8-bf16: bf16 rest
     if backend == "openvino":
-        from detector.backends.openvino_backend import OpenVINOBackend
+        from detector.backends.openvino_backend import OpenVINOBackend, import_openvino
         from detector.export import quantize_int8, to_openvino
 
         if "ov" not in cache:
             cache["ov"] = to_openvino(model)
         if variant.startswith("openvino-int8"):
             if "int8" not in cache:
-                import openvino as ov
-
+                ov = import_openvino()
                 path = workdir / f"segnet{model.cfg.width}-int8.xml"
                 ov.save_model(quantize_int8(cache["ov"].clone(), calibration, stride=model.stride), str(path),
                               compress_to_fp16=False)

@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from detector.backends.base import BackendError, BackendUnavailableError, preprocess
+from detector.backends.openvino_backend import import_nncf, import_openvino
 from detector.segnet import SegNet, fuse_batchnorm
 
 __all__ = [
@@ -92,21 +93,13 @@ def export_onnx(model: SegNet, path: str | Path, *, opset: int = OPSET) -> Path:
     return p
 
 
-def _ov():
-    try:
-        import openvino as ov
-    except ImportError as e:
-        raise BackendUnavailableError("openvino", "openvino", str(e)) from None
-    return ov
-
-
 def to_openvino(model: SegNet) -> Any:
     """Convert ``model`` to an in-memory ``openvino.Model`` with dynamic H, W.
 
     Through a temporary ONNX file (OpenVINO's ONNX front end is built in; about 3x faster than converting
     the torch module directly, which is the fallback).
     """
-    ov = _ov()
+    ov = import_openvino()
     net = _prepare(model)
     try:
         with tempfile.TemporaryDirectory(prefix="saa-export-") as d:
@@ -153,10 +146,7 @@ def quantize_int8(om: Any, frames: Sequence[np.ndarray], *, stride: int = 8, fas
     (``x == up(max_pool(x))``, see :func:`detector.segnet.pool_argmax`), which quantizing their inputs
     would break, so the pooling, upsampling, comparison and multiplication nodes are in NNCF's ignored scope.
     """
-    try:
-        import nncf
-    except ImportError as e:
-        raise BackendUnavailableError("openvino", "nncf", str(e)) from None
+    nncf = import_nncf()
     if not frames:
         raise BackendError("INT8 quantization needs at least one calibration frame")
     data = nncf.Dataset(list(frames), lambda f: preprocess(f, stride))
@@ -172,7 +162,7 @@ def export_openvino(
     calibration: Iterable[np.ndarray] | None = None,
 ) -> Path:
     """Write ``model`` as OpenVINO IR (``path`` .xml, weights beside it in .bin); INT8 via NNCF if asked."""
-    ov = _ov()
+    ov = import_openvino()
     p = Path(path)
     if p.suffix != ".xml":
         p = p.with_suffix(".xml")

@@ -269,3 +269,44 @@ def test_cascade_finds_what_the_whole_frame_finds():
     assert _boxes(got) == _boxes([c for c in whole.detect(frame) if c.bbox_y_px >= 100])
     assert len(cas.last_windows) == 2 and all(y0 >= 100 for y0, _, _, _ in cas.last_windows)
     assert windows_for([], 200, 300, 64, 8) == []
+
+
+_TELEMETRY_PROBE = """
+import json, sys, time, urllib.request
+calls = []
+def refuse(req, *a, **k):
+    calls.append(getattr(req, "full_url", str(req))[:80])
+    raise OSError("no network in this test")
+urllib.request.urlopen = refuse
+import numpy as np, torch
+from detector.backends.openvino_backend import OpenVINOBackend
+from detector.config import ModelConfig
+from detector.export import quantize_int8, to_openvino
+from detector.segnet import SegNet
+torch.manual_seed(0)
+om = to_openvino(SegNet(ModelConfig(width=4, depth=3, convs_per_stage=1)).eval())
+OpenVINOBackend(om, precision="fp32").probability(np.zeros((32, 48), np.uint8))
+if sys.argv[1] == "int8":
+    quantize_int8(om, [np.full((32, 48), 128, np.uint8)])
+time.sleep(1.5)  # the telemetry sends from a thread pool
+print(json.dumps(calls))
+"""
+
+
+@needs_ov
+def test_openvino_and_nncf_send_no_usage_telemetry(tmp_path):
+    """OpenVINO's model conversion and NNCF's quantization send usage statistics to a web analytics service
+    and write a client id under ~/intel unless OPENVINO_TELEMETRY_OPTOUT=1. The detector sets it before the
+    first import: a fresh process (empty home, the variable unset) converts, runs and quantizes a model
+    without one HTTP request and without writing to its home."""
+    import json
+    import os
+    import subprocess
+
+    env = {k: v for k, v in os.environ.items() if k != "OPENVINO_TELEMETRY_OPTOUT"}
+    env["HOME"] = str(tmp_path)
+    mode = "int8" if HAVE_NNCF else "fp32"
+    out = subprocess.run([sys.executable, "-c", _TELEMETRY_PROBE, mode], env=env, capture_output=True, text=True,
+                         timeout=120, check=True)  # fmt: skip
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == []
+    assert [p.name for p in tmp_path.rglob("*")] == []

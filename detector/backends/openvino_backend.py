@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections import OrderedDict
 from pathlib import Path
 from typing import Any
@@ -10,26 +11,48 @@ import numpy as np
 
 from detector.backends.base import ArrayBackend, BackendError, BackendUnavailableError
 
-__all__ = ["OpenVINOBackend", "openvino_available", "resolve_ov_precision"]
+__all__ = ["OpenVINOBackend", "openvino_available", "import_openvino", "import_nncf", "resolve_ov_precision",
+           "TELEMETRY_OPTOUT"]
 
 _HINTS = {"fp32": "f32", "bf16": "bf16", "fp16": "f16"}
+# OpenVINO's model conversion and NNCF send usage statistics to a web analytics service (and write a client
+# id under ~/intel) unless this is "1". A flight companion makes no connection it was not configured to
+# make, so it is set before openvino or nncf is first imported, unless the environment already sets it.
+TELEMETRY_OPTOUT = "OPENVINO_TELEMETRY_OPTOUT"
+
+
+def _no_telemetry() -> None:
+    os.environ.setdefault(TELEMETRY_OPTOUT, "1")
 
 
 def openvino_available() -> bool:
     """True when the ``openvino`` package imports."""
     try:
-        import openvino  # noqa: F401
-    except ImportError:
+        import_openvino()
+    except BackendUnavailableError:
         return False
     return True
 
 
-def _ov():
+def import_openvino() -> Any:
+    """The ``openvino`` module, its usage telemetry off; BackendUnavailableError when it is not installed."""
+    _no_telemetry()
     try:
         import openvino as ov
     except ImportError as e:
         raise BackendUnavailableError("openvino", "openvino", str(e)) from None
     return ov
+
+
+def import_nncf() -> Any:
+    """The ``nncf`` module (INT8 quantization), its usage telemetry off; BackendUnavailableError when missing."""
+    _no_telemetry()
+    try:
+        import nncf
+    except ImportError as e:
+        raise BackendUnavailableError("openvino", "nncf", str(e)) from None
+    return nncf
+
 
 
 def resolve_ov_precision(precision: str, core: Any) -> str:
@@ -52,7 +75,7 @@ class OpenVINOBackend(ArrayBackend):
     MAX_SHAPES = 8  # compiled input sizes kept (whole frames, horizon bands, cascade windows)
 
     def __init__(self, model: Any, *, precision: str = "auto", threads: int = 0, device: str = "CPU") -> None:
-        ov = _ov()
+        ov = import_openvino()
         core = ov.Core()
         if isinstance(model, str | Path):
             path = Path(model)
