@@ -33,3 +33,36 @@ def test_diagonal_pixels_are_one_component_and_limits_apply():
     assert len(candidates_from_probability(p, 0.5, min_pixels=2)) == 1
     assert len(candidates_from_probability(p, 0.5, max_candidates=1)) == 1
     assert candidates_from_probability(np.zeros((4, 4), np.float32), 0.5) == []
+
+
+def test_components_match_opencv_statistics_bit_for_bit():
+    """The statistics, computed over the mask's own rows and columns only, equal OpenCV's
+    connectedComponentsWithStats on the whole frame (box, area, centroid to the bit), with the peak and mean
+    per component; equally strong components (ties in peak and size are common: p saturates at 1.0) keep
+    OpenCV's label order. Masks: sparse, cluttered, one pixel in a corner, and a slice of a larger array."""
+    import cv2
+
+    rng = np.random.default_rng(3)
+    big = np.round(rng.random((300, 420)), 1)
+    cases = [np.round(rng.random((120, 160)), 1) ** 8, big, big[::2, 1::3]]
+    corner = np.zeros((50, 70))
+    corner[49, 69] = 1.0
+    cases.append(corner)
+    for p in cases:
+        mask = p > 0.5
+        n, labels, stats, cents = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8,
+                                                                   ltype=cv2.CV_32S)  # fmt: skip
+        ref = []
+        for i in range(1, n):
+            pv = p[labels == i]
+            x, y, w, h, a = (int(v) for v in stats[i])
+            stat = (float(cents[i][0]), float(cents[i][1]), x, y, w, h, a, float(pv.max()), float(pv.sum() / a))
+            ref.append((-float(pv.max()), -a, i, stat))
+        want = [r[3] for r in sorted(ref)]
+        got = [(c.centroid_x_px, c.centroid_y_px, c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px,
+                c.pixel_count, c.peak_probability, c.mean_probability)
+               for c in candidates_from_probability(p, 0.5)]  # fmt: skip
+        assert len(got) == len(want) > 0
+        assert [g[:8] for g in got] == [w[:8] for w in want]
+        assert np.allclose([g[8] for g in got], [w[8] for w in want], rtol=1e-12, atol=0)
+        assert candidates_from_probability(p, 0.5, max_candidates=3) == candidates_from_probability(p, 0.5)[:3]
