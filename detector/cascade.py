@@ -83,8 +83,9 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
 class Cascade:
     """Fast model proposes, full model decides (see the module docstring).
 
-    ``window_px`` should exceed the full model's receptive field (~100 px for SegNet-64) so that the
-    window's centre sees what it would see in the whole frame; ``max_windows`` bounds the worst case.
+    ``window_px`` should exceed twice the full model's context (:func:`detector.segnet.context_px`, 35 px
+    for the paper's SegNet at any width) so that the window's centre sees what it would see in the whole
+    frame; ``max_windows`` bounds the worst case.
     """
 
     def __init__(

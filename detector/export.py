@@ -4,7 +4,9 @@ The exported graph is the batch-norm-fused network with the export-friendly argm
 (``detector.segnet.pool_argmax``/``unpool_argmax``, chosen automatically under export) and dynamic height
 and width. It takes ``(1, 1, H, W)`` float32 in [0, 1] with H and W multiples of the network's stride
 (the backends pad frames to that, as ``SegNet.forward`` does) and returns ``(1, C, H, W)`` logits.
-The stride is stored in the file (ONNX metadata ``saa.stride``, OpenVINO rt_info ``saa/stride``).
+The stride is stored in the file (ONNX metadata ``saa.stride``, OpenVINO rt_info ``saa/stride``), and so is
+the rows of context the network needs around a window's core (``saa.context_px``, ``saa/context_px``: see
+:func:`detector.segnet.context_px`).
 
 INT8: NNCF post-training quantization of the OpenVINO model, calibrated on frames from the encounter
 simulator (:func:`calibration_frames`); the softmax and threshold stay in float32 outside the graph.
@@ -23,7 +25,7 @@ import torch
 
 from detector.backends.base import BackendError, BackendUnavailableError, preprocess
 from detector.backends.openvino_backend import import_nncf, import_openvino
-from detector.segnet import SegNet, fuse_batchnorm
+from detector.segnet import SegNet, context_px, fuse_batchnorm
 
 __all__ = [
     "export_onnx",
@@ -86,7 +88,8 @@ def export_onnx(model: SegNet, path: str | Path, *, opset: int = OPSET) -> Path:
     net = _prepare(model)
     _write_onnx(net, p, opset)
     m = onnx.load(str(p))
-    for key, value in (("saa.stride", stride_of(net)), ("saa.width", net.cfg.width)):
+    for key, value in (("saa.stride", stride_of(net)), ("saa.width", net.cfg.width),
+                       ("saa.context_px", context_px(net.cfg, aligned=False))):
         entry = m.metadata_props.add()
         entry.key, entry.value = key, str(value)
     onnx.save(m, str(p))
@@ -111,6 +114,7 @@ def to_openvino(model: SegNet) -> Any:
             om = ov.convert_model(net, example_input=_example(net), input=[ov.PartialShape([1, 1, -1, -1])])
     om.set_rt_info(stride_of(net), ["saa", "stride"])
     om.set_rt_info(net.cfg.width, ["saa", "width"])
+    om.set_rt_info(context_px(net.cfg, aligned=False), ["saa", "context_px"])
     return om
 
 

@@ -13,7 +13,7 @@ from detector.backends.base import Backend
 from detector.candidates import Candidate, candidates_from_probability
 from detector.config import Config, DetectorConfig, ModelConfig
 from detector.errors import InputError, WeightsError
-from detector.segnet import AIRCRAFT, SegNet, build_segnet, fuse_batchnorm
+from detector.segnet import AIRCRAFT, SegNet, build_segnet, context_px, fuse_batchnorm
 from detector.weights import load_model, shipped_weights
 
 __all__ = ["Detector", "resolve_precision", "align_roi"]
@@ -102,6 +102,15 @@ class Detector:
         if self.cfg.channels_last:
             self.model = self.model.to(memory_format=torch.channels_last)
         self.stride = int(getattr(self.model, "stride", 1))
+
+    @property
+    def context_px(self) -> int | None:
+        """Rows (and columns) of image a window's core needs around it to equal the whole frame there
+        (:func:`detector.segnet.context_px`, any alignment); None for a model file that does not say."""
+        cfg = getattr(self.model, "cfg", None)
+        if isinstance(cfg, ModelConfig):
+            return context_px(cfg, aligned=False)
+        return getattr(self.backend, "context_px", None)
 
     @property
     def backend_name(self) -> str:

@@ -7,12 +7,15 @@ frame). A new object is then found at the next whole frame, at most ``every - 1`
 frames/s and a 140 m/s closing speed, 9 m of range for every = 2), while frames in between cost a few
 windows, or nothing when the scene is empty.
 
-Exactness: SegNet (depth 3, two 3x3 convolutions per stage) sees about 70 px around a pixel. Windows are
-``window_px`` square, aligned to the network's stride (so the pooling grid is the whole frame's) and only
-candidates whose centroid lies in a window's core (``window_px / 4`` from its edges, more than the
-receptive field's half) are kept: there the window's probabilities equal the whole frame's. So the
-candidates on an in-between frame are exactly the whole-frame candidates in the cores, which is what
-:func:`emulate` computes from cached whole-frame candidates for the evaluation.
+Exactness: a pixel of SegNet's output depends on the input rows and columns within 35 px of it (depth 3,
+two 3x3 convolutions per stage; 30 px around a block that starts and ends on the stride:
+:func:`detector.segnet.context_px` follows each layer). Windows are ``window_px`` square, aligned to the
+network's stride (so the pooling grid is the whole frame's) and only candidates whose centroid lies in a
+window's core (``window_px / 4`` = 48 px from its edges, checked against the network's context at start)
+are kept: there the window's probabilities equal the whole frame's, and so do those of a component that
+reaches up to 13 px past the core. So the candidates on an in-between frame are exactly the whole-frame
+candidates in the cores, which is what :func:`emulate` computes from cached whole-frame candidates for the
+evaluation.
 
 Bands (``scan="bands"``): instead of the whole frame every k-th frame, every frame runs one of k
 horizontal bands of the frame (in turn, top to bottom), plus the windows. Band i keeps the candidates whose
@@ -44,6 +47,7 @@ import numpy as np
 
 from detector.candidates import Candidate, strongest
 from detector.cascade import candidates_in_windows, window_core, windows_for
+from detector.errors import ConfigError
 
 __all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "bands_for", "in_core", "scheme_tag",
            "emulate"]
@@ -227,6 +231,13 @@ class KeyframeDetector:
 
     def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
                  memory: int = 2, max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
+        need = getattr(detector, "context_px", None)
+        if isinstance(need, int) and window_px // 4 < need:
+            raise ConfigError(
+                f"detector.keyframe_window_px: {window_px} px windows keep {window_px // 4} px of image around "
+                f"their cores, and this network needs {need} px there for a core to equal the whole frame; "
+                f"use at least {4 * need}"
+            )
         self.detector = detector
         self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
                                  max_gap_s, scan)  # fmt: skip

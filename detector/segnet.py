@@ -16,6 +16,8 @@ cropped back.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from functools import lru_cache
 
 import torch
 import torch.nn.functional as F
@@ -24,7 +26,8 @@ from torch import nn
 from detector.config import ModelConfig
 
 __all__ = [
-    "SegNet", "build_segnet", "fuse_batchnorm", "pool_argmax", "unpool_argmax", "unpool_mask", "AIRCRAFT", "BACKGROUND",
+    "SegNet", "build_segnet", "fuse_batchnorm", "pool_argmax", "unpool_argmax", "unpool_mask", "context_px", "AIRCRAFT",
+    "BACKGROUND",
 ]  # fmt: skip
 
 BACKGROUND = 0
@@ -196,6 +199,54 @@ def fuse_batchnorm(model: SegNet) -> SegNet:
 def build_segnet(cfg: ModelConfig | None = None) -> SegNet:
     """Build the paper's SegNet (or a variant described by ``cfg``) with He-initialised weights."""
     return SegNet(cfg or ModelConfig())
+
+
+def context_px(cfg: ModelConfig | None = None, *, aligned: bool = True) -> int:
+    """The rows of input beyond a block of output rows that the block's values depend on (columns alike).
+
+    contract: exact, layer by layer: each k x k convolution reaches k // 2 rows further, a 2x2 pool reads its
+    window's two rows, and an unpooled row reads its parent row and its window's mask (the encoder's two
+    rows there). So an output row depends on an interval of input rows, and a window or band whose core has
+    this many rows of real image on each side computes the core exactly as the whole frame does.
+    ``aligned``: the block starts and ends on the network's stride (band and window cores are placed so);
+    otherwise the most over every start. The paper's SegNet (depth 3, two 3x3 convolutions per stage): 30
+    aligned, 35 in all (the largest dependency of one row, as a perturbed input row shows).
+    """
+    cfg = cfg or ModelConfig()
+    r = cfg.kernel_size // 2
+    Rows = Callable[[int], tuple[int, int]]  # a feature row -> the first and last input row it depends on
+
+    def cached(f: Rows) -> Rows:
+        return lru_cache(maxsize=None)(f)
+
+    def convs(f: Rows) -> Rows:
+        for _ in range(cfg.convs_per_stage):
+            f = cached(lambda y, f=f: (f(y - r)[0], f(y + r)[1]))  # both ends move monotonically with y
+        return f
+
+    def window(f: Rows) -> Rows:  # a row of a pooled map, or of a mask: the two rows of its 2x2 window
+        return cached(lambda y, f=f: (f(2 * y)[0], f(2 * y + 1)[1]))
+
+    def unpool(f: Rows, enc: Rows) -> Rows:  # row u: its parent row, and the encoder's rows of u's window
+        mask = window(enc)
+        return cached(lambda u, f=f, mask=mask: (min(f(u // 2)[0], mask(u // 2)[0]),
+                                                 max(f(u // 2)[1], mask(u // 2)[1])))  # fmt: skip
+
+    f: Rows = lambda y: (y, y)  # noqa: E731 - the input
+    encoders = []
+    for _ in range(cfg.depth):
+        f = convs(f)
+        encoders.append(f)  # the encoder's map before its pool, which the matching unpooling's mask reads
+        f = window(f)
+    for enc in reversed(encoders):
+        f = convs(unpool(f, enc))
+    stride = 2**cfg.depth
+    y0 = 4 * stride  # any multiple of the stride
+    if aligned:
+        above = max(y0 - f(y0 + i)[0] for i in range(stride))
+        below = max(f(y0 - 1 - i)[1] - (y0 - 1) for i in range(stride))
+        return max(above, below)
+    return max(max(y - f(y)[0], f(y)[1] - y) for y in range(y0, y0 + stride))
 
 
 def logit_margin(threshold: float) -> float:

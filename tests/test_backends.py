@@ -17,7 +17,7 @@ from detector.backends import BackendUnavailableError, build_backend, preprocess
 from detector.cli import main
 from detector.config import Config, ConfigError, DetectorConfig, ModelConfig, load_config
 from detector.inference import Detector, align_roi
-from detector.segnet import SegNet
+from detector.segnet import SegNet, context_px
 
 HAVE_OV = importlib.util.find_spec("openvino") is not None
 HAVE_NNCF = importlib.util.find_spec("nncf") is not None
@@ -88,7 +88,7 @@ def test_onnx_export_round_trip(model, frame, reference, tmp_path):
     thr = _low_threshold(reference)
     cfg = Config(detector=DetectorConfig(backend="onnxruntime", model_file=str(path), threshold=thr))
     det = Detector.from_config(cfg)
-    assert det.model is None and det.stride == 8
+    assert det.model is None and det.stride == 8 and det.context_px == context_px(model.cfg, aligned=False)
     ref_det = Detector(model, DetectorConfig(precision="fp32", channels_last=False, threshold=thr))
     assert _boxes(det.detect(frame)) == _boxes(ref_det.detect(frame)) != []
     big = np.tile(frame, (2, 2))
@@ -107,7 +107,13 @@ def test_openvino_ir_round_trip(model, frame, reference, tmp_path):
     cfg = load_config(None, overrides=overrides)
     det = Detector.from_config(cfg)
     assert det.stride == 8 and det.backend_name == "openvino-fp32"
+    assert det.model is None and det.context_px == context_px(model.cfg, aligned=False) == 21  # from the file
     assert np.abs(det.probability(frame) - reference).max() < 1e-5
+    # A deeper network's stride and context travel too (a file read back holds them as OVAny values).
+    deep = export_openvino(SegNet(ModelConfig(width=4, depth=4)).eval(), tmp_path / "deep")
+    back = Detector(None, DetectorConfig(backend="openvino", model_file=str(deep), precision="fp32"))
+    assert (back.stride, back.context_px) == (16, 75)
+    assert back.probability(np.zeros((40, 56), np.uint8)).shape == (40, 56)
 
 
 @needs_nncf
@@ -282,7 +288,7 @@ import numpy as np, torch
 from detector.backends.openvino_backend import OpenVINOBackend
 from detector.config import ModelConfig
 from detector.export import quantize_int8, to_openvino
-from detector.segnet import SegNet
+from detector.segnet import SegNet, context_px
 torch.manual_seed(0)
 om = to_openvino(SegNet(ModelConfig(width=4, depth=3, convs_per_stage=1)).eval())
 OpenVINOBackend(om, precision="fp32").probability(np.zeros((32, 48), np.uint8))

@@ -277,3 +277,21 @@ def test_a_window_margin_never_overwrites_another_window_core():
     assert got == []
     alone = candidates_in_windows(_EdgeArtefacts(), frame, wins[1:])  # the artefact itself, outside the core
     assert len(alone) == 1 and not in_core(alone[0], wins[1:]) and in_core(alone[0], wins[:1])
+
+
+def test_windows_too_small_for_the_networks_context_are_refused():
+    """A window's core is exact only when a quarter of the window holds the network's context
+    (detector.segnet.context_px): a deeper network (depth 4: 75 px) with the default 192 px windows is
+    refused at start, naming the key and the least window that works; the paper's SegNet (35 px) runs with
+    the smallest window the config allows (144 px)."""
+    from detector.config import ModelConfig
+    from detector.errors import ConfigError
+
+    deep = Detector.untrained(ModelConfig(width=4, depth=4), DetectorConfig(precision="fp32"))
+    assert deep.context_px == 75
+    with pytest.raises(ConfigError, match=r"detector\.keyframe_window_px: 192 px .*needs 75 px.*at least 300"):
+        KeyframeDetector(deep, every=3, window_px=192, scan="bands")
+    KeyframeDetector(deep, every=3, window_px=300)
+    paper = Detector.untrained(ModelConfig(width=4), DetectorConfig(precision="fp32"))
+    assert paper.context_px == 35
+    KeyframeDetector(paper, every=3, window_px=144)

@@ -10,7 +10,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from detector.config import ModelConfig
-from detector.segnet import SegNet, build_segnet, logit_margin, pool_argmax, unpool_argmax, unpool_mask
+from detector.segnet import SegNet, build_segnet, context_px, logit_margin, pool_argmax, unpool_argmax, unpool_mask
 
 
 def _seed() -> None:
@@ -193,3 +193,54 @@ def test_fused_batchnorm_gives_the_same_output():
     x = torch.rand(1, 1, 40, 24)
     with torch.no_grad():
         assert torch.allclose(fuse_batchnorm(m)(x), m(x), atol=1e-5)
+
+
+def _perturbed_rows(cfg: ModelConfig, rows: range, height: int = 192, width: int = 16) -> dict[int, set[int]]:
+    """Input row -> the output rows that change when that row alone changes (float64, random weights)."""
+    torch.manual_seed(0)
+    net = SegNet(cfg).double().eval()
+    for m in net.modules():  # batch-norm statistics of a trained network, not the identity
+        if isinstance(m, nn.BatchNorm2d):
+            m.running_mean.uniform_(-0.2, 0.2)
+            m.running_var.uniform_(0.5, 2.0)
+    x = torch.rand(1, 1, height, width, dtype=torch.float64, generator=torch.Generator().manual_seed(1))
+    with torch.no_grad():
+        base = net(x)
+        out = {}
+        for y in rows:
+            xp = x.clone()
+            xp[..., y, :] = torch.rand(width, dtype=torch.float64, generator=torch.Generator().manual_seed(y))
+            changed = (net(xp) - base).abs().amax(dim=(0, 1, 3)) > 0
+            out[y] = set(torch.nonzero(changed).flatten().tolist())
+    return out
+
+
+@pytest.mark.parametrize("depth,convs", [(3, 2), (2, 1), (3, 1)])
+def test_context_px_is_the_exact_reach_of_an_input_row(depth, convs):
+    """context_px follows each layer exactly: changing one input row changes output rows up to
+    context_px(aligned=False) away and never further (every alignment of the row to the stride tried);
+    for the paper's SegNet that is 35 rows, and 30 around a stride-aligned block."""
+    cfg = ModelConfig(width=4, depth=depth, convs_per_stage=convs)
+    need = context_px(cfg, aligned=False)
+    stride = 2**depth
+    reach = _perturbed_rows(cfg, range(96, 96 + 2 * stride))
+    assert max(abs(o - y) for y, outs in reach.items() for o in outs) == need
+    if (depth, convs) == (3, 2):
+        assert (need, context_px(cfg)) == (35, 30)
+
+
+def test_a_band_with_the_aligned_context_equals_the_whole_frame_and_less_does_not():
+    """A stride-aligned block of rows run with context_px rows (rounded up to the stride) of image above
+    and below equals the whole frame there to the bit; with a stride less it does not."""
+    cfg = ModelConfig(width=4, depth=3, convs_per_stage=2)
+    torch.manual_seed(0)
+    net = SegNet(cfg).double().eval()
+    x = torch.rand(1, 1, 256, 24, dtype=torch.float64, generator=torch.Generator().manual_seed(2))
+    a, b = 96, 160  # the core, on the stride
+    margin = -(-context_px(cfg) // 8) * 8
+    with torch.no_grad():
+        whole = net(x)[..., a:b, :]
+        exact = net(x[..., a - margin : b + margin, :])[..., margin : margin + b - a, :]
+        short = net(x[..., a - margin + 8 : b + margin - 8, :])[..., margin - 8 : margin - 8 + b - a, :]
+    assert torch.equal(exact, whole)
+    assert not torch.equal(short, whole)

@@ -60,6 +60,7 @@ class OnnxRuntimeBackend(ArrayBackend):
             raise BackendError(f"detector.model_file: {p}: not a model ONNX Runtime can load ({first})") from None
         meta: dict[str, Any] = self.session.get_modelmeta().custom_metadata_map
         self.stride = int(meta.get("saa.stride", 8))
+        self.context_px = int(meta["saa.context_px"]) if "saa.context_px" in meta else None  # older files: unknown
         self.input_name = self.session.get_inputs()[0].name
         provider = self.session.get_providers()[0].replace("ExecutionProvider", "").lower()
         self.name = "onnxruntime-fp32" if provider == "cpu" else f"onnxruntime-{provider}"

@@ -87,6 +87,7 @@ class OpenVINOBackend(ArrayBackend):
                 first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
                 raise BackendError(f"detector.model_file: {path}: not a model OpenVINO can read ({first})") from None
         self.stride = _rt_int(model, "stride", 8)
+        self.context_px = _rt_int(model, "context_px", 0) or None  # files exported before it was stored: unknown
         self.int8 = any(op.get_type_name() == "FakeQuantize" for op in model.get_ops())
         # An INT8 model's non-quantized layers (the unpooling masks: exact comparisons of a tensor with its
         # own pooled maxima) run in f32 under ``auto``: with bf16 there, the CPU plugin may give the two
@@ -154,7 +155,8 @@ class OpenVINOBackend(ArrayBackend):
 def _rt_int(model: Any, key: str, default: int) -> int:
     try:
         if model.has_rt_info(["saa", key]):
-            return int(str(model.get_rt_info(["saa", key])))
+            value = model.get_rt_info(["saa", key])  # an OVAny read from a file, whose str() is not the value
+            return int(str(getattr(value, "value", value)))
     except Exception:
         pass
     return default
