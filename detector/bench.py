@@ -505,16 +505,24 @@ def machine_description() -> str:
             cpu = line.split(":", 1)[1].strip()
             break
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    have = [f for f in ("avx512_bf16", "amx_bf16", "amx_int8", "avx512_vnni") if f" {f}" in text]
+    flag_line = next((ln for ln in text.splitlines() if ln.startswith("flags")), "").split()
+    have = [f for f in ("avx2", "avx512f", "avx512_bf16", "amx_bf16", "amx_int8", "avx512_vnni", "avx_vnni")
+            if f in flag_line]  # fmt: skip
+    if "avx2" in have and "avx512f" not in have:
+        have.append("(no AVX-512)")
     flags = f", {' '.join(have)}" if have else ""
     import torch
+
+    from detector.backends.base import BackendUnavailableError
+    from detector.backends.openvino_backend import import_nncf, import_openvino
 
     versions = [f"torch {torch.__version__}"]
     if torch.cuda.is_available():
         versions.append(f"GPU {torch.cuda.get_device_name(0)} (CUDA {torch.version.cuda})")
-    for mod in ("openvino", "onnxruntime", "nncf"):
-        with contextlib.suppress(ImportError):
-            versions.append(f"{mod} {__import__(mod).__version__}")
+    for mod, load in (("openvino", import_openvino), ("onnxruntime", lambda: __import__("onnxruntime")),
+                      ("nncf", import_nncf)):  # fmt: skip
+        with contextlib.suppress(ImportError, BackendUnavailableError):
+            versions.append(f"{mod} {load().__version__}")
     env = "".join(f"; {k}={os.environ[k]}" for k in ("OMP_NUM_THREADS", "OMP_WAIT_POLICY") if k in os.environ)
     return f"{cpu}, {cores} cores{flags}; Python {platform.python_version()}; " + ", ".join(versions) + env
 

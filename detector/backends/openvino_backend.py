@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import os
 from collections import OrderedDict
 from pathlib import Path
@@ -21,8 +22,12 @@ _HINTS = {"fp32": "f32", "bf16": "bf16", "fp16": "f16"}
 TELEMETRY_OPTOUT = "OPENVINO_TELEMETRY_OPTOUT"
 
 
-def _no_telemetry() -> None:
+def _import(name: str) -> Any:
     os.environ.setdefault(TELEMETRY_OPTOUT, "1")
+    try:
+        return importlib.import_module(name)
+    except ImportError as e:
+        raise BackendUnavailableError("openvino", name, str(e)) from None
 
 
 def openvino_available() -> bool:
@@ -36,23 +41,12 @@ def openvino_available() -> bool:
 
 def import_openvino() -> Any:
     """The ``openvino`` module, its usage telemetry off; BackendUnavailableError when it is not installed."""
-    _no_telemetry()
-    try:
-        import openvino as ov
-    except ImportError as e:
-        raise BackendUnavailableError("openvino", "openvino", str(e)) from None
-    return ov
+    return _import("openvino")
 
 
 def import_nncf() -> Any:
     """The ``nncf`` module (INT8 quantization), its usage telemetry off; BackendUnavailableError when missing."""
-    _no_telemetry()
-    try:
-        import nncf
-    except ImportError as e:
-        raise BackendUnavailableError("openvino", "nncf", str(e)) from None
-    return nncf
-
+    return _import("nncf")
 
 
 def resolve_ov_precision(precision: str, core: Any) -> str:
