@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import gc
+import importlib
 import os
 import platform
 import resource
@@ -519,7 +520,7 @@ def machine_description() -> str:
     versions = [f"torch {torch.__version__}"]
     if torch.cuda.is_available():
         versions.append(f"GPU {torch.cuda.get_device_name(0)} (CUDA {torch.version.cuda})")
-    for mod, load in (("openvino", import_openvino), ("onnxruntime", lambda: __import__("onnxruntime")),
+    for mod, load in (("openvino", import_openvino), ("onnxruntime", lambda: importlib.import_module("onnxruntime")),
                       ("nncf", import_nncf)):  # fmt: skip
         with contextlib.suppress(ImportError, BackendUnavailableError):
             versions.append(f"{mod} {load().__version__}")

@@ -232,9 +232,10 @@ class KeyframeDetector:
     def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
                  memory: int = 2, max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
         need = getattr(detector, "context_px", None)
-        if isinstance(need, int) and window_px // 4 < need:
+        margin = window_core((0, window_px, 0, window_px))[0]  # the image a window keeps around its core
+        if isinstance(need, int) and margin < need:
             raise ConfigError(
-                f"detector.keyframe_window_px: {window_px} px windows keep {window_px // 4} px of image around "
+                f"detector.keyframe_window_px: {window_px} px windows keep {margin} px of image around "
                 f"their cores, and this network needs {need} px there for a core to equal the whole frame; "
                 f"use at least {4 * need}"
             )

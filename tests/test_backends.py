@@ -277,9 +277,12 @@ def test_cascade_finds_what_the_whole_frame_finds():
     assert windows_for([], 200, 300, 64, 8) == []
 
 
+# The report is printed at exit, after the telemetry's own exit hook (registered later, so run first) has
+# waited for its queued messages to be sent: no sleep, and a message queued at the very end is counted too.
 _TELEMETRY_PROBE = """
-import json, sys, time, urllib.request
+import atexit, json, sys, urllib.request
 calls = []
+atexit.register(lambda: print(json.dumps(calls)))
 def refuse(req, *a, **k):
     calls.append(getattr(req, "full_url", str(req))[:80])
     raise OSError("no network in this test")
@@ -288,14 +291,12 @@ import numpy as np, torch
 from detector.backends.openvino_backend import OpenVINOBackend
 from detector.config import ModelConfig
 from detector.export import quantize_int8, to_openvino
-from detector.segnet import SegNet, context_px
+from detector.segnet import SegNet
 torch.manual_seed(0)
 om = to_openvino(SegNet(ModelConfig(width=4, depth=3, convs_per_stage=1)).eval())
 OpenVINOBackend(om, precision="fp32").probability(np.zeros((32, 48), np.uint8))
 if sys.argv[1] == "int8":
     quantize_int8(om, [np.full((32, 48), 128, np.uint8)])
-time.sleep(1.5)  # the telemetry sends from a thread pool
-print(json.dumps(calls))
 """
 
 
