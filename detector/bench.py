@@ -348,7 +348,7 @@ def run_bench(
     min_iters: int = 3,
     max_iters: int = 30,
     budget_s: float = 8.0,
-    calib_frames: int = 4,
+    calib_frames: int = 24,
     weights_dir: Path | None = None,
     track_frames: int = 0,
     track_window: int = 5,
@@ -374,11 +374,16 @@ def run_bench(
             todo.append(v)
         else:
             res.skipped.append(f"{v}: {why}")
-    n_frames = max(calib_frames, track_frames, 1)
+    n_frames = max(track_frames, 1)
     log(f"bench: rendering {n_frames} simulator frames at {width_px}x{height}")
     frames, sim = encounter_frames(n_frames, height, width_px)
     frame = frames[0].frame
-    calibration = [f.frame for f in frames[:calib_frames]]
+    calibration: list[np.ndarray] = []
+    if any("int8" in v for v in todo):  # the frames `detector export --int8` calibrates on: far and near aircraft
+        from detector.export import calibration_frames
+
+        log(f"bench: rendering {calib_frames} INT8 calibration frames")
+        calibration = calibration_frames(calib_frames, height, width_px)
     best: dict[int, tuple[float, Any]] = {}
     with tempfile.TemporaryDirectory(prefix="saa-bench-") as d:
         for w in widths:
@@ -624,7 +629,8 @@ Machine: {machine_description()}.
 Each row times `Detector.detect` on a whole {res.width_px}x{res.height} simulator frame: uint8 in,
 pre-processing, the network, float32 softmax, 0.999 threshold, connected components. Weights:
 {res.weights}; speed does not depend on the weight values, accuracy does. The INT8 model is NNCF
-post-training quantization calibrated on simulator frames; its unquantized layers (the unpooling masks) run
+post-training quantization calibrated on simulator frames with aircraft from 4.5 km to 300 m
+(`detector.export.calibration_frames`, as `detector export --int8`); its unquantized layers (the unpooling masks) run
 in f32. `openvino-int8-bf16` is the same model with them in bf16 (`detector.precision: bf16`): faster, but
 on some models that breaks the masks' exact comparisons (tests/test_backends.py), so `auto` keeps f32.
 Peak RSS is the whole process's resident memory while that backend was built and ran (models built earlier
@@ -740,7 +746,7 @@ def _bench(args: argparse.Namespace) -> int:
         min_iters=2 if q else 3,
         max_iters=3 if q else 30,
         budget_s=args.seconds if args.seconds is not None else (0.0 if q else 5.0),
-        calib_frames=2 if q else 4,
+        calib_frames=2 if q else 24,
         weights_dir=Path(args.weights_dir) if args.weights_dir else None,
         track_frames=args.track_frames if args.track_frames is not None else (12 if q else 30),
         track_window=3 if q else 5,

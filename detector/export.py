@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import tempfile
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +33,7 @@ __all__ = [
     "quantize_int8",
     "export_openvino",
     "calibration_frames",
+    "calibration_samples",
     "stride_of",
     "INPUT_NAME",
     "OUTPUT_NAME",
@@ -118,29 +119,43 @@ def to_openvino(model: SegNet) -> Any:
     return om
 
 
-def calibration_frames(n: int = 8, height: int = 960, width: int = 1280, seed: int = 0) -> list[np.ndarray]:
+# (start range, height below the own ship) of the calibration encounters, far and near in turn: a 10 m
+# aircraft is 7 px wide at 4.5 km and 70-100 px at 500-300 m (3200 px focal length), and the activations it
+# makes grow with it; the near ones fly closer to the own ship's height, so that they stay in the view.
+CALIBRATION_ENCOUNTERS = ((4500.0, 100.0), (500.0, 40.0), (2500.0, 100.0), (700.0, 60.0), (1500.0, 100.0),
+                          (1000.0, 60.0))
+
+
+def calibration_frames(n: int = 24, height: int = 960, width: int = 1280, seed: int = 0) -> list[np.ndarray]:
     """``n`` uint8 frames from simulated head-on encounters (``detector.sim``), for INT8 calibration.
 
-    Frames are spread over a few encounters (different seeds: terrain, attitude, range) so the activation
-    ranges NNCF records cover the clutter the detector sees.
+    The encounters start at ranges from 4.5 km to 500 m in turn (:data:`CALIBRATION_ENCOUNTERS`), each with
+    its own seed (terrain, attitude), and give 4 frames each from their first second: so the activation
+    ranges NNCF records include those of near aircraft, which are many times larger and brighter than far
+    ones. (Calibrated on far aircraft alone, the INT8 network clipped the activations of near ones and lost
+    them in 29% of the frames under 1 km of two evaluation encounters, where an alert matters most.)
     """
+    return [frame for frame, _ in calibration_samples(n, height, width, seed)]
+
+
+def calibration_samples(n: int = 24, height: int = 960, width: int = 1280, seed: int = 0) -> Iterator[tuple]:
+    """The frames of :func:`calibration_frames`, each with the simulator's truth (``detector.sim`` frame truth)."""
     from detector.sim import make_params, simulate
 
-    out: list[np.ndarray] = []
-    per = max(1, min(n, 4))
-    enc = 0
-    while len(out) < n:
+    per, done, enc = 4, 0, 0
+    while done < n:
+        r, below = CALIBRATION_ENCOUNTERS[enc % len(CALIBRATION_ENCOUNTERS)]
         p = make_params(
             camera={"width_px": width, "height_px": height},
-            encounter={"seed": seed + enc, "max_frames": per * 5},
+            encounter={"seed": seed + enc, "start_range_m": r, "vertical_sep_m": below, "max_frames": per * 4},
         )
         for i, f in enumerate(simulate(p)):
-            if i % 5 == 0:
-                out.append(f.frame.copy())
-            if len(out) >= n or len(out) >= (enc + 1) * per:
+            if i % 4 == 0:
+                yield f.frame.copy(), f.truth
+                done += 1
+            if done >= n or done >= (enc + 1) * per:
                 break
         enc += 1
-    return out[:n]
 
 
 def quantize_int8(om: Any, frames: Sequence[np.ndarray], *, stride: int = 8, fast_bias: bool = True) -> Any:

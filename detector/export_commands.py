@@ -13,7 +13,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("export", help="export the model to ONNX or OpenVINO IR (optionally INT8) for other backends")
     p.add_argument("--format", required=True, choices=("onnx", "openvino"), help="file format to write")
     p.add_argument("--int8", action="store_true", help="openvino only: NNCF INT8 post-training quantization")
-    p.add_argument("--calibration-frames", type=int, default=8, help="simulator frames for INT8 calibration")
+    p.add_argument("--calibration-frames", type=int, default=24,
+                   help="simulator frames for INT8 calibration (aircraft from 4.5 km to 300 m)")
     p.add_argument("--weights", default=None, help="weights file (default: detector.weights or shipped)")
     p.add_argument("--untrained", action="store_true", help="export He-initialised weights (for benchmarks)")
     p.add_argument("--config", default=None, help="YAML config (model shape for --untrained)")

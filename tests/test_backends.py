@@ -317,3 +317,19 @@ def test_openvino_and_nncf_send_no_usage_telemetry(tmp_path):
                          timeout=120, check=True)  # fmt: skip
     assert json.loads(out.stdout.strip().splitlines()[-1]) == []
     assert [p.name for p in tmp_path.rglob("*")] == []
+
+
+def test_int8_calibration_frames_hold_far_and_near_aircraft():
+    """NNCF records each layer's activation range from the calibration frames; a near aircraft's activations are
+    many times a far one's, so calibrating on far aircraft alone clips them (the INT8 network then lost near
+    aircraft). The calibration must hold both: a few pixels wide at 4.5 km and tens of pixels under 1 km."""
+    from detector.export import calibration_samples
+
+    sizes = []
+    for frame, truth in calibration_samples(8):
+        assert frame.shape == (960, 1280) and frame.dtype == np.uint8
+        seen = [a for a in truth.aircraft if a.visible and a.bbox is not None]
+        assert seen, "every calibration frame shows its aircraft"
+        sizes.append((round(seen[0].range_m), seen[0].bbox[2]))
+    assert min(w for _, w in sizes) <= 10 and max(w for _, w in sizes) >= 60, sizes
+    assert min(r for r, _ in sizes) < 600 and max(r for r, _ in sizes) > 4000, sizes
