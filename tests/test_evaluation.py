@@ -192,6 +192,27 @@ def test_report_files_are_written(tmp_path):
     assert "| segnet | consecutive | 7 |" in paths["summary"].read_text()
 
 
+def test_found_by_range_counts_frames_with_a_candidate_on_the_aircraft_per_range_bin(tmp_path):
+    """The per-frame detection probability against range: a frame counts as found only when a candidate lies
+    on the aircraft's true box grown by 10 px (clutter elsewhere does not count), binned by the true range;
+    the summary shows it per candidate set (not again for the tracking-frame rows)."""
+    from dataclasses import replace as dc_replace
+
+    from detector.evaluation.metrics import found_by_range
+
+    rec = encounter(n=20, clutter_from=0)  # 3000 m down to 1100 m (100 m a frame), found in every frame
+    frames = list(rec.frames)
+    for i in (2, 3, 15):  # frames at 2800, 2700 and 1500 m: only the clutter candidate
+        frames[i] = dc_replace(frames[i], candidates=(cand(100, 700),))
+    frames[16] = dc_replace(frames[16], candidates=(cand(514, 300),))  # on the box's 10 px margin: found
+    rec = dc_replace(rec, frames=tuple(frames))
+    assert found_by_range([rec]) == [(1000.0, 2000.0, 9, 8), (2000.0, 3000.0, 10, 8), (3000.0, 4000.0, 1, 1)]
+    res = sweep({"segnet": [rec], "segnet-stab": [rec]}, [1, 2], ["consecutive"])
+    text = write_report(tmp_path, res)["summary"].read_text()
+    assert "| segnet | 0.889 (9) | 0.800 (10) | 1.000 (1) |" in text
+    assert "| segnet-stab | 0." not in text
+
+
 def _textured(seed=0, h=280, w=360):
     """Ground-like texture with corners (fields, buildings) for feature registration."""
     rng = np.random.default_rng(seed)

@@ -36,6 +36,8 @@ __all__ = [
     "mean_seom",
     "category_point",
     "zfa_window",
+    "found_by_range",
+    "RANGE_BINS_M",
     "RULES",
 ]
 
@@ -81,6 +83,30 @@ def _matches(x: float, y: float, aircraft: Iterable[TruthAircraft], tol: float) 
         if d < best_d:
             best, best_d = a, d
     return best
+
+
+RANGE_BINS_M = (0.0, 500.0, 1000.0, 2000.0, 3000.0, 4000.0, math.inf)
+
+
+def found_by_range(recs: Iterable[EncounterRecord], tol_px: float = 10.0,
+                   bins: Sequence[float] = RANGE_BINS_M) -> list[tuple[float, float, int, int]]:  # fmt: skip
+    """Per range bin [lo, hi): (lo, hi, aircraft-frames, those with a candidate on the aircraft), over the
+    records' frames: the network's per-frame detection probability against range, before any tracking (a
+    candidate finds an aircraft when its centroid lies in the aircraft's true box grown by ``tol_px``, as a
+    confirmation does). Only visible aircraft count."""
+    seen = [0] * (len(bins) - 1)
+    found = [0] * (len(bins) - 1)
+    for rec in recs:
+        for fr in rec.frames:
+            for a in fr.aircraft:
+                if not a.visible or a.bbox is None:
+                    continue
+                i = next((k for k in range(len(bins) - 1) if bins[k] <= a.range_m < bins[k + 1]), None)
+                if i is None:
+                    continue
+                seen[i] += 1
+                found[i] += any(_inside(c.centroid_x_px, c.centroid_y_px, a.bbox, tol_px) for c in fr.candidates)
+    return [(bins[k], bins[k + 1], seen[k], found[k]) for k in range(len(bins) - 1) if seen[k]]
 
 
 def score_tracks(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -12,6 +13,7 @@ from detector.evaluation.metrics import (
     CategoryPoint,
     EncounterScore,
     category_point,
+    found_by_range,
     mean_seom,
     rule_config,
     score_windows,
@@ -37,6 +39,9 @@ class SweepResult:
     methods: tuple[str, ...]
     rules: tuple[str, ...]
     seconds_per_frame: dict[str, float]
+    # method -> [(range lo, hi, aircraft-frames, found)]: per-frame detection before tracking (found_by_range)
+    found: dict[str, list[tuple[float, float, int, int]]] = dataclasses.field(default_factory=dict)
+    tol_px: float = 10.0  # how far outside its true box a candidate or confirmation still finds the aircraft
 
 
 _RECORDS: dict[str, list[EncounterRecord]] = {}  # what forked sweep workers read (inherited, not pickled)
@@ -119,7 +124,13 @@ def sweep(
                 points[(method, rule, c)] = tuple(pts)
     spf = {m: (sum(r.seconds_per_frame * len(r.frames) for r in recs) / max(sum(len(r.frames) for r in recs), 1))
            for m, recs in records.items()}  # fmt: skip
-    return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf)
+    # Tracking-frame rows (-stab, -stab-gnd) hold their method's candidates, moved: one row per candidate set.
+    found = {m: found_by_range(recs, tol_px) for m, recs in records.items() if "-stab" not in m}
+    return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf, found, tol_px)
+
+
+def _fmt_bin(lo: float, hi: float) -> str:
+    return f">= {lo / 1000:g} km" if math.isinf(hi) else f"{lo / 1000:g}-{hi / 1000:g} km"
 
 
 def _fmt_range(mean: float, seom: float) -> str:
@@ -228,6 +239,18 @@ def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) 
             sc = next(s for s in res.scores[(method, res.rules[0], zfa.window)] if s.name == e.name)
             cells.append(", ".join("missed" if r is None else f"{r:.0f}" for r in sc.detection_range_m.values()) or "-")
         lines.append(f"| {e.name} | {e.category} | " + " | ".join(cells) + " |")
+    if res.found:
+        bins = sorted({(lo, hi) for rows in res.found.values() for lo, hi, _, _ in rows})
+        lines += ["", "## Aircraft found per frame, by range", "",
+                  "Frames in which a candidate lies on the visible aircraft (its true box grown by "
+                  f"{res.tol_px:.0f} px), out of the frames showing it (in brackets), before any tracking: the "
+                  "network's detection probability against range, over all encounters.", "",
+                  "| method | " + " | ".join(_fmt_bin(lo, hi) for lo, hi in bins) + " |",
+                  "|---|" + "---:|" * len(bins)]  # fmt: skip
+        for m, rows in res.found.items():
+            got = {(lo, hi): (n, k) for lo, hi, n, k in rows}
+            cells = [f"{got[b][1] / got[b][0]:.3f} ({got[b][0]})" if b in got else "-" for b in bins]
+            lines.append(f"| {m} | " + " | ".join(cells) + " |")
     lines += ["", "## Processing time", "", "| method | ms per frame (this run) |", "|---|---|"]
     for m, spf in res.seconds_per_frame.items():
         lines.append(f"| {m} | {spf * 1000:.0f} |")
