@@ -106,7 +106,10 @@ class DetectorConfig:
     min_pixels: int = check(at_least(1), 1)
     max_candidates: int = check(at_least(1), 64)
     device: str = "cpu"
-    precision: Literal["auto", "fp32", "bf16", "fp16"] = "auto"
+    # int8: the NNCF-quantized network (openvino only): detector.model_file, or the INT8 model exported beside
+    # the weights (`detector export --format openvino --int8 --out <the weights' folder>`; the shipped width-16
+    # weights have theirs). Its accuracy against fp32 on the evaluation suite: docs/performance-avx2.md.
+    precision: Literal["auto", "fp32", "bf16", "fp16", "int8"] = "auto"
     channels_last: bool = True
     # Inference engine (detector/backends/): torch is the reference; openvino (x86 CPUs, bf16/INT8) and
     # onnxruntime (portable) run the same pre/post-processing and give the same candidates. auto: openvino

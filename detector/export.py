@@ -179,8 +179,13 @@ def export_openvino(
     *,
     int8: bool = False,
     calibration: Iterable[np.ndarray] | None = None,
+    weights_sha256: str | None = None,
 ) -> Path:
-    """Write ``model`` as OpenVINO IR (``path`` .xml, weights beside it in .bin); INT8 via NNCF if asked."""
+    """Write ``model`` as OpenVINO IR (``path`` .xml, weights beside it in .bin); INT8 via NNCF if asked.
+
+    ``weights_sha256``: the weights file's hash, stored as rt_info ``saa/weights_sha256`` (how
+    ``detector.precision: int8`` knows an INT8 file beside the weights was made from them).
+    """
     ov = import_openvino()
     p = Path(path)
     if p.suffix != ".xml":
@@ -190,6 +195,8 @@ def export_openvino(
     if int8:
         frames = list(calibration) if calibration is not None else calibration_frames()
         om = quantize_int8(om, frames, stride=stride_of(model))
+    if weights_sha256:
+        om.set_rt_info(weights_sha256, ["saa", "weights_sha256"])
     # Weights stay fp32 in the file: the CPU plug-in picks bf16/INT8 at compile time.
     ov.save_model(om, str(p), compress_to_fp16=False)
     return p

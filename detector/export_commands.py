@@ -18,7 +18,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--weights", default=None, help="weights file (default: detector.weights or shipped)")
     p.add_argument("--untrained", action="store_true", help="export He-initialised weights (for benchmarks)")
     p.add_argument("--config", default=None, help="YAML config (model shape for --untrained)")
-    p.add_argument("--out", required=True, help="output directory (segnet.onnx or segnet[-int8].xml/.bin in it)")
+    p.add_argument("--out", required=True,
+                   help="output directory (segnet.onnx, segnet.xml/.bin, or WEIGHTS-int8.xml/.bin named after the "
+                        "weights file: detector.precision int8 finds it beside the weights)")
     p.set_defaults(func=_export)
 
 
@@ -27,11 +29,12 @@ def _export(args: argparse.Namespace) -> int:
     from detector.errors import ConfigError, WeightsError
     from detector.export import calibration_frames, export_onnx, export_openvino
     from detector.segnet import build_segnet
-    from detector.weights import load_model, shipped_weights
+    from detector.weights import file_sha256, int8_model_name, load_model, shipped_weights
 
     if args.int8 and args.format != "openvino":
         raise ConfigError("--int8: only with --format openvino (NNCF quantizes the OpenVINO model)")
     cfg = load_config(args.config)
+    path = None
     if args.untrained:
         model = build_segnet(cfg.model).eval()
     else:
@@ -44,9 +47,12 @@ def _export(args: argparse.Namespace) -> int:
         written = export_onnx(model, out / "segnet.onnx")
     else:
         calib = calibration_frames(args.calibration_frames) if args.int8 else None
-        written = export_openvino(model, out / ("segnet-int8.xml" if args.int8 else "segnet.xml"), int8=args.int8,
-                                  calibration=calib)
+        name = "segnet.xml" if not args.int8 else int8_model_name(path) if path else "segnet-int8.xml"
+        written = export_openvino(model, out / name, int8=args.int8, calibration=calib,
+                                  weights_sha256=file_sha256(path) if path else None)  # fmt: skip
     backend = "onnxruntime" if args.format == "onnx" else "openvino"
     print(f"wrote {written}")
     print(f"use it with: detector: {{backend: {backend}, model_file: {written}}}")
+    if args.int8 and path and Path(written).parent.resolve() == Path(path).parent.resolve():
+        print(f"or with: detector: {{backend: openvino, precision: int8, weights: {path}}}")
     return 0

@@ -12,7 +12,7 @@ import torch
 from detector.backends.base import Backend
 from detector.candidates import Candidate, candidates_from_probability
 from detector.config import Config, DetectorConfig, ModelConfig
-from detector.errors import InputError, WeightsError
+from detector.errors import ConfigError, InputError, WeightsError
 from detector.segnet import AIRCRAFT, SegNet, build_segnet, context_px, fuse_batchnorm
 from detector.weights import load_model, shipped_weights
 
@@ -82,10 +82,13 @@ class Detector:
             self.cfg = replace(self.cfg, backend=resolve_backend("auto", self.cfg.device))
         self.weights_path = weights_path
         self.backend = None
+        if self.cfg.precision == "int8" and self.cfg.backend != "openvino":
+            raise ConfigError(f"detector.precision: int8 runs on the openvino backend only (detector.backend is "
+                              f"{self.cfg.backend}; allowed for it: auto, fp32, bf16, fp16)")  # fmt: skip
         if self.cfg.backend != "torch":
             from detector.backends import build_backend
 
-            self.backend = backend if backend is not None else build_backend(self.cfg, model)
+            self.backend = backend if backend is not None else build_backend(self.cfg, model, weights_path)
             self.device = torch.device("cpu")
             precision = getattr(self.backend, "precision", "fp32")  # the precision the engine really runs
             self.dtype = {"bf16": torch.bfloat16, "fp16": torch.float16}.get(precision, torch.float32)

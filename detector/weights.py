@@ -8,6 +8,7 @@ A weights file is a dict ``{"format": FORMAT, "version": 1, "model": {ModelConfi
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +18,8 @@ from detector.config import ModelConfig, load_section, to_dict
 from detector.errors import ConfigError, WeightsError
 from detector.segnet import SegNet
 
-__all__ = ["FORMAT", "save_weights", "load_weights", "load_model", "shipped_weights", "SHIPPED_DIR"]
+__all__ = ["FORMAT", "save_weights", "load_weights", "load_model", "shipped_weights", "SHIPPED_DIR", "file_sha256",
+           "int8_model_name"]
 
 FORMAT = "below-horizon-saa/segnet"
 SHIPPED_DIR = Path(__file__).with_name("weights")
@@ -28,6 +30,21 @@ def shipped_weights(name: str = "segnet64") -> Path | None:
     """The path of a weights file shipped inside the package, or None when it is not there."""
     p = SHIPPED_DIR / SHIPPED.get(name, name)
     return p if p.is_file() else None
+
+
+def file_sha256(path: str | Path) -> str:
+    """The SHA-256 (hex) of a file's bytes: what an exported INT8 model records of the weights it came from."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def int8_model_name(weights: str | Path) -> str:
+    """The file name of the INT8 OpenVINO model exported from ``weights`` (``segnet16.pt`` -> ``segnet16-int8.xml``),
+    which ``detector.precision: int8`` looks for beside the weights."""
+    return f"{Path(weights).stem}-int8.xml"
 
 
 def save_weights(model: SegNet, path: str | Path, meta: dict[str, Any] | None = None) -> Path:

@@ -333,3 +333,57 @@ def test_int8_calibration_frames_hold_far_and_near_aircraft():
         sizes.append((round(seen[0].range_m), seen[0].bbox[2]))
     assert min(w for _, w in sizes) <= 10 and max(w for _, w in sizes) >= 60, sizes
     assert min(r for r, _ in sizes) < 600 and max(r for r, _ in sizes) > 4000, sizes
+
+
+@needs_nncf
+def test_precision_int8_runs_the_int8_model_exported_beside_the_weights_and_only_for_those_weights(model, frame,
+                                                                                                   tmp_path):
+    """``detector.precision: int8`` finds ``<weights>-int8.xml`` beside the weights (written by ``detector export
+    --int8 --out <their folder>``) and runs it; an INT8 file left from other weights, a missing one, an fp32
+    model file and a non-OpenVINO backend are refused with the key, the file and the command that fixes it."""
+    from detector.backends.base import BackendError
+    from detector.export import export_openvino
+    from detector.weights import file_sha256, save_weights
+
+    weights = save_weights(model, tmp_path / "mine.pt")
+    cfg = DetectorConfig(backend="openvino", precision="int8")
+    with pytest.raises(BackendError, match=r"precision: int8: no INT8 model beside .*mine-int8\.xml not found.*"
+                                           r"detector export --format openvino --int8 --weights"):
+        Detector(model, cfg, weights_path=str(weights))
+    sha = file_sha256(weights)
+    assert main(["export", "--format", "openvino", "--int8", "--calibration-frames", "1", "--weights", str(weights),
+                 "--out", str(tmp_path)]) == 0  # fmt: skip
+    det = Detector(model, cfg, weights_path=str(weights))
+    assert det.backend_name == "openvino-int8" and det.backend.weights_sha256 == sha
+    from_file = Detector(None, DetectorConfig(backend="openvino", model_file=str(tmp_path / "mine-int8.xml")))
+    assert np.array_equal(det.probability(frame), from_file.probability(frame))
+
+    torch.manual_seed(1)
+    save_weights(SegNet(model.cfg).eval(), weights)  # retrained: the INT8 file beside it is now stale
+    with pytest.raises(BackendError, match=r"mine-int8\.xml was exported from [0-9a-f]{12}, not from .*mine\.pt"):
+        Detector(model, cfg, weights_path=str(weights))
+    fp32_file = export_openvino(model, tmp_path / "plain.xml")
+    with pytest.raises(BackendError, match=r"precision: int8, but the model .*plain\.xml is not quantized"):
+        Detector(None, DetectorConfig(backend="openvino", precision="int8", model_file=str(fp32_file)))
+    with pytest.raises(ConfigError, match=r"detector.precision: int8 runs on the openvino backend only"):
+        Detector(model, DetectorConfig(backend="torch", precision="int8"))
+
+
+@needs_ov
+def test_shipped_int8_model_is_the_shipped_fast_weights_quantized():
+    """The shipped ``segnet16-int8.xml`` records the SHA-256 of the shipped ``segnet16.pt``: retraining the
+    weights without exporting the INT8 model again fails here, not in flight. It runs as openvino-int8 and
+    finds what the fp32 network finds on a simulated aircraft."""
+    from detector.weights import file_sha256, shipped_weights
+
+    weights = shipped_weights("fast")
+    det = Detector.from_config(Config(detector=DetectorConfig(backend="openvino", precision="int8")), weights)
+    assert det.backend_name == "openvino-int8" and det.backend.weights_sha256 == file_sha256(weights)
+    ref = Detector.from_config(Config(detector=DetectorConfig(backend="openvino", precision="fp32")), weights)
+    from detector.commands import demo_frame
+
+    img, (cx, cy) = demo_frame()
+    got, want = det.detect(img), ref.detect(img)
+    assert want and got, "both find the aircraft"
+    for c in (got[0], want[0]):
+        assert abs(c.centroid_x_px - cx) < 6 and abs(c.centroid_y_px - cy) < 6

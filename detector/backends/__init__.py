@@ -31,6 +31,7 @@ __all__ = [
     "preprocess",
     "build_backend",
     "available_backends",
+    "int8_model_beside",
 ]
 
 
@@ -56,14 +57,20 @@ def resolve_backend(backend: str, device: str = "cpu") -> str:
     return "openvino" if device.lower() == "cpu" and openvino_available() else "torch"
 
 
-def build_backend(cfg: Any, model: Any = None) -> Backend:
-    """The non-torch backend ``cfg.backend`` names (``cfg``: a DetectorConfig), from a file or a torch model."""
+def build_backend(cfg: Any, model: Any = None, weights_path: str | None = None) -> Backend:
+    """The non-torch backend ``cfg.backend`` names (``cfg``: a DetectorConfig), from a file or a torch model.
+
+    ``detector.precision: int8`` (openvino) runs ``detector.model_file`` when set, else the INT8 model exported
+    beside ``weights_path`` (:func:`int8_model_beside`).
+    """
     if cfg.backend == "openvino":
         from detector.backends.openvino_backend import OpenVINOBackend, openvino_available
 
         if not openvino_available():
             raise BackendUnavailableError("openvino", "openvino")
         source = cfg.model_file
+        if source is None and cfg.precision == "int8":
+            return int8_model_beside(weights_path, cfg)
         if source is None:
             source = _need_model(cfg, model)
             from detector.export import to_openvino
@@ -84,6 +91,32 @@ def build_backend(cfg: Any, model: Any = None) -> Backend:
             path = export_onnx(net, f"{d}/segnet.onnx")
             return OnnxRuntimeBackend(path, threads=cfg.threads, device=cfg.device)
     raise BackendError(f"detector.backend: {cfg.backend!r} has no backend here (torch runs in Detector itself)")
+
+
+def int8_model_beside(weights_path: str | None, cfg: Any) -> Backend:
+    """The OpenVINO backend on the INT8 model exported from ``weights_path`` and kept beside it
+    (``detector.weights.int8_model_name``: ``segnet16.pt`` -> ``segnet16-int8.xml``), after checking that the
+    file records those weights' SHA-256: an INT8 model left from other weights would run other weights."""
+    from pathlib import Path
+
+    from detector.backends.openvino_backend import OpenVINOBackend
+    from detector.weights import file_sha256, int8_model_name
+
+    if weights_path is None:
+        raise BackendError("detector.precision: int8 needs an INT8 model: set detector.model_file, or weights "
+                           "with one exported beside them (detector export --format openvino --int8)")  # fmt: skip
+    path = Path(weights_path).with_name(int8_model_name(weights_path))
+    make = (f"make it with `detector export --format openvino --int8 --weights {weights_path} --out "
+            f"{path.parent}`, or set detector.model_file")  # fmt: skip
+    if not path.is_file():
+        raise BackendError(f"detector.precision: int8: no INT8 model beside {weights_path} ({path} not found); {make}")
+    backend = OpenVINOBackend(path, precision="int8", threads=cfg.threads, device=cfg.device)
+    want = file_sha256(weights_path)
+    if backend.weights_sha256 != want:
+        had = backend.weights_sha256[:12] if backend.weights_sha256 else "unknown weights"
+        raise BackendError(f"detector.precision: int8: {path} was exported from {had}, not from {weights_path} "
+                           f"({want[:12]}); {make}")  # fmt: skip
+    return backend
 
 
 def _need_model(cfg: Any, model: Any) -> Any:

@@ -62,7 +62,8 @@ class OpenVINOBackend(ArrayBackend):
 
     contract: built from an ``openvino.Model`` (see :func:`detector.export.to_openvino`) or a model file
     (IR ``.xml`` or ``.onnx``); ``probability(frame (H, W) uint8) -> (H, W) float32``. ``precision`` is the
-    config's (auto, fp32, bf16, fp16); an INT8 (NNCF) model keeps its quantized layers whatever the hint.
+    config's (auto, fp32, bf16, fp16, int8); an INT8 (NNCF) model keeps its quantized layers whatever the hint,
+    and ``int8`` refuses a model that is not quantized.
     Each input size is compiled as a static shape on first use (see :meth:`request_for`).
     """
 
@@ -71,6 +72,7 @@ class OpenVINOBackend(ArrayBackend):
     def __init__(self, model: Any, *, precision: str = "auto", threads: int = 0, device: str = "CPU") -> None:
         ov = import_openvino()
         core = ov.Core()
+        model_path = str(model) if isinstance(model, str | Path) else None
         if isinstance(model, str | Path):
             path = Path(model)
             if not path.is_file():
@@ -82,11 +84,17 @@ class OpenVINOBackend(ArrayBackend):
                 raise BackendError(f"detector.model_file: {path}: not a model OpenVINO can read ({first})") from None
         self.stride = _rt_int(model, "stride", 8)
         self.context_px = _rt_int(model, "context_px", 0) or None  # files exported before it was stored: unknown
+        self.weights_sha256 = _rt_str(model, "weights_sha256")  # of the weights it was exported from, if known
         self.int8 = any(op.get_type_name() == "FakeQuantize" for op in model.get_ops())
+        if precision == "int8" and not self.int8:
+            raise BackendError(
+                f"detector.precision: int8, but the model{f' {model_path}' if model_path else ''} is not "
+                "quantized; give an INT8 model (detector export --format openvino --int8) or another precision"
+            )
         # An INT8 model's non-quantized layers (the unpooling masks: exact comparisons of a tensor with its
         # own pooled maxima) run in f32 under ``auto``: with bf16 there, the CPU plugin may give the two
         # sides of a comparison different precisions and break the masks (seen on small models).
-        hint = "f32" if self.int8 and precision == "auto" else resolve_ov_precision(precision, core)
+        hint = "f32" if self.int8 and precision in ("auto", "int8") else resolve_ov_precision(precision, core)
         config: dict[str, Any] = {"INFERENCE_PRECISION_HINT": hint, "PERFORMANCE_HINT": "LATENCY"}
         if threads > 0:
             config["INFERENCE_NUM_THREADS"] = int(threads)
@@ -144,6 +152,16 @@ class OpenVINOBackend(ArrayBackend):
         req = self.request_for(tuple(int(v) for v in x.shape))
         req.infer({0: x})
         return req.get_output_tensor(0).data.copy()
+
+
+def _rt_str(model: Any, key: str) -> str | None:
+    try:
+        if model.has_rt_info(["saa", key]):
+            value = model.get_rt_info(["saa", key])
+            return str(getattr(value, "value", value))
+    except Exception:
+        pass
+    return None
 
 
 def _rt_int(model: Any, key: str, default: int) -> int:
