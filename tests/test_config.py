@@ -30,6 +30,16 @@ def test_shipped_config_file_loads_and_equals_defaults():
     assert load_config(REPO / "configs" / "detector.yaml") == Config()
 
 
+@pytest.mark.parametrize("path", sorted((REPO / "configs").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_config_loads_as_a_companion_config(path):
+    """Each file in configs/ is one a command takes (`companion run/soak/replay --config`, or the detector's
+    sections alone for `detector evaluate/bench`): a key renamed or a value no longer allowed fails here."""
+    from companion.config import load_companion_config
+
+    cfg = load_companion_config(path)
+    assert 0.0 < cfg.detector.threshold < 1.0
+
+
 def test_values_load_with_int_to_float_widening(tmp_path):
     """An integer where a number is expected is accepted (region_px: 12 -> 12.0)."""
     cfg = load_config(write(tmp_path, "tracker:\n  region_px: 12\n  window: 7\n"))
