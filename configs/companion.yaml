@@ -14,7 +14,7 @@ detector:
   weights: null              # null: the weights shipped in the package
   backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch
   threshold: 0.999
-  precision: auto
+  precision: auto            # bf16 where the CPU has it, else fp32; int8: the INT8 network (docs/int8.md)
   keyframe_every: 6          # one of 6 horizontal bands per processed frame in turn, plus windows around the
   keyframe_scan: bands       # last candidates: every frame costs about the same (docs/performance.md, end to
                              # end; docs/results.md and docs/results-bands.md: segnet-b6 ranges). whole: the

@@ -629,7 +629,7 @@ Machine: {machine_description()}.
 Each row times `Detector.detect` on a whole {res.width_px}x{res.height} simulator frame: uint8 in,
 pre-processing, the network, float32 softmax, 0.999 threshold, connected components. Weights:
 {res.weights}; speed does not depend on the weight values, accuracy does. The INT8 model is NNCF
-post-training quantization calibrated on simulator frames with aircraft from 4.5 km to 300 m
+post-training quantization calibrated on simulator frames with aircraft from 4.5 km to 400 m
 (`detector.export.calibration_frames`, as `detector export --int8`); its unquantized layers (the unpooling masks) run
 in f32. `openvino-int8-bf16` is the same model with them in bf16 (`detector.precision: bf16`): faster, but
 on some models that breaks the masks' exact comparisons (tests/test_backends.py), so `auto` keeps f32.

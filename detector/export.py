@@ -120,7 +120,7 @@ def to_openvino(model: SegNet) -> Any:
 
 
 # (start range, height below the own ship) of the calibration encounters, far and near in turn: a 10 m
-# aircraft is 7 px wide at 4.5 km and 70-100 px at 500-300 m (3200 px focal length), and the activations it
+# aircraft is 7 px wide at 4.5 km and 70-85 px at 500-400 m (3200 px focal length), and the activations it
 # makes grow with it; the near ones fly closer to the own ship's height, so that they stay in the view.
 CALIBRATION_ENCOUNTERS = ((4500.0, 100.0), (500.0, 40.0), (2500.0, 100.0), (700.0, 60.0), (1500.0, 100.0),
                           (1000.0, 60.0))

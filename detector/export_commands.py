@@ -14,7 +14,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--format", required=True, choices=("onnx", "openvino"), help="file format to write")
     p.add_argument("--int8", action="store_true", help="openvino only: NNCF INT8 post-training quantization")
     p.add_argument("--calibration-frames", type=int, default=24,
-                   help="simulator frames for INT8 calibration (aircraft from 4.5 km to 300 m)")
+                   help="simulator frames for INT8 calibration (aircraft from 4.5 km to 400 m)")
     p.add_argument("--weights", default=None, help="weights file (default: detector.weights or shipped)")
     p.add_argument("--untrained", action="store_true", help="export He-initialised weights (for benchmarks)")
     p.add_argument("--config", default=None, help="YAML config (model shape for --untrained)")
