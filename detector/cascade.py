@@ -23,12 +23,25 @@ from detector.inference import Detector, align_roi
 __all__ = ["Cascade", "window_core", "windows_for", "candidates_in_windows"]
 
 
-def window_core(window: tuple[int, int, int, int]) -> tuple[int, int, int, int]:
+def window_core(window: tuple[int, int, int, int], height: int | None = None,
+                width: int | None = None) -> tuple[int, int, int, int]:  # fmt: skip
     """The core (y0, y1, x0, x1) of a window: a quarter of its size in from each edge, where (the margin
-    exceeding the network's receptive field) its probabilities are the whole frame's."""
+    exceeding the network's receptive field) its probabilities are the whole frame's.
+
+    Given the frame's ``height`` and ``width``, a window edge on the frame's edge keeps no margin there: the
+    window sees the frame's own edge (the same zero padding, the same stride-aligned start), so its
+    probabilities equal the whole frame's up to it. Without that, an aircraft near the frame's bottom edge
+    (where a near aircraft below the horizon goes as it closes) was in no window's core and was dropped
+    between the band scan's passes over its rows.
+    """
     y0, y1, x0, x1 = window
     my, mx = (y1 - y0) // 4, (x1 - x0) // 4
-    return y0 + my, y1 - my, x0 + mx, x1 - mx
+    cy0, cy1, cx0, cx1 = y0 + my, y1 - my, x0 + mx, x1 - mx
+    if height is not None:
+        cy0, cy1 = (0 if y0 <= 0 else cy0), (y1 if y1 >= height else cy1)
+    if width is not None:
+        cx0, cx1 = (0 if x0 <= 0 else cx0), (x1 if x1 >= width else cx1)
+    return cy0, cy1, cx0, cx1
 
 
 def windows_for(
@@ -53,9 +66,10 @@ def windows_for(
 def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, int, int, int]]) -> list[Candidate]:
     """``detector``'s candidates from its probabilities on the windows (y0, y1, x0, x1) only, in frame
     coordinates. Where windows overlap, a pixel in some window's core (a quarter of the window from each
-    edge, where the window's probabilities are the whole frame's) takes that window's value; elsewhere the
-    larger probability. So a window's inexact margin never overwrites another's core. The components are
-    found over the windows' bounding box, not the whole frame (this runs on every frame not processed whole)."""
+    edge not on the frame's edge, where the window's probabilities are the whole frame's) takes that window's
+    value; elsewhere the larger probability. So a window's inexact margin never overwrites another's core.
+    The components are found over the windows' bounding box, not the whole frame (this runs on every frame
+    not processed whole)."""
     if not windows:
         return []
     by0, by1 = min(w[0] for w in windows), max(w[1] for w in windows)
@@ -68,8 +82,9 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
         view = canvas[y0 - by0:y1 - by0, x0 - bx0:x1 - bx0]
         np.maximum(view, p, out=view)
     if len(windows) > 1:
+        h, w = frame.shape[:2]
         for (y0, _, x0, _), p in zip(windows, probs, strict=True):
-            cy0, cy1, cx0, cx1 = window_core((y0, y0 + p.shape[0], x0, x0 + p.shape[1]))
+            cy0, cy1, cx0, cx1 = window_core((y0, y0 + p.shape[0], x0, x0 + p.shape[1]), h, w)
             canvas[cy0 - by0:cy1 - by0, cx0 - bx0:cx1 - bx0] = p[cy0 - y0:cy1 - y0, cx0 - x0:cx1 - x0]
     cfg = detector.cfg
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,

@@ -7,30 +7,30 @@ frame). A new object is then found at the next whole frame, at most ``every - 1`
 frames/s and a 140 m/s closing speed, 9 m of range for every = 2), while frames in between cost a few
 windows, or nothing when the scene is empty.
 
-Exactness: a pixel of SegNet's output depends on the input rows and columns within 35 px of it (depth 3,
-two 3x3 convolutions per stage; 30 px around a block that starts and ends on the stride:
+Exactness: a pixel of SegNet's output depends on the input rows and columns within 35 px of it (depth 3, two
+3x3 convolutions per stage; 30 px around a block that starts and ends on the stride:
 :func:`detector.segnet.context_px` follows each layer). Windows are ``window_px`` square, aligned to the
 network's stride (so the pooling grid is the whole frame's) and only candidates whose centroid lies in a
-window's core (``window_px / 4`` = 48 px from its edges, checked against the network's context at start)
-are kept: there the window's probabilities equal the whole frame's, and so do those of a component that
-reaches up to 13 px past the core. So the candidates on an in-between frame are exactly the whole-frame
-candidates in the cores, which is what :func:`emulate` computes from cached whole-frame candidates for the
-evaluation.
+window's core (``window_px / 4`` = 48 px from its edges, checked against the network's context at start; to
+the frame's edge where the window touches it, which the window sees as the whole frame does) are kept: there
+the window's probabilities equal the whole frame's, and so do those of a component that reaches up to 13 px
+past the core. So the candidates on an in-between frame are exactly the whole-frame candidates in the cores,
+which is what :func:`emulate` computes from cached whole-frame candidates for the evaluation.
 
-Bands (``scan="bands"``): instead of the whole frame every k-th frame, every frame runs one of k
-horizontal bands of the frame (in turn, top to bottom), plus the windows. Band i keeps the candidates whose
-centroid lies in its core rows (a k-th of the frame); the network runs on the core and ``margin`` rows above
-and below it (``window_px / 4``, the windows' margin; at the frame's edges the band is moved inside the
-frame), so the core's probabilities are the whole frame's, as in a window's core. Every band has the same
-height (one compiled input size). A new object is still found at most k - 1 frames late, but every frame
-costs about the same (about a k-th of a frame plus the margins, and the windows) instead of one whole frame
-and k - 1 cheap ones: on a CPU that takes longer than a camera frame interval for a whole frame, the
-whole-frame scheme drops the camera frames that arrive meanwhile, and the band scheme processes them all.
+Bands (``scan="bands"``): instead of the whole frame every k-th frame, every frame runs one of k horizontal
+bands of the frame (in turn, top to bottom), plus the windows. Band i keeps the candidates whose centroid
+lies in its core rows (a k-th of the frame); the network runs on the core and ``margin`` rows above and
+below it (``window_px / 4``, the windows' margin; at the frame's edges the band is moved inside the frame),
+so the core's probabilities are the whole frame's, as in a window's core. Every band has the same height
+(one compiled input size). A new object is still found at most k - 1 frames late, but every frame costs
+about the same (about a k-th of a frame plus the margins, and the windows) instead of one whole frame
+and k - 1 cheap ones: on a CPU that takes longer than a camera frame interval for a whole frame, the whole-frame
+scheme drops the camera frames that arrive meanwhile, and the band scheme processes them all.
 
-A processed frame that comes more than ``max_gap_s`` after the last one (a busy CPU dropped camera
-frames) is always a whole frame: the windows' cores cover a limited image motion of the target since the
-last candidates, so under load the scheme falls back to the paper's whole frames instead of looking in the
-wrong place.
+A processed frame that comes more than ``max_gap_s`` after the last one (a busy CPU dropped camera frames)
+is always a whole frame: the windows' cores cover a limited image motion of the target since the last
+candidates, so under load the scheme falls back to the paper's whole frames instead of looking in the wrong
+place.
 
 contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory, max_gap_s, scan).detect(frame,
 roi, shift, gap_s) -> list[Candidate]`` like ``Detector.detect``; ``reset()`` starts over (the next frame is
@@ -54,8 +54,9 @@ __all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "bands_f
 
 SCANS = ("whole", "bands")
 # Bumped when what the scheme returns for the same frames changes (2: overlapping windows keep each core's own
-# values), so the evaluation's cached candidates of a scheme run for real are not reused across the change.
-VERSION = 2
+# values; 3: a window's core reaches the frame's edge where the window touches it), so the evaluation's cached
+# candidates of a scheme run for real are not reused across the change.
+VERSION = 3
 Window = tuple[int, int, int, int]  # y0, y1, x0, x1
 # Where a pixel of the previous processed frame is in this one (the airframe turned), None: out of view.
 Shift = Callable[[float, float], "tuple[float, float] | None"]
@@ -75,9 +76,11 @@ def _moved(cands: list[Candidate], shift: Shift | None) -> list[Candidate]:
     return out
 
 
-def in_core(c: Candidate, windows: Sequence[Window]) -> bool:
-    """Whether the candidate's centroid lies in some window's core (a quarter of its size from each edge)."""
-    for cy0, cy1, cx0, cx1 in map(window_core, windows):
+def in_core(c: Candidate, windows: Sequence[Window], height: int | None = None, width: int | None = None) -> bool:
+    """Whether the candidate's centroid lies in some window's core (a quarter of its size from each edge; with
+    the frame's size, to the frame's edge where a window touches it: :func:`detector.cascade.window_core`)."""
+    for win in windows:
+        cy0, cy1, cx0, cx1 = window_core(win, height, width)
         if cy0 <= c.centroid_y_px < cy1 and cx0 <= c.centroid_x_px < cx1:
             return True
     return False
@@ -108,10 +111,12 @@ class Look:
 
     band: Band
     windows: list[Window]
+    height: int | None = None  # the frame's size: window cores reach the frame's edges
+    width: int | None = None
 
     def holds(self, c: Candidate) -> bool:
         """Whether the candidate is one this frame keeps: in the band's core or in a window's core."""
-        return self.band.holds(c) or in_core(c, self.windows)
+        return self.band.holds(c) or in_core(c, self.windows, self.height, self.width)
 
 
 def bands_for(height: int, every: int, margin: int, stride: int) -> list[Band]:
@@ -215,7 +220,7 @@ class KeyframePlan:
         band = self.bands(height)[(i - 1) % self.every]
         prev = [c for c in self.prev if not band.holds(c)]
         wins = windows_for(prev, height, width, self.window_px, self.stride)
-        return "full" if len(wins) > self.max_windows else Look(band, wins)
+        return "full" if len(wins) > self.max_windows else Look(band, wins, height, width)
 
     def done(self, cands: list[Candidate]) -> None:
         """This frame's candidates (they place the next frames' windows)."""
@@ -294,12 +299,12 @@ class KeyframeDetector:
             band = what.band
             cands = [c for c in self.detector.detect(frame, roi=(band.y0, band.y1)) if band.holds(c)]
             cands += [c for c in candidates_in_windows(self.detector, frame, what.windows)
-                      if in_core(c, what.windows) and not band.holds(c)]  # fmt: skip
+                      if in_core(c, what.windows, h, w) and not band.holds(c)]  # fmt: skip
             cands = strongest(cands, getattr(self.detector.cfg, "max_candidates", None))  # as a whole frame
             self.band_frames += 1
             self.windows_run += len(what.windows)
         else:
-            cands = [c for c in candidates_in_windows(self.detector, frame, what) if in_core(c, what)]
+            cands = [c for c in candidates_in_windows(self.detector, frame, what) if in_core(c, what, h, w)]
             self.window_frames += 1
             self.windows_run += len(what)
         self.plan.done(cands)
@@ -326,7 +331,7 @@ def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, w
         elif isinstance(what, Look):
             cur = [c for c in cands if what.holds(c)]
         else:
-            cur = [c for c in cands if in_core(c, what)]
+            cur = [c for c in cands if in_core(c, what, height, width)]
         plan.done(cur)
         out.append(tuple(cur))
     return out

@@ -295,3 +295,26 @@ def test_windows_too_small_for_the_networks_context_are_refused():
     paper = Detector.untrained(ModelConfig(width=4), DetectorConfig(precision="fp32"))
     assert paper.context_px == 35
     KeyframeDetector(paper, every=3, window_px=144)
+
+
+def test_a_window_on_the_frame_edge_keeps_its_candidates_up_to_that_edge():
+    """A near aircraft below the horizon closes towards the frame's bottom edge. A window there is clipped
+    inside the frame and sees the frame's own edge, so its probabilities equal the whole frame's up to it:
+    its core reaches the edge, and a candidate 20 px above the bottom (inside the quarter-window margin) is
+    kept on a band frame, by the live detector's plan and by the evaluation's emulation alike. An inner
+    edge keeps its margin."""
+    from detector.cascade import window_core
+
+    assert window_core((768, 960, 400, 592), 960, 1280) == (816, 960, 448, 544)
+    assert window_core((768, 960, 400, 592)) == (816, 912, 448, 544)
+    assert window_core((0, 192, 1088, 1280), 960, 1280) == (0, 144, 1136, 1280)
+    low = cand(500, 940)
+    frames = [[low]] + [[low]] * 6  # the first frame whole, then bands; the aircraft stays 20 px above the edge
+    got = emulate(frames, 6, height=960, width=1280, window_px=192, scan="bands")
+    assert all(got), "the band frames keep it through the window around it"
+    plan = KeyframePlan(6, 192, 8, 8, scan="bands")
+    assert plan.next(960, 1280) == "full"
+    plan.done([low])
+    look = plan.next(960, 1280)
+    assert isinstance(look, Look) and not look.band.holds(low) and look.holds(low)
+    assert not in_core(low, look.windows) and in_core(low, look.windows, 960, 1280)
