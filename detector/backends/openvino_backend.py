@@ -155,20 +155,19 @@ class OpenVINOBackend(ArrayBackend):
 
 
 def _rt_str(model: Any, key: str) -> str | None:
+    """The model's rt_info ``saa/<key>`` as text (None when absent or unreadable: the caller says what then)."""
     try:
-        if model.has_rt_info(["saa", key]):
-            value = model.get_rt_info(["saa", key])
-            return str(getattr(value, "value", value))
-    except Exception:
-        pass
-    return None
+        if not model.has_rt_info(["saa", key]):
+            return None
+        value = model.get_rt_info(["saa", key])  # an OVAny read from a file, whose str() is not the value
+    except RuntimeError:
+        return None
+    return str(getattr(value, "value", value))
 
 
 def _rt_int(model: Any, key: str, default: int) -> int:
+    text = _rt_str(model, key)
     try:
-        if model.has_rt_info(["saa", key]):
-            value = model.get_rt_info(["saa", key])  # an OVAny read from a file, whose str() is not the value
-            return int(str(getattr(value, "value", value)))
-    except Exception:
-        pass
-    return default
+        return int(text) if text is not None else default
+    except ValueError:
+        return default

@@ -143,16 +143,13 @@ report directory.{kept}
     return path
 
 
-def _file_key(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:12]
-
-
 def _evaluate(args: argparse.Namespace) -> int:
     from detector.config import load_config
     from detector.evaluation.baselines import CloseMinusOpen, FrameDifferencing
     from detector.evaluation.metrics import RULES
     from detector.evaluation.report import sweep, write_report
     from detector.evaluation.runner import SegNetMethod, keyframe_records, recorded_source, run_suite, sim_sources
+    from detector.weights import file_sha256
 
     methods_wanted = [m.strip() for m in args.methods.split(",") if m.strip()]
     bad = [m for m in methods_wanted if m not in ("segnet", "framediff", "cmo")]
@@ -212,7 +209,7 @@ def _evaluate(args: argparse.Namespace) -> int:
                               f"itself (detector.keyframe_every: {cfg.detector.keyframe_every}); --{opt} scores "
                               "them from whole-frame candidates, so give a config with keyframe_every: 1")
         det = Detector.untrained(cfg.model, cfg.detector) if args.untrained else Detector.from_config(cfg, args.weights)
-        wkey = "untrained" if args.untrained else _file_key(det.weights_path)
+        wkey = "untrained" if args.untrained else file_sha256(det.weights_path)[:12]
         dc = det.cfg
         if dc.keyframe_every > 1:  # run as the service runs: whole frames every k-th frame, windows between
             from detector.keyframe import VERSION, KeyframeDetector, scheme_tag

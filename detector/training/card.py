@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import hashlib
 from pathlib import Path
 
 __all__ = ["register", "model_card"]
@@ -26,7 +25,9 @@ def _card(args: argparse.Namespace) -> int:
 
 
 def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+    from detector.weights import file_sha256
+
+    return file_sha256(path)[:16]
 
 
 def _role(digest: str, run: Path, runs: list[Path]) -> str:

@@ -33,7 +33,7 @@ from detector.progress import Progress
 from detector.segnet import AIRCRAFT, SegNet
 from detector.training.config import TrainConfig
 from detector.training.data import CropSet, class_weights
-from detector.weights import load_model, save_weights
+from detector.weights import file_sha256, load_model, save_weights
 
 __all__ = [
     "Metrics",
@@ -367,7 +367,7 @@ def main(
                 )
             model.load_state_dict(src.state_dict())
         provenance = {"config_file": config_file, "init": None if init is None else {
-            "path": str(init), "sha256": hashlib.sha256(Path(init).read_bytes()).hexdigest()[:16]}}
+            "path": str(init), "sha256": file_sha256(init)[:16]}}
         model.to(device)
         if cfg.runtime.channels_last:
             model = model.to(memory_format=torch.channels_last)
