@@ -121,7 +121,8 @@ class DetectorConfig:
     # Inference threads for openvino/onnxruntime (0: the library's default, all cores).
     threads: int = check(at_least(0), 0)
     # The whole frame every k-th frame and, in between, only windows of keyframe_window_px around the
-    # candidates of the last two frames (detector.keyframe; 1: the whole frame every frame, as the paper).
+    # candidates of the last keyframe_memory processed frames (detector.keyframe; 1: the whole frame every
+    # frame, as the paper).
     # A new object is found at most k - 1 frames late; more than keyframe_max_windows windows and the frame
     # is processed whole. A quarter of the window must hold the network's context (detector.segnet.context_px:
     # 35 px for the shipped networks, so at least 140 px; checked when the detector starts).
@@ -131,6 +132,9 @@ class DetectorConfig:
     keyframe_scan: Literal["whole", "bands"] = "whole"
     keyframe_window_px: int = check(in_range(144, 1024), 192)
     keyframe_max_windows: int = check(in_range(1, 64), 8)
+    # How many processed frames' candidates place the windows: a target the network misses on one frame (a
+    # dim aircraft at long range) is still looked at on the next keyframe_memory - 1 frames.
+    keyframe_memory: int = check(in_range(1, 30), 2)
     # A processed frame more than this after the last one is a whole frame: a window's core (a quarter of
     # the window from each edge, 48 px at 192) holds the target only while its image motion since the last
     # candidates stays below that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth).

@@ -49,14 +49,20 @@ from detector.candidates import Candidate, strongest
 from detector.cascade import candidates_in_windows, window_core, windows_for
 from detector.errors import ConfigError
 
-__all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "bands_for", "in_core", "scheme_tag",
-           "emulate"]
+__all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "SchemeWork", "bands_for", "in_core",
+           "scheme_tag", "emulate", "emulate_work"]
 
 SCANS = ("whole", "bands")
 # Bumped when what the scheme returns for the same frames changes (2: overlapping windows keep each core's own
-# values; 3: a window's core reaches the frame's edge where the window touches it), so the evaluation's cached
+# values; 3: a window's core reaches the frame's edge where the window touches it; 4: a recent candidate near
+# its band core's edge gets a window, BAND_SLACK_PX), so the evaluation's cached
 # candidates of a scheme run for real are not reused across the change.
-VERSION = 3
+VERSION = 4
+# A recent candidate within this many rows of the band's core edge gets a window although it lay in the core:
+# the target (and the airframe's rotation left by the attitude shift) moves it a few px per processed frame,
+# and one that crossed the core's edge was in neither the band's core nor a window (on the evaluation suite
+# 30 such frames, moved 3 to 20 rows; 16 rows catches all but one, for 0.1% more pixels run).
+BAND_SLACK_PX = 16
 Window = tuple[int, int, int, int]  # y0, y1, x0, x1
 # Where a pixel of the previous processed frame is in this one (the airframe turned), None: out of view.
 Shift = Callable[[float, float], "tuple[float, float] | None"]
@@ -103,6 +109,13 @@ class Band:
     def holds(self, c: Candidate) -> bool:
         """Whether the candidate's centroid lies in the core rows."""
         return self.core0 <= c.centroid_y_px < self.core1
+
+    def holds_deep(self, c: Candidate, slack: float, height: int) -> bool:
+        """Whether the candidate's centroid lies in the core rows at least ``slack`` rows from a core edge
+        inside the frame (the frame's own edges need no slack: nothing beyond them is another band's)."""
+        lo = self.core0 + slack if self.core0 > 0 else self.core0
+        hi = self.core1 - slack if self.core1 < height else self.core1
+        return lo <= c.centroid_y_px < hi
 
 
 @dataclass(frozen=True)
@@ -218,7 +231,9 @@ class KeyframePlan:
         if i == 0:
             return "full"  # a start (or a restart after a gap) sees everything at once
         band = self.bands(height)[(i - 1) % self.every]
-        prev = [c for c in self.prev if not band.holds(c)]
+        # A recent candidate near its band core's edge gets a window too: it may have moved out of the core
+        # since, and the core keeps only what is inside it.
+        prev = [c for c in self.prev if not band.holds_deep(c, BAND_SLACK_PX, height)]
         wins = windows_for(prev, height, width, self.window_px, self.stride)
         return "full" if len(wins) > self.max_windows else Look(band, wins, height, width)
 
@@ -311,6 +326,18 @@ class KeyframeDetector:
         return cands
 
 
+@dataclass(frozen=True)
+class SchemeWork:
+    """What the network ran on over an emulated encounter: the mean share of each frame's pixels (bands and
+    windows counted as run, overlaps twice), and the share of frames it ran whole (first frame, a long gap,
+    more windows than ``max_windows``). ``pixel_share`` times the whole frame's time estimates a scheme's
+    time per frame; the whole-frame share is where a frame costs a whole frame's time (a latency spike)."""
+
+    frames: int
+    pixel_share: float
+    whole_share: float
+
+
 def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 192,
             max_windows: int = 8, stride: int = 8, memory: int = 2, scan: str = "whole"
             ) -> list[tuple[Candidate, ...]]:  # fmt: skip
@@ -320,18 +347,37 @@ def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, w
     to measure the scheme's detection ranges from the cached whole-frame candidates without running the
     network again.
     """
+    return emulate_work(frames, every, height=height, width=width, window_px=window_px, max_windows=max_windows,
+                        stride=stride, memory=memory, scan=scan)[0]  # fmt: skip
+
+
+def emulate_work(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int,
+                 window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 2, scan: str = "whole"
+                 ) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
+    """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`)."""
     plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan)
     out: list[tuple[Candidate, ...]] = []
+    area = height * width
+    pixels = whole = 0
+
+    def window_px_sum(wins: Sequence[Window]) -> int:
+        return sum((y1 - y0) * (x1 - x0) for y0, y1, x0, x1 in wins)
+
     for cands in frames:
         what = plan.next(height, width)
         if what == "full":
             cur = list(cands)
+            pixels += area
+            whole += 1
         elif what == "none":
             cur = []
         elif isinstance(what, Look):
             cur = [c for c in cands if what.holds(c)]
+            pixels += (what.band.y1 - what.band.y0) * width + window_px_sum(what.windows)
         else:
             cur = [c for c in cands if in_core(c, what, height, width)]
+            pixels += window_px_sum(what)
         plan.done(cur)
         out.append(tuple(cur))
-    return out
+    n = len(out)
+    return out, SchemeWork(n, pixels / (n * area) if n else 0.0, whole / n if n else 0.0)

@@ -490,6 +490,11 @@ def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulatio
         return [r.split(",")[1:] for r in (d / "results.csv").read_text().splitlines() if r.startswith("segnet-b3,")]
 
     assert b3_rows(tmp_path / "real-bands") == b3_rows(tmp_path / "emul") and b3_rows(tmp_path / "emul")
+    # The emulated schemes did not run: the summary gives what the network would have run on instead of a time.
+    timing = (tmp_path / "emul" / "summary.md").read_text().split("## Processing time")[1]
+    b3 = next(r for r in timing.splitlines() if r.startswith("| segnet-b3 |")).split("|")
+    assert b3[2].strip() == "emulated" and 0.3 < float(b3[3]) < 1.0 and 0.0 < float(b3[4]) < 0.5
+    assert next(r for r in timing.splitlines() if r.startswith("| segnet |")).split("|")[3].strip() == "-"
     r = subprocess.run([sys.executable, "-m", "detector.cli", *common, "--config", str(kf), "--keyframes", "3",
                         "--out", str(tmp_path / "both")], capture_output=True, text=True, timeout=120)  # fmt: skip
     assert r.returncode == 2 and "detector.keyframe_every: 3" in r.stderr and "Traceback" not in r.stderr

@@ -141,8 +141,9 @@ def test_band_scan_gives_the_whole_frame_candidates_in_band_and_window_cores(cli
 
 
 def test_the_service_builds_a_keyframe_detector_from_config(caplog):
-    """detector.keyframe_every > 1 in the companion config wraps the detector; it keeps the wrapped one's name
-    and weights, and a blank frame gives nothing; the start-up log says which scheme runs."""
+    """detector.keyframe_every > 1 in the companion config wraps the detector (with the config's scan and
+    keyframe_memory); it keeps the wrapped one's name and weights, and a blank frame gives nothing; the
+    start-up log says which scheme runs."""
     import logging
     from dataclasses import replace as dc_replace
 
@@ -159,8 +160,10 @@ def test_the_service_builds_a_keyframe_detector_from_config(caplog):
     plain = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_every=1)))
     assert not isinstance(plain, KeyframeDetector)
     with caplog.at_level(logging.INFO, logger="companion"):
-        bands = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_scan="bands")))
+        bands = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_scan="bands",
+                                                                   keyframe_memory=3)))  # fmt: skip
     assert bands.plan.scan == "bands" and bands.detect(np.zeros((240, 320), np.uint8)) == []
+    assert det.plan.memory == 2 and bands.plan.memory == 3
     assert "one of 3 bands per frame" in caplog.text and "segnet16.pt" in caplog.text
 
 
@@ -318,3 +321,36 @@ def test_a_window_on_the_frame_edge_keeps_its_candidates_up_to_that_edge():
     look = plan.next(960, 1280)
     assert isinstance(look, Look) and not look.band.holds(low) and look.holds(low)
     assert not in_core(low, look.windows) and in_core(low, look.windows, 960, 1280)
+
+
+def test_a_candidate_near_its_band_cores_edge_gets_a_window_and_is_kept_after_crossing_it():
+    """The band's core keeps only what is inside it. A target just inside band 0's core (rows 0-159 of 6
+    bands at 960 rows) that moves 13 rows down is outside it on the next frame: its window (a recent candidate
+    within BAND_SLACK_PX of the core's edge gets one) keeps it, live plan and emulation alike. One well inside
+    the core needs no window."""
+    from detector.keyframe import BAND_SLACK_PX
+
+    near, crossed, deep = cand(500, 150), cand(500, 163), cand(800, 80)
+    assert 160 - near.centroid_y_px < BAND_SLACK_PX
+    plan = KeyframePlan(6, 192, 8, 8, scan="bands")
+    assert plan.next(960, 1280) == "full"
+    plan.done([near, deep])
+    look = plan.next(960, 1280)
+    assert isinstance(look, Look) and (look.band.core0, look.band.core1) == (0, 160)
+    assert len(look.windows) == 1 and not look.band.holds(crossed) and look.holds(crossed)
+    got = emulate([[near, deep], [crossed, deep]], 6, height=960, width=1280, window_px=192, scan="bands")
+    assert got[1] == (crossed, deep)
+
+
+def test_emulation_counts_the_pixels_the_network_would_have_run_on():
+    """SchemeWork: a whole first frame, then band 0 (256 rows: a 160-row core and 48-row margins, at the top
+    edge) and band 1 (rows 112-367), each with the 192 px window around the candidate in band 2's core."""
+    from detector.keyframe import emulate_work
+
+    c = cand(500, 400)
+    got, work = emulate_work([[c]] * 3, 6, height=960, width=1280, window_px=192, scan="bands")
+    assert got == [(c,)] * 3
+    band, win, frame = 256 * 1280, 192 * 192, 960 * 1280
+    assert work.frames == 3 and work.whole_share == pytest.approx(1 / 3)
+    assert work.pixel_share == pytest.approx((frame + 2 * (band + win)) / (3 * frame))
+    assert emulate_work([], 6, height=960, width=1280)[1].pixel_share == 0.0

@@ -215,11 +215,12 @@ def _evaluate(args: argparse.Namespace) -> int:
             from detector.keyframe import VERSION, KeyframeDetector, scheme_tag
 
             kd = KeyframeDetector(det, dc.keyframe_every, dc.keyframe_window_px, dc.keyframe_max_windows,
-                                  scan=dc.keyframe_scan)  # fmt: skip
+                                  dc.keyframe_memory, scan=dc.keyframe_scan)  # fmt: skip
             tag = scheme_tag(dc.keyframe_scan, dc.keyframe_every)
             name = f"segnet-{tag}"
             methods.append(SegNetMethod(kd, name))
             wkey += f"-{tag}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}-v{VERSION}"
+            wkey += f"-m{dc.keyframe_memory}" if dc.keyframe_memory != 2 else ""
         else:
             name = "segnet"
             methods.append(SegNetMethod(det))
@@ -242,7 +243,7 @@ def _evaluate(args: argparse.Namespace) -> int:
 
         records[f"segnet-{scheme_tag(scan, k)}"] = keyframe_records(
             records["segnet"], sources, k, stride=det.stride, window_px=dc.keyframe_window_px,
-            max_windows=dc.keyframe_max_windows, scan=scan)  # fmt: skip
+            max_windows=dc.keyframe_max_windows, memory=dc.keyframe_memory, scan=scan)  # fmt: skip
     if args.stabilised:
         from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 

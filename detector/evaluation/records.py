@@ -50,6 +50,11 @@ class EncounterRecord:
     fps: float
     frames: tuple[FrameRecord, ...]
     seconds_per_frame: float = 0.0  # the method's mean processing time (for the report)
+    # A scheme emulated from whole-frame candidates (detector.keyframe.emulate_work): the mean share of each
+    # frame's pixels the network would have run on, and the share of frames it would have run whole. None:
+    # not emulated (the method ran; its time per frame is measured).
+    pixel_share: float | None = None
+    whole_share: float | None = None
     # Records in the tracking frame scored with the ground-motion test (detector.evaluation.stabilise): the
     # tracker's confirmation gate. Not saved: such records are derived from saved ones.
     ground_gate: GroundGate | None = None
@@ -91,4 +96,5 @@ def load_record(path: str | Path) -> EncounterRecord:
         )  # fmt: skip
         for fr in d["frames"]
     )
-    return EncounterRecord(d["name"], d["category"], d["method"], d["fps"], frames, d.get("seconds_per_frame", 0.0))
+    return EncounterRecord(d["name"], d["category"], d["method"], d["fps"], frames, d.get("seconds_per_frame", 0.0),
+                           d.get("pixel_share"), d.get("whole_share"))  # fmt: skip

@@ -42,6 +42,9 @@ class SweepResult:
     # method -> [(range lo, hi, aircraft-frames, found)]: per-frame detection before tracking (found_by_range)
     found: dict[str, list[tuple[float, float, int, int]]] = dataclasses.field(default_factory=dict)
     tol_px: float = 10.0  # how far outside its true box a candidate or confirmation still finds the aircraft
+    # method -> (pixel share, whole-frame share) over its frames, for schemes emulated from whole-frame
+    # candidates (EncounterRecord.pixel_share): what the network would have run on
+    work: dict[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
 
 
 _RECORDS: dict[str, list[EncounterRecord]] = {}  # what forked sweep workers read (inherited, not pickled)
@@ -126,7 +129,15 @@ def sweep(
            for m, recs in records.items()}  # fmt: skip
     # Tracking-frame rows (-stab, -stab-gnd) hold their method's candidates, moved: one row per candidate set.
     found = {m: found_by_range(recs, tol_px) for m, recs in records.items() if "-stab" not in m}
-    return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf, found, tol_px)
+    work = {}
+    for m, recs in records.items():
+        emulated = [r for r in recs if r.pixel_share is not None and r.whole_share is not None]
+        n = sum(len(r.frames) for r in emulated)
+        if "-stab" not in m and n:
+            work[m] = (sum(r.pixel_share * len(r.frames) for r in emulated) / n,  # type: ignore[operator]
+                       sum(r.whole_share * len(r.frames) for r in emulated) / n)  # type: ignore[operator]  # fmt: skip
+    return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf, found, tol_px,
+                       work)  # fmt: skip
 
 
 def _fmt_bin(lo: float, hi: float) -> str:
@@ -251,9 +262,22 @@ def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) 
             got = {(lo, hi): (n, k) for lo, hi, n, k in rows}
             cells = [f"{got[b][1] / got[b][0]:.3f} ({got[b][0]})" if b in got else "-" for b in bins]
             lines.append(f"| {m} | " + " | ".join(cells) + " |")
-    lines += ["", "## Processing time", "", "| method | ms per frame (this run) |", "|---|---|"]
+    lines += ["", "## Processing time", ""]
+    if res.work:
+        lines += ["Schemes emulated from the whole-frame candidates (`-k<k>`, `-b<k>`) did not run: their row gives "
+                  "the share of each frame's pixels the network would have run on (bands and windows; overlapping "
+                  "windows count twice) and the share of frames it would have run whole (the first frame, a long "
+                  "gap, more windows than `detector.keyframe_max_windows`: a whole frame's time on that frame).",
+                  ""]  # fmt: skip
+    lines += ["| method | ms per frame (this run) | pixels run, share of the frame | frames run whole |",
+              "|---|---|---|---|"]  # fmt: skip
     for m, spf in res.seconds_per_frame.items():
-        lines.append(f"| {m} | {spf * 1000:.0f} |")
+        base = m.split("-stab")[0]
+        if base in res.work:
+            px, whole = res.work[base]
+            lines.append(f"| {m} | emulated | {px:.3f} | {whole:.3f} |")
+        else:
+            lines.append(f"| {m} | {spf * 1000:.0f} | - | - |")
     p = out / "summary.md"
     p.write_text("\n".join(lines) + "\n")
     paths["summary"] = p

@@ -152,24 +152,27 @@ def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[
 
 
 def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSource], every: int, *,
-                     window_px: int = 192, max_windows: int = 8, stride: int = 8,
+                     window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 2,
                      scan: str = "whole") -> list[EncounterRecord]:  # fmt: skip
     """A method's records as :class:`detector.keyframe.KeyframeDetector` would have produced them (whole
     frames every ``every``-th frame, windows between; or with ``scan="bands"`` one of ``every`` bands per
     frame and windows), computed from its cached whole-frame candidates. Method ``<m>-k<every>`` (whole)
-    or ``<m>-b<every>`` (bands)."""
+    or ``<m>-b<every>`` (bands). Each record carries what the network would have run on (``pixel_share``,
+    ``whole_share``: :class:`detector.keyframe.SchemeWork`)."""
     from dataclasses import replace
 
-    from detector.keyframe import emulate, scheme_tag
+    from detector.keyframe import emulate_work, scheme_tag
 
     sizes = {s.name: s.size for s in sources}
     out = []
     for rec in records:
         h, w = sizes.get(rec.name) or (1 << 20, 1 << 20)  # unknown size: windows are never clipped
-        cands = emulate((fr.candidates for fr in rec.frames), every, height=h, width=w, window_px=window_px,
-                        max_windows=max_windows, stride=stride, scan=scan)  # fmt: skip
+        cands, work = emulate_work((fr.candidates for fr in rec.frames), every, height=h, width=w,
+                                   window_px=window_px, max_windows=max_windows, stride=stride, memory=memory,
+                                   scan=scan)  # fmt: skip
         frames = tuple(replace(fr, candidates=c) for fr, c in zip(rec.frames, cands, strict=True))
-        out.append(replace(rec, method=f"{rec.method}-{scheme_tag(scan, every)}", frames=frames))
+        out.append(replace(rec, method=f"{rec.method}-{scheme_tag(scan, every)}", frames=frames,
+                           pixel_share=work.pixel_share, whole_share=work.whole_share))  # fmt: skip
     return out
 
 
