@@ -213,6 +213,32 @@ def test_found_by_range_counts_frames_with_a_candidate_on_the_aircraft_per_range
     assert "| segnet-stab | 0." not in text
 
 
+def test_alerts_after_the_first_detection_count_reports_re_announcements_and_false_tracks(tmp_path):
+    """W = 3: the aircraft is confirmed at frame 2 and shown in frames 2-19 (18 frames). The network misses it
+    in frames 8 and 9: without coasting its track ends and it is announced again (frames 10-12 make a new
+    track, confirmed at frame 12), so frames 10 and 11 report nothing either; coasting 2 frames keeps the track
+    and reports at once from frame 10. Clutter from frame 5 becomes a false track (confirmed at frame 7) whose
+    reports count as false reports."""
+    from dataclasses import replace as dc_replace
+
+    from detector.evaluation.metrics import AlertScore, alert_continuity
+
+    rec = encounter(n=20, clutter_from=5)
+    frames = list(rec.frames)
+    for i in (8, 9):
+        frames[i] = dc_replace(frames[i], candidates=(cand(100, 700),))
+    rec = dc_replace(rec, frames=tuple(frames))
+    paper = TrackerConfig(rule="consecutive", window=3)
+    assert alert_continuity(rec, paper) == AlertScore(18, 14, 1, 1, 13)
+    coasting = dc_replace(paper, coast_frames=2)
+    assert alert_continuity(rec, coasting) == AlertScore(18, 16, 0, 1, 13)
+    assert alert_continuity(dc_replace(rec, frames=rec.frames[:2]), paper) == AlertScore()  # never confirmed
+    res = sweep({"segnet": [rec]}, [1, 2, 3], ["consecutive"], alerts=[paper, coasting])
+    text = write_report(tmp_path, res)["summary"].read_text()
+    assert "| segnet | W = 3, coast 0, region 10 px | 0.778 (18) | 1 | 1 | 13 |" in text
+    assert "| segnet | W = 3, coast 2, region 10 px | 0.889 (18) | 0 | 1 | 13 |" in text
+
+
 def _textured(seed=0, h=280, w=360):
     """Ground-like texture with corners (fields, buildings) for feature registration."""
     rng = np.random.default_rng(seed)
@@ -501,6 +527,12 @@ def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulatio
     for opt, bad in (("--bands", "1"), ("--bands", "six"), ("--keyframes", "0")):
         assert main([*common, "--config", str(whole), opt, bad, "--out", str(tmp_path / "bad")]) == 2
         assert f"{opt}: {bad!r} is not allowed (a comma list of integers >= 2" in capsys.readouterr().err
+    assert main([*common, "--config", str(whole), "--coast", "0,-5", "--out", str(tmp_path / "bad")]) == 2
+    assert "--coast: '0,-5' is not allowed (a comma list of integers >= 0)" in capsys.readouterr().err
+    (tmp_path / "service.yaml").write_text("tracker:\n  coast_frames: many\n")
+    assert main([*common, "--config", str(whole), "--tracker-from", str(tmp_path / "service.yaml"),
+                 "--out", str(tmp_path / "bad")]) == 2  # fmt: skip
+    assert f"--tracker-from {tmp_path / 'service.yaml'}: tracker.coast_frames" in capsys.readouterr().err
 
 
 def _turbulent_params(n_frames=90):

@@ -10,6 +10,7 @@ import shutil
 import time
 from pathlib import Path
 
+from detector.config import TrackerConfig
 from detector.errors import ConfigError
 
 __all__ = ["register"]
@@ -46,6 +47,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "the airframe's rotation then moves no target between frames; and as <method>-stab-gnd, with the "
                    "ground-motion test (detector.parallax, the config's ground section) holding back tracks that move "
                    "as a fixed ground point; simulated encounters, and recorded flights with a telemetry.csv")
+    p.add_argument("--tracker-from", default=None, metavar="YAML", help="the tracker for the summary's alerts "
+                   "table: the tracker section of this file (configs/companion.yaml: the service's); default: "
+                   "--config's")
+    p.add_argument("--coast", default=None, help="comma list of tracker.coast_frames to score the alerts table at "
+                   "(default: the tracker's own)")
     p.add_argument("--write-docs", nargs="?", const="docs/results.md", default=None, metavar="PATH",
                    help="also write the summary, the command and the run's conditions to docs/results.md (or "
                    "PATH), with the plots beside it; a hand-written '## Real clutter' section there is kept")
@@ -61,7 +67,7 @@ def _command(args: argparse.Namespace) -> str:
     defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo", "rules": "consecutive,m_of_n",
                 "max_window": 40, "edr_range_m": 300.0, "keyframes": "", "bands": ""}  # fmt: skip
     for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m",
-                "keyframes", "bands"):
+                "keyframes", "bands", "tracker_from", "coast"):
         v = getattr(args, opt)
         if v is not None and v != defaults.get(opt):
             parts += [f"--{opt.replace('_', '-')}", str(v)]
@@ -143,6 +149,30 @@ report directory.{kept}
     return path
 
 
+def _alert_trackers(args: argparse.Namespace, tracker: TrackerConfig) -> list[TrackerConfig]:
+    """The tracker settings of the alerts table: ``--tracker-from``'s tracker section (else ``tracker``), at
+    each of ``--coast``'s coast_frames (else its own)."""
+    from dataclasses import replace
+
+    from detector.config import load_section, load_yaml
+
+    if args.tracker_from:
+        section = load_yaml(args.tracker_from).get("tracker") or {}
+        try:
+            tracker = load_section(TrackerConfig, section, "tracker")
+        except ConfigError as e:
+            raise ConfigError(f"--tracker-from {args.tracker_from}: {e}") from None
+    if args.coast is None:
+        return [tracker]
+    try:
+        coasts = [int(c) for c in args.coast.split(",") if c.strip()]
+    except ValueError:
+        coasts = [-1]
+    if not coasts or any(c < 0 for c in coasts):
+        raise ConfigError(f"--coast: {args.coast!r} is not allowed (a comma list of integers >= 0)")
+    return [replace(tracker, coast_frames=c) for c in dict.fromkeys(coasts)]
+
+
 def _evaluate(args: argparse.Namespace) -> int:
     from detector.config import load_config
     from detector.evaluation.baselines import CloseMinusOpen, FrameDifferencing
@@ -199,6 +229,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     poses = {s.name: s.poses() for s in sources} if args.stabilised else {}
 
     cfg = load_config(args.config)  # the detector's sections, and the ground test's for --stabilised
+    alert_trackers = _alert_trackers(args, cfg.tracker)
     methods, keys, det = [], {}, None
     if "segnet" in methods_wanted:
         from detector.inference import Detector
@@ -257,7 +288,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before
     computed = sum(s.n_frames for s in sources if any(n.startswith(f"{s.name}-{s.key}-") for n in new))
     t1 = time.monotonic()
-    res = sweep(records, list(range(1, args.max_window + 1)), rules)
+    res = sweep(records, list(range(1, args.max_window + 1)), rules, alerts=alert_trackers)
     paths = write_report(out, res, args.edr_range_m)
     t_sweep = time.monotonic() - t1
     frames = sum(s.n_frames for s in sources)

@@ -17,6 +17,7 @@ Definitions (the paper's "Experimental Results", stated here once):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -37,6 +38,8 @@ __all__ = [
     "category_point",
     "zfa_window",
     "found_by_range",
+    "AlertScore",
+    "alert_continuity",
     "RANGE_BINS_M",
     "RULES",
 ]
@@ -107,6 +110,66 @@ def found_by_range(recs: Iterable[EncounterRecord], tol_px: float = 10.0,
                 seen[i] += 1
                 found[i] += any(_inside(c.centroid_x_px, c.centroid_y_px, a.bbox, tol_px) for c in fr.candidates)
     return [(bins[k], bins[k + 1], seen[k], found[k]) for k in range(len(bins) - 1) if seen[k]]
+
+
+@dataclass(frozen=True)
+class AlertScore:
+    """What the operator and the autopilot get after an aircraft's first detection, under one tracker setting.
+
+    ``frames``: frames after (and including) each aircraft's first true detection that show the aircraft;
+    ``reported``: those in which a confirmed track has a candidate on it (the service sends a detection);
+    ``reconfirmations``: later tracks confirmed on an aircraft already detected (its track ended and it is
+    announced again, under a new id, a window later); ``false_confirmations``: confirmed tracks on no aircraft;
+    ``false_reports``: (frame, track) pairs of a confirmed track whose candidate lies on no aircraft.
+    """
+
+    frames: int = 0
+    reported: int = 0
+    reconfirmations: int = 0
+    false_confirmations: int = 0
+    false_reports: int = 0
+
+    def __add__(self, other: AlertScore) -> AlertScore:
+        return AlertScore(*(a + b for a, b in zip(dataclasses.astuple(self), dataclasses.astuple(other),
+                                                  strict=True)))  # fmt: skip
+
+
+def alert_continuity(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 10.0) -> AlertScore:
+    """Run the tracker over the record (under its ground gate, if any) and score the alerts after each
+    aircraft's first detection (:class:`AlertScore`): how much of the rest of the encounter the operator sees
+    the aircraft, and how often its track breaks. Coasting (``coast_frames``) keeps a confirmed track through
+    the network's misses, so the next hit is reported at once under the same id."""
+    gate = rec.ground_gate.for_tracker if rec.ground_gate is not None else None
+    tracker = WindowTracker(cfg, confirm_gate=gate)
+    on: dict[int, int | None] = {}  # confirmed track id -> the aircraft it was confirmed on (None: none)
+    first: set[int] = set()
+    frames = reported = again = false_conf = false_rep = 0
+    for pos, fr in enumerate(rec.frames):
+        seen: set[int] = set()
+        for t in tracker.update(list(fr.candidates), pos, fr.t_us):
+            if not t.confirmed:
+                continue
+            if t.track_id not in on:
+                a = _matches(t.centroid_x_px, t.centroid_y_px, fr.aircraft, tol_px)
+                on[t.track_id] = a.id if a is not None else None
+                if a is None:
+                    false_conf += 1
+                elif a.id in first:
+                    again += 1
+                else:
+                    first.add(a.id)
+            if t.candidate is None:
+                continue  # coasting: nothing is sent for this frame
+            a = _matches(t.centroid_x_px, t.centroid_y_px, fr.aircraft, tol_px)
+            if a is None:
+                false_rep += 1
+            else:
+                seen.add(a.id)
+        for a in fr.aircraft:
+            if a.id in first and a.visible and a.bbox is not None:
+                frames += 1
+                reported += a.id in seen
+    return AlertScore(frames, reported, again, false_conf, false_rep)
 
 
 def score_tracks(

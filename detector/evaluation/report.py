@@ -9,9 +9,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from detector.config import TrackerConfig
 from detector.evaluation.metrics import (
+    AlertScore,
     CategoryPoint,
     EncounterScore,
+    alert_continuity,
     category_point,
     found_by_range,
     mean_seom,
@@ -45,6 +48,8 @@ class SweepResult:
     # method -> (pixel share, whole-frame share) over its frames, for schemes emulated from whole-frame
     # candidates (EncounterRecord.pixel_share): what the network would have run on
     work: dict[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
+    # (method, tracker setting) -> alerts after the first detection, summed over encounters (alert_continuity)
+    alerts: dict[tuple[str, TrackerConfig], AlertScore] = dataclasses.field(default_factory=dict)
 
 
 _RECORDS: dict[str, list[EncounterRecord]] = {}  # what forked sweep workers read (inherited, not pickled)
@@ -105,9 +110,11 @@ def _score_all(
 
 def sweep(
     records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float = 10.0,
-    workers: int = 0,
+    workers: int = 0, alerts: Sequence[TrackerConfig] = (),
 ) -> SweepResult:  # fmt: skip
-    """Replay cached candidates through the tracker for every window and rule, and score them."""
+    """Replay cached candidates through the tracker for every window and rule, and score them; with
+    ``alerts``, also score each method's alerts after the first detection under each of those tracker settings
+    (:func:`detector.evaluation.metrics.alert_continuity`)."""
     cats: list[str] = []
     for recs in records.values():
         for r in recs:
@@ -136,8 +143,10 @@ def sweep(
         if "-stab" not in m and n:
             work[m] = (sum(r.pixel_share * len(r.frames) for r in emulated) / n,  # type: ignore[operator]
                        sum(r.whole_share * len(r.frames) for r in emulated) / n)  # type: ignore[operator]  # fmt: skip
+    alert = {(m, cfg): sum((alert_continuity(r, cfg, tol_px) for r in recs), AlertScore())
+             for m, recs in records.items() for cfg in alerts}  # fmt: skip
     return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf, found, tol_px,
-                       work)  # fmt: skip
+                       work, alert)  # fmt: skip
 
 
 def _fmt_bin(lo: float, hi: float) -> str:
@@ -146,6 +155,18 @@ def _fmt_bin(lo: float, hi: float) -> str:
 
 def _fmt_range(mean: float, seom: float) -> str:
     return "-" if math.isnan(mean) else f"{mean:.0f} +- {seom:.0f}"
+
+
+def _tracker_label(cfg: TrackerConfig) -> str:
+    rule = f"W = {cfg.window}" if cfg.rule == "consecutive" else f"{cfg.m} of {cfg.n}"
+    extra = [f"coast {cfg.coast_frames}"]
+    if cfg.window_s is not None:
+        extra.append(f"or {cfg.window_s:g} s")
+    if cfg.region_px_per_s is not None:
+        extra.append(f"region {cfg.region_px:g} px + {cfg.region_px_per_s:g} px/s")
+    else:
+        extra.append(f"region {cfg.region_px:g} px")
+    return f"{rule}, " + ", ".join(extra)
 
 
 def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) -> dict[str, Path]:
@@ -262,6 +283,19 @@ def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) 
             got = {(lo, hi): (n, k) for lo, hi, n, k in rows}
             cells = [f"{got[b][1] / got[b][0]:.3f} ({got[b][0]})" if b in got else "-" for b in bins]
             lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    if res.alerts:
+        lines += ["", "## Alerts after the first detection", "",
+                  "The tracker as the service runs it (its settings below), over each method's candidates: of the "
+                  "frames that show an aircraft after its first detection, the share in which a confirmed track "
+                  "has a candidate on it (a detection goes out); re-announced: tracks confirmed on an aircraft "
+                  "already detected (its track had ended: a window of frames without detections, then a new id); "
+                  "false: confirmed tracks on no aircraft, and (frame, track) reports off every aircraft.", "",
+                  "| method | tracker | frames reported | re-announced | false tracks | false reports |",
+                  "|---|---|---:|---:|---:|---:|"]  # fmt: skip
+        for (m, cfg), a in res.alerts.items():
+            share = f"{a.reported / a.frames:.3f} ({a.frames})" if a.frames else "- (no detection)"
+            lines.append(f"| {m} | {_tracker_label(cfg)} | {share} | {a.reconfirmations} | {a.false_confirmations} "
+                         f"| {a.false_reports} |")  # fmt: skip
     lines += ["", "## Processing time", ""]
     if res.work:
         lines += ["Schemes emulated from the whole-frame candidates (`-k<k>`, `-b<k>`) did not run: their row gives "
