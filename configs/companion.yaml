@@ -27,6 +27,10 @@ tracker:
   window_s: 2.0              # also confirm after 2 s of consecutive hits when frames are dropped
   region_px: 10
   region_px_per_s: 150       # the region grows by 10 px per 1/15 s since the last hit when frames are dropped
+  coast_frames: 5            # a confirmed track survives 5 processed frames without a hit (the paper's 0 ends
+                             # it at the first miss: announced again under a new id a window later); on the
+                             # suite, 0.876 of the frames after a first detection report it instead of 0.847,
+                             # 1 re-announcement instead of 3, no false report (docs/results-service.md)
   fragments_start_no_track: true  # a second blob in the region of a track continued in that frame is part
                              # of the same object (a near aircraft seen as two blobs), not a new track
 ground:                      # ground-motion test (detector.parallax): a track that moves as a fixed point on the

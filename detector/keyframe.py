@@ -161,7 +161,7 @@ class KeyframePlan:
     than this and the next frame is a whole frame (windows would cost about as much, and none is dropped).
     """
 
-    def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 2,
+    def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 3,
                  max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
         if scan not in SCANS:
             raise ValueError(f"scan must be one of {', '.join(SCANS)}, got {scan!r}")
@@ -250,7 +250,7 @@ class KeyframeDetector:
     """
 
     def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
-                 memory: int = 2, max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
+                 memory: int = 3, max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
         need = getattr(detector, "context_px", None)
         margin = window_core((0, window_px, 0, window_px))[0]  # the image a window keeps around its core
         if isinstance(need, int) and margin < need:
@@ -339,7 +339,7 @@ class SchemeWork:
 
 
 def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 192,
-            max_windows: int = 8, stride: int = 8, memory: int = 2, scan: str = "whole"
+            max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole"
             ) -> list[tuple[Candidate, ...]]:  # fmt: skip
     """What :class:`KeyframeDetector` would have returned, from each frame's whole-frame candidates.
 
@@ -352,7 +352,7 @@ def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, w
 
 
 def emulate_work(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int,
-                 window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 2, scan: str = "whole"
+                 window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole"
                  ) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
     """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`)."""
     plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan)

@@ -161,9 +161,9 @@ def test_the_service_builds_a_keyframe_detector_from_config(caplog):
     assert not isinstance(plain, KeyframeDetector)
     with caplog.at_level(logging.INFO, logger="companion"):
         bands = build_detector(dc_replace(cfg, detector=dc_replace(cfg.detector, keyframe_scan="bands",
-                                                                   keyframe_memory=3)))  # fmt: skip
+                                                                   keyframe_memory=4)))  # fmt: skip
     assert bands.plan.scan == "bands" and bands.detect(np.zeros((240, 320), np.uint8)) == []
-    assert det.plan.memory == 2 and bands.plan.memory == 3
+    assert det.plan.memory == 3 and bands.plan.memory == 4
     assert "one of 3 bands per frame" in caplog.text and "segnet16.pt" in caplog.text
 
 

@@ -250,8 +250,7 @@ def _evaluate(args: argparse.Namespace) -> int:
             tag = scheme_tag(dc.keyframe_scan, dc.keyframe_every)
             name = f"segnet-{tag}"
             methods.append(SegNetMethod(kd, name))
-            wkey += f"-{tag}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}-v{VERSION}"
-            wkey += f"-m{dc.keyframe_memory}" if dc.keyframe_memory != 2 else ""
+            wkey += f"-{tag}-{dc.keyframe_window_px}-{dc.keyframe_max_windows}-m{dc.keyframe_memory}-v{VERSION}"
         else:
             name = "segnet"
             methods.append(SegNetMethod(det))

@@ -152,7 +152,7 @@ def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[
 
 
 def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSource], every: int, *,
-                     window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 2,
+                     window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 3,
                      scan: str = "whole") -> list[EncounterRecord]:  # fmt: skip
     """A method's records as :class:`detector.keyframe.KeyframeDetector` would have produced them (whole
     frames every ``every``-th frame, windows between; or with ``scan="bands"`` one of ``every`` bands per
