@@ -681,8 +681,9 @@ proposals. The service runs whole frames all the same: an aircraft above the hor
 band's margin of one receptive field), so the band's gain is not worth the sky it leaves unwatched.
 
 What the service uses instead is time: `detector.keyframe_every: k` (detector/keyframe.py) runs the whole
-frame every k-th processed frame and, in between, only 192 px windows around the candidates of the last two
-frames, moved by the airframe's rotation since the last processed frame (from attitude). Candidates in the
+frame every k-th processed frame and, in between, only 192 px windows around the candidates of the last
+`detector.keyframe_memory` (3) processed frames, moved by the airframe's rotation since the last processed
+frame (from attitude). Candidates in the
 windows' cores equal the whole frame's (tested); a new object is found at most k - 1 processed frames late.
 A processed frame more than `detector.keyframe_max_gap_s` (0.3 s) after the last one runs whole: the
 rotation is corrected, but the target's own motion across the image (about 60 px/s for an aircraft 120 m
@@ -695,7 +696,7 @@ interval on these cores, so the camera frames that arrive meanwhile are dropped,
 wait. With `detector.keyframe_scan: bands` each processed frame instead runs one of k horizontal bands of
 the frame in turn (its core a k-th of the rows, with the windows' 48 px margin above and below, so the
 core's candidates are the whole frame's; every band one height, one compiled input size), plus the windows
-around recent candidates outside that band's core. A new object is again found at most k - 1 processed
+around recent candidates outside that band's core or near its edge. A new object is again found at most k - 1 processed
 frames late, and every frame costs about the same. The service's configuration (configs/companion.yaml)
 runs bands with k = 6; configs/bands-8.yaml (k = 8) is for a 30 Hz camera, or a slower CPU. Whether a
 scheme keeps up with the camera depends on the CPU: the end-to-end section below says what it did on this

@@ -1,11 +1,12 @@
-"""Whole frames every k-th frame, and in between only windows around the last frame's candidates.
+"""Whole frames every k-th frame, and in between only windows around the last frames' candidates.
 
 The paper's temporal filter confirms an aircraft after it persists for W frames within a 10 px region, so
 between two whole-frame passes the network only needs to look where something was: a window around each
-of the last frame's candidates (big enough that the network sees there what it would see in the whole
-frame). A new object is then found at the next whole frame, at most ``every - 1`` frames late (at 15
-frames/s and a 140 m/s closing speed, 9 m of range for every = 2), while frames in between cost a few
-windows, or nothing when the scene is empty.
+of the candidates of the last ``memory`` processed frames (big enough that the network sees there what it
+would see in the whole frame; several frames, so a target the network missed once is still looked at). A
+new object is then found at the next whole frame, at most ``every - 1`` frames late (at 15 frames/s and a
+140 m/s closing speed, 9 m of range for every = 2), while frames in between cost a few windows, or nothing
+when the scene is empty.
 
 Exactness: a pixel of SegNet's output depends on the input rows and columns within 35 px of it (depth 3, two
 3x3 convolutions per stage; 30 px around a block that starts and ends on the stride:
@@ -22,7 +23,9 @@ bands of the frame (in turn, top to bottom), plus the windows. Band i keeps the 
 lies in its core rows (a k-th of the frame); the network runs on the core and ``margin`` rows above and
 below it (``window_px / 4``, the windows' margin; at the frame's edges the band is moved inside the frame),
 so the core's probabilities are the whole frame's, as in a window's core. Every band has the same height
-(one compiled input size). A new object is still found at most k - 1 frames late, but every frame costs
+(one compiled input size); the windows go around recent candidates outside the band's core, or within
+``BAND_SLACK_PX`` rows of its edge (they may have crossed it since). A new object is still found at most
+k - 1 frames late, but every frame costs
 about the same (about a k-th of a frame plus the margins, and the windows) instead of one whole frame
 and k - 1 cheap ones: on a CPU that takes longer than a camera frame interval for a whole frame, the whole-frame
 scheme drops the camera frames that arrive meanwhile, and the band scheme processes them all.
