@@ -93,7 +93,8 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
 
 
 E2E_HEADER = ("| command | detector | load | frames in | in frames/s | processed | processed frames/s | detections | "
-              "latency p50 / p99 / max ms | network p50 ms | RSS start / end MB |")
+              "latency p50 / p99 / max ms | network p50 ms | RSS start / end MB | measured (UTC) |")
+_E2E_CELLS = E2E_HEADER.count("|") - 1
 
 
 def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
@@ -110,12 +111,15 @@ def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
     if E2E_MARKER in old:
         rows = [ln for ln in old[old.index(E2E_MARKER):].splitlines()
                 if ln.startswith("| `") and not ln.startswith(f"| `{command}` |")]  # fmt: skip
+        # A row written before the date column: its date is unknown here ("-").
+        rows = [ln + " - |" if ln.count("|") - 1 == _E2E_CELLS - 1 else ln for ln in rows]
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     s = summary
     rows.append(f"| `{command}` | {s['backend']} | {load:.1f} | {s['frames_in']} | {s['input_fps']:.1f} | "
                 f"{s['processed']} | {s['processed_fps']:.1f} | {s['detections_received']} | "
                 f"{s['latency_ms_p50']:.0f} / {s['latency_ms_p99']:.0f} / {s['latency_ms_max']:.0f} | "
-                f"{s['inference_ms_p50']:.0f} | {s['rss_start_mb']:.0f} / {s['rss_end_mb']:.0f} |")  # fmt: skip
+                f"{s['inference_ms_p50']:.0f} | {s['rss_start_mb']:.0f} / {s['rss_end_mb']:.0f} | "
+                f"{time.strftime('%Y-%m-%d %H:%M', time.gmtime())} |")  # fmt: skip
     section = f"""{E2E_MARKER}
 
 Measured by `companion soak` (each row is one run, the command in its first column; machine:
@@ -131,9 +135,11 @@ of the frame in turn plus the windows. Frames in minus processed are the frames 
 `--preload` the replayed camera decodes a PNG file per frame on the same cores as the service, which a real
 camera does not; with it, each pass decodes its frames before it starts. "in frames/s"
 below the requested rate means the replayed camera itself fell behind; latency then includes that lag.
+On a shared machine the speed of the same command varies from one sitting to the next: compare rows
+measured in the same hour (the last column).
 
 {E2E_HEADER}
-|---|---|---:|---:|---:|---:|---:|---:|---|---:|---|
+|---|---|---:|---:|---:|---:|---:|---:|---|---:|---|---|
 """ + "\n".join(rows) + "\n"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(head + "\n\n" + section)
