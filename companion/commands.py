@@ -77,7 +77,9 @@ def register_replay(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mavlink", action="append", default=[], help="also send the output to this pymavlink URL")
     p.add_argument("--video", default=None, help="write the frames with tracks drawn on them (e.g. out.mp4)")
     p.add_argument("--weights", default=None, help="detector weights (default: the shipped ones)")
-    p.add_argument("--config", default=None, help="companion config to start from (tracker, threat, ...)")
+    p.add_argument("--config", default="configs/companion.yaml",
+                   help="companion config to start from: detector scheme, tracker, threat, ... (default: the "
+                        "service's, configs/companion.yaml; the camera comes from the flight)")  # fmt: skip
     p.add_argument("--out", default="runs/replay", help="where scenarios and run state go")
     p.set_defaults(func=_replay)
 

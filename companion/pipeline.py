@@ -108,6 +108,7 @@ class Pipeline:
         self._hist: dict[int, _Hist] = {}
         self.frame_index = -1
         self.ended: list[Track] = []
+        self.focus: list[tuple[float, float]] = []  # live tracks' image positions, most important first
         self._stab = _Stabiliser(self.k.fx_px)
         self._stab_attitude: Attitude | None = None  # the attitude the tracker's frame is built from
         self._orig: dict[int, Candidate] = {}
@@ -181,6 +182,10 @@ class Pipeline:
         for tr in tracks:
             if tr.confirmed:
                 self.held.pop(tr.track_id, None)
+        # Where the detector should look first on the next frame (detector.keyframe: windows when clutter
+        # brings more candidates than it runs): confirmed tracks, then the longest, in this frame's pixels.
+        ranked = sorted(tracks, key=lambda t: (not t.confirmed, -t.hits, t.track_id))
+        self.focus = [(t.centroid_x_px, t.centroid_y_px) for t in ranked]
         reports = []
         t_s = t_us / 1e6
         for tr in tracks:

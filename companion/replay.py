@@ -88,6 +88,7 @@ class ReplayResult:
     fake: Any
     reports: list[tuple[int, TrackReport]]  # (frame position, report) for every confirmed track in a frame
     truth: list[dict[str, Any]]
+    scheme: dict[str, int] | None = None  # a keyframe detector's counts (KeyframeDetector.counts)
 
 
 def _camera_from_scenario(s: dict[str, Any]) -> CameraConfig:
@@ -282,6 +283,8 @@ def replay(
               f"weights {getattr(det, 'weights_path', None) or 'given'}")  # fmt: skip
         print(f"replay: fake autopilot on UDP loopback; service state and logs in {run_dir}")
     res = asyncio.run(_replay_async(scen, cfg, det, speed, list(mavlink or []), video, quiet, preload))
+    if hasattr(det, "counts"):
+        res.scheme = det.counts()
     if not quiet:
         print_summary(res, cfg)
     return res
@@ -302,6 +305,12 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
           f"{h['dropped']} dropped (newest frame wins)")  # fmt: skip
     print(f"  inference: p50 {_ms(h['inference_ms_p50'])}, p99 {_ms(h['inference_ms_p99'])}; capture to message: "
           f"p50 {_ms(h['capture_to_message_ms_p50'])}, p99 {_ms(h['capture_to_message_ms_p99'])}")  # fmt: skip
+    if res.scheme is not None:
+        c = res.scheme
+        capped = (f"; {c['capped']} band frames had more than {cfg.detector.keyframe_max_windows}, the rest "
+                  "waited for their band") if c["capped"] else ""  # fmt: skip
+        print(f"  detector: whole frames {c['whole']}, band frames {c['band']}, windows only {c['windows_only']} "
+              f"({c['windows']} windows run{capped})")  # fmt: skip
     print(f"  confirmed tracks: {len(res.confirmations)}; false alarms: {res.false_tracks}")
     for aid, r in sorted(res.detection_range_m.items()):
         label = "known aircraft" if aid == 1 else f"aircraft {aid}"

@@ -197,6 +197,7 @@ class Service:
             params = {}
         self._detect_takes_shift = "shift" in params
         self._detect_takes_gap = "gap_s" in params
+        self._detect_takes_focus = "focus" in params
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
         self._in_flight: asyncio.Future | None = None
@@ -288,8 +289,8 @@ class Service:
                 pos = position_at(self.telemetry.position, self.telemetry.velocity, frame.t_us)
             t0 = time.perf_counter()
             detect = self.detect
-            # A keyframe detector: tell it how the image moved since the last processed frame, and how long
-            # ago that was (after a long gap it looks at the whole frame).
+            # A keyframe detector: tell it how the image moved since the last processed frame, how long ago
+            # that was (after a long gap it looks at the whole frame), and where the live tracks were.
             extra: dict = {}
             if self._detect_takes_shift:
                 before, self._motion_attitude = self._motion_attitude, att
@@ -299,6 +300,8 @@ class Service:
             if self._detect_takes_gap:
                 last, self._motion_t_us = self._motion_t_us, frame.t_us
                 extra["gap_s"] = None if last is None else (frame.t_us - last) / 1e6
+            if self._detect_takes_focus:  # the live tracks' positions in the last processed frame
+                extra["focus"] = tuple(self.pipeline.focus)
             if extra:
                 detect = functools.partial(self.detect, **extra)
             self._in_flight = loop.run_in_executor(self._executor, detect, frame.image)

@@ -20,7 +20,7 @@ detector:
                              # end; docs/results.md and docs/results-bands.md: segnet-b6 ranges). whole: the
                              # whole frame every k-th frame, windows between
   keyframe_max_gap_s: 0.3    # a frame more than 0.3 s after the last processed one runs whole (a loaded CPU:
-                             # the target may have moved out of its window)
+                             # the target may have moved out of its window), unless that one was whole
 tracker:
   rule: consecutive          # the paper's W-in-a-row; m_of_n for intermittent targets
   window: 31

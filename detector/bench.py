@@ -687,9 +687,10 @@ frame (from attitude). Candidates in the
 windows' cores equal the whole frame's (tested); a new object is found at most k - 1 processed frames late.
 A processed frame more than `detector.keyframe_max_gap_s` (0.3 s) after the last one runs whole: the
 rotation is corrected, but the target's own motion across the image (about 60 px/s for an aircraft 120 m
-below at 900 m, closing at 140 m/s) can carry it out of a window's 48 px core over a long gap, and a
-loaded CPU that spends 0.4 s or more on each whole frame then runs whole frames only (the paper's scheme)
-instead of windows that miss the target (`tests/test_keyframe.py`).
+below at 900 m, closing at 140 m/s) can carry it out of a window's 48 px core over a long gap, so a
+frame after a long gap runs whole rather than windows that miss the target. The gap a whole frame makes by
+its own time does not count (on a CPU whose whole frame takes about 0.3 s, every frame would be whole and
+the service would run at a whole frame's rate; `tests/test_keyframe.py`).
 
 The whole-frame scheme's cost comes in bursts: a whole frame takes longer than a 15 Hz camera's frame
 interval on these cores, so the camera frames that arrive meanwhile are dropped, and the frames after it

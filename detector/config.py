@@ -134,13 +134,14 @@ class DetectorConfig:
     keyframe_max_windows: int = check(in_range(1, 64), 8)
     # How many processed frames' candidates place the windows: a target the network misses on a frame (a
     # dim aircraft at long range) is still looked at on the next keyframe_memory - 1 frames. With the band
-    # scan of 6 on the evaluation suite, 3 runs the network on 0.308 of the pixels and finds the aircraft in
-    # 0.772 of the frames at 1-2 km (whole frames: 0.801); with the service's coasting tracker it reports the
-    # aircraft as often as whole frames do (docs/results-service.md).
+    # scan of 6 on the evaluation suite, 3 runs the network on 0.304 of the pixels (2: 0.296) and finds the
+    # aircraft in 0.772 of the frames at 1-2 km (2: 0.745; whole frames 0.801); with the service's coasting
+    # tracker it reports the aircraft as often as whole frames do (docs/results-service.md).
     keyframe_memory: int = check(in_range(1, 30), 3)
     # A processed frame more than this after the last one is a whole frame: a window's core (a quarter of
     # the window from each edge, 48 px at 192) holds the target only while its image motion since the last
-    # candidates stays below that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth).
+    # candidates stays below that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth). Not after
+    # a whole frame: its own time made the gap (detector.keyframe.KeyframePlan.next).
     keyframe_max_gap_s: float = check(in_range(0.0, 60.0, lo_open=True), 0.3)
 
 

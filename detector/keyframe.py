@@ -192,17 +192,47 @@ class KeyframePlan:
         """The next frame is a whole frame."""
         self.n = 0
         self.recent: list[list[Candidate]] = []
+        self.capped = 0  # band frames that had more windows than max_windows (the rest waited for their band)
+        self.last_full = False  # whether the last frame planned was a whole frame
 
     @property
     def prev(self) -> list[Candidate]:
         """The candidates of the last ``memory`` frames, newest first."""
         return [c for cands in reversed(self.recent) for c in cands]
 
-    def next(self, height: int, width: int, shift: Shift | None = None, gap_s: float | None = None
-             ) -> str | list[Window] | Look:  # fmt: skip
+    def _ordered(self, focus: Sequence[tuple[float, float]]) -> list[Candidate]:
+        """:attr:`prev` with the candidate nearest each focus point (within a window's margin) first, in the
+        focus points' order: they get windows first when there are more than ``max_windows``."""
+        prev = self.prev
+        if not focus:
+            return prev
+        r2 = (self.window_px / 4) ** 2
+        first: list[int] = []
+        for fx, fy in focus:
+            best, best_d = None, r2
+            for i, c in enumerate(prev):  # the nearest; of equals, the newest
+                d = (c.centroid_x_px - fx) ** 2 + (c.centroid_y_px - fy) ** 2
+                if i not in first and d <= r2 and (best is None or d < best_d):
+                    best, best_d = i, d
+            if best is not None:
+                first.append(best)
+        return [prev[i] for i in first] + [c for i, c in enumerate(prev) if i not in first]
+
+    def next(self, height: int, width: int, shift: Shift | None = None, gap_s: float | None = None,
+             focus: Sequence[tuple[float, float]] = ()) -> str | list[Window] | Look:  # fmt: skip
         """``"full"``, ``"none"`` (nothing to look at), or the windows for this frame; with bands, a
         :class:`Look` (this frame's band and the windows around recent candidates outside its core) or
-        ``"full"`` (the first frame, a long gap, or more windows than ``max_windows``).
+        ``"full"`` (the first frame or a long gap).
+
+        More windows than ``max_windows``: with bands, the first ``max_windows`` are kept (around the
+        candidates nearest the ``focus`` points first, then the newest frame's) and the rest wait for their
+        band; whole frames every k-th frame run the whole frame instead. A whole frame there would cost
+        several band frames, and its candidates (all of the frame's) would fill the next frame's windows
+        again: in a cluttered scene the band scan would run whole frames only.
+
+        ``focus``: points of the last processed frame to look at first, most important first (the service
+        gives its live tracks' positions, confirmed ones first), so a tracked aircraft keeps its window when
+        clutter brings more candidates than windows.
 
         ``shift`` moves the remembered candidates into this frame first (the image motion since the last
         processed frame, from attitude): between two processed frames far apart in time (a busy CPU drops
@@ -212,16 +242,28 @@ class KeyframePlan:
         (and starts a new cycle of ``every``). The shift covers the airframe's rotation, not the target's
         own motion across the image, which grows as it closes (an aircraft 120 m below, 900 m out at
         140 m/s, moves about 60 px/s at 3200 px focal length): after a long gap it may have left the
-        window's core, and a track would end on a frame where the network never looked at it.
+        window's core, and a track would end on a frame where the network never looked at it. Not after a
+        whole frame, though: its own time made the gap, and on a CPU where a whole frame takes about
+        ``max_gap_s`` every frame after the first would be a whole frame (the service ran at a whole
+        frame's rate instead of the band scan's).
         """
         self.recent = [_moved(cands, shift) for cands in self.recent]
-        if gap_s is not None and self.max_gap_s is not None and gap_s > self.max_gap_s:
+        if focus and shift is not None:  # the focus points are the last frame's too
+            focus = [p for p in (shift(x, y) for x, y in focus) if p is not None]
+        what = self._next(height, width, gap_s, focus)
+        self.last_full = what == "full"
+        return what
+
+    def _next(self, height: int, width: int, gap_s: float | None, focus: Sequence[tuple[float, float]]
+              ) -> str | list[Window] | Look:  # fmt: skip
+        long_gap = gap_s is not None and self.max_gap_s is not None and gap_s > self.max_gap_s
+        if long_gap and not self.last_full:
             self.n = 1
             return "full"
         i = self.n
         self.n += 1
         if self.scan == "bands" and self.every > 1:
-            return self._look(i, height, width)
+            return self._look(i, height, width, focus)
         if i % self.every == 0:
             return "full"
         prev = self.prev
@@ -230,15 +272,18 @@ class KeyframePlan:
         wins = windows_for(prev, height, width, self.window_px, self.stride)
         return "full" if len(wins) > self.max_windows else wins
 
-    def _look(self, i: int, height: int, width: int) -> str | Look:
+    def _look(self, i: int, height: int, width: int, focus: Sequence[tuple[float, float]]) -> str | Look:
         if i == 0:
             return "full"  # a start (or a restart after a gap) sees everything at once
         band = self.bands(height)[(i - 1) % self.every]
         # A recent candidate near its band core's edge gets a window too: it may have moved out of the core
         # since, and the core keeps only what is inside it.
-        prev = [c for c in self.prev if not band.holds_deep(c, BAND_SLACK_PX, height)]
+        prev = [c for c in self._ordered(focus) if not band.holds_deep(c, BAND_SLACK_PX, height)]
         wins = windows_for(prev, height, width, self.window_px, self.stride)
-        return "full" if len(wins) > self.max_windows else Look(band, wins, height, width)
+        if len(wins) > self.max_windows:
+            self.capped += 1
+            wins = wins[: self.max_windows]
+        return Look(band, wins, height, width)
 
     def done(self, cands: list[Candidate]) -> None:
         """This frame's candidates (they place the next frames' windows)."""
@@ -283,8 +328,15 @@ class KeyframeDetector:
         return getattr(self.detector, name)
 
     def reset(self) -> None:
-        """Start over: the next frame is a whole frame."""
+        """Start over: the next frame is a whole frame; the counts start again."""
         self.plan.reset()
+        self.whole_frames = self.window_frames = self.band_frames = self.windows_run = 0
+
+    def counts(self) -> dict[str, int]:
+        """What ran since the start or the last :meth:`reset`: frames run whole, as a band, as windows only;
+        windows run; band frames with more windows than ``max_windows`` (the rest waited for their band)."""
+        return {"whole": self.whole_frames, "band": self.band_frames, "windows_only": self.window_frames,
+                "windows": self.windows_run, "capped": self.plan.capped}  # fmt: skip
 
     def warmup(self, height: int, width: int) -> None:
         """Run a blank whole frame, a blank window and a blank band (compiles each input size where the
@@ -298,15 +350,15 @@ class KeyframeDetector:
             self.detector.detect(blank, roi=(b.y0, b.y1))
 
     def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None, shift: Shift | None = None,
-               gap_s: float | None = None) -> list[Candidate]:  # fmt: skip
+               gap_s: float | None = None, focus: Sequence[tuple[float, float]] = ()) -> list[Candidate]:  # fmt: skip
         """The candidates of this frame (``roi`` is passed on for whole frames; windows ignore it).
 
-        ``shift``: the image motion since the last processed frame; ``gap_s``: the time since it (see
-        :meth:`KeyframePlan.next`).
+        ``shift``: the image motion since the last processed frame; ``gap_s``: the time since it; ``focus``:
+        points of the last processed frame whose windows come first (see :meth:`KeyframePlan.next`).
         """
         self.detector._check(frame)
         h, w = frame.shape
-        what = self.plan.next(h, w, shift, gap_s)
+        what = self.plan.next(h, w, shift, gap_s, focus)
         if what == "full":
             cands = self.detector.detect(frame, roi=roi)
             self.whole_frames += 1

@@ -75,7 +75,9 @@ def test_band_plan_scans_one_band_per_frame_and_keeps_windows_outside_its_core()
     assert len(looks[1].windows) == 1 and looks[1].holds(cand(101, 100)) and not looks[1].holds(cand(400, 400))
     assert looks[2].holds(cand(400, 400))  # a new object in band 2's core
     plan.done([cand(10, 200), cand(200, 200), cand(400, 200)])
-    assert plan.next(480, 640) == "full"  # more windows than max_windows
+    capped = plan.next(480, 640)  # more windows than max_windows: the first 2, the third waits for its band
+    assert isinstance(capped, Look) and len(capped.windows) == 2 and plan.capped == 1
+    assert capped.holds(cand(10, 200)) and capped.holds(cand(200, 200)) and not capped.holds(cand(400, 200))
     assert plan.next(480, 640, gap_s=1.0) == "full"
     with pytest.raises(ValueError, match="scan"):
         KeyframePlan(every=3, window_px=64, max_windows=2, stride=8, scan="rows")
@@ -169,7 +171,8 @@ def test_the_service_builds_a_keyframe_detector_from_config(caplog):
 
 def test_after_a_long_gap_the_plan_looks_at_the_whole_frame():
     """A processed frame more than max_gap_s after the last one is a whole frame (the target may have moved
-    out of its window's core), and starts a new cycle; without the limit the cycle is as before."""
+    out of its window's core), and starts a new cycle, unless the last one was a whole frame; without the
+    limit the cycle is as before."""
     plan = KeyframePlan(every=3, window_px=64, max_windows=4, stride=8, memory=2, max_gap_s=0.3)
     assert plan.next(480, 640) == "full"
     plan.done([cand(100, 100)])
@@ -184,6 +187,12 @@ def test_after_a_long_gap_the_plan_looks_at_the_whole_frame():
     plan.done([])
     assert plan.next(480, 640, gap_s=0.07) == "none"
     assert plan.next(480, 640, gap_s=1.0) == "full"  # nothing to look at, but it has been a while
+    plan.done([cand(100, 100)])
+    # The gap after a whole frame is that frame's own time: a CPU whose whole frame takes about max_gap_s
+    # would otherwise run whole frames only.
+    assert isinstance(plan.next(480, 640, gap_s=0.35), list)
+    plan.done([cand(100, 100)])
+    assert plan.next(480, 640, gap_s=0.35) == "full"
     free = KeyframePlan(every=3, window_px=64, max_windows=4, stride=8)
     free.next(480, 640)
     free.done([cand(100, 100)])
@@ -215,10 +224,12 @@ class _SlowWholeFrames:
 
 
 @pytest.mark.timeout(60)
-def test_the_service_tells_the_keyframe_detector_the_gap_and_a_slow_cpu_runs_whole_frames(tmp_path):
-    """The service passes each frame's time since the last processed one: when whole frames take longer
-    than keyframe_max_gap_s (a loaded CPU), every processed frame is a whole frame, so no frame looks only
-    at windows placed from stale candidates; when the CPU keeps up, the frames in between run windows."""
+def test_the_service_tells_the_keyframe_detector_the_gap_and_a_slow_cpu_is_not_locked_into_whole_frames(tmp_path):
+    """The service passes each frame's time since the last processed one. When whole frames take longer than
+    keyframe_max_gap_s (a loaded CPU), a long gap after a frame that was not whole brings a whole frame, so
+    windows placed from stale candidates never run twice in a row; but the gap a whole frame makes by its own
+    time brings none, or every frame after the first would be whole (the service's rate at a whole frame's).
+    When the CPU keeps up, the frames in between run windows."""
     import asyncio
     import time
     from dataclasses import replace as dc_replace
@@ -250,8 +261,12 @@ def test_the_service_tells_the_keyframe_detector_the_gap_and_a_slow_cpu_runs_who
         src = IterableSource(frames(45), lambda t_us: t_us / 1e6)
         health = asyncio.run(Service(cfg, detect, src).run(asyncio.Event()))
         assert health.processed == len(log)
-    late = [whole for gap, whole in seen[0.4] if gap is not None and gap > 0.3]
-    assert len(late) >= 5 and all(late), seen[0.4]  # every frame after a long gap ran whole
+    slow = seen[0.4]
+    after_whole = [w for (gap, w), (_, prev) in zip(slow[1:], slow, strict=False) if gap > 0.3 and prev]
+    after_windows = [w for (gap, w), (_, prev) in zip(slow[1:], slow, strict=False) if gap > 0.3 and not prev]
+    assert len(after_whole) >= 3 and not any(after_whole), slow  # the whole frame's own gap: windows next
+    assert all(after_windows), slow
+    assert sum(not w for _, w in slow) >= len(slow) // 2, slow
     assert all(gap is not None and gap < 0.1 for gap, _ in seen[0.0][1:])
     assert sum(not whole for _, whole in seen[0.0]) >= len(seen[0.0]) // 2, seen[0.0]  # keeping up: windows
 
@@ -354,3 +369,32 @@ def test_emulation_counts_the_pixels_the_network_would_have_run_on():
     assert work.frames == 3 and work.whole_share == pytest.approx(1 / 3)
     assert work.pixel_share == pytest.approx((frame + 2 * (band + win)) / (3 * frame))
     assert emulate_work([], 6, height=960, width=1280)[1].pixel_share == 0.0
+
+
+def test_in_clutter_the_band_scan_keeps_its_cost_and_the_tracked_aircraft_keeps_its_window():
+    """Twelve clutter candidates and an aircraft, far apart: more windows than max_windows (8). The band
+    scan does not fall back to whole frames (whose candidates would fill the next frame's windows again, so a
+    cluttered scene would run whole frames only): it runs its band and 8 windows, and the focus point (the
+    service's confirmed track, last in the candidates' order) gets the first of them."""
+    clutter = [cand(80 + 100 * (i % 6), 400 + 200 * (i // 6)) for i in range(12)]
+    aircraft = cand(1200, 900)
+    plan = KeyframePlan(6, 192, 8, 8, scan="bands")
+    assert plan.next(960, 1280) == "full"
+    plan.done([*clutter, aircraft])
+    for _ in range(5):
+        look = plan.next(960, 1280, focus=[(1200.0, 900.0)])
+        assert isinstance(look, Look) and len(look.windows) <= 8
+        assert look.holds(aircraft) and look.windows and in_core(aircraft, look.windows[:1], 960, 1280)
+        plan.done([*clutter, aircraft])
+    assert plan.capped >= 1
+    unfocused = KeyframePlan(6, 192, 8, 8, scan="bands")
+    unfocused.next(960, 1280)
+    unfocused.done([*clutter, aircraft])
+    look = unfocused.next(960, 1280)
+    assert isinstance(look, Look) and not look.holds(aircraft)  # without focus it came too late for a window
+    # The focus point is the last frame's: the airframe's rotation moves it with the candidates.
+    moved = KeyframePlan(6, 192, 8, 8, scan="bands")
+    moved.next(960, 1280)
+    moved.done([*clutter, aircraft])
+    look = moved.next(960, 1280, shift=lambda x, y: (x - 30.0, y), focus=[(1200.0, 900.0)])
+    assert look.holds(cand(1170, 900))

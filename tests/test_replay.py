@@ -139,3 +139,23 @@ def test_end_to_end_section_keeps_one_row_per_command(tmp_path):
     page.write_text(text.replace(rows[0], old_row))
     write_e2e_section(page, s, "companion soak --speed 2")
     assert f"{old_row} - |" in page.read_text()
+
+
+def test_the_replay_runs_the_service_as_configured_and_says_what_the_detector_ran(scenario, capsys):
+    """`companion replay` starts from configs/companion.yaml (the service's band scan, coasting tracker and
+    ground test), and its summary says what the detector ran: one whole frame to start, bands after it."""
+    import argparse
+
+    from companion.commands import register
+    from companion.config import load_companion_config
+
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers())
+    assert parser.parse_args(["replay"]).config == "configs/companion.yaml"
+    cfg = load_companion_config("configs/companion.yaml")
+    root = scenario.parent.parent
+    res = replay(str(scenario), out=str(root), config=cfg, speed=0.5, preload=True)
+    out = capsys.readouterr().out
+    assert res.scheme is not None and res.scheme["whole"] >= 1 and res.scheme["band"] > 5 * res.scheme["whole"]
+    assert f"detector: whole frames {res.scheme['whole']}, band frames {res.scheme['band']}" in out
+    assert res.detection_range_m.get(1) is not None and res.false_tracks == 0

@@ -276,3 +276,22 @@ def test_vanished_camera_is_reported_to_the_operator(tmp_path):
 
 if __name__ == "__main__":  # the SIGTERM test's service process
     sys.exit(_service_until_signalled(sys.argv[1], int(sys.argv[2])))
+
+
+def test_a_keyframe_detector_is_told_where_the_live_tracks_are(tmp_path):
+    """A detector that takes ``focus`` (detector.keyframe) gets the live tracks' image positions from the last
+    processed frame, confirmed tracks first: a confirmed aircraft at (30, 20) ahead of an unconfirmed blob
+    that appeared later at (50, 40)."""
+    calls = []
+
+    def detect(img, shift=None, gap_s=None, focus=()):
+        calls.append(tuple(focus))
+        blob = [Candidate(50.0, 40.0, 48, 39, 5, 3, 9, 0.9999, 0.9995)] if len(calls) > 6 else []
+        return [Candidate(30.0, 20.0, 28, 19, 5, 3, 9, 0.9999, 0.9995), *blob]
+
+    svc = Service(cfg_for(tmp_path, window=3), detect, IterableSource(frames(12), clock_for()),
+                  detlog=DetectionLog(tmp_path / "log"))  # fmt: skip
+    asyncio.run(svc.run(asyncio.Event()))
+    assert calls[0] == () and calls[1] == ((30.0, 20.0),)
+    assert calls[-1] == ((30.0, 20.0), (50.0, 40.0))  # the confirmed track first, then the newer one
+    assert len(calls) >= 9
