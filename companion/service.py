@@ -118,6 +118,9 @@ class Health:
     log_dropped: int = 0
     ready: bool = False
     state: str = "starting"
+    # What a keyframe detector ran (detector.keyframe.KeyframeDetector.counts): whole frames, band frames,
+    # windows-only frames, windows, band frames with more windows than it runs. None: whole frames only.
+    scheme: dict[str, int] | None = None
 
     def snapshot(self) -> dict[str, Any]:
         """A JSON-ready view with p50/p99 latencies and the effective processing rate."""
@@ -198,6 +201,7 @@ class Service:
         self._detect_takes_shift = "shift" in params
         self._detect_takes_gap = "gap_s" in params
         self._detect_takes_focus = "focus" in params
+        self._scheme_counts = getattr(getattr(detect, "__self__", None), "counts", None)
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
         self._in_flight: asyncio.Future | None = None
@@ -473,6 +477,8 @@ class Service:
             }
         if self.detlog is not None:
             h.log_error, h.log_pending, h.log_dropped = self.detlog.error, self.detlog.pending, self.detlog.dropped
+        if callable(self._scheme_counts):
+            h.scheme = dict(self._scheme_counts())
 
     def _write_status(self, snap: dict[str, Any]) -> None:
         if self.status_dir is None:
