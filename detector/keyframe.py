@@ -208,7 +208,7 @@ class KeyframePlan:
             return prev
         r2 = (self.window_px / 4) ** 2
         first: list[int] = []
-        for fx, fy in focus:
+        for fx, fy in focus[: self.max_windows]:  # only as many as get windows matter
             best, best_d = None, r2
             for i, c in enumerate(prev):  # the nearest; of equals, the newest
                 d = (c.centroid_x_px - fx) ** 2 + (c.centroid_y_px - fy) ** 2
