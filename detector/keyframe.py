@@ -58,9 +58,10 @@ __all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "SchemeW
 SCANS = ("whole", "bands")
 # Bumped when what the scheme returns for the same frames changes (2: overlapping windows keep each core's own
 # values; 3: a window's core reaches the frame's edge where the window touches it; 4: a recent candidate near
-# its band core's edge gets a window, BAND_SLACK_PX), so the evaluation's cached
+# its band core's edge gets a window, BAND_SLACK_PX; 5: a band frame with more windows than max_windows runs
+# the first max_windows, not the whole frame), so the evaluation's cached
 # candidates of a scheme run for real are not reused across the change.
-VERSION = 4
+VERSION = 5
 # A recent candidate within this many rows of the band's core edge gets a window although it lay in the core:
 # the target (and the airframe's rotation left by the attitude shift) moves it a few px per processed frame,
 # and one that crossed the core's edge was in neither the band's core nor a window (on the evaluation suite
