@@ -94,7 +94,6 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
 
 E2E_HEADER = ("| command | detector | load | frames in | in frames/s | processed | processed frames/s | detections | "
               "latency p50 / p99 / max ms | network p50 ms | RSS start / end MB | measured (UTC) |")
-_E2E_CELLS = E2E_HEADER.count("|") - 1
 
 
 def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
@@ -111,8 +110,6 @@ def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
     if E2E_MARKER in old:
         rows = [ln for ln in old[old.index(E2E_MARKER):].splitlines()
                 if ln.startswith("| `") and not ln.startswith(f"| `{command}` |")]  # fmt: skip
-        # A row written before the date column: its date is unknown here ("-").
-        rows = [ln + " - |" if ln.count("|") - 1 == _E2E_CELLS - 1 else ln for ln in rows]
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     s = summary
     rows.append(f"| `{command}` | {s['backend']} | {load:.1f} | {s['frames_in']} | {s['input_fps']:.1f} | "

@@ -124,8 +124,10 @@ class DetectorConfig:
     # candidates of the last keyframe_memory processed frames (detector.keyframe; 1: the whole frame every
     # frame, as the paper).
     # A new object is found at most k - 1 frames late; more than keyframe_max_windows windows and the frame
-    # is processed whole. A quarter of the window must hold the network's context (detector.segnet.context_px:
-    # 35 px for the shipped networks, so at least 140 px; checked when the detector starts).
+    # is processed whole (with bands: the band and the first keyframe_max_windows windows, the live tracks'
+    # first; the rest wait for their band). A quarter of the window must hold the network's context
+    # (detector.segnet.context_px: 35 px for the shipped networks, so at least 140 px; checked when the
+    # detector starts).
     keyframe_every: int = check(in_range(1, 30), 1)
     # whole: the whole frame every k-th frame. bands: every frame runs one of k horizontal bands in turn
     # (with a quarter window's margin), so each frame costs about the same (detector.keyframe).

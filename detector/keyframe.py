@@ -161,8 +161,10 @@ class KeyframePlan:
     """What to run on the next frame: the whole frame, windows, or nothing (shared by detector and emulation).
 
     Windows go around the candidates of the last ``memory`` frames, so a target that flickers out for a
-    frame (a dim aircraft at long range) is still looked at in the next. ``max_windows``: more candidates
-    than this and the next frame is a whole frame (windows would cost about as much, and none is dropped).
+    frame (a dim aircraft at long range) is still looked at in the next. More windows than
+    ``max_windows``: with whole frames every k-th frame, the frame is a whole frame (windows would cost
+    about as much, and none is dropped); with bands, the band and the first ``max_windows`` windows run
+    (:meth:`next`).
     """
 
     def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 3,
@@ -385,9 +387,10 @@ class KeyframeDetector:
 @dataclass(frozen=True)
 class SchemeWork:
     """What the network ran on over an emulated encounter: the mean share of each frame's pixels (bands and
-    windows counted as run, overlaps twice), and the share of frames it ran whole (first frame, a long gap,
-    more windows than ``max_windows``). ``pixel_share`` times the whole frame's time estimates a scheme's
-    time per frame; the whole-frame share is where a frame costs a whole frame's time (a latency spike)."""
+    windows counted as run, overlaps twice), and the share of frames it ran whole (the first frame; with
+    whole frames every k-th frame, those and frames with more windows than ``max_windows``).
+    ``pixel_share`` times the whole frame's time estimates a scheme's time per frame; the whole-frame share
+    is where a frame costs a whole frame's time (a latency spike)."""
 
     frames: int
     pixel_share: float

@@ -34,6 +34,8 @@ def test_shipped_companion_config_loads():
         ("tracker:\n  window_s: 0\n", r"tracker\.window_s: 0 is not allowed"),
         ("detector:\n  keyframe_every: 0\n", r"detector\.keyframe_every: 0 is not allowed \(must be in \[1, 30\]\)"),
         ("detector:\n  keyframe_window_px: 64\n", r"detector\.keyframe_window_px: 64 is not allowed"),
+        ("detector:\n  keyframe_memory: 0\n", r"detector\.keyframe_memory: 0 is not allowed \(must be in \[1, 30\]\)"),
+        ("tracker:\n  coast_frames: -1\n", r"tracker\.coast_frames: -1 is not allowed"),
         ("detector:\n  keyframe_scan: rows\n", r"detector\.keyframe_scan: 'rows' is not allowed \(must be one of "
          r"'whole', 'bands'\)"),
     ],

@@ -134,11 +134,6 @@ def test_end_to_end_section_keeps_one_row_per_command(tmp_path):
     header = next(ln for ln in text.splitlines() if ln.startswith("| command |"))
     assert header.endswith("| measured (UTC) |") and all(r.count("|") == header.count("|") for r in rows)
     assert re.search(r"\| \d{4}-\d\d-\d\d \d\d:\d\d \|$", rows[1])
-    # A row written before the date column gets "-" there, so the table keeps its shape.
-    old_row = "| `companion soak --speed 1` | x | 1.0 | 1 | 1.0 | 1 | 1.0 | 1 | 1 / 1 / 1 | 1 | 1 / 1 |"
-    page.write_text(text.replace(rows[0], old_row))
-    write_e2e_section(page, s, "companion soak --speed 2")
-    assert f"{old_row} - |" in page.read_text()
 
 
 def test_the_replay_runs_the_service_as_configured_and_says_what_the_detector_ran(scenario, capsys):

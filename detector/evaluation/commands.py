@@ -149,6 +149,14 @@ report directory.{kept}
     return path
 
 
+def _ints(text: str) -> list[int] | None:
+    """A comma list of integers (empty: none); None when an item is not an integer."""
+    try:
+        return [int(k) for k in text.split(",") if k.strip()]
+    except ValueError:
+        return None
+
+
 def _alert_trackers(args: argparse.Namespace, tracker: TrackerConfig) -> list[TrackerConfig]:
     """The tracker settings of the alerts table: ``--tracker-from``'s tracker section (else ``tracker``), at
     each of ``--coast``'s coast_frames (else its own)."""
@@ -164,10 +172,7 @@ def _alert_trackers(args: argparse.Namespace, tracker: TrackerConfig) -> list[Tr
             raise ConfigError(f"--tracker-from {args.tracker_from}: {e}") from None
     if args.coast is None:
         return [tracker]
-    try:
-        coasts = [int(c) for c in args.coast.split(",") if c.strip()]
-    except ValueError:
-        coasts = [-1]
+    coasts = _ints(args.coast)
     if not coasts or any(c < 0 for c in coasts):
         raise ConfigError(f"--coast: {args.coast!r} is not allowed (a comma list of integers >= 0)")
     return [replace(tracker, coast_frames=c) for c in dict.fromkeys(coasts)]
@@ -195,11 +200,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     schemes = {}  # ("whole" | "bands", k) to score from the whole-frame candidates
     for opt, scan in (("keyframes", "whole"), ("bands", "bands")):
         text = getattr(args, opt)
-        try:
-            ks = [int(k) for k in text.split(",") if k.strip()]
-        except ValueError:
-            ks = [0]
-        if any(k < 2 for k in ks) or (ks and "segnet" not in methods_wanted):
+        ks = _ints(text)
+        if ks is None or any(k < 2 for k in ks) or (ks and "segnet" not in methods_wanted):
             raise ConfigError(f"--{opt}: {text!r} is not allowed (a comma list of integers >= 2, "
                               "with segnet among --methods)")
         schemes.update({(scan, k): opt for k in ks})

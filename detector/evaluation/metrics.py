@@ -141,7 +141,7 @@ def alert_continuity(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 1
     the network's misses, so the next hit is reported at once under the same id."""
     gate = rec.ground_gate.for_tracker if rec.ground_gate is not None else None
     tracker = WindowTracker(cfg, confirm_gate=gate)
-    on: dict[int, int | None] = {}  # confirmed track id -> the aircraft it was confirmed on (None: none)
+    scored: set[int] = set()  # confirmed tracks whose confirmation was scored
     first: set[int] = set()
     frames = reported = again = false_conf = false_rep = 0
     for pos, fr in enumerate(rec.frames):
@@ -149,9 +149,9 @@ def alert_continuity(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 1
         for t in tracker.update(list(fr.candidates), pos, fr.t_us):
             if not t.confirmed:
                 continue
-            if t.track_id not in on:
-                a = _matches(t.centroid_x_px, t.centroid_y_px, fr.aircraft, tol_px)
-                on[t.track_id] = a.id if a is not None else None
+            a = _matches(t.centroid_x_px, t.centroid_y_px, fr.aircraft, tol_px)
+            if t.track_id not in scored:
+                scored.add(t.track_id)
                 if a is None:
                     false_conf += 1
                 elif a.id in first:
@@ -160,7 +160,6 @@ def alert_continuity(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 1
                     first.add(a.id)
             if t.candidate is None:
                 continue  # coasting: nothing is sent for this frame
-            a = _matches(t.centroid_x_px, t.centroid_y_px, fr.aircraft, tol_px)
             if a is None:
                 false_rep += 1
             else:

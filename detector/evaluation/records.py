@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from detector.candidates import Candidate
+from detector.keyframe import SchemeWork
 from detector.parallax import GroundGate
 
 __all__ = ["TruthAircraft", "FrameRecord", "EncounterRecord", "save_record", "load_record"]
@@ -50,11 +51,9 @@ class EncounterRecord:
     fps: float
     frames: tuple[FrameRecord, ...]
     seconds_per_frame: float = 0.0  # the method's mean processing time (for the report)
-    # A scheme emulated from whole-frame candidates (detector.keyframe.emulate_work): the mean share of each
-    # frame's pixels the network would have run on, and the share of frames it would have run whole. None:
-    # not emulated (the method ran; its time per frame is measured).
-    pixel_share: float | None = None
-    whole_share: float | None = None
+    # A scheme emulated from whole-frame candidates (detector.keyframe.emulate_work): what the network would
+    # have run on. None: not emulated (the method ran; its time per frame is measured).
+    work: SchemeWork | None = None
     # Records in the tracking frame scored with the ground-motion test (detector.evaluation.stabilise): the
     # tracker's confirmation gate. Not saved: such records are derived from saved ones.
     ground_gate: GroundGate | None = None
@@ -96,5 +95,6 @@ def load_record(path: str | Path) -> EncounterRecord:
         )  # fmt: skip
         for fr in d["frames"]
     )
+    work = SchemeWork(**d["work"]) if d.get("work") else None
     return EncounterRecord(d["name"], d["category"], d["method"], d["fps"], frames, d.get("seconds_per_frame", 0.0),
-                           d.get("pixel_share"), d.get("whole_share"))  # fmt: skip
+                           work)  # fmt: skip

@@ -46,7 +46,7 @@ class SweepResult:
     found: dict[str, list[tuple[float, float, int, int]]] = dataclasses.field(default_factory=dict)
     tol_px: float = 10.0  # how far outside its true box a candidate or confirmation still finds the aircraft
     # method -> (pixel share, whole-frame share) over its frames, for schemes emulated from whole-frame
-    # candidates (EncounterRecord.pixel_share): what the network would have run on
+    # candidates (EncounterRecord.work): what the network would have run on
     work: dict[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
     # (method, tracker setting) -> alerts after the first detection, summed over encounters (alert_continuity)
     alerts: dict[tuple[str, TrackerConfig], AlertScore] = dataclasses.field(default_factory=dict)
@@ -138,11 +138,9 @@ def sweep(
     found = {m: found_by_range(recs, tol_px) for m, recs in records.items() if "-stab" not in m}
     work = {}
     for m, recs in records.items():
-        emulated = [r for r in recs if r.pixel_share is not None and r.whole_share is not None]
-        n = sum(len(r.frames) for r in emulated)
-        if "-stab" not in m and n:
-            work[m] = (sum(r.pixel_share * len(r.frames) for r in emulated) / n,  # type: ignore[operator]
-                       sum(r.whole_share * len(r.frames) for r in emulated) / n)  # type: ignore[operator]  # fmt: skip
+        ws = [r.work for r in recs if r.work is not None and r.work.frames]
+        if n := sum(w.frames for w in ws):
+            work[m] = (sum(w.pixel_share * w.frames for w in ws) / n, sum(w.whole_share * w.frames for w in ws) / n)
     alert = {(m, cfg): sum((alert_continuity(r, cfg, tol_px) for r in recs), AlertScore())
              for m, recs in records.items() for cfg in alerts}  # fmt: skip
     return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf, found, tol_px,
@@ -300,15 +298,15 @@ def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) 
     if res.work:
         lines += ["Schemes emulated from the whole-frame candidates (`-k<k>`, `-b<k>`) did not run: their row gives "
                   "the share of each frame's pixels the network would have run on (bands and windows; overlapping "
-                  "windows count twice) and the share of frames it would have run whole (the first frame, a long "
-                  "gap, more windows than `detector.keyframe_max_windows`: a whole frame's time on that frame).",
+                  "windows count twice) and the share of frames it would have run whole (the first frame; with "
+                  "`-k<k>`, also each k-th frame and frames with more windows than "
+                  "`detector.keyframe_max_windows`): a whole frame's time on those frames.",
                   ""]  # fmt: skip
     lines += ["| method | ms per frame (this run) | pixels run, share of the frame | frames run whole |",
               "|---|---|---|---|"]  # fmt: skip
     for m, spf in res.seconds_per_frame.items():
-        base = m.split("-stab")[0]
-        if base in res.work:
-            px, whole = res.work[base]
+        if m in res.work:
+            px, whole = res.work[m]
             lines.append(f"| {m} | emulated | {px:.3f} | {whole:.3f} |")
         else:
             lines.append(f"| {m} | {spf * 1000:.0f} | - | - |")

@@ -157,8 +157,8 @@ def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSour
     """A method's records as :class:`detector.keyframe.KeyframeDetector` would have produced them (whole
     frames every ``every``-th frame, windows between; or with ``scan="bands"`` one of ``every`` bands per
     frame and windows), computed from its cached whole-frame candidates. Method ``<m>-k<every>`` (whole)
-    or ``<m>-b<every>`` (bands). Each record carries what the network would have run on (``pixel_share``,
-    ``whole_share``: :class:`detector.keyframe.SchemeWork`)."""
+    or ``<m>-b<every>`` (bands). Each record carries what the network would have run on
+    (:class:`detector.keyframe.SchemeWork`)."""
     from dataclasses import replace
 
     from detector.keyframe import emulate_work, scheme_tag
@@ -171,8 +171,7 @@ def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSour
                                    window_px=window_px, max_windows=max_windows, stride=stride, memory=memory,
                                    scan=scan)  # fmt: skip
         frames = tuple(replace(fr, candidates=c) for fr, c in zip(rec.frames, cands, strict=True))
-        out.append(replace(rec, method=f"{rec.method}-{scheme_tag(scan, every)}", frames=frames,
-                           pixel_share=work.pixel_share, whole_share=work.whole_share))  # fmt: skip
+        out.append(replace(rec, method=f"{rec.method}-{scheme_tag(scan, every)}", frames=frames, work=work))
     return out
 
 
