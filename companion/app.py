@@ -47,7 +47,8 @@ def build_detector(cfg: CompanionConfig, weights: str | None = None):
         from detector.keyframe import KeyframeDetector
 
         kf = KeyframeDetector(det, d.keyframe_every, d.keyframe_window_px, d.keyframe_max_windows,
-                              d.keyframe_memory, max_gap_s=d.keyframe_max_gap_s, scan=d.keyframe_scan)  # fmt: skip
+                              d.keyframe_memory, max_gap_s=d.keyframe_max_gap_s, scan=d.keyframe_scan,
+                              pace=d.keyframe_pace, camera_fps=cfg.camera.fps)  # fmt: skip
         kf.warmup(cfg.camera.height_px, cfg.camera.width_px)  # the whole frame's, the window's, the band's sizes
         log.info("detector: %s, %s, weights %s", det.backend_name, kf.scheme, path)
         return kf

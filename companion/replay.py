@@ -277,6 +277,8 @@ def replay(
     det = detector or build_detector(cfg, weights)
     if hasattr(det, "reset"):
         det.reset()  # a detector kept across replays (soak) starts each flight with a whole frame
+    if hasattr(det, "set_camera_fps"):
+        det.set_camera_fps(camera.fps * speed)  # the band count keeps the replayed camera's pace
     if not quiet:
         print(f"replay: {scen_data.get('name', scen.name)} ({scen_data['encounter']['kind']}), "
               f"{scen_data.get('n_frames', '?')} frames at {camera.fps:g} Hz, speed x{speed:g}, "
@@ -309,8 +311,10 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
         c = res.scheme
         capped = (f"; {c['capped']} band frames had more than {cfg.detector.keyframe_max_windows}, the rest "
                   "waited for their band") if c["capped"] else ""  # fmt: skip
+        paced = (f"; band count {c['bands']} at the end, {c['band_changes']} changes to keep the camera's pace"
+                 if cfg.detector.keyframe_pace else "")  # fmt: skip
         print(f"  detector: whole frames {c['whole']}, band frames {c['band']}, windows only {c['windows_only']} "
-              f"({c['windows']} windows run{capped})")  # fmt: skip
+              f"({c['windows']} windows run{capped}{paced})")  # fmt: skip
     print(f"  confirmed tracks: {len(res.confirmations)}; false alarms: {res.false_tracks}")
     for aid, r in sorted(res.detection_range_m.items()):
         label = "known aircraft" if aid == 1 else f"aircraft {aid}"

@@ -21,6 +21,9 @@ detector:
                              # whole frame every k-th frame, windows between
   keyframe_max_gap_s: 0.3    # a frame more than 0.3 s after the last processed one runs whole (a loaded CPU:
                              # the target may have moved out of its window), unless that one was whole
+  keyframe_pace: [8, 12]     # band frames slower than 85% of the camera's interval step the count up to 8,
+                             # then 12 (back down when 6 fits again): a slower or throttled CPU keeps the
+                             # camera's rate; on the suite b8 and b12 keep b6's range (docs/results-service.md)
 tracker:
   rule: consecutive          # the paper's W-in-a-row; m_of_n for intermittent targets
   window: 31

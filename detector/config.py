@@ -37,6 +37,7 @@ __all__ = [
     "at_least",
     "in_range",
     "check",
+    "check_pace",
     "load_section",
     "load_yaml",
     "load_config",
@@ -78,6 +79,19 @@ def check(fn: Callable[[Any], None], default: Any = dataclasses.MISSING, **kw: A
     if default is dataclasses.MISSING:
         return field(metadata={"check": fn}, **kw)
     return field(default=default, metadata={"check": fn}, **kw)
+
+
+def check_pace(every: int, scan: str, pace: tuple[int, ...] | list[int]) -> None:
+    """``detector.keyframe_pace`` against the scan it paces: increasing band counts above ``every``
+    (at most 30), with ``keyframe_scan: bands``."""
+    if not pace:
+        return
+    if scan != "bands" or every < 2:
+        raise ConfigError(f"detector.keyframe_pace: {list(pace)} needs detector.keyframe_scan: bands and "
+                          f"detector.keyframe_every >= 2 (got {scan!r} and {every})")  # fmt: skip
+    if any(not every < k <= 30 for k in pace) or list(pace) != sorted(set(pace)):
+        raise ConfigError(f"detector.keyframe_pace: {list(pace)} is not allowed (must be increasing band counts "
+                          f"above detector.keyframe_every = {every}, at most 30)")  # fmt: skip
 
 
 # -- detector sections ----------------------------------------------------------------------------------
@@ -145,6 +159,14 @@ class DetectorConfig:
     # candidates stays below that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth). Not after
     # a whole frame: its own time made the gap (detector.keyframe.KeyframePlan.next).
     keyframe_max_gap_s: float = check(in_range(0.0, 60.0, lo_open=True), 0.3)
+    # Band counts the band scan steps up to, in order, while its frames take longer than 85% of the camera's
+    # frame interval (and back down when the smaller count fits again with room; detector.keyframe.BandPace):
+    # a slower CPU, or one that throttles, keeps the camera's rate with smaller bands. Every count's input
+    # size is compiled at start. (): the count stays keyframe_every.
+    keyframe_pace: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        check_pace(self.keyframe_every, self.keyframe_scan, self.keyframe_pace)
 
 
 @dataclass(frozen=True)

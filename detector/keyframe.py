@@ -30,18 +30,29 @@ about the same (about a k-th of a frame plus the margins, and the windows) inste
 and k - 1 cheap ones: on a CPU that takes longer than a camera frame interval for a whole frame, the whole-frame
 scheme drops the camera frames that arrive meanwhile, and the band scheme processes them all.
 
+Pace (``pace``, bands only): the band counts the scan may step up to when its frames take longer than the
+camera's frame interval allows (:class:`BandPace`): more bands are smaller bands, so a slower CPU keeps the
+camera's rate (every frame processed, the tracker's W frames in W camera frames) at the cost of finding a
+new object a few frames later; and back down when the smaller count fits again with room. A change keeps the
+sweep going from the row it had reached, so no row waits more than one sweep of either count.
+
 A processed frame that comes more than ``max_gap_s`` after the last one (a busy CPU dropped camera frames)
 is always a whole frame: the windows' cores cover a limited image motion of the target since the last
 candidates, so under load the scheme falls back to the paper's whole frames instead of looking in the wrong
 place.
 
-contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory, max_gap_s, scan).detect(frame,
-roi, shift, gap_s) -> list[Candidate]`` like ``Detector.detect``; ``reset()`` starts over (the next frame is
-a whole frame, or the first band). ``every = 1`` is the paper's whole frame every frame.
+contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory, max_gap_s, scan, pace,
+camera_fps).detect(frame, roi, shift, gap_s, focus) -> list[Candidate]`` like ``Detector.detect``; ``reset()``
+starts over (the next frame is a whole frame, or the first band; a paced band count is kept: the CPU is the
+same). ``every = 1`` is the paper's whole frame every frame.
 """
 
 from __future__ import annotations
 
+import logging
+import statistics
+import time
+from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
@@ -50,10 +61,13 @@ import numpy as np
 
 from detector.candidates import Candidate, strongest
 from detector.cascade import candidates_in_windows, window_core, windows_for
+from detector.config import check_pace
 from detector.errors import ConfigError
 
-__all__ = ["KeyframeDetector", "KeyframePlan", "Band", "Look", "SCANS", "SchemeWork", "bands_for", "in_core",
-           "scheme_tag", "emulate", "emulate_work"]
+__all__ = ["KeyframeDetector", "KeyframePlan", "BandPace", "Band", "Look", "SCANS", "SchemeWork", "bands_for",
+           "in_core", "scheme_tag", "emulate", "emulate_work"]
+
+log = logging.getLogger("detector.keyframe")
 
 SCANS = ("whole", "bands")
 # Bumped when what the scheme returns for the same frames changes (2: overlapping windows keep each core's own
@@ -67,6 +81,13 @@ VERSION = 5
 # and one that crossed the core's edge was in neither the band's core nor a window (on the evaluation suite
 # 30 such frames, moved 3 to 20 rows; 16 rows catches all but one, for 0.1% more pixels run).
 BAND_SLACK_PX = 16
+# Pace: a band frame may take this share of the camera's frame interval (the rest of the service, the
+# tracker, MAVLink and the camera's reader, shares the same cores); the median of this many band frames
+# decides (one second at 15 Hz: a log flush or a burst of clutter does not); a smaller band count is taken
+# again only when its predicted time is within this share of that budget (no flapping between two counts).
+PACE_SHARE = 0.85
+PACE_FRAMES = 15
+PACE_ROOM = 0.8
 Window = tuple[int, int, int, int]  # y0, y1, x0, x1
 # Where a pixel of the previous processed frame is in this one (the airframe turned), None: out of view.
 Shift = Callable[[float, float], "tuple[float, float] | None"]
@@ -181,19 +202,39 @@ class KeyframePlan:
         self.memory = memory
         self.max_gap_s = max_gap_s
         self.scan = scan
-        self._bands: dict[int, list[Band]] = {}
+        self._bands: dict[tuple[int, int], list[Band]] = {}
+        self._height: int | None = None  # the last frame's (where set_every continues the sweep)
         self.reset()
 
-    def bands(self, height: int) -> list[Band]:
-        """The band scan's bands for frames of ``height`` rows (margin: a quarter window)."""
-        got = self._bands.get(height)
+    def bands(self, height: int, every: int | None = None) -> list[Band]:
+        """The band scan's bands for frames of ``height`` rows (margin: a quarter window), ``every`` of them
+        (default: the plan's)."""
+        key = (height, self.every if every is None else every)
+        got = self._bands.get(key)
         if got is None:
-            got = self._bands[height] = bands_for(height, self.every, self.window_px // 4, self.stride)
+            got = self._bands[key] = bands_for(height, key[1], self.window_px // 4, self.stride)
         return got
+
+    def set_every(self, every: int) -> None:
+        """Change the band count; the sweep goes on from the row it had reached (the next band is the new
+        one whose core holds the first row of the band that was next), so no row waits more than one
+        sweep of either count."""
+        if every < 1:
+            raise ValueError(f"every must be >= 1, got {every}")
+        if every == self.every:
+            return
+        if self._height is not None and self.scan == "bands" and self.every > 1 and every > 1:
+            row = self.bands(self._height)[self._band % self.every].core0
+            new = self.bands(self._height, every)
+            self._band = next(j for j, b in enumerate(new) if b.core0 <= row < b.core1)
+        else:
+            self._band = 0
+        self.every = every
 
     def reset(self) -> None:
         """The next frame is a whole frame."""
         self.n = 0
+        self._band = 0  # the band the next band frame runs
         self.recent: list[list[Candidate]] = []
         self.capped = 0  # band frames that had more windows than max_windows (the rest waited for their band)
         self.last_full = False  # whether the last frame planned was a whole frame
@@ -253,8 +294,11 @@ class KeyframePlan:
         self.recent = [_moved(cands, shift) for cands in self.recent]
         if focus and shift is not None:  # the focus points are the last frame's too
             focus = [p for p in (shift(x, y) for x, y in focus) if p is not None]
+        self._height = height
         what = self._next(height, width, gap_s, focus)
         self.last_full = what == "full"
+        if self.last_full:
+            self._band = 0  # everything was seen: the sweep starts again at the top
         return what
 
     def _next(self, height: int, width: int, gap_s: float | None, focus: Sequence[tuple[float, float]]
@@ -278,7 +322,8 @@ class KeyframePlan:
     def _look(self, i: int, height: int, width: int, focus: Sequence[tuple[float, float]]) -> str | Look:
         if i == 0:
             return "full"  # a start (or a restart after a gap) sees everything at once
-        band = self.bands(height)[(i - 1) % self.every]
+        band = self.bands(height)[self._band % self.every]
+        self._band = (self._band + 1) % self.every
         # A recent candidate near its band core's edge gets a window too: it may have moved out of the core
         # since, and the core keeps only what is inside it.
         prev = [c for c in self._ordered(focus) if not band.holds_deep(c, BAND_SLACK_PX, height)]
@@ -293,6 +338,57 @@ class KeyframePlan:
         self.recent = (self.recent + [list(cands)])[-self.memory:]
 
 
+class BandPace:
+    """The band count that keeps the camera's pace: one step up ``ladder`` when the band frames' median
+    time exceeds ``PACE_SHARE`` of the camera's frame interval, one step down when the smaller count's
+    predicted time (the median scaled by the two bands' rows, an over-estimate: the windows do not shrink)
+    is within ``PACE_ROOM`` of that budget. The median of the last ``frames`` band frames decides, and a
+    change starts a new count of them.
+
+    Without a camera rate (``interval_s`` None) or with one count on the ladder it never changes.
+    """
+
+    def __init__(self, ladder: Sequence[int], interval_s: float | None, frames: int = PACE_FRAMES,
+                 share: float = PACE_SHARE, room: float = PACE_ROOM) -> None:  # fmt: skip
+        ladder = tuple(int(k) for k in ladder)
+        if not ladder or any(b <= a for a, b in zip(ladder, ladder[1:], strict=False)):
+            raise ValueError(f"ladder must be increasing band counts, got {list(ladder)}")
+        if interval_s is not None and not interval_s > 0:
+            raise ValueError(f"interval_s must be > 0 or None, got {interval_s}")
+        self.ladder, self.interval_s, self.share, self.room = ladder, interval_s, share, room
+        self.times: deque[float] = deque(maxlen=max(1, frames))
+        self.changes = 0
+
+    @property
+    def budget_s(self) -> float | None:
+        """What a band frame may take (None: no camera rate known)."""
+        return None if self.interval_s is None else self.share * self.interval_s
+
+    def observe(self, every: int, seconds: float, rows: Callable[[int], int]) -> int:
+        """A band frame of ``every`` bands took ``seconds``: the band count for the next frames.
+        ``rows(k)``: the rows a band of ``k`` bands runs on."""
+        budget = self.budget_s
+        if budget is None or len(self.ladder) < 2 or every not in self.ladder:
+            return every
+        self.times.append(seconds)
+        if len(self.times) < (self.times.maxlen or 1):
+            return every
+        med = statistics.median(self.times)
+        i = self.ladder.index(every)
+        new = every
+        if med > budget and i + 1 < len(self.ladder):
+            new = self.ladder[i + 1]
+        elif i > 0 and med * rows(self.ladder[i - 1]) / rows(every) < self.room * budget:
+            new = self.ladder[i - 1]
+        if new != every:
+            self.times.clear()
+            self.changes += 1
+            log.info("band scan: %d -> %d bands per sweep (band frames' median %.0f ms, budget %.0f ms: %.0f%% "
+                     "of the camera's %.1f ms)", every, new, med * 1e3, budget * 1e3, self.share * 100,
+                     self.interval_s * 1e3)  # fmt: skip
+        return new
+
+
 class KeyframeDetector:
     """A :class:`detector.inference.Detector` run on whole frames every ``every``-th frame, windows between.
 
@@ -301,7 +397,9 @@ class KeyframeDetector:
     """
 
     def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
-                 memory: int = 3, max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
+                 memory: int = 3, max_gap_s: float | None = None, scan: str = "whole", pace: Sequence[int] = (),
+                 camera_fps: float | None = None) -> None:  # fmt: skip
+        check_pace(every, scan, tuple(pace))
         need = getattr(detector, "context_px", None)
         margin = window_core((0, window_px, 0, window_px))[0]  # the image a window keeps around its core
         if isinstance(need, int) and margin < need:
@@ -313,10 +411,19 @@ class KeyframeDetector:
         self.detector = detector
         self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
                                  max_gap_s, scan)  # fmt: skip
+        self.base_every = every
+        self.pace = BandPace((every, *pace), None)
+        self.set_camera_fps(camera_fps)
         self.whole_frames = 0
         self.window_frames = 0
         self.band_frames = 0
         self.windows_run = 0
+
+    def set_camera_fps(self, fps: float | None) -> None:
+        """The camera's frame rate, which the band count keeps pace with (None: the count stays fixed)."""
+        if fps is not None and not fps > 0:
+            raise ValueError(f"camera fps must be > 0 or None, got {fps}")
+        self.pace.interval_s = None if fps is None else 1.0 / fps
 
     @property
     def scheme(self) -> str:
@@ -324,33 +431,44 @@ class KeyframeDetector:
         if self.plan.every <= 1:
             return "whole frames"
         if self.plan.scan == "bands":
-            return f"one of {self.plan.every} bands per frame"
+            ladder = self.pace.ladder
+            paced = f", paced {'/'.join(map(str, ladder))}" if len(ladder) > 1 else ""
+            return f"one of {self.plan.every} bands per frame{paced}"
         return f"whole frame every {self.plan.every}"
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self.detector, name)
 
     def reset(self) -> None:
-        """Start over: the next frame is a whole frame; the counts start again."""
+        """Start over: the next frame is a whole frame; the counts start again (a paced band count is kept:
+        the CPU is the same)."""
         self.plan.reset()
+        self.pace.times.clear()
+        self.pace.changes = 0
         self.whole_frames = self.window_frames = self.band_frames = self.windows_run = 0
 
     def counts(self) -> dict[str, int]:
         """What ran since the start or the last :meth:`reset`: frames run whole, as a band, as windows only;
         windows run; band frames with more windows than ``max_windows`` (the rest waited for their band)."""
         return {"whole": self.whole_frames, "band": self.band_frames, "windows_only": self.window_frames,
-                "windows": self.windows_run, "capped": self.plan.capped}  # fmt: skip
+                "windows": self.windows_run, "capped": self.plan.capped, "bands": self.plan.every,
+                "band_changes": self.pace.changes}  # fmt: skip
 
     def warmup(self, height: int, width: int) -> None:
-        """Run a blank whole frame, a blank window and a blank band (compiles each input size where the
-        engine needs it)."""
+        """Run a blank whole frame, a blank window and a blank band of each band count the pace may take
+        (compiles each input size where the engine needs it)."""
         blank = np.zeros((height, width), np.uint8)
         self.detector.detect(blank)
         s = self.plan.window_px
         self.detector.probability(np.zeros((min(s, height), min(s, width)), np.uint8))
         if self.plan.scan == "bands" and self.plan.every > 1:
-            b = self.plan.bands(height)[0]
-            self.detector.detect(blank, roi=(b.y0, b.y1))
+            for k in self.pace.ladder:
+                b = self.plan.bands(height, k)[0]
+                self.detector.detect(blank, roi=(b.y0, b.y1))
+
+    def _band_rows(self, height: int, every: int) -> int:
+        b = self.plan.bands(height, every)[0]
+        return b.y1 - b.y0
 
     def detect(self, frame: np.ndarray, roi: tuple[int, int] | None = None, shift: Shift | None = None,
                gap_s: float | None = None, focus: Sequence[tuple[float, float]] = ()) -> list[Candidate]:  # fmt: skip
@@ -369,6 +487,7 @@ class KeyframeDetector:
             cands = []
             self.window_frames += 1
         elif isinstance(what, Look):
+            t0 = time.perf_counter()
             band = what.band
             cands = [c for c in self.detector.detect(frame, roi=(band.y0, band.y1)) if band.holds(c)]
             cands += [c for c in candidates_in_windows(self.detector, frame, what.windows)
@@ -376,6 +495,8 @@ class KeyframeDetector:
             cands = strongest(cands, getattr(self.detector.cfg, "max_candidates", None))  # as a whole frame
             self.band_frames += 1
             self.windows_run += len(what.windows)
+            every = self.pace.observe(self.plan.every, time.perf_counter() - t0, lambda k: self._band_rows(h, k))
+            self.plan.set_every(every)
         else:
             cands = [c for c in candidates_in_windows(self.detector, frame, what) if in_core(c, what, h, w)]
             self.window_frames += 1

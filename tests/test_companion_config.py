@@ -36,6 +36,15 @@ def test_shipped_companion_config_loads():
         ("detector:\n  keyframe_window_px: 64\n", r"detector\.keyframe_window_px: 64 is not allowed"),
         ("detector:\n  keyframe_memory: 0\n", r"detector\.keyframe_memory: 0 is not allowed \(must be in \[1, 30\]\)"),
         ("tracker:\n  coast_frames: -1\n", r"tracker\.coast_frames: -1 is not allowed"),
+        ("detector:\n  keyframe_pace: [8]\n", r"detector\.keyframe_pace: \[8\] needs detector\.keyframe_scan: "
+         r"bands and detector\.keyframe_every >= 2 \(got 'whole' and 1\)"),
+        ("detector:\n  keyframe_every: 6\n  keyframe_scan: bands\n  keyframe_pace: [12, 8]\n",
+         r"detector\.keyframe_pace: \[12, 8\] is not allowed \(must be increasing band counts above "
+         r"detector\.keyframe_every = 6, at most 30\)"),
+        ("detector:\n  keyframe_every: 6\n  keyframe_scan: bands\n  keyframe_pace: [6]\n",
+         r"detector\.keyframe_pace: \[6\] is not allowed"),
+        ("detector:\n  keyframe_every: 6\n  keyframe_scan: bands\n  keyframe_pace: eight\n",
+         r"detector\.keyframe_pace: 'eight' is not allowed"),
         ("detector:\n  keyframe_scan: rows\n", r"detector\.keyframe_scan: 'rows' is not allowed \(must be one of "
          r"'whole', 'bands'\)"),
     ],

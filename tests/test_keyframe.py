@@ -398,3 +398,92 @@ def test_in_clutter_the_band_scan_keeps_its_cost_and_the_tracked_aircraft_keeps_
     moved.done([*clutter, aircraft])
     look = moved.next(960, 1280, shift=lambda x, y: (x - 30.0, y), focus=[(1200.0, 900.0)])
     assert look.holds(cand(1170, 900))
+
+
+def test_a_band_count_change_goes_on_sweeping_from_the_row_it_had_reached():
+    """Stepping from 6 to 8 bands mid-sweep: the next band is the new one whose core holds the row the old
+    sweep had reached, and the sweep goes on from there, so every row is in some core within one sweep of
+    each count; a whole frame starts the sweep again at the top."""
+    plan = KeyframePlan(every=6, window_px=192, max_windows=8, stride=8, scan="bands", max_gap_s=0.3)
+    assert plan.next(960, 1280) == "full"
+    plan.done([])
+    cores = []
+    for _ in range(3):
+        look = plan.next(960, 1280)
+        plan.done([])
+        cores.append((look.band.core0, look.band.core1))
+    reached = cores[-1][1]  # the first row of the band that was next
+    plan.set_every(8)
+    first = plan.next(960, 1280)
+    plan.done([])
+    assert first.band.core0 <= reached < first.band.core1
+    cores.append((first.band.core0, first.band.core1))
+    for _ in range(7):
+        look = plan.next(960, 1280)
+        plan.done([])
+        cores.append((look.band.core0, look.band.core1))
+    assert all(any(a <= y < b for a, b in cores) for y in range(960))
+    assert max(b - a for a, b in cores[3:]) < min(b - a for a, b in cores[:3])  # 8 bands: smaller cores
+    assert plan.next(960, 1280, gap_s=5.0) == "full"  # a long gap after band frames: the whole frame
+    plan.done([])
+    assert plan.next(960, 1280).band.core0 == 0
+
+
+def test_the_band_count_keeps_the_cameras_pace_without_flapping():
+    """Band frames slower than 85% of the camera's interval (15 Hz: 56.7 ms) for a median of 15 frames step
+    the count up the ladder; at the top it stays. A count is taken back only when its predicted time (scaled
+    by band rows) fits within 80% of the budget, so the time that made it step up does not bring it back.
+    Without a camera rate nothing changes."""
+    from detector.keyframe import BandPace
+
+    def rows(k):
+        b = bands_for(960, k, 48, 8)[0]
+        return b.y1 - b.y0
+
+    def feed(pace, every, seconds, n):
+        seen = []
+        for _ in range(n):
+            every = pace.observe(every, seconds, rows)
+            seen.append(every)
+        return seen
+
+    pace = BandPace((6, 8, 12), 1 / 15)
+    assert pace.budget_s == pytest.approx(0.85 / 15)
+    seen = feed(pace, 6, 0.060, 15)
+    assert seen == [6] * 14 + [8]  # one second of frames decides
+    slower = 0.060 * rows(8) / rows(6)  # what the same CPU takes for 8 bands: within the budget
+    assert slower < pace.budget_s and feed(pace, 8, slower, 60) == [8] * 60
+    assert feed(pace, 8, 0.070, 15)[-1] == 12  # slower still (a throttled CPU)
+    assert feed(pace, 12, 0.2, 45) == [12] * 45  # the top of the ladder: it stays (frames are dropped)
+    assert feed(pace, 12, 0.025, 15)[-1] == 8 and feed(pace, 8, 0.025, 15)[-1] == 6  # room again: back down
+    assert pace.changes == 4
+    idle = BandPace((6, 8, 12), None)
+    assert feed(idle, 6, 1.0, 40) == [6] * 40 and idle.changes == 0
+    with pytest.raises(ValueError, match="increasing"):
+        BandPace((8, 6), 1 / 15)
+
+
+def test_a_slow_band_scan_steps_up_its_band_count_and_still_finds_the_aircraft(clip):
+    """A real network at a camera rate it cannot keep (1000 Hz): after 15 band frames the count steps from 3
+    to 4 bands, after 15 more to 6; the count is in counts() and the scheme's name; the aircraft is found on
+    every frame throughout; reset keeps the count (the CPU is the same); without a camera rate it stays."""
+    from detector.errors import ConfigError
+
+    det = Detector.from_config(Config(detector=DetectorConfig(backend="torch", precision="fp32")),
+                               shipped_weights("fast"))  # fmt: skip
+    kf = KeyframeDetector(det, every=3, window_px=192, max_windows=8, scan="bands", pace=(4, 6), camera_fps=1000)
+    kf.warmup(384, 512)
+    frames = [clip[i % len(clip)] for i in range(34)]
+    got = [kf.detect(f) for f in frames]
+    assert all(got)
+    c = kf.counts()
+    assert (c["whole"], c["band"], c["bands"], c["band_changes"]) == (1, 33, 6, 2)
+    assert kf.scheme == "one of 6 bands per frame, paced 3/4/6"
+    kf.reset()
+    assert kf.counts()["bands"] == 6 and kf.counts()["band_changes"] == 0
+    kf.set_camera_fps(None)
+    for f in frames:
+        kf.detect(f)
+    assert kf.counts()["bands"] == 6 and kf.counts()["band_changes"] == 0
+    with pytest.raises(ConfigError, match=r"detector\.keyframe_pace: \[4\] needs detector\.keyframe_scan: bands"):
+        KeyframeDetector(det, every=3, pace=(4,))

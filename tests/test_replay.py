@@ -139,7 +139,7 @@ def test_end_to_end_section_keeps_one_row_per_command(tmp_path):
 def test_the_replay_runs_the_service_as_configured_and_says_what_the_detector_ran(scenario, capsys):
     """`companion replay` starts from configs/companion.yaml (the service's band scan, coasting tracker and
     ground test), and its summary (and the service's status) says what the detector ran: one whole frame to
-    start, bands after it."""
+    start, bands after it, and the band count it ended at."""
     import argparse
 
     from companion.commands import register
@@ -154,5 +154,7 @@ def test_the_replay_runs_the_service_as_configured_and_says_what_the_detector_ra
     out = capsys.readouterr().out
     assert res.scheme is not None and res.scheme["whole"] >= 1 and res.scheme["band"] > 5 * res.scheme["whole"]
     assert f"detector: whole frames {res.scheme['whole']}, band frames {res.scheme['band']}" in out
+    assert res.scheme["bands"] in (6, 8, 12)  # the band count keeps the replayed camera's pace (keyframe_pace)
+    assert f"band count {res.scheme['bands']} at the end, {res.scheme['band_changes']} changes" in out
     assert res.detection_range_m.get(1) is not None and res.false_tracks == 0
     assert res.health.scheme is not None and res.health.scheme["band"] > 0  # in the service's status too
