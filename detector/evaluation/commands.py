@@ -123,7 +123,8 @@ service's ground-motion test (detector/parallax.py) as the tracker's confirmatio
 as a fixed point on the ground does, by the parallax of the own ship's flight (own position and height above
 the simulated flat ground at each frame), is not confirmed while it does. The service (configs/companion.yaml:
 one of 6 bands per frame, W = 31, tracking frame, ground test on) is what the `segnet-b6-stab-gnd` rows at
-that window describe."""
+that window describe; on a CPU that cannot keep the camera's pace with 6 bands it runs 8 or 12
+(`detector.keyframe_pace`), the `segnet-b8-stab-gnd` and `segnet-b12-stab-gnd` rows."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
