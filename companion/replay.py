@@ -277,8 +277,6 @@ def replay(
     det = detector or build_detector(cfg, weights)
     if hasattr(det, "reset"):
         det.reset()  # a detector kept across replays (soak) starts each flight with a whole frame
-    if hasattr(det, "set_camera_fps"):
-        det.set_camera_fps(camera.fps * speed)  # the band count keeps the replayed camera's pace
     if not quiet:
         print(f"replay: {scen_data.get('name', scen.name)} ({scen_data['encounter']['kind']}), "
               f"{scen_data.get('n_frames', '?')} frames at {camera.fps:g} Hz, speed x{speed:g}, "

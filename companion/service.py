@@ -19,9 +19,10 @@ import inspect
 import json
 import logging
 import os
+import statistics
 import time
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -36,13 +37,14 @@ from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_a
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
 
-__all__ = ["Service", "Health", "LatestSlot", "read_status"]
+__all__ = ["Service", "Health", "LatestSlot", "measured_fps", "read_status"]
 
 log = logging.getLogger("companion")
 
 SEVERITY_NOTICE = 5
 SEVERITY_WARNING = 4
 INPUT_RATE_WINDOW_S = 2.0  # the camera's input rate in health is measured over this many recent seconds
+PACE_EVERY_FRAMES = 15  # how often a paced detector is told the camera's measured rate (frames in)
 
 
 class LatestSlot:
@@ -157,6 +159,19 @@ class Health:
         return (len(recent) - 1) / span_s if len(recent) > 1 and span_s > 0 else None
 
 
+def measured_fps(t_us: Sequence[int], frames: int = 31) -> float | None:
+    """The camera's frame rate from the capture times of its last ``frames`` frames: one over the median
+    interval (a stall or a burst does not move it), or None with fewer than 16 frames or a rate outside
+    0.1-1000 Hz (the config's camera.fps range)."""
+    ts = list(t_us)[-frames:]
+    if len(ts) < 16:
+        return None
+    dt = statistics.median(b - a for a, b in zip(ts, ts[1:], strict=False)) / 1e6
+    if not dt > 0 or not 0.1 <= 1.0 / dt <= 1000.0:
+        return None
+    return 1.0 / dt
+
+
 def read_status(state_dir: str | Path) -> dict[str, Any]:
     """The latest health snapshot a running service wrote into its state directory."""
     p = Path(state_dir) / "status.json"
@@ -202,6 +217,8 @@ class Service:
         self._detect_takes_gap = "gap_s" in params
         self._detect_takes_focus = "focus" in params
         self._scheme_counts = getattr(getattr(detect, "__self__", None), "counts", None)
+        # A detector that keeps the camera's pace (a paced band scan) is told the rate the frames arrive at.
+        self._set_camera_fps = getattr(getattr(detect, "__self__", None), "set_camera_fps", None)
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
         self._in_flight: asyncio.Future | None = None
@@ -280,6 +297,10 @@ class Service:
             if gap_s > 1.5 * period_s:
                 h.frames_missed += int(round(gap_s / period_s)) - 1
         h.input_t_us.append(t_us)
+        if callable(self._set_camera_fps) and h.frames_in % PACE_EVERY_FRAMES == 0:
+            fps = measured_fps(h.input_t_us)
+            if fps is not None:
+                self._set_camera_fps(fps)
 
     async def _processor(self, stop: asyncio.Event) -> None:
         loop = asyncio.get_running_loop()

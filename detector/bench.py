@@ -700,11 +700,12 @@ core's candidates are the whole frame's; every band one height, one compiled inp
 around recent candidates outside that band's core or near its edge. A new object is again found at most k - 1 processed
 frames late, and every frame costs about the same. The service's configuration (configs/companion.yaml)
 runs bands with k = 6, and keeps the camera's pace by stepping k up to 8, then 12, while its band frames
-take longer than 85% of the camera's frame interval (`detector.keyframe_pace`: the median of 15 band frames
-decides; k steps back down when the smaller count's time, predicted from the bands' rows, fits within 80%
-of that budget; a change goes on sweeping from the row it had reached). Smaller bands find a new object a
-few frames later, but every camera frame is processed, so the tracker's W frames stay W camera frames; on
-the evaluation suite b8 and b12 keep b6's zero-false-alarm range (docs/results-service.md).
+take longer than 85% of the interval at which the camera's frames arrive (measured by the service;
+`detector.keyframe_pace`: the median of 15 band frames decides; k steps back down when the smaller
+count's time, predicted from the bands' rows, fits within 80% of that budget; a change goes on sweeping
+from the row it had reached). Smaller bands find a new object a few frames later, but every camera frame
+is processed, so the tracker's W frames stay W camera frames; on the evaluation suite b8 and b12 keep b6's
+zero-false-alarm range (docs/results-service.md).
 configs/bands-8.yaml (k = 8, fixed) is for a 30 Hz camera. Whether a scheme keeps up with the camera
 depends on the CPU: the end-to-end section below says what it did on this page's machine.
 docs/performance.md was measured on a CPU with AMX (bf16 and INT8 matrix units), docs/performance-avx2.md

@@ -420,7 +420,8 @@ class KeyframeDetector:
         self.windows_run = 0
 
     def set_camera_fps(self, fps: float | None) -> None:
-        """The camera's frame rate, which the band count keeps pace with (None: the count stays fixed)."""
+        """The camera's frame rate, which the band count keeps pace with (None: the count stays fixed). The
+        service sets it from the rate its frames arrive at (:func:`companion.service.measured_fps`)."""
         if fps is not None and not fps > 0:
             raise ValueError(f"camera fps must be > 0 or None, got {fps}")
         self.pace.interval_s = None if fps is None else 1.0 / fps

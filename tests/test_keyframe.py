@@ -487,3 +487,37 @@ def test_a_slow_band_scan_steps_up_its_band_count_and_still_finds_the_aircraft(c
     assert kf.counts()["bands"] == 6 and kf.counts()["band_changes"] == 0
     with pytest.raises(ConfigError, match=r"detector\.keyframe_pace: \[4\] needs detector\.keyframe_scan: bands"):
         KeyframeDetector(det, every=3, pace=(4,))
+
+
+@pytest.mark.timeout(60)
+def test_the_service_paces_the_band_scan_by_the_rate_the_camera_delivers(tmp_path):
+    """The config says 15 Hz, the camera delivers 30: the service measures the rate the frames arrive at and
+    tells the detector, so band frames of 40 ms (within 85% of 15 Hz's interval, not of 30 Hz's) step the
+    band count up; the measured rate ignores a stall."""
+    import asyncio
+    import time
+    from dataclasses import replace as dc_replace
+
+    from companion.config import CompanionConfig, ServiceConfig
+    from companion.service import Service, measured_fps
+    from companion.sources import IterableSource
+
+    def frames(n, fps):
+        t0 = time.monotonic() + 0.2
+        for i in range(n):
+            yield np.full((48, 64), i % 255, np.uint8), int((t0 + i / fps) * 1e6)
+
+    base = CompanionConfig()
+    cfg = dc_replace(base, camera=dc_replace(base.camera, width_px=64, height_px=48, focal_px=100.0, fps=15.0),
+                     service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2))  # fmt: skip
+    kf = KeyframeDetector(_SlowWholeFrames(0.04), every=3, window_px=192, max_windows=8, scan="bands",
+                          pace=(4, 6), camera_fps=cfg.camera.fps)  # fmt: skip
+    src = IterableSource(frames(120, 30.0), lambda t_us: t_us / 1e6)
+    health = asyncio.run(Service(cfg, kf.detect, src).run(asyncio.Event()))
+    assert health.processed >= 45
+    assert kf.pace.interval_s == pytest.approx(1 / 30, rel=0.05)
+    assert kf.counts()["bands"] == 6 and health.scheme["bands"] == 6
+    steady = [int(i * 1e6 / 30) for i in range(31)]
+    assert measured_fps(steady) == pytest.approx(30.0, rel=1e-3)
+    stalled = steady[:20] + [t + 2_000_000 for t in steady[20:]]  # the camera stalled for 2 s once
+    assert measured_fps(stalled) == pytest.approx(30.0, rel=1e-3) and measured_fps(steady[:10]) is None
