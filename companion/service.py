@@ -227,17 +227,18 @@ class Service:
         if hasattr(source, "set_error_callback"):
             source.set_error_callback(self._camera_error_threadsafe)
 
-    def _camera_error_threadsafe(self, message: str) -> None:
+    def _camera_error_threadsafe(self, message: str, alert: str | None = None) -> None:
         if self._loop is not None:
-            self._loop.call_soon_threadsafe(self._camera_error, message)
+            self._loop.call_soon_threadsafe(self._camera_error, message, alert)
 
-    def _camera_error(self, message: str) -> None:
-        """A camera problem: logged, in the detection log, and (rate-limited) as a STATUSTEXT warning."""
+    def _camera_error(self, message: str, alert: str | None = None) -> None:
+        """A camera problem: logged, in the detection log, and (rate-limited) as a STATUSTEXT warning
+        (``alert``, else "SAA CAMERA LOST: retrying")."""
         log.warning("%s", message)
         self._log_event("camera_error", message=message)
         if self.publisher is not None:
             with contextlib.suppress(Exception):
-                self.publisher.send_alert(0, "SAA CAMERA LOST: retrying", SEVERITY_WARNING)
+                self.publisher.send_alert(0, alert or "SAA CAMERA LOST: retrying", SEVERITY_WARNING)
 
     # -- the loop --------------------------------------------------------------------------------------
 

@@ -99,8 +99,20 @@ def gstreamer_available() -> bool:
     return False
 
 
+WRONG_SIZE_REPORT_S = 10.0
+
+
+def size_mismatch(label: str, got: tuple[int, int], want: tuple[int, int], skipped: bool = True) -> str:
+    """The message for frames of another size than the config's, naming the keys to change."""
+    return (f"camera {label}: frames are {got[0]}x{got[1]} px, but camera.width_px x camera.height_px is "
+            f"{want[0]}x{want[1]}{'; those frames are skipped' if skipped else ''} (set both to the camera's "
+            "size, and camera.focal_px to its focal length in pixels at that size)")  # fmt: skip
+
+
 class FrameSource:
     """Base: ``async for frame in source``; subclasses implement the blocking :meth:`_read`."""
+
+    label = "frames"  # what the messages call the source
 
     def __init__(self, expected_size: tuple[int, int] | None = None) -> None:
         self.expected_size = expected_size  # (width, height) or None to accept the first frame's size
@@ -108,11 +120,34 @@ class FrameSource:
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="frame-source")
         self._seq = 0
         self._closed = False
-        self._on_error: Callable[[str], None] | None = None
+        self._on_error: Callable[..., None] | None = None
+        self._wrong_size_reported: float | None = None  # monotonic time of the last report
 
-    def set_error_callback(self, fn: Callable[[str], None] | None) -> None:
-        """Call ``fn(message)`` (from the reader thread) when the source loses its device."""
+    def set_error_callback(self, fn: Callable[..., None] | None) -> None:
+        """Call ``fn(message, alert)`` (from the reader thread) when the source loses its device or delivers
+        frames it cannot use; ``alert`` is the operator's short STATUSTEXT (None: the camera is lost)."""
         self._on_error = fn
+
+    def _report(self, message: str, alert: str | None = None) -> None:
+        self.stats.last_error = message
+        if self._on_error is not None:
+            if alert is None:
+                self._on_error(message)
+            else:
+                self._on_error(message, alert)
+
+    def _wrong_size(self, w: int, h: int) -> None:
+        """A frame of another size than the config's: skipped, counted, and reported at once and then every
+        ``WRONG_SIZE_REPORT_S`` while it goes on (a camera in another mode delivers nothing the detector
+        can use: the operator must know, not find a counter later)."""
+        self.stats.wrong_size += 1
+        now = time.monotonic()
+        if self._wrong_size_reported is not None and now - self._wrong_size_reported < WRONG_SIZE_REPORT_S:
+            return
+        self._wrong_size_reported = now
+        ew, eh = self.expected_size or (0, 0)
+        self._report(size_mismatch(self.label, (w, h), (ew, eh)) + f" ({self.stats.wrong_size} skipped so far)",
+                     f"SAA CAMERA {w}x{h} NOT {ew}x{eh}")  # fmt: skip
 
     def _check(self, img: Any) -> np.ndarray | None:
         grey = to_grey(img)
@@ -123,7 +158,7 @@ class FrameSource:
         if self.expected_size is None:
             self.expected_size = (w, h)
         elif (w, h) != self.expected_size:
-            self.stats.wrong_size += 1
+            self._wrong_size(w, h)
             return None
         return grey
 
@@ -163,10 +198,13 @@ class OpenCVSource(FrameSource):
         reopen_initial_s: float = 0.5,
         reopen_max_s: float = 10.0,
         is_file: bool | None = None,
-        on_error: Callable[[str], None] | None = None,
+        on_error: Callable[..., None] | None = None,
+        fps: float | None = None,
     ) -> None:
         super().__init__(expected_size)
         self.spec = spec
+        self.label = str(spec)
+        self.fps = fps
         self.backend = cv2.CAP_ANY
         if isinstance(spec, str) and "!" in spec:
             if not gstreamer_available():
@@ -188,12 +226,38 @@ class OpenCVSource(FrameSource):
         self._on_error = on_error
         self._cap: cv2.VideoCapture | None = None
         self._backoff = reopen_initial_s
+        if self.is_file and expected_size is not None:
+            self._check_file_size()
+
+    def _check_file_size(self) -> None:
+        """A video file's frames must be the config's size: refused at start (exit status 2), not skipped
+        one by one."""
+        cap = cv2.VideoCapture(self.spec, self.backend)
+        try:
+            if not cap.isOpened():
+                raise SourceError(f"camera: cannot open video file {self.spec}")
+            size = (int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)), int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT)))
+        finally:
+            cap.release()
+        if size[0] > 0 and size[1] > 0 and self.expected_size is not None and size != self.expected_size:
+            raise SourceError(size_mismatch(self.label, size, self.expected_size, skipped=False))
+
+    @property
+    def is_device(self) -> bool:
+        """A V4L2 camera (an index or /dev/...), whose mode the source asks for."""
+        return isinstance(self.spec, int) or (isinstance(self.spec, str) and self.spec.startswith("/dev/"))
 
     def _open(self) -> bool:
         cap = cv2.VideoCapture(self.spec, self.backend)
         if not cap.isOpened():
             cap.release()
             return False
+        if self.is_device:  # ask for the config's mode; a camera without it is reported frame by frame
+            if self.expected_size is not None:
+                cap.set(cv2.CAP_PROP_FRAME_WIDTH, self.expected_size[0])
+                cap.set(cv2.CAP_PROP_FRAME_HEIGHT, self.expected_size[1])
+            if self.fps:
+                cap.set(cv2.CAP_PROP_FPS, self.fps)
         self._cap = cap
         self.stats.connected = True
         self._backoff = self.reopen_initial_s
@@ -201,9 +265,7 @@ class OpenCVSource(FrameSource):
 
     def _lost(self, why: str) -> None:
         self.stats.connected = False
-        self.stats.last_error = f"camera {self.spec}: {why}"
-        if self._on_error is not None:
-            self._on_error(self.stats.last_error)
+        self._report(f"camera {self.spec}: {why}")
         if self._cap is not None:
             self._cap.release()
             self._cap = None
@@ -257,6 +319,12 @@ class ImageSequenceSource(FrameSource):
             files = sorted(Path(f) for f in glob.glob(str(pattern)))
         if not files:
             raise SourceError(f"camera: no images found at {pattern}")
+        self.label = str(pattern)
+        if expected_size is not None:  # the first image's size is known now: refused at start, not skipped
+            first = cv2.imread(str(files[0]), cv2.IMREAD_UNCHANGED)
+            got = None if first is None or first.ndim < 2 else (first.shape[1], first.shape[0])
+            if got is not None and got != expected_size:
+                raise SourceError(size_mismatch(f"{pattern} ({files[0].name})", got, expected_size, skipped=False))
         self.files = files
         self.fps = fps
         self._i = 0
@@ -315,14 +383,14 @@ class IterableSource(FrameSource):
 
 
 def open_source(spec: str, fps: float | None = 15.0, expected_size: tuple[int, int] | None = None,
-                on_error: Callable[[str], None] | None = None) -> FrameSource:  # fmt: skip
+                on_error: Callable[..., None] | None = None) -> FrameSource:  # fmt: skip
     """A source for a config string: a device, /dev/videoN, file, URL or pipeline, a folder or a glob."""
     p = Path(spec)
     if p.is_dir() or any(ch in spec for ch in "*?["):
         return ImageSequenceSource(spec, fps, expected_size)
     if p.is_file() and p.suffix.lower() in ImageSequenceSource.EXTS:
         return ImageSequenceSource(spec, fps, expected_size)
-    return OpenCVSource(spec, expected_size, on_error=on_error)
+    return OpenCVSource(spec, expected_size, on_error=on_error, fps=fps)
 
 
 class VideoSink:

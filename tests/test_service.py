@@ -274,6 +274,58 @@ def test_vanished_camera_is_reported_to_the_operator(tmp_path):
     assert health.camera_error and "cannot open" in health.camera_error
 
 
+def test_a_camera_in_another_mode_is_reported_to_the_operator_not_just_counted(tmp_path):
+    """A camera that delivers another size than camera.width_px x camera.height_px (a V4L2 default mode)
+    gives the detector nothing: the operator gets a STATUSTEXT ('SAA CAMERA 32x24 NOT 64x48') and the log
+    and status a message naming the keys to change, once and not once per frame; frames of the right size
+    after it are processed."""
+    gcs = Listener()
+    try:
+        pub = publisher_to(gcs.port, tmp_path)
+        wrong = [img for img, _ in frames(20, size=(32, 24))]
+        right = [img for img, _ in frames(5)]
+        t0 = time.monotonic() + 0.2
+        seq = [(img, int((t0 + i / 15.0) * 1e6)) for i, img in enumerate(wrong + right)]
+        src = IterableSource(iter(seq), clock_for(), (64, 48))
+        svc = Service(cfg_for(tmp_path), slow_detector(0.0), src, publisher=pub, detlog=DetectionLog(tmp_path / "log"))
+        health = asyncio.run(svc.run(asyncio.Event()))
+        pub.close()
+        time.sleep(0.2)
+    finally:
+        gcs.close()
+    texts = [m.text for _, m in gcs.of("STATUSTEXT")]
+    assert texts.count("SAA CAMERA 32x24 NOT 64x48") == 1, texts
+    errors = [r for r in read_log(tmp_path / "log").records if r["event"] == "camera_error"]
+    assert len(errors) == 1 and "camera.width_px x camera.height_px is 64x48" in errors[0]["message"]
+    assert health.wrong_size == 20 and health.processed == 5
+    assert "frames are 32x24 px" in health.camera_error and "camera.focal_px" in health.camera_error
+
+
+def test_a_video_file_or_image_folder_of_another_size_is_refused_at_start(tmp_path):
+    """Their size is known before the first frame: open_source refuses them (the CLI's exit status 2), naming
+    the file and the keys, instead of skipping every frame."""
+    import cv2
+
+    from companion.sources import SourceError, open_source
+
+    video = tmp_path / "clip.avi"
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"MJPG"), 15.0, (64, 48))
+    assert writer.isOpened()
+    for img, _ in frames(5):
+        writer.write(cv2.cvtColor(img, cv2.COLOR_GRAY2BGR))
+    writer.release()
+    with pytest.raises(SourceError, match=r"camera .*clip\.avi: frames are 64x48 px, but camera\.width_px x "
+                                          r"camera\.height_px is 32x24 \(set both"):
+        open_source(str(video), 15.0, (32, 24))
+    open_source(str(video), 15.0, (64, 48)).close()  # the right size opens
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    cv2.imwrite(str(folder / "0001.png"), np.zeros((48, 64), np.uint8))
+    with pytest.raises(SourceError, match=r"0001\.png\): frames are 64x48 px, .* is 640x480"):
+        open_source(str(folder), 15.0, (640, 480))
+    open_source(str(folder), 15.0, (64, 48)).close()
+
+
 if __name__ == "__main__":  # the SIGTERM test's service process
     sys.exit(_service_until_signalled(sys.argv[1], int(sys.argv[2])))
 
