@@ -690,7 +690,8 @@ rotation is corrected, but the target's own motion across the image (about 60 px
 below at 900 m, closing at 140 m/s) can carry it out of a window's 48 px core over a long gap, so a
 frame after a long gap runs whole rather than windows that miss the target. The gap a whole frame makes by
 its own time does not count (on a CPU whose whole frame takes about 0.3 s, every frame would be whole and
-the service would run at a whole frame's rate; `tests/test_keyframe.py`).
+the service would run at a whole frame's rate), nor does a gap shorter than a whole frame takes (where band
+frames take longer than 0.3 s, every other frame would be whole; `tests/test_keyframe.py`).
 
 The whole-frame scheme's cost comes in bursts: a whole frame takes longer than a 15 Hz camera's frame
 interval on these cores, so the camera frames that arrive meanwhile are dropped, and the frames after it

@@ -157,7 +157,8 @@ class DetectorConfig:
     # A processed frame more than this after the last one is a whole frame: a window's core (a quarter of
     # the window from each edge, 48 px at 192) holds the target only while its image motion since the last
     # candidates stays below that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth). Not after
-    # a whole frame: its own time made the gap (detector.keyframe.KeyframePlan.next).
+    # a whole frame: its own time made the gap; nor for a gap shorter than a whole frame takes (it would make
+    # a longer one: detector.keyframe.KeyframePlan.next).
     keyframe_max_gap_s: float = check(in_range(0.0, 60.0, lo_open=True), 0.3)
     # Band counts the band scan steps up to, in order, while its frames take longer than 85% of the camera's
     # frame interval (and back down when the smaller count fits again with room; detector.keyframe.BandPace):

@@ -36,10 +36,10 @@ camera's rate (every frame processed, the tracker's W frames in W camera frames)
 new object a few frames later; and back down when the smaller count fits again with room. A change keeps the
 sweep going from the row it had reached, so no row waits more than one sweep of either count.
 
-A processed frame that comes more than ``max_gap_s`` after the last one (a busy CPU dropped camera frames)
-is always a whole frame: the windows' cores cover a limited image motion of the target since the last
-candidates, so under load the scheme falls back to the paper's whole frames instead of looking in the wrong
-place.
+A processed frame that comes more than ``max_gap_s`` after the last one (a busy CPU dropped camera frames),
+and longer after it than a whole frame takes, is a whole frame: the windows' cores cover a limited image
+motion of the target since the last candidates, so under load the scheme falls back to the paper's whole
+frames instead of looking in the wrong place.
 
 contract: ``KeyframeDetector(detector, every, window_px, max_windows, memory, max_gap_s, scan, pace,
 camera_fps).detect(frame, roi, shift, gap_s, focus) -> list[Candidate]`` like ``Detector.detect``; ``reset()``
@@ -238,6 +238,7 @@ class KeyframePlan:
         self.recent: list[list[Candidate]] = []
         self.capped = 0  # band frames that had more windows than max_windows (the rest waited for their band)
         self.last_full = False  # whether the last frame planned was a whole frame
+        self.whole_s = 0.0  # the last whole frame's time (KeyframeDetector measures it): a shorter gap is no gap
 
     @property
     def prev(self) -> list[Candidate]:
@@ -289,7 +290,11 @@ class KeyframePlan:
         window's core, and a track would end on a frame where the network never looked at it. Not after a
         whole frame, though: its own time made the gap, and on a CPU where a whole frame takes about
         ``max_gap_s`` every frame after the first would be a whole frame (the service ran at a whole
-        frame's rate instead of the band scan's).
+        frame's rate instead of the band scan's). And only for a gap longer than a whole frame takes
+        (:attr:`whole_s`, measured by the detector): on a CPU whose band frames take longer than
+        ``max_gap_s`` (a wide network without an accelerator), a whole frame would make a longer gap than
+        the one it answers, and every other frame would be whole; there the windows and the band sweep
+        carry the target.
         """
         self.recent = [_moved(cands, shift) for cands in self.recent]
         if focus and shift is not None:  # the focus points are the last frame's too
@@ -303,7 +308,7 @@ class KeyframePlan:
 
     def _next(self, height: int, width: int, gap_s: float | None, focus: Sequence[tuple[float, float]]
               ) -> str | list[Window] | Look:  # fmt: skip
-        long_gap = gap_s is not None and self.max_gap_s is not None and gap_s > self.max_gap_s
+        long_gap = gap_s is not None and self.max_gap_s is not None and gap_s > max(self.max_gap_s, self.whole_s)
         if long_gap and not self.last_full:
             self.n = 1
             return "full"
@@ -482,7 +487,9 @@ class KeyframeDetector:
         h, w = frame.shape
         what = self.plan.next(h, w, shift, gap_s, focus)
         if what == "full":
+            t0 = time.perf_counter()
             cands = self.detector.detect(frame, roi=roi)
+            self.plan.whole_s = time.perf_counter() - t0
             self.whole_frames += 1
         elif what == "none":
             cands = []

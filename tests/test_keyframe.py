@@ -521,3 +521,26 @@ def test_the_service_paces_the_band_scan_by_the_rate_the_camera_delivers(tmp_pat
     assert measured_fps(steady) == pytest.approx(30.0, rel=1e-3)
     stalled = steady[:20] + [t + 2_000_000 for t in steady[20:]]  # the camera stalled for 2 s once
     assert measured_fps(stalled) == pytest.approx(30.0, rel=1e-3) and measured_fps(steady[:10]) is None
+
+
+def test_a_gap_shorter_than_a_whole_frame_takes_brings_no_whole_frame():
+    """Where a whole frame takes 0.4 s (a wide network without an accelerator) and band frames come 0.35 s
+    apart, a whole frame after each long gap would make a longer gap than the one it answers (every other
+    frame whole): the band scan goes on. A gap longer than a whole frame takes (a camera stall) still brings
+    one; so does a 0.35 s gap where whole frames are fast."""
+    slow = KeyframeDetector(_SlowWholeFrames(0.4), every=3, window_px=192, max_windows=8, scan="bands",
+                            max_gap_s=0.3)  # fmt: skip
+    frame = np.zeros((48, 64), np.uint8)
+    slow.detect(frame)
+    assert slow.whole_frames == 1 and slow.plan.whole_s >= 0.4
+    for _ in range(3):
+        slow.detect(frame, gap_s=0.35)
+    assert (slow.whole_frames, slow.band_frames) == (1, 3)
+    slow.detect(frame, gap_s=2.0)
+    assert slow.whole_frames == 2
+    fast = KeyframeDetector(_SlowWholeFrames(0.0), every=3, window_px=192, max_windows=8, scan="bands",
+                            max_gap_s=0.3)  # fmt: skip
+    fast.detect(frame)
+    fast.detect(frame, gap_s=0.05)
+    fast.detect(frame, gap_s=0.35)
+    assert (fast.whole_frames, fast.band_frames) == (2, 1)
