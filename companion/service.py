@@ -216,9 +216,10 @@ class Service:
         self._detect_takes_shift = "shift" in params
         self._detect_takes_gap = "gap_s" in params
         self._detect_takes_focus = "focus" in params
-        self._scheme_counts = getattr(getattr(detect, "__self__", None), "counts", None)
+        owner = getattr(detect, "__self__", None)  # a keyframe detector's bound detect
+        self._scheme_counts = getattr(owner, "counts", None)
         # A detector that keeps the camera's pace (a paced band scan) is told the rate the frames arrive at.
-        self._set_camera_fps = getattr(getattr(detect, "__self__", None), "set_camera_fps", None)
+        self._set_camera_fps = getattr(owner, "set_camera_fps", None)
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
         self._in_flight: asyncio.Future | None = None
@@ -238,7 +239,7 @@ class Service:
         self._log_event("camera_error", message=message)
         if self.publisher is not None:
             with contextlib.suppress(Exception):
-                self.publisher.send_alert(0, alert or "SAA CAMERA LOST: retrying", SEVERITY_WARNING)
+                self.publisher.send_notice(alert or "SAA CAMERA LOST: retrying", SEVERITY_WARNING)
 
     # -- the loop --------------------------------------------------------------------------------------
 
@@ -530,7 +531,7 @@ class Service:
             self.detlog.close()
         if self.publisher is not None:
             with contextlib.suppress(Exception):
-                self.publisher.send_alert(0, "SAA companion stopped", SEVERITY_NOTICE)
+                self.publisher.send_notice("SAA companion stopped", SEVERITY_NOTICE)
         self._executor.shutdown(wait=False, cancel_futures=True)
         self._write_status(self.health.snapshot())
 

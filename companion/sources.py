@@ -100,6 +100,7 @@ def gstreamer_available() -> bool:
 
 
 WRONG_SIZE_REPORT_S = 10.0
+ErrorCallback = Callable[[str, "str | None"], None]  # (message, the operator's short alert or None)
 
 
 def size_mismatch(label: str, got: tuple[int, int], want: tuple[int, int], skipped: bool = True) -> str:
@@ -120,10 +121,10 @@ class FrameSource:
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="frame-source")
         self._seq = 0
         self._closed = False
-        self._on_error: Callable[..., None] | None = None
+        self._on_error: ErrorCallback | None = None
         self._wrong_size_reported: float | None = None  # monotonic time of the last report
 
-    def set_error_callback(self, fn: Callable[..., None] | None) -> None:
+    def set_error_callback(self, fn: ErrorCallback | None) -> None:
         """Call ``fn(message, alert)`` (from the reader thread) when the source loses its device or delivers
         frames it cannot use; ``alert`` is the operator's short STATUSTEXT (None: the camera is lost)."""
         self._on_error = fn
@@ -131,10 +132,7 @@ class FrameSource:
     def _report(self, message: str, alert: str | None = None) -> None:
         self.stats.last_error = message
         if self._on_error is not None:
-            if alert is None:
-                self._on_error(message)
-            else:
-                self._on_error(message, alert)
+            self._on_error(message, alert)
 
     def _wrong_size(self, w: int, h: int) -> None:
         """A frame of another size than the config's: skipped, counted, and reported at once and then every
@@ -145,7 +143,7 @@ class FrameSource:
         if self._wrong_size_reported is not None and now - self._wrong_size_reported < WRONG_SIZE_REPORT_S:
             return
         self._wrong_size_reported = now
-        ew, eh = self.expected_size or (0, 0)
+        ew, eh = self.expected_size
         self._report(size_mismatch(self.label, (w, h), (ew, eh)) + f" ({self.stats.wrong_size} skipped so far)",
                      f"SAA CAMERA {w}x{h} NOT {ew}x{eh}")  # fmt: skip
 
@@ -198,7 +196,7 @@ class OpenCVSource(FrameSource):
         reopen_initial_s: float = 0.5,
         reopen_max_s: float = 10.0,
         is_file: bool | None = None,
-        on_error: Callable[..., None] | None = None,
+        on_error: ErrorCallback | None = None,
         fps: float | None = None,
     ) -> None:
         super().__init__(expected_size)
@@ -265,7 +263,7 @@ class OpenCVSource(FrameSource):
 
     def _lost(self, why: str) -> None:
         self.stats.connected = False
-        self._report(f"camera {self.spec}: {why}")
+        self._report(f"camera {self.label}: {why}")
         if self._cap is not None:
             self._cap.release()
             self._cap = None
@@ -383,7 +381,7 @@ class IterableSource(FrameSource):
 
 
 def open_source(spec: str, fps: float | None = 15.0, expected_size: tuple[int, int] | None = None,
-                on_error: Callable[..., None] | None = None) -> FrameSource:  # fmt: skip
+                on_error: ErrorCallback | None = None) -> FrameSource:  # fmt: skip
     """A source for a config string: a device, /dev/videoN, file, URL or pipeline, a folder or a glob."""
     p = Path(spec)
     if p.is_dir() or any(ch in spec for ch in "*?["):

@@ -160,10 +160,11 @@ class DetectorConfig:
     # a whole frame: its own time made the gap; nor for a gap shorter than a whole frame takes (it would make
     # a longer one: detector.keyframe.KeyframePlan.next).
     keyframe_max_gap_s: float = check(in_range(0.0, 60.0, lo_open=True), 0.3)
-    # Band counts the band scan steps up to, in order, while its frames take longer than 85% of the camera's
-    # frame interval (and back down when the smaller count fits again with room; detector.keyframe.BandPace):
-    # a slower CPU, or one that throttles, keeps the camera's rate with smaller bands. Every count's input
-    # size is compiled at start. (): the count stays keyframe_every.
+    # Band counts the band scan steps up to, in order, while its frames take longer than 85% of the interval
+    # at which the camera's frames arrive (measured by the service), and back down when the smaller count
+    # fits again with room (detector.keyframe.BandPace): a slower CPU, or one that throttles, keeps the
+    # camera's rate with smaller bands. Every count's input size is compiled at start. (): the count stays
+    # keyframe_every.
     keyframe_pace: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:

@@ -350,18 +350,19 @@ class BandPace:
     is within ``PACE_ROOM`` of that budget. The median of the last ``frames`` band frames decides, and a
     change starts a new count of them.
 
-    Without a camera rate (``interval_s`` None) or with one count on the ladder it never changes.
+    Without a camera rate (``interval_s`` None) or with one count on the ladder it never changes. The
+    ladder is the scan's count and ``detector.keyframe_pace`` (checked there: :func:`detector.config.check_pace`).
     """
 
     def __init__(self, ladder: Sequence[int], interval_s: float | None, frames: int = PACE_FRAMES,
                  share: float = PACE_SHARE, room: float = PACE_ROOM) -> None:  # fmt: skip
-        ladder = tuple(int(k) for k in ladder)
-        if not ladder or any(b <= a for a, b in zip(ladder, ladder[1:], strict=False)):
-            raise ValueError(f"ladder must be increasing band counts, got {list(ladder)}")
-        if interval_s is not None and not interval_s > 0:
-            raise ValueError(f"interval_s must be > 0 or None, got {interval_s}")
-        self.ladder, self.interval_s, self.share, self.room = ladder, interval_s, share, room
-        self.times: deque[float] = deque(maxlen=max(1, frames))
+        self.ladder, self.interval_s, self.share, self.room = tuple(ladder), interval_s, share, room
+        self.times: deque[float] = deque(maxlen=frames)
+        self.changes = 0
+
+    def reset(self) -> None:
+        """Forget the band frames' times and the count of changes (the count itself is the caller's)."""
+        self.times.clear()
         self.changes = 0
 
     @property
@@ -373,10 +374,10 @@ class BandPace:
         """A band frame of ``every`` bands took ``seconds``: the band count for the next frames.
         ``rows(k)``: the rows a band of ``k`` bands runs on."""
         budget = self.budget_s
-        if budget is None or len(self.ladder) < 2 or every not in self.ladder:
+        if budget is None or len(self.ladder) < 2:
             return every
         self.times.append(seconds)
-        if len(self.times) < (self.times.maxlen or 1):
+        if len(self.times) < self.times.maxlen:
             return every
         med = statistics.median(self.times)
         i = self.ladder.index(every)
@@ -416,7 +417,6 @@ class KeyframeDetector:
         self.detector = detector
         self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
                                  max_gap_s, scan)  # fmt: skip
-        self.base_every = every
         self.pace = BandPace((every, *pace), None)
         self.set_camera_fps(camera_fps)
         self.whole_frames = 0
@@ -449,8 +449,7 @@ class KeyframeDetector:
         """Start over: the next frame is a whole frame; the counts start again (a paced band count is kept:
         the CPU is the same)."""
         self.plan.reset()
-        self.pace.times.clear()
-        self.pace.changes = 0
+        self.pace.reset()
         self.whole_frames = self.window_frames = self.band_frames = self.windows_run = 0
 
     def counts(self) -> dict[str, int]:

@@ -123,6 +123,7 @@ class Publisher:
         self._foreign_ids: set[int] = set()
         self._peers = frozenset(cfg.peer_system_ids)
         self.suppressed_alerts = 0
+        self._last_notice: dict[str, float] = {}  # service notice text -> when it last went out
 
     @property
     def signing(self) -> bool:
@@ -207,6 +208,20 @@ class Publisher:
         if not self.alerts.allow(track_id, text, now):
             self.suppressed_alerts += 1
             return False
+        return self._send(msg, lambda c: c.statustext) > 0
+
+    def send_notice(self, text: str, severity: int, now_s: float | None = None) -> bool:
+        """A STATUSTEXT about the companion itself, not a track (the camera is lost, the companion stops):
+        each text at most once per ``alerts.statustext_min_interval_s``, so a fault that lasts is repeated
+        that often and one notice never holds back another (the per-track rule would send a text only once,
+        and no other within the interval). Returns whether it was sent."""
+        msg = encode_statustext(self._d, text, severity)
+        now = self._clock() if now_s is None else now_s
+        last = self._last_notice.get(text)
+        if last is not None and now - last < self.cfg.alerts.statustext_min_interval_s:
+            self.suppressed_alerts += 1
+            return False
+        self._last_notice[text] = now
         return self._send(msg, lambda c: c.statustext) > 0
 
     def send_heartbeat(self) -> int:

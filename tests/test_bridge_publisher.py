@@ -114,6 +114,22 @@ def test_adsb_goes_only_to_links_that_enable_it(tmp_path, fake):
         other.stop()
 
 
+def test_service_notices_repeat_while_a_fault_lasts_and_never_hold_back_another(tmp_path, fake):
+    """A notice about the companion (not a track) goes out at most once per interval per text, again after
+    it while the fault lasts, and a different notice (the companion stopping) goes out at once."""
+    clock = FakeClock()
+    with Publisher(_cfg(tmp_path, fake.port, interval=10.0), clock=clock) as pub:
+        sent = [pub.send_notice("SAA CAMERA LOST: retrying", 4) for _ in range(3)]
+        clock.t += 11
+        sent.append(pub.send_notice("SAA CAMERA LOST: retrying", 4))
+        sent.append(pub.send_notice("SAA companion stopped", 5))  # right after another notice
+        assert sent == [True, False, False, True, True]
+        assert pub.suppressed_alerts == 2
+        assert fake.wait_for("STATUSTEXT", lambda m: m.text == "SAA companion stopped") is not None  # the last
+    texts = [m.text for m in fake.messages("STATUSTEXT") if _companion(m)]
+    assert texts.count("SAA CAMERA LOST: retrying") == 2 and texts.count("SAA companion stopped") == 1
+
+
 def test_statustext_rate_limit_on_the_wire(tmp_path, fake):
     """Per track: once at confirmation, then only a changed threat and only after the interval."""
     clock = FakeClock()

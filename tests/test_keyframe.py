@@ -459,8 +459,6 @@ def test_the_band_count_keeps_the_cameras_pace_without_flapping():
     assert pace.changes == 4
     idle = BandPace((6, 8, 12), None)
     assert feed(idle, 6, 1.0, 40) == [6] * 40 and idle.changes == 0
-    with pytest.raises(ValueError, match="increasing"):
-        BandPace((8, 6), 1 / 15)
 
 
 def test_a_slow_band_scan_steps_up_its_band_count_and_still_finds_the_aircraft(clip):

@@ -178,7 +178,7 @@ def test_vanished_camera_is_retried_not_fatal():
     """A camera that is not there is reopened with backoff and reported, never raised."""
     src = OpenCVSource("/dev/video-does-not-exist", reopen_initial_s=0.05, reopen_max_s=0.1)
     errors = []
-    src._on_error = errors.append
+    src._on_error = lambda message, alert: errors.append(message)
 
     async def main():
         it = src.__aiter__()
@@ -290,11 +290,12 @@ def test_a_camera_in_another_mode_is_reported_to_the_operator_not_just_counted(t
         svc = Service(cfg_for(tmp_path), slow_detector(0.0), src, publisher=pub, detlog=DetectionLog(tmp_path / "log"))
         health = asyncio.run(svc.run(asyncio.Event()))
         pub.close()
-        time.sleep(0.2)
+        stopped = lambda: any(m.text == "SAA companion stopped" for _, m in gcs.of("STATUSTEXT"))  # noqa: E731
+        gcs.wait_for("STATUSTEXT", 10**6, 5.0, give_up=stopped)  # the service's last message has arrived
     finally:
         gcs.close()
     texts = [m.text for _, m in gcs.of("STATUSTEXT")]
-    assert texts.count("SAA CAMERA 32x24 NOT 64x48") == 1, texts
+    assert stopped() and texts.count("SAA CAMERA 32x24 NOT 64x48") == 1, texts
     errors = [r for r in read_log(tmp_path / "log").records if r["event"] == "camera_error"]
     assert len(errors) == 1 and "camera.width_px x camera.height_px is 64x48" in errors[0]["message"]
     assert health.wrong_size == 20 and health.processed == 5
