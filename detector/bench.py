@@ -11,6 +11,11 @@ the same width, measured in the same run. Then two checks on a simulated encount
   cannot hold a below-horizon aircraft, so the network skips them; speed-up and agreement are measured;
 - the confirmed tracks of every backend against torch fp32, candidates fed through ``WindowTracker``.
 
+And what the arithmetic allows: each width's convolution operations per frame
+(:func:`detector.segnet.conv_flops`), the rate each row reached in GFLOP/s, and a dense matrix product's
+rate on the same cores (fp32, and bf16 where the CPU has it natively), which bounds the frame rate any
+backend can reach computing the convolutions directly.
+
 ``--quick`` shrinks everything (small frames, few iterations) for the tests; ``--write-docs`` writes
 ``docs/performance.md`` with the machine and the command.
 """
@@ -109,6 +114,12 @@ class BenchRow:
     peak_rss_mib: float
     speedup: float | None = None
     note: str = ""
+    gflop: float = 0.0  # the network's convolutions on one frame (detector.segnet.conv_flops), in GFLOP
+
+    @property
+    def gflops(self) -> float:
+        """The convolutions' GFLOP per second of whole ``detect`` time: a lower bound on the network's rate."""
+        return self.gflop * self.fps
 
 
 @dataclass
@@ -126,6 +137,8 @@ class BenchResult:
     weights: str = "untrained (He init, seed 0)"
     load: list[float] = field(default_factory=list)  # 1-minute load average at start and end
     gpu: list[dict[str, Any]] = field(default_factory=list)  # CUDA variants: the network alone, batch 1
+    matmul: dict[str, float] = field(default_factory=dict)  # dtype -> GFLOP/s of a dense matrix product here
+    matmul_n: int = 0
 
 
 def time_calls(fn: Callable[[], Any], *, min_iters: int, max_iters: int, budget_s: float) -> list[float]:
@@ -155,6 +168,28 @@ def time_interleaved(fns: Sequence[Callable[[], Any]], *, min_iters: int, max_it
             fn()
             lat.append(time.perf_counter() - t0)
     return out
+
+
+MATMUL_N = 2048
+
+
+def matmul_gflops(dtype: str = "float32", n: int = MATMUL_N, *, min_iters: int = 3, budget_s: float = 2.0,
+                  threads: int = 0) -> float:
+    """GFLOP/s of a dense n x n matrix product (``torch.mm``, 2 n**3 operations) on this process's cores.
+
+    The yardstick for the table: a 3x3 convolution is a matrix product of the same arithmetic, so no
+    backend runs a network's convolutions much faster than this on the same cores and precision.
+    """
+    import torch
+
+    if threads > 0:
+        torch.set_num_threads(threads)
+    g = torch.Generator().manual_seed(0)
+    a = torch.randn(n, n, generator=g).to(getattr(torch, dtype))
+    b = torch.randn(n, n, generator=g).to(getattr(torch, dtype))
+    with torch.inference_mode():
+        lat = time_calls(lambda: torch.mm(a, b), min_iters=min_iters, max_iters=50, budget_s=budget_s)
+    return 2.0 * n**3 / statistics.median(lat) / 1e9
 
 
 def _percentile(xs: Sequence[float], q: float) -> float:
@@ -361,6 +396,7 @@ def run_bench(
     import torch
 
     from detector.config import TrackerConfig
+    from detector.segnet import conv_flops
 
     if threads > 0:
         torch.set_num_threads(threads)
@@ -374,6 +410,12 @@ def run_bench(
             todo.append(v)
         else:
             res.skipped.append(f"{v}: {why}")
+    from detector.inference import _cpu_bf16_ok
+
+    res.matmul_n = min(MATMUL_N, 8 * max(height, 32))  # quick runs: a small product
+    for dt in ("float32", "bfloat16") if _cpu_bf16_ok() else ("float32",):
+        res.matmul[dt] = matmul_gflops(dt, res.matmul_n, min_iters=min_iters, budget_s=min(budget_s, 2.0))
+        log(f"bench: {dt} matrix product {res.matmul[dt]:.0f} GFLOP/s")
     n_frames = max(track_frames, 1)
     log(f"bench: rendering {n_frames} simulator frames at {width_px}x{height}")
     frames, sim = encounter_frames(n_frames, height, width_px)
@@ -412,7 +454,8 @@ def run_bench(
                 p = det.probability(frame)
                 p50 = statistics.median(lat) * 1e3
                 row = BenchRow(w, v, det.backend_name, len(lat), build_s, p50, _percentile(lat, 99) * 1e3,
-                               1.0 / statistics.median(lat), mem.peak / 2**20)
+                               1.0 / statistics.median(lat), mem.peak / 2**20,
+                               gflop=conv_flops(model.cfg, height, width_px) / 1e9)
                 if v in CUDA_VARIANTS:
                     net, gpu_mib = cuda_network_ms(det, height, width_px, min_iters=min_iters,
                                                    max_iters=max(max_iters, 200), budget_s=budget_s)
@@ -536,13 +579,13 @@ def machine_description() -> str:
 def format_table(res: BenchResult) -> str:
     """The measurements as a Markdown table."""
     lines = [
-        "| width | backend | frames/s | p50 ms | p99 ms | runs | peak RSS MiB | vs torch fp32 | build s |",
-        "|---:|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| width | backend | frames/s | p50 ms | p99 ms | runs | peak RSS MiB | vs torch fp32 | GFLOP/s | build s |",
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in res.rows:
         sp = f"{r.speedup:.1f}x" if r.speedup is not None else "-"
         lines.append(f"| {r.width} | {r.backend} | {r.fps:.2f} | {r.p50_ms:.0f} | {r.p99_ms:.0f} | {r.iters} | "
-                     f"{r.peak_rss_mib:.0f} | {sp} | {r.build_s:.1f} |")
+                     f"{r.peak_rss_mib:.0f} | {sp} | {r.gflops:.0f} | {r.build_s:.1f} |")
     return "\n".join(lines)
 
 
@@ -558,9 +601,37 @@ def format_agreement(res: BenchResult) -> str:
     return "\n".join(lines)
 
 
+TARGET_FPS = {64: 6.0}  # the whole-frame target for the paper's SegNet-64; other widths: the camera's 15 Hz
+CAMERA_FPS = 15.0
+
+
+def format_compute(res: BenchResult) -> str:
+    """What the arithmetic allows: each width's GFLOP per frame, the rate its target needs, the rate the fastest
+    backend reached, and the frame rate a dense matrix product's rate would give at most."""
+    if not res.rows:
+        return ""
+    mm = "; ".join(f"{dt} {g:.0f} GFLOP/s" for dt, g in res.matmul.items())
+    out = [f"Compute bound. A dense {res.matmul_n}x{res.matmul_n} matrix product (`torch.mm`) on these cores: {mm}. "
+           "A 3x3 convolution is a matrix product of the same arithmetic (`detector.segnet.conv_flops` counts 2 "
+           "operations per multiply-add), so, computed directly (not by a fast transform such as Winograd's), a "
+           "backend's convolutions run at about that rate at best; the GFLOP/s column is the convolutions' "
+           "operations over the whole `detect` time, a lower bound on the network's own rate. INT8 rows do the "
+           "same operations in integer arithmetic, which the fp32 figure does not bound."]
+    for w in sorted({r.width for r in res.rows}):
+        rows = [r for r in res.rows if r.width == w]
+        best = max(rows, key=lambda r: r.fps)
+        target = TARGET_FPS.get(w, CAMERA_FPS)
+        bound = "; ".join(f"at the {dt} product's rate at least {1e3 * best.gflop / g:.0f} ms a frame, at most "
+                          f"{g / best.gflop:.2f} frames/s" for dt, g in res.matmul.items())
+        out.append(f"Width {w}: {best.gflop:.1f} GFLOP per {res.width_px}x{res.height} frame; {target:g} frames/s "
+                   f"needs {target * best.gflop:.0f} GFLOP/s. Fastest here: {best.backend}, {best.fps:.2f} "
+                   f"frames/s ({best.gflops:.0f} GFLOP/s)" + (f"; {bound}." if bound else "."))
+    return " ".join(out[:1]) + "\n\n" + "\n".join(f"- {x}" for x in out[1:])
+
+
 def format_extras(res: BenchResult) -> str:
-    """The horizon-band and track-agreement results as text."""
-    out = []
+    """The compute bound, the horizon-band and track-agreement results as text."""
+    out = [format_compute(res)] if res.rows else []
     if res.roi:
         r = res.roi
         out.append(

@@ -26,7 +26,8 @@ from torch import nn
 from detector.config import ModelConfig
 
 __all__ = [
-    "SegNet", "build_segnet", "fuse_batchnorm", "pool_argmax", "unpool_argmax", "unpool_mask", "context_px", "AIRCRAFT",
+    "SegNet", "build_segnet", "fuse_batchnorm", "pool_argmax", "unpool_argmax", "unpool_mask", "context_px",
+    "conv_flops", "AIRCRAFT",
     "BACKGROUND",
 ]  # fmt: skip
 
@@ -247,6 +248,30 @@ def context_px(cfg: ModelConfig | None = None, *, aligned: bool = True) -> int:
         below = max(f(y0 - 1 - i)[1] - (y0 - 1) for i in range(stride))
         return max(above, below)
     return max(max(y - f(y)[0], f(y)[1] - y) for y in range(y0, y0 + stride))
+
+
+def conv_flops(cfg: ModelConfig | None = None, height: int = 960, width: int = 1280) -> int:
+    """Floating-point operations of the network's convolutions on one (height, width) frame, 2 per multiply-add.
+
+    contract: exact for :class:`SegNet` (the frame padded up to the stride, as ``forward`` does; bias adds,
+    batch norm, pooling and unpooling not counted: they are a few operations per value against a 3x3
+    convolution's 9 multiply-adds per input channel). The paper's SegNet-64 at 1280x960: 298.7 GFLOP.
+    """
+    cfg = cfg or ModelConfig()
+    s = 2**cfg.depth
+    h, w = height + (-height) % s, width + (-width) % s
+    k2, c = cfg.kernel_size**2, cfg.width
+    total = 0
+    for stage in range(cfg.depth):  # encoder stage at 1 / 2**stage of the frame
+        for j in range(cfg.convs_per_stage):
+            cin = 1 if stage == 0 and j == 0 else c
+            total += (h >> stage) * (w >> stage) * k2 * cin * c
+    for stage in range(cfg.depth):  # decoder stage at 1 / 2**(depth - 1 - stage)
+        d = cfg.depth - 1 - stage
+        for j in range(cfg.convs_per_stage):
+            last = stage == cfg.depth - 1 and j == cfg.convs_per_stage - 1
+            total += (h >> d) * (w >> d) * k2 * c * (cfg.num_classes if last else c)
+    return 2 * total
 
 
 def logit_margin(threshold: float) -> float:

@@ -220,6 +220,19 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
     assert "1.0x" in text
     doc = out.read_text()
     assert "detector bench --quick" in doc and "cores" in doc and "1-minute load average" in doc
+    # The compute bound: the quick frame's operations, and a matrix product's rate that caps the frame rate.
+    import re
+
+    from detector.config import ModelConfig
+    from detector.segnet import conv_flops
+
+    gflop = conv_flops(ModelConfig(width=16), 96, 128) / 1e9
+    assert f"Width 16: {gflop:.1f} GFLOP per 128x96 frame" in doc
+    mm = float(re.search(r"float32 (\d+) GFLOP/s", doc).group(1))
+    assert mm > 0
+    cap = float(re.search(r"at the float32 product's rate at least \d+ ms a frame, at most ([\d.]+) frames/s",
+                          doc).group(1))
+    assert cap == pytest.approx(mm / gflop, rel=0.02, abs=0.01)
 
 
 def test_bench_runs_the_gpu_variants_where_there_is_a_gpu_and_says_why_not_elsewhere(capsys):

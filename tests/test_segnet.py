@@ -10,7 +10,16 @@ import torch.nn.functional as F
 from torch import nn
 
 from detector.config import ModelConfig
-from detector.segnet import SegNet, build_segnet, context_px, logit_margin, pool_argmax, unpool_argmax, unpool_mask
+from detector.segnet import (
+    SegNet,
+    build_segnet,
+    context_px,
+    conv_flops,
+    logit_margin,
+    pool_argmax,
+    unpool_argmax,
+    unpool_mask,
+)
 
 
 def _seed() -> None:
@@ -244,3 +253,28 @@ def test_a_band_with_the_aligned_context_equals_the_whole_frame_and_less_does_no
         short = net(x[..., a - margin + 8 : b + margin - 8, :])[..., margin - 8 : margin - 8 + b - a, :]
     assert torch.equal(exact, whole)
     assert not torch.equal(short, whole)
+
+
+@pytest.mark.parametrize("cfg,h,w", [(ModelConfig(), 960, 1280),
+                                     (ModelConfig(width=8, depth=2, convs_per_stage=3), 37, 50),
+                                     (ModelConfig(width=5, depth=1, convs_per_stage=1, kernel_size=5), 9, 11)])
+def test_conv_flops_counts_every_convolution_the_network_runs(cfg, h, w):
+    """The bench's compute bound rests on this count: it must equal what the module's convolutions do."""
+    net = SegNet(cfg).eval()
+    seen = []
+
+    def hook(mod, inp, out):
+        seen.append(2 * out.numel() * mod.in_channels * mod.kernel_size[0] * mod.kernel_size[1])
+
+    for m in net.modules():
+        if isinstance(m, nn.Conv2d):
+            m.register_forward_hook(hook)
+    if h * w > 100_000:  # the paper's frame: count on the meta device, no 300 GFLOP run
+        net = net.to("meta")
+        x = torch.zeros(1, 1, h, w, device="meta")
+    else:
+        x = torch.rand(1, 1, h, w)
+    with torch.no_grad():
+        net(x)
+    assert len(seen) == 2 * cfg.depth * cfg.convs_per_stage
+    assert conv_flops(cfg, h, w) == sum(seen)
