@@ -20,7 +20,7 @@ from companion.sdnotify import Notifier
 from companion.service import Health, Service
 from companion.sources import FrameSource, open_source
 
-__all__ = ["build_detector", "build_service", "run_until_signalled", "run_service"]
+__all__ = ["build_detector", "build_service", "run_until_signalled", "run_service", "tune_interpreter"]
 
 log = logging.getLogger("companion")
 
@@ -57,6 +57,12 @@ def build_detector(cfg: CompanionConfig, weights: str | None = None):
     return det
 
 
+def tune_interpreter(cfg: CompanionConfig) -> None:
+    """``sys.setswitchinterval(service.switch_interval_s)``: the event loop thread gets the interpreter back
+    from the detector thread's Python code within that long (Python's default is 5 ms)."""
+    sys.setswitchinterval(cfg.service.switch_interval_s)
+
+
 def build_service(
     cfg: CompanionConfig,
     *,
@@ -67,10 +73,12 @@ def build_service(
     notifier: Notifier | None = None,
     on_report=None,
 ) -> Service:
-    """Wire a Service from config; any part may be given instead (replay and tests do)."""
+    """Wire a Service from config; any part may be given instead (replay and tests do). Sets the
+    interpreter's GIL switch interval to ``service.switch_interval_s`` (:func:`tune_interpreter`)."""
     from mavlink_bridge.publisher import Publisher
     from mavlink_bridge.telemetry import TelemetryLink
 
+    tune_interpreter(cfg)
     state = Path(cfg.service.state_dir)
     det = detector or build_detector(cfg)
     if source is None:

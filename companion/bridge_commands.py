@@ -1,4 +1,4 @@
-"""MAVLink bridge subcommands: fake-autopilot, synth-telemetry, mavlink-dialect, bridge-check."""
+"""MAVLink bridge subcommands: fake-autopilot, synth-telemetry, mavlink-dialect, bridge-check, reply-check."""
 
 from __future__ import annotations
 
@@ -49,6 +49,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seconds", type=float, default=5.0, help="how long to measure")
     p.set_defaults(func=_bridge_check)
+
+    p = sub.add_parser(
+        "reply-check",
+        help="measure how fast the running publisher answers TIMESYNC (round trip, offset error) on loopback",
+    )
+    p.add_argument("--requests", type=int, default=200, help="TIMESYNC requests per condition")
+    p.set_defaults(func=_reply_check)
 
 
 def _fake_autopilot(args: argparse.Namespace) -> int:
@@ -111,6 +118,121 @@ def _bridge_check(args: argparse.Namespace) -> int:
         f"max {r['att_err_max_deg']:.4f} deg"
     )
     return 0
+
+
+def _reply_check(args: argparse.Namespace) -> int:
+    if args.requests < 1:
+        print(f"companion reply-check: --requests {args.requests}: must be at least 1", file=sys.stderr)
+        return 2
+    from companion.config import ServiceConfig
+
+    service_s = ServiceConfig().switch_interval_s
+    default_s = sys.getswitchinterval()
+    try:
+        for busy, interval in ((False, default_s), (True, default_s), (True, service_s)):
+            sys.setswitchinterval(interval)
+            r = asyncio.run(measure_replies(args.requests, busy=busy))
+            what = "a pure-Python thread beside the loop" if busy else "idle loop"
+            print(
+                f"{what}, GIL switch interval {interval * 1e3:g} ms: {r['answered']}/{r['requests']} TIMESYNC "
+                f"answered; round trip median {r['rtt_median_ms']:.2f} ms, p90 {r['rtt_p90_ms']:.2f} ms, max "
+                f"{r['rtt_max_ms']:.2f} ms; offset estimate error median {r['offset_err_median_us']:+.0f} us"
+            )
+    finally:
+        sys.setswitchinterval(default_s)
+    return 0
+
+
+def _station(port_conn, requests: int, gap_s: float) -> None:
+    """The ground station of :func:`measure_replies`, in a process of its own: binds a udpin: port, reports
+    it, learns the companion's address from a heartbeat, then times ``requests`` TIMESYNC round trips."""
+    from mavlink_bridge.link import local_port, open_link, receive
+
+    peer = open_link("udpin:127.0.0.1:0", 255, 190)
+    port_conn.send(local_port(peer))
+    rtts: list[float] = []
+    offsets: list[float] = []
+    end = time.monotonic() + 15.0
+    while not [m for m in receive(peer)[0] if m.get_type() == "HEARTBEAT"]:
+        if time.monotonic() > end:
+            port_conn.send((rtts, offsets))
+            return
+        time.sleep(0.005)
+    for _ in range(requests):
+        ts1 = time.monotonic_ns()
+        peer.mav.send(peer.mav.timesync_encode(0, ts1))
+        deadline = time.monotonic() + 1.0
+        while time.monotonic() < deadline:
+            got = [m for m in receive(peer)[0] if m.get_type() == "TIMESYNC" and m.ts1 == ts1]
+            if got:
+                now = time.monotonic_ns()
+                rtts.append((now - ts1) / 1e6)
+                offsets.append((got[0].tc1 - (ts1 + now) / 2) / 1e3)
+                break
+            time.sleep(0.0002)
+        time.sleep(gap_s)
+    peer.close()
+    port_conn.send((rtts, offsets))
+
+
+async def measure_replies(requests: int, *, busy: bool = False, gap_s: float = 0.02) -> dict[str, float]:
+    """A ground station (pymavlink, in a process of its own, as a real one is) sends TIMESYNC requests to a
+    running ``Publisher.run`` and times each answer. Both read this machine's monotonic clock, so the true
+    offset is 0 and the estimate ``tc1 - (ts1 + t_reply) / 2`` shows the asymmetry the answer's delay
+    leaves. ``busy``: a thread running pure Python beside the event loop, holding the GIL whenever it can
+    (the worst case of the service's detector thread, which runs the network with the GIL released)."""
+    import multiprocessing as mp
+    import tempfile
+    import threading
+
+    from mavlink_bridge.config import BridgeConfig, OutputLinkConfig, SigningConfig
+    from mavlink_bridge.publisher import Publisher
+
+    ctx = mp.get_context("spawn")
+    here, there = ctx.Pipe()
+    proc = ctx.Process(target=_station, args=(there, requests, gap_s), daemon=True)
+    proc.start()
+    loop = asyncio.get_running_loop()
+    port = await loop.run_in_executor(None, here.recv)
+    done = threading.Event()
+
+    def burn() -> None:
+        x = 0
+        while not done.is_set():
+            for i in range(1000):
+                x += i * i
+
+    rtts: list[float] = []
+    offsets: list[float] = []
+    with tempfile.TemporaryDirectory(prefix="saa-reply-") as d:
+        cfg = BridgeConfig(outputs=(OutputLinkConfig(url=f"udpout:127.0.0.1:{port}"),),
+                           heartbeat_hz=10.0, signing=SigningConfig(timestamp_file=f"{d}/ts"))  # fmt: skip
+        stop = asyncio.Event()
+        with Publisher(cfg) as pub:
+            task = asyncio.create_task(pub.run(stop))
+            burner = threading.Thread(target=burn, daemon=True)
+            if busy:
+                burner.start()
+            try:
+                while not here.poll():
+                    await asyncio.sleep(0.05)
+                rtts, offsets = here.recv()
+            finally:
+                done.set()
+                stop.set()
+                await asyncio.wait_for(task, 5.0)
+                if busy:
+                    burner.join(2.0)
+                proc.join(5.0)
+    nan = math.nan
+    q = sorted(rtts)
+    return {
+        "requests": requests, "answered": len(rtts),
+        "rtt_median_ms": statistics.median(q) if q else nan,
+        "rtt_p90_ms": q[min(len(q) - 1, int(0.9 * len(q)))] if q else nan,
+        "rtt_max_ms": q[-1] if q else nan,
+        "offset_err_median_us": statistics.median(offsets) if offsets else nan,
+    }  # fmt: skip
 
 
 async def measure_bridge(seconds: float) -> dict[str, float]:

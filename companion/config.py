@@ -69,6 +69,10 @@ class ServiceConfig:
     drain_timeout_s: float = check(in_range(0.1, 600.0), 10.0)  # time for the frame in flight at shutdown
     frame_stall_s: float = check(in_range(0.1, 600.0), 5.0)  # no processed frame this long: unhealthy
     weights_fast: bool = True  # null detector.weights: the shipped width-16 model (false: SegNet-64, for GPUs)
+    # The interpreter's GIL switch interval while the service runs: the event loop (heartbeats, answers to
+    # TIMESYNC and commands, frames in) waits at most this long for the detector thread's Python code.
+    # Python's default is 5 ms; 1 ms keeps a TIMESYNC round trip under PX4's 10 ms (docs/mavlink.md).
+    switch_interval_s: float = check(in_range(0.0001, 0.1), 0.001)
 
 
 @dataclass(frozen=True)

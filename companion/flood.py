@@ -288,7 +288,7 @@ async def wait_until(pred: Callable[[], bool], timeout_s: float) -> bool:
 async def _flood_async(seconds: float, rate_hz: float, detect: Callable | None, weights: str | None,
                        size: tuple[int, int], fps: float, telemetry_flood: bool, kinds: Sequence[str],
                        state: Path, say: Callable[[str], None]) -> dict[str, Any]:  # fmt: skip
-    from companion.app import build_detector
+    from companion.app import build_detector, tune_interpreter
     from companion.config import CompanionConfig
     from companion.detlog import DetectionLog
     from companion.service import Service, read_status
@@ -321,6 +321,7 @@ async def _flood_async(seconds: float, rate_hz: float, detect: Callable | None, 
         )
         if detect is None:
             detect = build_detector(cfg, weights).detect
+        tune_interpreter(cfg)  # as build_service does for the service itself
         pub = Publisher(cfg.mavlink).open()
         tel = TelemetryLink(cfg.mavlink.telemetry, cfg.mavlink.system_id, cfg.mavlink.component_id)
         src = IterableSource(synthetic_frames(w, h, fps), lambda t_us: t_us / 1e6, (w, h))

@@ -36,6 +36,7 @@ from companion.geometry import image_motion
 from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_at
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
+from mavlink_bridge.messages import MAV_STATE
 
 __all__ = ["Service", "Health", "LatestSlot", "measured_fps", "read_status"]
 
@@ -227,6 +228,23 @@ class Service:
         self._loop: asyncio.AbstractEventLoop | None = None
         if hasattr(source, "set_error_callback"):
             source.set_error_callback(self._camera_error_threadsafe)
+        self._run_mono: float | None = None  # when run() started
+        if publisher is not None:
+            publisher.state = self.mav_state  # the HEARTBEAT's system_status says whether detection works
+
+    def mav_state(self) -> int:
+        """The HEARTBEAT's system_status (a MAV_STATE): BOOT until the first frame is processed (for at most
+        ``service.ready_timeout_s`` after the start), ACTIVE while frames are processed, CRITICAL when none
+        has been for ``service.frame_stall_s``: the camera is lost or gives frames of another size, or the
+        detector stalls. A ground station sees that the companion is alive but not detecting."""
+        now = time.monotonic()
+        last = self.health.last_processed_mono
+        if last is None:
+            started = self._run_mono
+            if started is None or now - started < self.cfg.service.ready_timeout_s:
+                return MAV_STATE["BOOT"]
+            return MAV_STATE["CRITICAL"]
+        return MAV_STATE["ACTIVE"] if now - last < self.cfg.service.frame_stall_s else MAV_STATE["CRITICAL"]
 
     def _camera_error_threadsafe(self, message: str, alert: str | None = None) -> None:
         if self._loop is not None:
@@ -246,6 +264,7 @@ class Service:
     async def run(self, stop: asyncio.Event) -> Health:
         """Run every task until ``stop`` is set (or the source ends), then shut down in order."""
         self._loop = asyncio.get_running_loop()
+        self._run_mono = time.monotonic()
         self._log_event("service_start", pid=os.getpid())
         try:
             async with asyncio.TaskGroup() as tg:
@@ -497,6 +516,7 @@ class Service:
                 "rejected": ps.rejected_incoming,
                 "unexpected_system": ps.foreign_incoming,
                 "unexpected_system_ids": list(ps.foreign_system_ids),
+                "answered": dict(ps.replies),  # COMMAND_ACKs, TIMESYNC and PING replies (mavlink_bridge.services)
             }
         if self.detlog is not None:
             h.log_error, h.log_pending, h.log_dropped = self.detlog.error, self.detlog.pending, self.detlog.dropped

@@ -50,6 +50,8 @@ service:
   log_fsync_interval_s: 1.0
   snapshots: false
   weights_fast: true         # the width-16 model for CPU boards (SegNet-64 needs an accelerator for 15 Hz)
+  switch_interval_s: 0.001   # GIL switch interval: the event loop (heartbeats, TIMESYNC and command answers)
+                             # waits at most 1 ms for the detector thread's Python code (docs/mavlink.md)
 mavlink:
   system_id: 1
   component_id: 191          # MAV_COMP_ID_ONBOARD_COMPUTER

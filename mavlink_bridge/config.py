@@ -84,7 +84,8 @@ class OutputLinkConfig:
     """One pymavlink output link and which messages it carries.
 
     ``adsb`` is off by default: ADSB_VEHICLE can make ArduPilot (AVD_ENABLE) or PX4 (NAV_TRAFF_AVOID)
-    manoeuvre the aircraft.
+    manoeuvre the aircraft. ``replies``: answer commands (COMMAND_ACK), message requests, TIMESYNC and PING
+    that arrive on the link (mavlink_bridge/services.py); false keeps the link send-only.
     """
 
     url: str = _chk(_pymavlink_url, "udpout:127.0.0.1:14550")
@@ -92,6 +93,7 @@ class OutputLinkConfig:
     statustext: bool = True
     adsb: bool = False
     heartbeat: bool = True
+    replies: bool = True
 
 
 @dataclass(frozen=True)

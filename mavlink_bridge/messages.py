@@ -24,6 +24,7 @@ __all__ = [
     "encode_traffic",
     "encode_statustext",
     "encode_heartbeat",
+    "MAV_STATE",
     "icao_for_track",
     "callsign_for_track",
 ]
@@ -222,13 +223,19 @@ def encode_statustext(d: ModuleType, text: str, severity: int) -> Any:
     )
 
 
-def encode_heartbeat(d: ModuleType) -> Any:
-    """The companion's HEARTBEAT: MAV_TYPE_ONBOARD_CONTROLLER, MAV_AUTOPILOT_INVALID, active."""
+MAV_STATE = {"UNINIT": 0, "BOOT": 1, "CALIBRATING": 2, "STANDBY": 3, "ACTIVE": 4, "CRITICAL": 5, "EMERGENCY": 6,
+             "POWEROFF": 7, "FLIGHT_TERMINATION": 8}
+
+
+def encode_heartbeat(d: ModuleType, state: int | None = None) -> Any:
+    """The companion's HEARTBEAT: MAV_TYPE_ONBOARD_CONTROLLER, MAV_AUTOPILOT_INVALID, ``state`` a MAV_STATE
+    (default ACTIVE)."""
+    status = d.MAV_STATE_ACTIVE if state is None else _int("HEARTBEAT", "system_status", state, 0, 8)
     return d.MAVLink_heartbeat_message(
         type=d.MAV_TYPE_ONBOARD_CONTROLLER,
         autopilot=d.MAV_AUTOPILOT_INVALID,
         base_mode=0,
         custom_mode=0,
-        system_status=d.MAV_STATE_ACTIVE,
+        system_status=status,
         mavlink_version=3,
     )

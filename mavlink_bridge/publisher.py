@@ -8,7 +8,9 @@ counted; the signing timestamp is persisted so a restart continues above it.
 What arrives on the links is counted for health reporting: messages decoded, frames rejected (garbage,
 truncated, wrong CRC, unsigned or badly signed) and messages from unexpected system ids (not in
 ``peer_system_ids`` when that is set, and always anything claiming the companion's own system and component
-id); the latter are not handed to ``on_message``.
+id); the latter are not handed to ``on_message``. Commands, message requests, TIMESYNC and PING from
+expected peers are answered on the link they came in on (:mod:`mavlink_bridge.services`), and
+:meth:`Publisher.run` wakes as soon as a link has data, so that an answer leaves within milliseconds.
 """
 
 from __future__ import annotations
@@ -17,10 +19,11 @@ import asyncio
 import contextlib
 import logging
 import os
+import select
 import time
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -30,6 +33,7 @@ from mavlink_bridge.dialect import load_dialect
 from mavlink_bridge.errors import LinkError
 from mavlink_bridge.link import local_port, open_link, receive
 from mavlink_bridge.messages import (
+    MAV_STATE,
     DetectionReport,
     TrafficReport,
     encode_detection,
@@ -37,6 +41,7 @@ from mavlink_bridge.messages import (
     encode_statustext,
     encode_traffic,
 )
+from mavlink_bridge.services import HEARTBEAT_ID, Responder
 from mavlink_bridge.signing import SigningKey, TimestampStore, apply_signing, load_key
 
 __all__ = ["AlertLimiter", "Publisher", "PublisherStats", "default_timestamp_file"]
@@ -72,6 +77,7 @@ class AlertLimiter:
 
 
 MAX_FOREIGN_IDS = 32  # distinct unexpected system ids remembered for the health report
+MIN_POLL_S = 0.002  # Publisher.run reads the links at most this often when woken by arriving data
 
 
 @dataclass(frozen=True)
@@ -89,6 +95,7 @@ class PublisherStats:
     received_incoming: int = 0
     foreign_incoming: int = 0
     foreign_system_ids: tuple[int, ...] = ()
+    replies: dict[str, Any] = field(default_factory=dict)  # mavlink_bridge.services.ResponderStats.as_dict()
 
 
 class Publisher:
@@ -124,6 +131,9 @@ class Publisher:
         self._peers = frozenset(cfg.peer_system_ids)
         self.suppressed_alerts = 0
         self._last_notice: dict[str, float] = {}  # service notice text -> when it last went out
+        self._responder: Responder | None = None
+        # What the HEARTBEAT's system_status says (a MAV_STATE): the service sets it from its own health.
+        self.state: Callable[[], int] | None = None
 
     @property
     def signing(self) -> bool:
@@ -225,8 +235,19 @@ class Publisher:
         return self._send(msg, lambda c: c.statustext) > 0
 
     def send_heartbeat(self) -> int:
-        """One HEARTBEAT (MAV_TYPE_ONBOARD_CONTROLLER, MAV_AUTOPILOT_INVALID) on every heartbeat link."""
-        return self._send(encode_heartbeat(self._d), lambda c: c.heartbeat)
+        """One HEARTBEAT (MAV_TYPE_ONBOARD_CONTROLLER, MAV_AUTOPILOT_INVALID) on every heartbeat link, its
+        ``system_status`` from ``state`` (a callable returning a MAV_STATE; ACTIVE when none is set)."""
+        return self._send(self._heartbeat(), lambda c: c.heartbeat)
+
+    def _heartbeat(self) -> Any:
+        state = None
+        if self.state is not None:
+            try:
+                state = self.state()
+            except Exception:  # a broken health callback must not stop the heartbeat that says we are alive
+                log.exception("heartbeat state callback failed; sending CRITICAL")
+                state = MAV_STATE["CRITICAL"]
+        return encode_heartbeat(self._d, state)
 
     def end_track(self, track_id: int) -> None:
         """Forget a track's alert and ADS-B history."""
@@ -235,17 +256,36 @@ class Publisher:
 
     # -- receiving -------------------------------------------------------------------------------------
 
+    @property
+    def responder(self) -> Responder:
+        """What answers commands, message requests, TIMESYNC and PING on links with ``replies: true``."""
+        if self._responder is None:
+            d = self._d
+            self._responder = Responder(self.cfg.system_id, self.cfg.component_id, d,
+                                        provides={HEARTBEAT_ID: self._heartbeat},
+                                        clock=self._clock)  # fmt: skip
+        return self._responder
+
     def poll(self) -> list[Any]:
-        """Read what the links received: the messages from expected systems. Garbage, badly signed or
-        unsigned frames (with signing on) and messages from unexpected system ids are counted and dropped."""
+        """Read what the links received: the messages from expected systems, each answered on its own link
+        where it calls for an answer (:mod:`mavlink_bridge.services`). Garbage, badly signed or unsigned
+        frames (with signing on) and messages from unexpected system ids are counted and dropped unanswered."""
         out: list[Any] = []
-        for _, conn in self._links:
+        for i, (link_cfg, conn) in enumerate(self._links):
             msgs, bad = receive(conn)
             self.rejected_incoming += bad
             self.received_incoming += len(msgs)
             for m in msgs:
                 if self._expected(m):
                     out.append(m)
+                    if link_cfg.replies:
+                        for r in self.responder.replies(m, i):
+                            try:
+                                conn.mav.send(r)
+                            except OSError as e:  # an answer that cannot leave must not stop the reading
+                                log.warning("%s: cannot answer %s: %s", link_cfg.url, m.get_type(), e)
+                                break
+                            self._sent[r.get_type()] += 1
                 else:
                     self.foreign_incoming += 1
                     if len(self._foreign_ids) < MAX_FOREIGN_IDS:
@@ -271,6 +311,7 @@ class Publisher:
             self.received_incoming,
             self.foreign_incoming,
             tuple(sorted(self._foreign_ids)),
+            self._responder.stats.as_dict() if self._responder is not None else {},
         )
 
     def local_ports(self) -> list[int | None]:
@@ -284,23 +325,95 @@ class Publisher:
         return ports
 
     async def run(self, stop: asyncio.Event, persist_every_s: float = 10.0) -> None:
-        """Heartbeat at ``heartbeat_hz``, read incoming frames, persist the signing timestamp; until stop."""
+        """Heartbeat at ``heartbeat_hz``, read incoming frames, persist the signing timestamp; until stop.
+
+        The links' file descriptors are watched by the event loop, so a request is read and answered as soon
+        as it arrives (a TIMESYNC answer is only useful to its sender within a few ms), but at most once per
+        ``MIN_POLL_S`` (2 ms), so that a flood is read in batches and costs no wake-up per datagram. A link
+        without a descriptor to watch, or whose descriptor stays readable with nothing to read (a TCP peer
+        that hung up), is read every 50 ms instead, until the next heartbeat.
+        """
+        loop = asyncio.get_running_loop()
+        wake = asyncio.Event()
+        stopper = asyncio.ensure_future(stop.wait())
+        stopper.add_done_callback(lambda _: wake.set())
+        watched: dict[int, int] = {}  # link index -> the descriptor watched
         period = 1.0 / self.cfg.heartbeat_hz
         next_hb = self._clock()
         next_persist = self._clock() + persist_every_s
-        while not stop.is_set():
-            now = self._clock()
-            if now >= next_hb:
-                self.send_heartbeat()
-                next_hb += period
-                if next_hb < now:  # the loop was starved: do not burst to catch up
-                    next_hb = now + period
-            if now >= next_persist:
-                self.save_timestamp()
-                next_persist = now + persist_every_s
-            self.poll()
-            with contextlib.suppress(TimeoutError):
-                await asyncio.wait_for(stop.wait(), max(0.0, min(0.05, next_hb - self._clock())))
+        woken = False
+        last_poll = time.monotonic()
+        try:
+            while not stop.is_set():
+                now = self._clock()
+                if now >= next_hb:
+                    self.send_heartbeat()
+                    next_hb += period
+                    if next_hb < now:  # the loop was starved: do not burst to catch up
+                        next_hb = now + period
+                if now >= next_persist:
+                    self.save_timestamp()
+                    next_persist = now + persist_every_s
+                before = self.received_incoming + self.rejected_incoming
+                wake.clear()
+                last_poll = time.monotonic()
+                self.poll()
+                if woken and self.received_incoming + self.rejected_incoming == before:
+                    # A wake-up for nothing. Usually a stale one (the loop saw the data before this read took
+                    # it); but a descriptor still readable after a full read (a TCP peer that hung up) would
+                    # wake the loop without end: leave that one to the timer this round.
+                    self._unwatch_stuck(loop, watched)
+                else:
+                    self._watch(loop, watched, wake)
+                timeout = max(0.0, min(0.05, next_hb - self._clock()))
+                try:
+                    await asyncio.wait_for(wake.wait(), timeout)
+                    woken = not stop.is_set()
+                except TimeoutError:
+                    woken = False
+                if woken:  # under a flood, read in batches: at most one read per MIN_POLL_S
+                    rest = MIN_POLL_S - (time.monotonic() - last_poll)
+                    if rest > 0:
+                        await asyncio.sleep(rest)
+        finally:
+            self._unwatch(loop, watched)
+            stopper.cancel()
+
+    def _watch(self, loop: asyncio.AbstractEventLoop, watched: dict[int, int], wake: asyncio.Event) -> None:
+        """Watch each link's current descriptor (a TCP server link's changes when a peer connects)."""
+        for i, (_, conn) in enumerate(self._links):
+            fd = getattr(conn, "fd", None)
+            fd = fd if isinstance(fd, int) and fd >= 0 else None
+            if watched.get(i) == fd:
+                continue
+            if i in watched:
+                with contextlib.suppress(Exception):
+                    loop.remove_reader(watched.pop(i))
+            if fd is not None:
+                try:
+                    loop.add_reader(fd, wake.set)
+                    watched[i] = fd
+                except (OSError, ValueError, NotImplementedError, RuntimeError):
+                    pass  # not watchable here (e.g. a loop without add_reader): the 50 ms timer reads it
+
+    @staticmethod
+    def _unwatch_stuck(loop: asyncio.AbstractEventLoop, watched: dict[int, int]) -> None:
+        for i, fd in list(watched.items()):
+            try:
+                stuck = bool(select.select([fd], [], [], 0)[0])
+            except (OSError, ValueError):
+                stuck = True
+            if stuck:
+                with contextlib.suppress(Exception):
+                    loop.remove_reader(fd)
+                del watched[i]
+
+    @staticmethod
+    def _unwatch(loop: asyncio.AbstractEventLoop, watched: dict[int, int]) -> None:
+        for fd in watched.values():
+            with contextlib.suppress(Exception):
+                loop.remove_reader(fd)
+        watched.clear()
 
     @property
     def _d(self) -> ModuleType:

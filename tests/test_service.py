@@ -27,6 +27,7 @@ from detector.candidates import Candidate
 from detector.config import TrackerConfig
 from mavlink_bridge.config import BridgeConfig, OutputLinkConfig
 from mavlink_bridge.link import local_port, open_link, receive
+from mavlink_bridge.messages import MAV_STATE
 from mavlink_bridge.publisher import Publisher
 
 pytestmark = pytest.mark.timeout(60)
@@ -248,6 +249,45 @@ def test_run_with_bad_config_or_missing_weights_exits_2(tmp_path):
     assert r.returncode == 2 and "none.pt: weights file not found" in r.stderr and len(r.stderr.splitlines()) == 1
 
 
+def test_the_heartbeat_says_whether_the_companion_is_detecting(tmp_path):
+    """HEARTBEAT.system_status: BOOT before the first processed frame, ACTIVE while frames are processed,
+    CRITICAL once none has been for service.frame_stall_s (here the camera hangs after 1 s), so a ground
+    station sees the companion alive but blind; never a missing heartbeat."""
+    gcs = Listener()
+    stall = threading.Event()
+
+    def stalled_frames():
+        t0 = time.monotonic() + 0.5  # the first frame half a second after the start: a BOOT heartbeat first
+        for i, (img, _) in enumerate(frames(15)):
+            while time.monotonic() < t0 + i / 15.0:
+                time.sleep(0.005)
+            yield img, int((t0 + i / 15.0) * 1e6)
+        stall.wait(10)
+
+    try:
+        cfg = BridgeConfig(outputs=(OutputLinkConfig(url=f"udpout:127.0.0.1:{gcs.port}"),), heartbeat_hz=10.0)
+        pub = Publisher(cfg).open()
+        svc = Service(cfg_for(tmp_path, frame_stall_s=0.5), slow_detector(0.0),
+                      IterableSource(stalled_frames(), clock_for()), publisher=pub)  # fmt: skip
+
+        async def main():
+            stop = asyncio.Event()
+            asyncio.get_running_loop().call_later(3.5, stop.set)
+            return await svc.run(stop)
+
+        asyncio.run(main())
+        stall.set()
+        pub.close()
+        time.sleep(0.2)
+    finally:
+        gcs.close()
+    hb = gcs.of("HEARTBEAT")
+    states = [m.system_status for _, m in hb]
+    changes = [s for i, s in enumerate(states) if i == 0 or s != states[i - 1]]
+    assert changes == [MAV_STATE["BOOT"], MAV_STATE["ACTIVE"], MAV_STATE["CRITICAL"]], states
+    assert max(np.diff([t for t, _ in hb])) < 0.5  # and the heartbeat never stopped
+
+
 def test_vanished_camera_is_reported_to_the_operator(tmp_path):
     """In the service, a missing camera becomes a camera_error log record and a STATUSTEXT warning
     ('SAA CAMERA LOST'), while heartbeats continue and nothing crashes."""
@@ -255,7 +295,8 @@ def test_vanished_camera_is_reported_to_the_operator(tmp_path):
     try:
         pub = publisher_to(gcs.port, tmp_path)
         src = OpenCVSource("/dev/video-does-not-exist", reopen_initial_s=0.1, reopen_max_s=0.2)
-        svc = Service(cfg_for(tmp_path), slow_detector(0.0), src, publisher=pub, detlog=DetectionLog(tmp_path / "log"))
+        svc = Service(cfg_for(tmp_path, ready_timeout_s=0.5), slow_detector(0.0), src, publisher=pub,
+                      detlog=DetectionLog(tmp_path / "log"))  # fmt: skip
 
         async def main():
             stop = asyncio.Event()
@@ -269,7 +310,8 @@ def test_vanished_camera_is_reported_to_the_operator(tmp_path):
         gcs.close()
     texts = [m.text for _, m in gcs.of("STATUSTEXT")]
     assert "SAA CAMERA LOST: retrying" in texts
-    assert gcs.of("HEARTBEAT")
+    states = [m.system_status for _, m in gcs.of("HEARTBEAT")]
+    assert states[0] == MAV_STATE["BOOT"] and states[-1] == MAV_STATE["CRITICAL"]  # alive, not detecting
     assert any(r["event"] == "camera_error" for r in read_log(tmp_path / "log").records)
     assert health.camera_error and "cannot open" in health.camera_error
 
@@ -348,3 +390,22 @@ def test_a_keyframe_detector_is_told_where_the_live_tracks_are(tmp_path):
     assert calls[0] == () and calls[1] == ((30.0, 20.0),)
     assert calls[-1] == ((30.0, 20.0), (50.0, 40.0))  # the confirmed track first, then the newer one
     assert len(calls) >= 9
+
+
+def test_the_service_sets_the_gil_switch_interval_from_its_config(tmp_path):
+    """build_service applies service.switch_interval_s: the event loop gets the interpreter back from the
+    detector thread's Python code within that long (docs/mavlink.md: TIMESYNC round trips)."""
+    from types import SimpleNamespace
+
+    from companion.app import build_service
+
+    old = sys.getswitchinterval()
+    try:
+        sys.setswitchinterval(0.005)
+        cfg = cfg_for(tmp_path, switch_interval_s=0.0025)
+        pub = Publisher(BridgeConfig(outputs=(OutputLinkConfig(url="udpout:127.0.0.1:9"),)))
+        build_service(cfg, detector=SimpleNamespace(detect=slow_detector(0.0)), source=IterableSource(iter([])),
+                      telemetry=SimpleNamespace(), publisher=pub)  # fmt: skip
+        assert sys.getswitchinterval() == pytest.approx(0.0025)
+    finally:
+        sys.setswitchinterval(old)
