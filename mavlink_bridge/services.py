@@ -3,7 +3,8 @@
 A ground station or autopilot that sends the companion a command waits for its COMMAND_ACK and sends it
 again until one comes (the command protocol); without one it times out on every retry. So:
 
-- **COMMAND_LONG / COMMAND_INT addressed to this component** (its system id and component id) are always
+- **COMMAND_LONG / COMMAND_INT addressed to this component** (its component id, with its system id or 0 for
+  every system) are always
   acknowledged, to the sender: MAV_CMD_REQUEST_MESSAGE for a message the companion provides is ACCEPTED
   and the message follows; one it does not provide is FAILED (as ArduPilot answers); every other command is
   UNSUPPORTED. The companion takes no command that changes what it does in flight.
@@ -130,7 +131,8 @@ class Responder:
         return []
 
     def _command(self, m: Any) -> list[Any]:
-        to_us = m.target_system == self.system_id and m.target_component == self.component_id
+        # Addressed to this component: its own ids, or its component id on every system (target system 0).
+        to_us = m.target_system in (0, self.system_id) and m.target_component == self.component_id
         broadcast = m.target_system in (0, self.system_id) and m.target_component == 0
         if not (to_us or broadcast):
             return []

@@ -116,9 +116,10 @@ def test_commands_to_the_companion_are_acknowledged_to_their_sender_and_broadcas
 
         peer.send(_long(d, (1, 191), MAV_CMD_COMPONENT_ARM_DISARM, 1.0))
         peer.send(d.MAVLink_command_int_message(1, 191, 0, MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 1, 0, 0, 0, 0, 0, 0))
+        peer.send(_long(d, (0, 191), MAV_CMD_COMPONENT_ARM_DISARM, 1.0))  # component 191 of every system
         got = peer.drain(pub)
         assert [(a.command, a.result) for a in _acks(got)] == [(MAV_CMD_COMPONENT_ARM_DISARM,
-                                                                 MAV_RESULT["UNSUPPORTED"])] * 2
+                                                                 MAV_RESULT["UNSUPPORTED"])] * 3
 
         peer.send(_long(d, (1, 0), MAV_CMD_COMPONENT_ARM_DISARM, 1.0))  # broadcast to system 1: the autopilot's
         peer.send(_long(d, (0, 0), MAV_CMD_COMPONENT_ARM_DISARM, 1.0))
@@ -132,7 +133,7 @@ def test_commands_to_the_companion_are_acknowledged_to_their_sender_and_broadcas
         assert _acks(got) == [] and [m.get_type() for m in got] == ["HEARTBEAT"]
         assert pub.stats().sent["HEARTBEAT"] == hb_before + 1
         stats = pub.stats().replies
-    assert stats["acks"] == {"ACCEPTED": 1, "FAILED": 1, "UNSUPPORTED": 2}
+    assert stats["acks"] == {"ACCEPTED": 1, "FAILED": 1, "UNSUPPORTED": 3}
     assert stats["requested_messages"] == 2
 
 
