@@ -318,11 +318,13 @@ class ImageSequenceSource(FrameSource):
         if not files:
             raise SourceError(f"camera: no images found at {pattern}")
         self.label = str(pattern)
+        self._first: np.ndarray | None = None  # the first image, decoded once for the size check and kept
         if expected_size is not None:  # the first image's size is known now: refused at start, not skipped
             first = cv2.imread(str(files[0]), cv2.IMREAD_UNCHANGED)
             got = None if first is None or first.ndim < 2 else (first.shape[1], first.shape[0])
             if got is not None and got != expected_size:
                 raise SourceError(size_mismatch(f"{pattern} ({files[0].name})", got, expected_size, skipped=False))
+            self._first = first
         self.files = files
         self.fps = fps
         self._i = 0
@@ -339,7 +341,10 @@ class ImageSequenceSource(FrameSource):
                 delay = due - time.monotonic()
                 if delay > 0:
                     time.sleep(delay)
-            img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+            if self._i == 1 and self._first is not None:
+                img, self._first = self._first, None
+            else:
+                img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
             t_us = monotonic_us()
             grey = self._check(img)
             if grey is not None:

@@ -369,6 +369,32 @@ def test_a_video_file_or_image_folder_of_another_size_is_refused_at_start(tmp_pa
     open_source(str(folder), 15.0, (64, 48)).close()
 
 
+def test_an_image_folder_delivers_every_image_in_order_the_first_decoded_once(tmp_path, monkeypatch):
+    """The size check's decode of the first image is its first frame: every image comes out once, in name
+    order, and no file is read twice."""
+    import cv2
+
+    from companion import sources
+    from companion.sources import open_source
+
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    for i in range(3):
+        cv2.imwrite(str(folder / f"{i:04d}.png"), np.full((48, 64), 10 * (i + 1), np.uint8))
+    reads = []
+    real = sources.cv2.imread
+    monkeypatch.setattr(sources.cv2, "imread", lambda p, *a: (reads.append(Path(p).name), real(p, *a))[1])
+    src = open_source(str(folder), None, (64, 48))
+
+    async def take():
+        return [f async for f in src]
+
+    got = asyncio.run(take())
+    src.close()
+    assert [int(f.image[0, 0]) for f in got] == [10, 20, 30]
+    assert reads == ["0000.png", "0001.png", "0002.png"]
+
+
 if __name__ == "__main__":  # the SIGTERM test's service process
     sys.exit(_service_until_signalled(sys.argv[1], int(sys.argv[2])))
 
