@@ -121,6 +121,7 @@ class Health:
     log_dropped: int = 0
     ready: bool = False
     state: str = "starting"
+    heartbeat_status: str | None = None  # what the HEARTBEAT's system_status says (Service.mav_state)
     # What a keyframe detector ran (detector.keyframe.KeyframeDetector.counts): whole frames, band frames,
     # windows-only frames, windows, band frames with more windows than it runs. None: whole frames only.
     scheme: dict[str, int] | None = None
@@ -503,6 +504,8 @@ class Service:
     def _update_health(self) -> None:
         h = self.health
         h.dropped = self.slot.dropped
+        state = self.mav_state()
+        h.heartbeat_status = next((k for k, v in MAV_STATE.items() if v == state), str(state))
         st = self.source.stats
         h.corrupt, h.wrong_size, h.camera_error = st.corrupt, st.wrong_size, st.last_error
         if self.telemetry is not None:

@@ -21,7 +21,7 @@ from companion.app import run_until_signalled
 from companion.config import CompanionConfig, ServiceConfig
 from companion.detlog import DetectionLog, read_log
 from companion.sdnotify import Notifier
-from companion.service import Service
+from companion.service import Service, read_status
 from companion.sources import IterableSource, OpenCVSource
 from detector.candidates import Candidate
 from detector.config import TrackerConfig
@@ -268,7 +268,7 @@ def test_the_heartbeat_says_whether_the_companion_is_detecting(tmp_path):
         cfg = BridgeConfig(outputs=(OutputLinkConfig(url=f"udpout:127.0.0.1:{gcs.port}"),), heartbeat_hz=10.0)
         pub = Publisher(cfg).open()
         svc = Service(cfg_for(tmp_path, frame_stall_s=0.5), slow_detector(0.0),
-                      IterableSource(stalled_frames(), clock_for()), publisher=pub)  # fmt: skip
+                      IterableSource(stalled_frames(), clock_for()), publisher=pub, status_dir=tmp_path)  # fmt: skip
 
         async def main():
             stop = asyncio.Event()
@@ -285,6 +285,7 @@ def test_the_heartbeat_says_whether_the_companion_is_detecting(tmp_path):
     states = [m.system_status for _, m in hb]
     changes = [s for i, s in enumerate(states) if i == 0 or s != states[i - 1]]
     assert changes == [MAV_STATE["BOOT"], MAV_STATE["ACTIVE"], MAV_STATE["CRITICAL"]], states
+    assert read_status(tmp_path)["heartbeat_status"] == "CRITICAL"  # and companion status says so
     assert max(np.diff([t for t, _ in hb])) < 0.5  # and the heartbeat never stopped
 
 
