@@ -268,3 +268,23 @@ async def test_a_tcp_peer_that_hangs_up_does_not_spin_the_publisher(tmp_path):
         stop.set()
         await asyncio.wait_for(task, 5.0)
     assert n < 100, n  # about 20 timer rounds (+ one wake-up each); a spinning loop reads thousands of times
+
+
+@pytest.mark.asyncio
+async def test_reply_check_times_real_round_trips_from_a_station_in_its_own_process():
+    """`companion reply-check`'s measurement: every request answered, round trips and the offset error finite
+    (the figures in docs/mavlink.md come from it)."""
+    import math
+
+    from companion.bridge_commands import measure_replies
+
+    r = await measure_replies(5, gap_s=0.005)
+    assert r["answered"] == 5 and r["requests"] == 5
+    assert 0 < r["rtt_median_ms"] <= r["rtt_max_ms"] < 1000 and math.isfinite(r["offset_err_median_us"])
+
+
+def test_reply_check_refuses_a_request_count_below_one(capsys):
+    from companion.cli import main
+
+    assert main(["reply-check", "--requests", "0"]) == 2
+    assert "--requests 0: must be at least 1" in capsys.readouterr().err
