@@ -77,6 +77,11 @@ class TelemetryConfig:
     ring_size: int = _chk(_range(8, 100_000), 512)
     stale_attitude_s: float = _chk(_range(0.001, 60.0), 0.2)
     offset_window_s: float = _chk(_range(0.1, 3600.0), 10.0)
+    # Asked of the autopilot at each connection (MAV_CMD_SET_MESSAGE_INTERVAL, through MAVSDK): ArduPilot's
+    # default ATTITUDE stream on a telemetry port is a few Hz (4 Hz: samples 250 ms apart, beyond
+    # stale_attitude_s). ATTITUDE_QUATERNION at this rate (ATTITUDE where it is refused); 0: ask nothing.
+    attitude_rate_hz: float = _chk(_range(0.0, 500.0), 50.0)
+    position_rate_hz: float = _chk(_range(0.0, 100.0), 10.0)  # GLOBAL_POSITION_INT; 0: ask nothing
 
 
 @dataclass(frozen=True)

@@ -57,6 +57,7 @@ class FakeAutopilot:
         boot_monotonic_s: float | None = None,
         home_alt_m: float | None = None,
         terrain_amsl_m: float | None = None,
+        refuse_intervals: Sequence[int] = (),
     ) -> None:
         if len(rows) < 2:
             raise ValueError("the fake autopilot needs at least two telemetry rows")
@@ -74,6 +75,8 @@ class FakeAutopilot:
         self.system_id = system_id
         self.component_id = component_id
         self.send_quaternion = send_quaternion
+        # SET_MESSAGE_INTERVAL for these message ids is answered UNSUPPORTED (an autopilot that cannot send them)
+        self.refuse_intervals = frozenset(int(i) for i in refuse_intervals)
         self.boot_monotonic_s = time.monotonic() if boot_monotonic_s is None else boot_monotonic_s
         self.start_monotonic_s = 0.0
         self._key = signing_key
@@ -308,7 +311,7 @@ class FakeAutopilot:
         elif t in ("COMMAND_LONG", "COMMAND_INT"):
             if getattr(m, "target_system", 0) not in (0, self.system_id):
                 return
-            ok = m.command in _ACCEPTED_COMMANDS
+            ok = m.command in _ACCEPTED_COMMANDS and not (m.command == 511 and int(m.param1) in self.refuse_intervals)
             src = (m.get_srcSystem(), m.get_srcComponent())
             self._send(mav.command_ack_encode(m.command, 0 if ok else 3, 0, 0, *src))
             wanted = int(m.param1) if m.command == 512 else (148 if m.command == 520 else None)

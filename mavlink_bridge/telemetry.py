@@ -28,7 +28,7 @@ import logging
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quaternion, normalize, slerp
@@ -148,11 +148,17 @@ class TelemetryHealth:
     other_systems: tuple[int, ...] = ()  # other system ids seen on the link; their telemetry is ignored
     clock_resets: int = 0  # autopilot clock jumps (reboots) after which the time mapping started over
     attitude_received: int = 0  # attitude samples taken into the ring since start
+    # What the autopilot said to the stream rates asked at the last connection ({} before the answers):
+    # {"attitude": "ATTITUDE_QUATERNION at 50 Hz", "position": "GLOBAL_POSITION_INT at 10 Hz"}, or why not.
+    stream_rates: dict[str, str] = field(default_factory=dict)
 
 
 # The height above terrain (MAVLink ALTITUDE) is used for the ground-motion test while it is this fresh;
 # older, the height above home takes its place.
 TERRAIN_FRESH_US = 2_000_000
+# How long a session's end waits for the stream-rate request still in MAVSDK (one unanswered request, its
+# retries included, takes about 2.3 s here); none is started after the end began.
+RATE_REQUESTS_WAIT_S = 10.0
 
 
 class TelemetryLink:
@@ -181,6 +187,8 @@ class TelemetryLink:
         self._autopilot_id: int | None = None
         self._other_systems: tuple[int, ...] = ()
         self._attitude_received = 0
+        self._rates: dict[str, str] = {}
+        self._rates_ending = False
         self.connected_event = asyncio.Event()
 
     # -- what the service reads ------------------------------------------------------------------------
@@ -209,6 +217,7 @@ class TelemetryLink:
         return TelemetryHealth(
             self._connected, age, len(self.buffer), max(0, self._sessions - 1), self.mapper.offset_us, quat,
             self._last_error, self._autopilot_id, self._other_systems, self.mapper.reboots, self._attitude_received,
+            dict(self._rates),
         )  # fmt: skip
 
     # -- feeding (also used directly by tests) ---------------------------------------------------------
@@ -275,6 +284,7 @@ class TelemetryLink:
         self._sessions += 1
         mavsdk = Mavsdk(Configuration.create_manual(self.system_id, self.component_id, True))
         tasks: list[asyncio.Task] = []
+        rates: asyncio.Task | None = None
         try:
             try:
                 await mavsdk.add_any_connection(self.cfg.url)
@@ -299,6 +309,8 @@ class TelemetryLink:
             workers = list(tasks)
             # Optional (ArduPilot sends no ALTITUDE by default): its end or failure does not end the session.
             tasks.append(asyncio.create_task(self._consume_altitude(tel), name="mavsdk-altitude"))
+            # Not cancelled: each request is a blocking MAVSDK call on a thread, waited for before destroy().
+            rates = asyncio.create_task(self._request_rates(tel), name="mavsdk-rates")
             self._set_connected(await system.is_connected())
             self._last_error = None
             stop_task = asyncio.create_task(stop.wait())
@@ -315,7 +327,39 @@ class TelemetryLink:
                 t.cancel()
             # Unsubscribe (the generators' finally blocks) before the C library goes away.
             await asyncio.gather(*tasks, return_exceptions=True)
+            if rates is not None:  # a rate request in flight runs in MAVSDK's C code: let it return first
+                self._rates_ending = True  # and ask nothing more
+                await asyncio.wait({rates}, timeout=RATE_REQUESTS_WAIT_S)
             mavsdk.destroy()
+
+    async def _request_rates(self, tel: Any) -> None:
+        """Ask the autopilot for ``attitude_rate_hz`` ATTITUDE_QUATERNION (else ATTITUDE) and
+        ``position_rate_hz`` GLOBAL_POSITION_INT; each answer (or refusal) is logged and in the health."""
+        self._rates = {}
+        self._rates_ending = False
+        asks = []
+        if self.cfg.attitude_rate_hz > 0:
+            r = self.cfg.attitude_rate_hz
+            asks.append(("attitude", [("ATTITUDE_QUATERNION", tel.set_rate_attitude_quaternion, r),
+                                      ("ATTITUDE", tel.set_rate_attitude_euler, r)]))  # fmt: skip
+        if self.cfg.position_rate_hz > 0:
+            asks.append(("position", [("GLOBAL_POSITION_INT", tel.set_rate_position, self.cfg.position_rate_hz)]))
+        for what, tries in asks:
+            refused = []
+            for name, ask, rate in tries:
+                if self._rates_ending:  # the session is ending: no new call into MAVSDK
+                    return
+                try:
+                    await ask(rate)
+                except Exception as e:  # MAVSDK's TelemetryError: denied, unsupported, no answer
+                    refused.append(f"{name} refused ({_why(e)})")
+                    continue
+                self._rates[what] = f"{name} at {rate:g} Hz" + (f" ({'; '.join(refused)})" if refused else "")
+                log.info("autopilot streams %s", self._rates[what])
+                break
+            else:
+                self._rates[what] = "; ".join(refused) + ": it streams at its own rate"
+                log.warning("autopilot stream rate not set: %s", self._rates[what])
 
     async def _find_autopilot(self, mavsdk: Any) -> Any:
         """The configured autopilot (``autopilot_system_id``), else the first one MAVSDK discovers."""
@@ -412,6 +456,13 @@ class TelemetryLink:
 
 _mavsdk_log = logging.getLogger("mavlink_bridge.mavsdk")
 _logs_routed = False
+
+
+def _why(e: BaseException) -> str:
+    """A MAVSDK error's result in a few words (its str() is long and multi-line)."""
+    res = getattr(e, "result", None)
+    name = getattr(res, "name", None)
+    return str(name) if name else ((str(e).strip().splitlines() or [type(e).__name__])[0])[:80]
 
 
 def _route_mavsdk_logs() -> None:

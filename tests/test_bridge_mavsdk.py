@@ -144,3 +144,40 @@ async def test_signed_autopilot_still_feeds_mavsdk_but_drops_its_frames():
             assert await _until(lambda: len(link.buffer) > 20 and fake.rejected > 2, 15)
         assert fake.wait_for("HEARTBEAT", timeout_s=0.1) is None
         assert sum(fake.counts.values()) == 0
+
+
+def _interval_requests(fake):
+    """(message id, interval us) of every SET_MESSAGE_INTERVAL the fake autopilot received."""
+    return [(int(m.param1), int(m.param2)) for _, m in list(fake.received)
+            if m.get_type() == "COMMAND_LONG" and m.command == 511]  # fmt: skip
+
+
+async def test_the_link_asks_the_autopilot_for_its_attitude_and_position_rates():
+    """At connection the link asks for ATTITUDE_QUATERNION at telemetry.attitude_rate_hz (50 Hz: every
+    20,000 us) and GLOBAL_POSITION_INT at position_rate_hz (10 Hz), as MAV_CMD_SET_MESSAGE_INTERVAL, and its
+    health says what the autopilot granted (ArduPilot's telemetry ports stream ATTITUDE at 4 Hz by default)."""
+    with FakeAutopilot(synth_telemetry(10)) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
+            await _until(lambda: len(link.health().stream_rates) == 2, 15.0)
+            rates = link.health().stream_rates
+        asked = _interval_requests(fake)
+    assert (31, 20_000) in asked and (33, 100_000) in asked
+    assert rates == {"attitude": "ATTITUDE_QUATERNION at 50 Hz", "position": "GLOBAL_POSITION_INT at 10 Hz"}
+
+
+async def test_an_autopilot_that_refuses_the_quaternion_is_asked_for_attitude_instead():
+    """Where the autopilot refuses ATTITUDE_QUATERNION's rate the link asks for ATTITUDE's; with rates 0 it
+    asks nothing at all."""
+    with FakeAutopilot(synth_telemetry(10), refuse_intervals=(31,)) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}", attitude_rate_hz=30.0, position_rate_hz=0.0) as link:
+            await _until(lambda: "attitude" in link.health().stream_rates, 15.0)
+            rates = link.health().stream_rates
+        asked = _interval_requests(fake)
+    assert (31, 33_333) in asked and (30, 33_333) in asked and not [a for a in asked if a[0] == 33]
+    assert rates["attitude"].startswith("ATTITUDE at 30 Hz (ATTITUDE_QUATERNION refused (") and "position" not in rates
+    with FakeAutopilot(synth_telemetry(10)) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}", attitude_rate_hz=0.0, position_rate_hz=0.0) as link:
+            await asyncio.wait_for(link.connected_event.wait(), 15.0)
+            await asyncio.sleep(1.0)
+            assert link.health().stream_rates == {}
+        assert _interval_requests(fake) == []
