@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import math
+import select
 import statistics
 import sys
 import time
@@ -55,6 +56,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="measure how fast the running publisher answers TIMESYNC (round trip, offset error) on loopback",
     )
     p.add_argument("--requests", type=int, default=200, help="TIMESYNC requests per condition")
+    p.add_argument("--replay", action="store_true",
+                   help="also against the whole service running the demo replay, GIL switch interval 1 and 5 ms")
     p.set_defaults(func=_reply_check)
 
 
@@ -138,27 +141,40 @@ def _reply_check(args: argparse.Namespace) -> int:
                 f"answered; round trip median {r['rtt_median_ms']:.2f} ms, p90 {r['rtt_p90_ms']:.2f} ms, max "
                 f"{r['rtt_max_ms']:.2f} ms; offset estimate error median {r['offset_err_median_us']:+.0f} us"
             )
+        if args.replay:
+            for interval in (service_s, 0.005):
+                r = measure_replies_in_replay(interval)
+                print(
+                    f"the service running the demo replay ({r['processed']}/{r['frames_in']} frames processed), "
+                    f"GIL switch interval {interval * 1e3:g} ms: {r['answered']} TIMESYNC answered; round trip "
+                    f"median {r['rtt_median_ms']:.2f} ms, p90 {r['rtt_p90_ms']:.2f} ms, p99 {r['rtt_p99_ms']:.2f} "
+                    f"ms, max {r['rtt_max_ms']:.2f} ms, {100 * r['under_10ms']:.1f}% under 10 ms; offset estimate "
+                    f"error median {r['offset_err_median_us']:+.0f} us"
+                )
     finally:
         sys.setswitchinterval(default_s)
     return 0
 
 
-def _station(port_conn, requests: int, gap_s: float) -> None:
+def _station(port_conn, requests: int, gap_s: float, wait_s: float = 15.0) -> None:
     """The ground station of :func:`measure_replies`, in a process of its own: binds a udpin: port, reports
-    it, learns the companion's address from a heartbeat, then times ``requests`` TIMESYNC round trips."""
+    it, learns the companion's address from a heartbeat (waiting up to ``wait_s``), then times ``requests``
+    TIMESYNC round trips (0: until told to stop), and sends back (round trips ms, offset errors us)."""
     from mavlink_bridge.link import local_port, open_link, receive
 
     peer = open_link("udpin:127.0.0.1:0", 255, 190)
     port_conn.send(local_port(peer))
     rtts: list[float] = []
     offsets: list[float] = []
-    end = time.monotonic() + 15.0
+    end = time.monotonic() + wait_s
     while not [m for m in receive(peer)[0] if m.get_type() == "HEARTBEAT"]:
-        if time.monotonic() > end:
+        if time.monotonic() > end or port_conn.poll():
             port_conn.send((rtts, offsets))
             return
         time.sleep(0.005)
-    for _ in range(requests):
+    n = 0
+    while (requests == 0 or n < requests) and not port_conn.poll():
+        n += 1
         ts1 = time.monotonic_ns()
         peer.mav.send(peer.mav.timesync_encode(0, ts1))
         deadline = time.monotonic() + 1.0
@@ -169,10 +185,54 @@ def _station(port_conn, requests: int, gap_s: float) -> None:
                 rtts.append((now - ts1) / 1e6)
                 offsets.append((got[0].tc1 - (ts1 + now) / 2) / 1e3)
                 break
-            time.sleep(0.0002)
+            select.select([peer.fd], [], [], max(0.0, deadline - time.monotonic()))  # sleep until data
         time.sleep(gap_s)
     peer.close()
     port_conn.send((rtts, offsets))
+
+
+def measure_replies_in_replay(switch_interval_s: float, gap_s: float = 0.02,
+                              config: str = "configs/companion.yaml") -> dict[str, float]:
+    """TIMESYNC round trips against the whole service while it runs the demo replay (``make demo``'s flight
+    and config, frames decoded first): its band scan in the detector thread, MAVSDK, the publisher; the
+    ground station in a process of its own on an extra output link, asking every ``gap_s`` from the first
+    heartbeat to the end."""
+    import multiprocessing as mp
+    from dataclasses import replace
+
+    from companion.config import load_companion_config
+    from companion.replay import replay
+
+    ctx = mp.get_context("spawn")
+    here, there = ctx.Pipe()
+    proc = ctx.Process(target=_station, args=(there, 0, gap_s, 120.0), daemon=True)
+    proc.start()
+    port = here.recv()
+    base = load_companion_config(config)  # as `companion replay` starts from it
+    cfg = replace(base, service=replace(base.service, switch_interval_s=switch_interval_s))
+    try:
+        res = replay(mavlink=[f"udpout:127.0.0.1:{port}"], quiet=True, preload=True, config=cfg)
+    finally:
+        here.send("stop")
+    rtts, offsets = here.recv()
+    proc.join(5.0)
+    out = _summary(rtts, offsets)
+    out.update(processed=res.health.processed, frames_in=res.health.frames_in)
+    return out
+
+
+def _summary(rtts: list[float], offsets: list[float]) -> dict[str, float]:
+    nan = math.nan
+    q = sorted(rtts)
+    return {
+        "answered": len(q),
+        "rtt_median_ms": statistics.median(q) if q else nan,
+        "rtt_p90_ms": q[min(len(q) - 1, int(0.9 * len(q)))] if q else nan,
+        "rtt_p99_ms": q[min(len(q) - 1, int(0.99 * len(q)))] if q else nan,
+        "rtt_max_ms": q[-1] if q else nan,
+        "under_10ms": sum(1 for x in q if x < 10.0) / len(q) if q else nan,
+        "offset_err_median_us": statistics.median(offsets) if offsets else nan,
+    }
 
 
 async def measure_replies(requests: int, *, busy: bool = False, gap_s: float = 0.02) -> dict[str, float]:
@@ -224,15 +284,7 @@ async def measure_replies(requests: int, *, busy: bool = False, gap_s: float = 0
                 if busy:
                     burner.join(2.0)
                 proc.join(5.0)
-    nan = math.nan
-    q = sorted(rtts)
-    return {
-        "requests": requests, "answered": len(rtts),
-        "rtt_median_ms": statistics.median(q) if q else nan,
-        "rtt_p90_ms": q[min(len(q) - 1, int(0.9 * len(q)))] if q else nan,
-        "rtt_max_ms": q[-1] if q else nan,
-        "offset_err_median_us": statistics.median(offsets) if offsets else nan,
-    }  # fmt: skip
+    return {"requests": requests, **_summary(rtts, offsets)}
 
 
 async def measure_bridge(seconds: float) -> dict[str, float]:

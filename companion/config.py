@@ -71,7 +71,8 @@ class ServiceConfig:
     weights_fast: bool = True  # null detector.weights: the shipped width-16 model (false: SegNet-64, for GPUs)
     # The interpreter's GIL switch interval while the service runs: the event loop (heartbeats, answers to
     # TIMESYNC and commands, frames in) waits at most this long for the detector thread's Python code.
-    # Python's default is 5 ms; 1 ms keeps a TIMESYNC round trip under PX4's 10 ms (docs/mavlink.md).
+    # Python's default is 5 ms; 1 ms keeps a TIMESYNC round trip under PX4's 10 ms even beside a thread
+    # running pure Python (docs/mavlink.md; with the network running, the GIL is mostly free either way).
     switch_interval_s: float = check(in_range(0.0001, 0.1), 0.001)
 
 
