@@ -9,6 +9,7 @@ import select
 import statistics
 import sys
 import time
+from typing import Any
 
 __all__ = ["register"]
 
@@ -171,7 +172,7 @@ def _station(port_conn, requests: int, gap_s: float, wait_s: float = 15.0) -> No
         if time.monotonic() > end or port_conn.poll():
             port_conn.send((rtts, offsets))
             return
-        time.sleep(0.005)
+        select.select([peer.fd], [], [], 0.05)  # sleep until data
     n = 0
     while (requests == 0 or n < requests) and not port_conn.poll():
         n += 1
@@ -191,23 +192,29 @@ def _station(port_conn, requests: int, gap_s: float, wait_s: float = 15.0) -> No
     port_conn.send((rtts, offsets))
 
 
+def _start_station(requests: int, gap_s: float, wait_s: float = 15.0) -> tuple[Any, Any, int]:
+    """Spawn :func:`_station`; returns (its pipe, its process, the port it listens on)."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    here, there = ctx.Pipe()
+    proc = ctx.Process(target=_station, args=(there, requests, gap_s, wait_s), daemon=True)
+    proc.start()
+    return here, proc, here.recv()
+
+
 def measure_replies_in_replay(switch_interval_s: float, gap_s: float = 0.02,
                               config: str = "configs/companion.yaml") -> dict[str, float]:
     """TIMESYNC round trips against the whole service while it runs the demo replay (``make demo``'s flight
     and config, frames decoded first): its band scan in the detector thread, MAVSDK, the publisher; the
     ground station in a process of its own on an extra output link, asking every ``gap_s`` from the first
     heartbeat to the end."""
-    import multiprocessing as mp
     from dataclasses import replace
 
     from companion.config import load_companion_config
     from companion.replay import replay
 
-    ctx = mp.get_context("spawn")
-    here, there = ctx.Pipe()
-    proc = ctx.Process(target=_station, args=(there, 0, gap_s, 120.0), daemon=True)
-    proc.start()
-    port = here.recv()
+    here, proc, port = _start_station(0, gap_s, wait_s=120.0)
     base = load_companion_config(config)  # as `companion replay` starts from it
     cfg = replace(base, service=replace(base.service, switch_interval_s=switch_interval_s))
     try:
@@ -241,19 +248,13 @@ async def measure_replies(requests: int, *, busy: bool = False, gap_s: float = 0
     offset is 0 and the estimate ``tc1 - (ts1 + t_reply) / 2`` shows the asymmetry the answer's delay
     leaves. ``busy``: a thread running pure Python beside the event loop, holding the GIL whenever it can
     (the worst case of the service's detector thread, which runs the network with the GIL released)."""
-    import multiprocessing as mp
     import tempfile
     import threading
 
     from mavlink_bridge.config import BridgeConfig, OutputLinkConfig, SigningConfig
     from mavlink_bridge.publisher import Publisher
 
-    ctx = mp.get_context("spawn")
-    here, there = ctx.Pipe()
-    proc = ctx.Process(target=_station, args=(there, requests, gap_s), daemon=True)
-    proc.start()
-    loop = asyncio.get_running_loop()
-    port = await loop.run_in_executor(None, here.recv)
+    here, proc, port = _start_station(requests, gap_s)  # before the publisher runs: blocking here is harmless
     done = threading.Event()
 
     def burn() -> None:

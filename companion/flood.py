@@ -288,16 +288,16 @@ async def wait_until(pred: Callable[[], bool], timeout_s: float) -> bool:
 async def _flood_async(seconds: float, rate_hz: float, detect: Callable | None, weights: str | None,
                        size: tuple[int, int], fps: float, telemetry_flood: bool, kinds: Sequence[str],
                        state: Path, say: Callable[[str], None]) -> dict[str, Any]:  # fmt: skip
-    from companion.app import build_detector, tune_interpreter
+    from types import SimpleNamespace
+
+    from companion.app import build_detector, build_service
     from companion.config import CompanionConfig
-    from companion.detlog import DetectionLog
-    from companion.service import Service, read_status
+    from companion.service import read_status
     from companion.soak import rss_mb
     from companion.sources import IterableSource
     from mavlink_bridge.config import OutputLinkConfig, TelemetryConfig
     from mavlink_bridge.fake_autopilot import FakeAutopilot
-    from mavlink_bridge.publisher import Publisher
-    from mavlink_bridge.telemetry import TelemetryLink, monotonic_us
+    from mavlink_bridge.telemetry import monotonic_us
     from mavlink_bridge.trajectory import synth_telemetry
 
     base = CompanionConfig()
@@ -319,15 +319,12 @@ async def _flood_async(seconds: float, rate_hz: float, detect: Callable | None, 
             ),
             service=replace(base.service, state_dir=str(state), health_interval_s=1.0),
         )
-        if detect is None:
-            detect = build_detector(cfg, weights).detect
-        tune_interpreter(cfg)  # as build_service does for the service itself
-        pub = Publisher(cfg.mavlink).open()
-        tel = TelemetryLink(cfg.mavlink.telemetry, cfg.mavlink.system_id, cfg.mavlink.component_id)
+        det = build_detector(cfg, weights) if detect is None else SimpleNamespace(detect=detect)
         src = IterableSource(synthetic_frames(w, h, fps), lambda t_us: t_us / 1e6, (w, h))
         done: list[float] = []  # when each frame finished processing
-        svc = Service(cfg, detect, src, telemetry=tel, publisher=pub, detlog=DetectionLog(state / "log"),
-                      on_report=lambda *_: done.append(time.monotonic()), status_dir=state)  # fmt: skip
+        # Wired as `companion run` wires it: MAVSDK telemetry, the publisher, the log and status in `state`.
+        svc = build_service(cfg, detector=det, source=src, on_report=lambda *_: done.append(time.monotonic()))
+        pub, tel = svc.publisher, svc.telemetry
         stop = asyncio.Event()
         task = asyncio.create_task(svc.run(stop))
         me = (cfg.mavlink.system_id, cfg.mavlink.component_id)

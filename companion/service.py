@@ -36,7 +36,7 @@ from companion.geometry import image_motion
 from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_at
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
-from mavlink_bridge.messages import MAV_STATE
+from mavlink_bridge.messages import MAV_STATE, MAV_STATE_NAME
 
 __all__ = ["Service", "Health", "LatestSlot", "measured_fps", "read_status"]
 
@@ -504,8 +504,7 @@ class Service:
     def _update_health(self) -> None:
         h = self.health
         h.dropped = self.slot.dropped
-        state = self.mav_state()
-        h.heartbeat_status = next((k for k, v in MAV_STATE.items() if v == state), str(state))
+        h.heartbeat_status = MAV_STATE_NAME[self.mav_state()]
         st = self.source.stats
         h.corrupt, h.wrong_size, h.camera_error = st.corrupt, st.wrong_size, st.last_error
         if self.telemetry is not None:

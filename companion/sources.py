@@ -341,7 +341,7 @@ class ImageSequenceSource(FrameSource):
                 delay = due - time.monotonic()
                 if delay > 0:
                     time.sleep(delay)
-            if self._i == 1 and self._first is not None:
+            if self._first is not None:  # the first image, already decoded
                 img, self._first = self._first, None
             else:
                 img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)

@@ -173,8 +173,7 @@ def time_interleaved(fns: Sequence[Callable[[], Any]], *, min_iters: int, max_it
 MATMUL_N = 2048
 
 
-def matmul_gflops(dtype: str = "float32", n: int = MATMUL_N, *, min_iters: int = 3, budget_s: float = 2.0,
-                  threads: int = 0) -> float:
+def matmul_gflops(dtype: str = "float32", n: int = MATMUL_N, *, min_iters: int = 3, budget_s: float = 2.0) -> float:
     """GFLOP/s of a dense n x n matrix product (``torch.mm``, 2 n**3 operations) on this process's cores.
 
     The yardstick for the table: a 3x3 convolution is a matrix product of the same arithmetic, so no
@@ -182,8 +181,6 @@ def matmul_gflops(dtype: str = "float32", n: int = MATMUL_N, *, min_iters: int =
     """
     import torch
 
-    if threads > 0:
-        torch.set_num_threads(threads)
     g = torch.Generator().manual_seed(0)
     a = torch.randn(n, n, generator=g).to(getattr(torch, dtype))
     b = torch.randn(n, n, generator=g).to(getattr(torch, dtype))
@@ -396,6 +393,7 @@ def run_bench(
     import torch
 
     from detector.config import TrackerConfig
+    from detector.inference import _cpu_bf16_ok
     from detector.segnet import conv_flops
 
     if threads > 0:
@@ -410,8 +408,6 @@ def run_bench(
             todo.append(v)
         else:
             res.skipped.append(f"{v}: {why}")
-    from detector.inference import _cpu_bf16_ok
-
     res.matmul_n = min(MATMUL_N, 8 * max(height, 32))  # quick runs: a small product
     for dt in ("float32", "bfloat16") if _cpu_bf16_ok() else ("float32",):
         res.matmul[dt] = matmul_gflops(dt, res.matmul_n, min_iters=min_iters, budget_s=min(budget_s, 2.0))
@@ -430,6 +426,7 @@ def run_bench(
     with tempfile.TemporaryDirectory(prefix="saa-bench-") as d:
         for w in widths:
             model, src = _model(w, weights_dir)
+            gflop = conv_flops(model.cfg, height, width_px) / 1e9  # the same for every backend at this width
             if src != "untrained":
                 res.weights = str(weights_dir)
             ref_p = None
@@ -454,8 +451,7 @@ def run_bench(
                 p = det.probability(frame)
                 p50 = statistics.median(lat) * 1e3
                 row = BenchRow(w, v, det.backend_name, len(lat), build_s, p50, _percentile(lat, 99) * 1e3,
-                               1.0 / statistics.median(lat), mem.peak / 2**20,
-                               gflop=conv_flops(model.cfg, height, width_px) / 1e9)
+                               1.0 / statistics.median(lat), mem.peak / 2**20, gflop=gflop)
                 if v in CUDA_VARIANTS:
                     net, gpu_mib = cuda_network_ms(det, height, width_px, min_iters=min_iters,
                                                    max_iters=max(max_iters, 200), budget_s=budget_s)

@@ -25,6 +25,7 @@ __all__ = [
     "encode_statustext",
     "encode_heartbeat",
     "MAV_STATE",
+    "MAV_STATE_NAME",
     "icao_for_track",
     "callsign_for_track",
 ]
@@ -225,6 +226,7 @@ def encode_statustext(d: ModuleType, text: str, severity: int) -> Any:
 
 MAV_STATE = {"UNINIT": 0, "BOOT": 1, "CALIBRATING": 2, "STANDBY": 3, "ACTIVE": 4, "CRITICAL": 5, "EMERGENCY": 6,
              "POWEROFF": 7, "FLIGHT_TERMINATION": 8}
+MAV_STATE_NAME = {v: k for k, v in MAV_STATE.items()}
 
 
 def encode_heartbeat(d: ModuleType, state: int | None = None) -> Any:

@@ -362,7 +362,7 @@ class Publisher:
                     # A wake-up for nothing. Usually a stale one (the loop saw the data before this read took
                     # it); but a descriptor still readable after a full read (a TCP peer that hung up) would
                     # wake the loop without end: leave that one to the timer this round.
-                    self._unwatch_stuck(loop, watched)
+                    self._unwatch(loop, watched, only_stuck=True)
                 else:
                     self._watch(loop, watched, wake)
                 timeout = max(0.0, min(0.05, next_hb - self._clock()))
@@ -394,26 +394,21 @@ class Publisher:
                     loop.add_reader(fd, wake.set)
                     watched[i] = fd
                 except (OSError, ValueError, NotImplementedError, RuntimeError):
-                    pass  # not watchable here (e.g. a loop without add_reader): the 50 ms timer reads it
+                    pass  # not watchable here (a loop without add_reader, a bad fd): the 50 ms timer reads it
 
     @staticmethod
-    def _unwatch_stuck(loop: asyncio.AbstractEventLoop, watched: dict[int, int]) -> None:
+    def _unwatch(loop: asyncio.AbstractEventLoop, watched: dict[int, int], *, only_stuck: bool = False) -> None:
+        """Stop watching every descriptor, or (``only_stuck``) those still readable right after a full read."""
         for i, fd in list(watched.items()):
-            try:
-                stuck = bool(select.select([fd], [], [], 0)[0])
-            except (OSError, ValueError):
-                stuck = True
-            if stuck:
-                with contextlib.suppress(Exception):
-                    loop.remove_reader(fd)
-                del watched[i]
-
-    @staticmethod
-    def _unwatch(loop: asyncio.AbstractEventLoop, watched: dict[int, int]) -> None:
-        for fd in watched.values():
+            if only_stuck:
+                try:
+                    if not select.select([fd], [], [], 0)[0]:
+                        continue
+                except (OSError, ValueError):
+                    pass  # closed under us: stop watching it
             with contextlib.suppress(Exception):
                 loop.remove_reader(fd)
-        watched.clear()
+            del watched[i]
 
     @property
     def _d(self) -> ModuleType:

@@ -310,6 +310,8 @@ class TelemetryLink:
             # Optional (ArduPilot sends no ALTITUDE by default): its end or failure does not end the session.
             tasks.append(asyncio.create_task(self._consume_altitude(tel), name="mavsdk-altitude"))
             # Not cancelled: each request is a blocking MAVSDK call on a thread, waited for before destroy().
+            # The flag is cleared here, not in the task: a session ending before the task first runs sets it.
+            self._rates_ending = False
             rates = asyncio.create_task(self._request_rates(tel), name="mavsdk-rates")
             self._set_connected(await system.is_connected())
             self._last_error = None
@@ -336,7 +338,6 @@ class TelemetryLink:
         """Ask the autopilot for ``attitude_rate_hz`` ATTITUDE_QUATERNION (else ATTITUDE) and
         ``position_rate_hz`` GLOBAL_POSITION_INT; each answer (or refusal) is logged and in the health."""
         self._rates = {}
-        self._rates_ending = False
         asks = []
         if self.cfg.attitude_rate_hz > 0:
             r = self.cfg.attitude_rate_hz

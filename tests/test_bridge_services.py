@@ -174,14 +174,12 @@ def test_a_flood_of_requests_gets_at_most_the_reply_budget_and_a_send_only_link_
         for batch in range(3):
             for i in range(100):
                 peer.send(d.MAVLink_timesync_message(tc1=0, ts1=100 * batch + i + 1))
-            time.sleep(0.1)
             got += [m for m in peer.drain(pub) if m.get_type() == "TIMESYNC"]
         assert pub.stats().received_incoming == 300
         assert len(got) == 100 and pub.stats().replies["replies_dropped"] == 200
         clock.t += 0.5  # half a second refills half the budget
         for i in range(80):
             peer.send(d.MAVLink_timesync_message(tc1=0, ts1=1000 + i))
-        time.sleep(0.2)
         assert len([m for m in peer.drain(pub) if m.get_type() == "TIMESYNC"]) == 50
     with _pub(tmp_path, peer.port, replies=False) as pub:
         peer.learn(pub)

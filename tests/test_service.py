@@ -278,7 +278,6 @@ def test_the_heartbeat_says_whether_the_companion_is_detecting(tmp_path):
         asyncio.run(main())
         stall.set()
         pub.close()
-        time.sleep(0.2)
     finally:
         gcs.close()
     hb = gcs.of("HEARTBEAT")
