@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from dataclasses import replace as dc_replace
 
 from companion.config import CameraConfig, ServiceGroundConfig, ThreatConfig
 from companion.geometry import Bearing, CameraIntrinsics, CameraMount, destination_point, ned_offset_m, pixel_bearing
@@ -23,7 +24,7 @@ from companion.threat import (
     tau_s,
     traffic_motion,
 )
-from detector.candidates import Candidate
+from detector.candidates import Candidate, merge_fragments
 from detector.config import TrackerConfig
 from detector.parallax import GroundMotion, ground_motion_frame
 from detector.tracker import Track, TrackPoint, WindowTracker
@@ -97,7 +98,10 @@ class Pipeline:
         self.k = intrinsics_for(camera)
         self.mount = mount_for(camera)
         gate = self._ground_gate if ground is not None and ground.reject else None
-        self.tracker = WindowTracker(tracker, confirm_gate=gate)
+        # Fragments are merged here, in image pixels, before the tracking frame moves the centroids (the
+        # bearings and the angular size are the merged object's); the tracker gets whole objects.
+        self._merge_px = tracker.merge_px
+        self.tracker = WindowTracker(dc_replace(tracker, merge_px=None), confirm_gate=gate)
         # frame index -> (north, east, down from the ground plane, tracking frame's azimuth reference)
         self._own: dict[int, tuple[float, float, float, float]] = {}
         self._origin: tuple[float, float] | None = None  # lat, lon of the local NED frame
@@ -123,7 +127,6 @@ class Pipeline:
         move every target by the stabilisation offset at once and restart every track, costing a window of
         frames of detections and a second alert for the same aircraft when attitude stops arriving.
         """
-        from dataclasses import replace as dc_replace
 
         out: dict[int, Candidate] = {}
         if attitude is not None:
@@ -145,7 +148,6 @@ class Pipeline:
 
     def _unstabilise(self, tr: Track, stab: dict[int, Candidate]) -> Track:
         """The track as the image shows it: its candidate and centroid in frame pixels."""
-        from dataclasses import replace as dc_replace
 
         if tr.candidate is None:
             # A miss: keep the last image position we reported for this track.
@@ -171,6 +173,8 @@ class Pipeline:
         """
         self.frame_index += 1
         self.newly_held = []
+        if self._merge_px is not None:
+            candidates = merge_fragments(candidates, self._merge_px)
         stab = self._stabilise(candidates, attitude)
         self._note_own(position, attitude is not None)
         tracks = [self._unstabilise(t, stab) for t in self.tracker.update(list(stab.values()), self.frame_index, t_us)]

@@ -32,10 +32,17 @@ tracker:
   region_px_per_s: 150       # the region grows by 10 px per 1/15 s since the last hit when frames are dropped
   coast_frames: 5            # a confirmed track survives 5 processed frames without a hit (the paper's 0 ends
                              # it at the first miss: announced again under a new id a window later); on the
-                             # suite, 0.876 of the frames after a first detection report it instead of 0.847,
-                             # 1 re-announcement instead of 3, no false report (docs/results-service.md)
+                             # suite, 0.872 of the frames after a first detection report it instead of 0.845,
+                             # 2 re-announcements instead of 5, no false report (docs/results-service.md)
   fragments_start_no_track: true  # a second blob in the region of a track continued in that frame is part
                              # of the same object (a near aircraft seen as two blobs), not a new track
+  merge_px: 8                # blobs within 8 px of each other are one object (a near aircraft comes as
+                             # several, and the nearest one's centroid jumps): one centroid, its whole size
+  region_covers_object: true # the region is at least the object's size (a near aircraft spans tens of px)
+  max_rate_px_s: 600         # a track also follows its own motion up to 600 px/s (40 px per frame): an
+                             # aircraft crossing the view moves more than the region per frame. On the
+                             # suites: crossing aircraft 6 of 6 found instead of 3 of 6, no false track
+                             # more (docs/results-crossing.md, docs/results-service.md)
 ground:                      # ground-motion test (detector.parallax): a track that moves as a fixed point on the
   reject: true               # ground does (parallax from the own ship's flight) is not confirmed while it does
   min_motion_px: 4.0         # below this predicted ground motion over the track's hits the test says nothing

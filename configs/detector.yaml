@@ -18,3 +18,8 @@ tracker:
   m: 16                # m_of_n only: present in m of the last n frames
   n: 31
   coast_frames: 0      # misses a confirmed track survives (0: the paper's rule)
+  merge_px: null       # blobs within this many px of each other are one object (a near aircraft comes as
+                       # several); null: every candidate on its own (the paper's)
+  region_covers_object: false  # the region is at least the object's size (the paper's: fixed)
+  max_rate_px_s: null  # also follow a track's own motion up to this image rate (aircraft crossing the view
+                       # faster than half the region per frame); null: the paper's fixed region

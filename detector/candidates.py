@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-__all__ = ["Candidate", "candidates_from_probability", "candidates_from_mask"]
+__all__ = ["Candidate", "candidates_from_probability", "candidates_from_mask", "merge_fragments", "box_gap_px"]
 
 
 @dataclass(frozen=True)
@@ -122,3 +122,59 @@ def candidates_from_probability(
     return candidates_from_mask(
         probability > threshold, probability, min_pixels=min_pixels, max_candidates=max_candidates
     )
+
+
+def box_gap_px(a: Candidate, b: Candidate) -> int:
+    """The gap between two candidates' boxes: the larger of the empty columns and rows between them (0 when
+    they touch or overlap)."""
+    gx = max(a.bbox_x_px - (b.bbox_x_px + b.bbox_w_px), b.bbox_x_px - (a.bbox_x_px + a.bbox_w_px), 0)
+    gy = max(a.bbox_y_px - (b.bbox_y_px + b.bbox_h_px), b.bbox_y_px - (a.bbox_y_px + a.bbox_h_px), 0)
+    return max(gx, gy)
+
+
+def merge_fragments(cands: list[Candidate], gap_px: float, max_span_px: float = 64.0) -> list[Candidate]:
+    """Candidates whose boxes lie within ``gap_px`` of each other (:func:`box_gap_px`, in chains) merged into
+    one: an aircraft a kilometre out spans tens of pixels and the threshold often splits it into blobs that
+    change from frame to frame, each with its own centroid; merged, the object has one centroid (pixel
+    weighted) and its whole box. A group whose box would exceed ``max_span_px`` (a row of clutter, a road)
+    stays as it was. A merged candidate takes the place of its strongest part (the input's first), so the
+    order stays strongest first.
+    """
+    n = len(cands)
+    if n < 2:
+        return list(cands)
+    x0 = np.array([c.bbox_x_px for c in cands])
+    y0 = np.array([c.bbox_y_px for c in cands])
+    x1 = x0 + np.array([c.bbox_w_px for c in cands])
+    y1 = y0 + np.array([c.bbox_h_px for c in cands])
+    gx = np.maximum(np.maximum(x0[:, None] - x1[None, :], x0[None, :] - x1[:, None]), 0)
+    gy = np.maximum(np.maximum(y0[:, None] - y1[None, :], y0[None, :] - y1[:, None]), 0)
+    near = np.maximum(gx, gy) <= gap_px
+    if near.sum() == n:  # only the diagonal: nothing to merge (most frames)
+        return list(cands)
+    label = np.arange(n)
+    while True:  # each candidate takes the smallest label among its neighbours until none changes
+        new = np.where(near, label[None, :], n).min(axis=1)
+        if np.array_equal(new, label):
+            break
+        label = new
+    out: list[tuple[int, Candidate]] = []  # (the index it takes the place of, candidate)
+    for first in np.unique(label).tolist():
+        members = np.flatnonzero(label == first)
+        if len(members) == 1:
+            out.append((first, cands[first]))
+            continue
+        bx0, by0, bx1, by1 = x0[members].min(), y0[members].min(), x1[members].max(), y1[members].max()
+        if max(bx1 - bx0, by1 - by0) > max_span_px:
+            out.extend((i, cands[i]) for i in members.tolist())
+            continue
+        parts = [cands[i] for i in members.tolist()]
+        area = sum(c.pixel_count for c in parts)
+        out.append((first, Candidate(
+            centroid_x_px=sum(c.centroid_x_px * c.pixel_count for c in parts) / area,
+            centroid_y_px=sum(c.centroid_y_px * c.pixel_count for c in parts) / area,
+            bbox_x_px=int(bx0), bbox_y_px=int(by0), bbox_w_px=int(bx1 - bx0), bbox_h_px=int(by1 - by0),
+            pixel_count=area, peak_probability=max(c.peak_probability for c in parts),
+            mean_probability=sum(c.mean_probability * c.pixel_count for c in parts) / area,
+        )))  # fmt: skip
+    return [c for _, c in sorted(out, key=lambda ic: ic[0])]

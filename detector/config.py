@@ -193,6 +193,22 @@ class TrackerConfig:
     # frames still associates a target that moved (own-ship turbulence) between processed frames.
     # None: the fixed region (the paper's rule). Needs timestamps.
     region_px_per_s: float | None = check(in_range(0.0, 1e5, lo_open=True), None)
+    # Constant-velocity association, for targets that cross the view: a track is also continued by a
+    # candidate inside the region around where its own motion (over its last hits) puts it now, and a track
+    # of one hit by a candidate that moved at most max_rate_px_s since it (its first displacement). A
+    # crossing aircraft moves more than half the region per frame (60 m/s across at 2 km: 6 px per 15 Hz
+    # frame at 3200 px focal length) and never stays in the paper's fixed region. None: the paper's rule
+    # (the region around the last centroid only). Needs timestamps.
+    max_rate_px_s: float | None = check(in_range(0.0, 1e5, lo_open=True), None)
+    # Candidates whose boxes lie within this many px of each other are one object (detector.candidates.
+    # merge_fragments; a group wider than 64 px is left apart): a near aircraft comes as several blobs that
+    # change from frame to frame, and the nearest blob's centroid jumps by several px. None: every candidate
+    # on its own (the paper's).
+    merge_px: float | None = check(in_range(0.0, 100.0), None)
+    # The region is at least as large as the track's object (the larger side of its recent candidates' boxes):
+    # the centroid of an object 25 px across moves by more than the paper's 10 px region from frame to frame
+    # as its blobs change. False: the fixed region (the paper's).
+    region_covers_object: bool = False
     # An unpaired candidate inside the gate of a track that another candidate continued in this frame is a
     # fragment of that object (an aircraft a kilometre out spans tens of pixels and often comes as two or
     # three blobs that change from frame to frame): it starts no track. Otherwise the fragment's new track

@@ -66,3 +66,37 @@ def test_components_match_opencv_statistics_bit_for_bit():
         assert [g[:8] for g in got] == [w[:8] for w in want]
         assert np.allclose([g[8] for g in got], [w[8] for w in want], rtol=1e-12, atol=0)
         assert candidates_from_probability(p, 0.5, max_candidates=3) == candidates_from_probability(p, 0.5)[:3]
+
+
+def test_merge_fragments_joins_blobs_within_the_gap_into_one_object():
+    """Three blobs of one near aircraft (gaps of 3 and 6 px in a chain) and a blob 20 px away: with an 8 px gap
+    the three are one candidate (pixel-weighted centroid, the union of their boxes, pixels summed, the peak
+    and the pixel-weighted mean probability) in the place of the strongest, the far one stays as it was; with
+    a 4 px gap only the first two merge."""
+    from detector.candidates import Candidate, box_gap_px, merge_fragments
+
+    a = Candidate(102.0, 50.0, 100, 48, 5, 5, 20, 0.9999, 0.9995)  # x 100..104
+    far = Candidate(300.0, 300.0, 299, 299, 3, 3, 9, 0.99995, 0.9998)
+    b = Candidate(110.0, 51.0, 108, 49, 5, 4, 10, 0.9993, 0.9992)  # x 108..112: 3 px from a
+    c = Candidate(121.0, 52.0, 119, 50, 4, 4, 10, 0.9991, 0.9991)  # x 119..122: 6 px from b, 14 from a
+    assert box_gap_px(a, b) == 3 and box_gap_px(b, c) == 6 and box_gap_px(a, c) == 14 and box_gap_px(a, a) == 0
+    merged = merge_fragments([a, far, b, c], 8)
+    assert len(merged) == 2 and merged[1] == far
+    m = merged[0]
+    assert (m.bbox_x_px, m.bbox_y_px, m.bbox_w_px, m.bbox_h_px) == (100, 48, 23, 6) and m.pixel_count == 40
+    assert np.isclose(m.centroid_x_px, (102 * 20 + 110 * 10 + 121 * 10) / 40)
+    assert np.isclose(m.centroid_y_px, (50 * 20 + 51 * 10 + 52 * 10) / 40)
+    assert m.peak_probability == 0.9999
+    assert np.isclose(m.mean_probability, (0.9995 * 20 + 0.9992 * 10 + 0.9991 * 10) / 40)
+    four = merge_fragments([a, far, b, c], 4)
+    assert len(four) == 3 and four[0].pixel_count == 30 and four[1:] == [far, c]
+    assert merge_fragments([a, far], 8) == [a, far] and merge_fragments([a], 8) == [a]
+
+
+def test_merge_fragments_leaves_a_row_of_clutter_apart():
+    """Blobs in a chain along 90 px (a fence, a road): a group wider than 64 px is not one object."""
+    from detector.candidates import Candidate, merge_fragments
+
+    row = [Candidate(10.0 * i + 1, 5.0, 10 * i, 4, 3, 3, 9, 0.9995, 0.9993) for i in range(9)]  # 3 px boxes, 7 px gaps
+    assert merge_fragments(row, 8) == row
+    assert len(merge_fragments(row[:6], 8)) == 1  # 53 px: one object

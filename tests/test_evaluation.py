@@ -214,7 +214,7 @@ def test_found_by_range_counts_frames_with_a_candidate_on_the_aircraft_per_range
 
 
 def test_alerts_after_the_first_detection_count_reports_re_announcements_and_false_tracks(tmp_path):
-    """W = 3: the aircraft is confirmed at frame 2 and shown in frames 2-19 (18 frames). The network misses it
+    """W = 3: the aircraft is confirmed at frame 2 (2800 m) and shown in frames 2-19 (18 frames). The network misses it
     in frames 8 and 9: without coasting its track ends and it is announced again (frames 10-12 make a new
     track, confirmed at frame 12), so frames 10 and 11 report nothing either; coasting 2 frames keeps the track
     and reports at once from frame 10. Clutter from frame 5 becomes a false track (confirmed at frame 7) whose
@@ -229,14 +229,14 @@ def test_alerts_after_the_first_detection_count_reports_re_announcements_and_fal
         frames[i] = dc_replace(frames[i], candidates=(cand(100, 700),))
     rec = dc_replace(rec, frames=tuple(frames))
     paper = TrackerConfig(rule="consecutive", window=3)
-    assert alert_continuity(rec, paper) == AlertScore(18, 14, 1, 1, 13)
+    assert alert_continuity(rec, paper) == AlertScore(18, 14, 1, 1, 13, 1, 1, 2800.0)
     coasting = dc_replace(paper, coast_frames=2)
-    assert alert_continuity(rec, coasting) == AlertScore(18, 16, 0, 1, 13)
-    assert alert_continuity(dc_replace(rec, frames=rec.frames[:2]), paper) == AlertScore()  # never confirmed
+    assert alert_continuity(rec, coasting) == AlertScore(18, 16, 0, 1, 13, 1, 1, 2800.0)
+    assert alert_continuity(dc_replace(rec, frames=rec.frames[:2]), paper) == AlertScore(aircraft=1)  # never confirmed
     res = sweep({"segnet": [rec]}, [1, 2, 3], ["consecutive"], alerts=[paper, coasting])
     text = write_report(tmp_path, res)["summary"].read_text()
-    assert "| segnet | W = 3, coast 0, region 10 px | 0.778 (18) | 1 | 1 | 13 |" in text
-    assert "| segnet | W = 3, coast 2, region 10 px | 0.889 (18) | 0 | 1 | 13 |" in text
+    assert "| segnet | W = 3, coast 0, region 10 px | 1 / 1 | 2800 | 0.778 (18) | 1 | 1 | 13 |" in text
+    assert "| segnet | W = 3, coast 2, region 10 px | 1 / 1 | 2800 | 0.889 (18) | 0 | 1 | 13 |" in text
 
 
 def _textured(seed=0, h=280, w=360):
@@ -533,6 +533,17 @@ def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulatio
     assert main([*common, "--config", str(whole), "--tracker-from", str(tmp_path / "service.yaml"),
                  "--out", str(tmp_path / "bad")]) == 2  # fmt: skip
     assert f"--tracker-from {tmp_path / 'service.yaml'}: tracker.coast_frames" in capsys.readouterr().err
+    # --also-fixed-region: the alerts table also scores the tracker without its near and crossing aircraft
+    # settings, each at every --coast
+    (tmp_path / "service.yaml").write_text("tracker:\n  window: 4\n  merge_px: 8\n  max_rate_px_s: 600\n")
+    assert main([*common, "--config", str(whole), "--tracker-from", str(tmp_path / "service.yaml"), "--coast", "0,2",
+                 "--also-fixed-region", "--out", str(tmp_path / "emul")]) == 0  # fmt: skip
+    alerts = (tmp_path / "emul" / "summary.md").read_text().split("## Alerts after the first detection")[1]
+    alerts = alerts.split("## Processing time")[0]
+    labels = [r.split("|")[2].strip() for r in alerts.splitlines() if r.startswith("| segnet |")]
+    assert labels == ["W = 4, coast 0, region 10 px, fragments within 8 px merged, constant velocity up to 600 px/s",
+                      "W = 4, coast 2, region 10 px, fragments within 8 px merged, constant velocity up to 600 px/s",
+                      "W = 4, coast 0, region 10 px", "W = 4, coast 2, region 10 px"]  # fmt: skip
 
 
 def _turbulent_params(n_frames=90):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace as dc_replace
+
 import numpy as np
 import pytest
 
@@ -166,3 +168,34 @@ async def test_the_service_logs_a_held_ground_track_once_and_confirms_the_aircra
     assert len(held) == 1 and held[0]["height_source"] == "home", held
     assert len(confirmed) == 1 and confirmed[0]["track_id"] != held[0]["track_id"], confirmed
     assert svc.health.ground_held_tracks == 1
+
+
+def test_the_pipeline_reports_a_near_aircraft_seen_as_blobs_as_one_object():
+    """tracker.merge_px: a near aircraft the network finds as two blobs 4 px apart, 10 px between their
+    centroids (merged in image pixels, before the tracking frame) is one track whose reports carry the merged
+    object: its centroid between the blobs, its whole 16 px box as the angular size. Without merging each
+    blob is a track of its own (outside the other's 10 px region): one aircraft announced as two."""
+    from companion.threat import angular_size_deg
+
+    cfg = CameraConfig(mount_pitch_deg=-8.0)
+    att = Attitude((1.0, 0.0, 0.0, 0.0), 0)
+
+    def blobs():
+        return [Candidate(643.0, 500.0, 640, 497, 6, 6, 30, 0.9999, 0.9995),
+                Candidate(653.0, 500.0, 650, 497, 6, 6, 30, 0.9998, 0.9994)]  # fmt: skip
+
+    def run(merge):
+        p = Pipeline(cfg, TrackerConfig(window=3, merge_px=merge), ThreatConfig())
+        for i in range(3):
+            t = int(i * 1e6 / FPS)
+            tracks, reports = p.step(blobs(), t, 1_700_000_000_000_000 + t, dc_replace(att, timestamp_us=t), None)
+        return p, tracks, reports
+
+    p, tracks, reports = run(8.0)
+    assert len(tracks) == 1 and len(reports) == 1
+    c = reports[0].track.candidate
+    assert c.centroid_x_px == 648.0 and (c.bbox_w_px, c.bbox_h_px) == (16, 6)
+    assert np.isclose(reports[0].angular_size_deg, angular_size_deg(16, p.k.fx_px))
+    _, tracks, reports = run(None)
+    assert len(tracks) == 2 and len(reports) == 2
+    assert sorted(r.track.candidate.centroid_x_px for r in reports) == [643.0, 653.0]

@@ -47,7 +47,8 @@ def test_impossible_geometry_is_a_geometry_error() -> None:
 
 
 def test_suites_load_with_disjoint_seeds_and_the_paper_cases() -> None:
-    """paper.yaml holds T1-T10, S1-S2, G1-G4 and M1; the training suite never reuses an evaluation seed."""
+    """paper.yaml holds T1-T10, S1-S2, G1-G4 and M1; the training suite never reuses an evaluation seed, nor
+    does the crossing suite."""
     paper = load_suite(REPO / "configs/suites/paper.yaml")
     train = load_suite(REPO / "configs/suites/train.yaml")
     names = [p.name for p in paper]
@@ -57,6 +58,15 @@ def test_suites_load_with_disjoint_seeds_and_the_paper_cases() -> None:
     assert all(p.encounter.reverse for p in paper if p.name.startswith("S"))
     assert not {p.encounter.seed for p in paper} & {p.encounter.seed for p in train}
     assert all(p.encounter.start_range_m >= 4000 for p in paper if p.encounter.kind != "stationary")
+    # crossing.yaml: X1-X3, a second aircraft crossing faster than half the paper's 10 px region per frame
+    crossing = load_suite(REPO / "configs/suites/crossing.yaml")
+    assert [p.name for p in crossing] == ["X1", "X2", "X3"]
+    assert {p.encounter.kind for p in crossing} == {"multiple"}
+    seeds = [{p.encounter.seed for p in s} for s in (paper, train, crossing)]
+    assert not (seeds[0] & seeds[2] or seeds[1] & seeds[2])
+    for p in crossing:
+        focal_px = p.camera.focal_mm / (p.camera.pixel_um * 1e-3)
+        assert p.encounter.second_speed_m_s / p.encounter.second_range_m * focal_px / p.camera.fps > 5.0, p.name
 
 
 def test_suite_errors_name_the_encounter_and_key(tmp_path: Path) -> None:

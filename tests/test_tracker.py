@@ -227,3 +227,136 @@ def test_region_grows_with_time_between_processed_frames():
     assert b.hits == 1
     (c,) = grow.update([cand(200, 110)], 2, timestamp_us=566_667)  # 70 px in one frame time: too far
     assert c.hits == 1
+
+
+FRAME_US = 66_667  # 15 Hz
+
+
+def feed(tracker: WindowTracker, frames, start: int = 0):
+    """Feed per-frame candidate lists at 15 Hz timestamps; the live tracks after each frame."""
+    return [tracker.update(cands, start + i, timestamp_us=(start + i) * FRAME_US) for i, cands in enumerate(frames)]
+
+
+def test_constant_velocity_follows_a_target_that_crosses_the_view():
+    """A crossing aircraft moving 12 px per frame never stays in the paper's 10 px region, so the paper's
+    rule starts a new track at every frame and never confirms; with max_rate_px_s its second hit is a first
+    step within 600 px/s and the later ones lie at its predicted positions: one track, confirmed at W."""
+    frames = [[cand(100 + 12 * i, 400 - 3 * i)] for i in range(8)]
+    paper = feed(WindowTracker(TrackerConfig(window=5)), frames)
+    assert all(len(tracks) == 1 and tracks[0].hits == 1 and not tracks[0].confirmed for tracks in paper)
+    moving = feed(WindowTracker(TrackerConfig(window=5, max_rate_px_s=600.0)), frames)
+    assert [tr.track_id for tracks in moving for tr in tracks] == [1] * 8
+    assert moving[4][0].confirmed_frame == 4 and moving[7][0].hits == 8
+    # 50 px per frame (750 px/s) is faster than allowed: never a second hit
+    fast = feed(WindowTracker(TrackerConfig(window=5, max_rate_px_s=600.0)),
+                [[cand(100 + 50 * i, 400)] for i in range(6)])  # fmt: skip
+    assert all(tracks[-1].hits == 1 for tracks in fast)
+    # and without timestamps there is no velocity: the paper's rule
+    t = WindowTracker(TrackerConfig(window=5, max_rate_px_s=600.0))
+    assert all(tr.hits == 1 for tracks in run(t, frames) for tr in tracks)
+
+
+def test_constant_velocity_keeps_the_papers_pairing_for_a_fragmented_near_aircraft():
+    """A near aircraft (0.8 px per frame) comes with fragments beside it: one 7 px behind in frame 1 (outside
+    the region: it starts a track), one just ahead of the blob in frame 2 (inside the aircraft's track's
+    region). That fragment must not be the first step of the fragment's track: sitting where the aircraft's
+    next blob comes, that track would take it in frame 3 and end the aircraft's unconfirmed track. With
+    max_rate_px_s the aircraft's track confirms at the same frame as under the paper's rule."""
+    def main(i: int) -> Candidate:
+        return cand(200 + 0.8 * i, 300)
+
+    frames = [[main(i)] for i in range(12)]
+    frames[1] = [main(1), cand(200 + 0.8 - 7, 300)]
+    frames[2] = [main(2), cand(200 + 0.8 * 3, 300)]
+    for cfg in (TrackerConfig(window=10), TrackerConfig(window=10, max_rate_px_s=600.0)):
+        out = feed(WindowTracker(cfg), frames)
+        on = [next(tr for tr in tracks if abs(tr.centroid_x_px - main(i).centroid_x_px) < 0.01)
+              for i, tracks in enumerate(out)]  # fmt: skip
+        assert {tr.track_id for tr in on} == {1}, cfg
+        assert on[9].confirmed_frame == 9
+
+
+def test_constant_velocity_does_not_chain_scattered_clutter():
+    """Scattered clutter (5 blobs a frame at fresh random places in 200 x 200 px): one-hit tracks take first
+    steps, but a chain of W = 5 hits each at its predicted position does not form."""
+    import numpy as np
+
+    rng = np.random.default_rng(3)
+    frames = [[cand(*rng.uniform(0, 200, 2)) for _ in range(5)] for _ in range(300)]
+    out = feed(WindowTracker(TrackerConfig(window=5, max_rate_px_s=600.0)), frames)
+    assert max(tr.hits for tracks in out for tr in tracks) >= 2  # first steps happen
+    assert not any(tr.confirmed for tracks in out for tr in tracks)
+
+
+def test_constant_velocity_coasts_a_confirmed_crossing_track_along_its_motion():
+    """A confirmed crossing track (8 px per frame) that the network misses for two frames is found again
+    where its motion put it, under the same id (coast_frames 3); the paper's region around its last
+    centroid would have lost it."""
+    frames = [[cand(100 + 8 * i, 200)] for i in range(6)] + [[], []] + [[cand(100 + 8 * i, 200)] for i in (8, 9)]
+    out = feed(WindowTracker(TrackerConfig(window=4, coast_frames=3, max_rate_px_s=600.0)), frames)
+    assert out[3][0].confirmed and out[6][0].misses == 1
+    assert [tr.track_id for tr in out[8]] == [1] and out[8][0].candidate is not None and out[9][0].hits == 8
+
+
+def test_max_rate_is_checked():
+    from detector.config import load_section
+    from detector.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="tracker.max_rate_px_s"):
+        load_section(TrackerConfig, {"max_rate_px_s": -1.0}, "tracker")
+    assert load_section(TrackerConfig, {"max_rate_px_s": 600}, "tracker").max_rate_px_s == 600
+
+
+def parts(x: float, y: float, which: str) -> list[Candidate]:
+    """A near aircraft 20 px across as the network sees it: some of its left, centre and right parts
+    (6 px blobs 1 px apart), centre first."""
+    out = []
+    for name, dx in (("C", 0), ("L", -7), ("R", 7)):
+        if name in which:
+            out.append(Candidate(x + dx, y, int(x + dx) - 3, int(y) - 3, 6, 6, 30, 0.9999, 0.9995))
+    return out
+
+
+def test_merged_fragments_and_a_covering_region_hold_a_near_aircraft():
+    """The near aircraft of :func:`parts` moves 1 px per frame; the network finds all of it, its left and
+    centre, its centre, then only its right part, in turn. The paper's rule follows the nearest blob, which
+    jumps 8 px when only the right part is found: the 10 px region loses the track there, and so it does
+    with the parts merged (their centroid jumps as far). Merged into one object whose region covers it
+    (region_covers_object: half its 20 px size), the aircraft keeps one track and confirms at W."""
+    frames = [parts(300 + i, 200, ("LCR", "LC", "C", "R")[i % 4]) for i in range(14)]
+    for cfg in (TrackerConfig(window=12), TrackerConfig(window=12, merge_px=8.0)):
+        assert not any(tr.confirmed for tracks in feed(WindowTracker(cfg), frames) for tr in tracks), cfg
+    near = feed(WindowTracker(TrackerConfig(window=12, merge_px=8.0, region_covers_object=True)), frames)
+    assert [len(tracks) for tracks in near] == [1] * 14 and {tracks[0].track_id for tracks in near} == {1}
+    assert near[11][0].confirmed_frame == 11
+    assert near[0][0].candidate.bbox_w_px == 20  # the merged object, all three parts
+
+
+def test_a_covering_region_grows_only_with_the_object():
+    """A 3 px target that jumps 8 px is not continued (the paper's 10 px region); a 24 px one is."""
+    small = WindowTracker(TrackerConfig(window=3, region_covers_object=True))
+    small.update([cand(100, 100)], 0)
+    assert small.update([cand(108, 100)], 1)[-1].hits == 1
+    big = WindowTracker(TrackerConfig(window=3, region_covers_object=True))
+    big.update([Candidate(100, 100, 88, 96, 24, 8, 90, 0.9999, 0.9995)], 0)
+    (tr,) = big.update([Candidate(108, 100, 96, 96, 24, 8, 90, 0.9999, 0.9995)], 1)
+    assert tr.hits == 2
+
+
+def test_an_old_clutter_track_does_not_take_a_passing_aircraft():
+    """With max_rate_px_s, tracks with fewer than PRIORITY_HITS hits yield to older ones, but from that many
+    on the nearer track takes a candidate, as in the paper's pairing: a static clutter track of 20 hits whose
+    blob the network misses in a frame (confirmed, it coasts) does not take the blob of an aircraft (8 hits)
+    passing 4 px from it."""
+    from detector.tracker import PRIORITY_HITS
+
+    frames = []
+    for i in range(21):
+        cands = [] if i == 20 else [cand(100, 100)]
+        if i >= 12:
+            cands.append(cand(124 - i, 100))  # 112 at frame 12, 1 px a frame towards the clutter
+        frames.append(cands)
+    out = feed(WindowTracker(TrackerConfig(window=15, coast_frames=2, max_rate_px_s=600.0)), frames)
+    clutter, aircraft = out[20]  # the clutter track is confirmed and coasts through its miss
+    assert aircraft.hits == 9 > PRIORITY_HITS and aircraft.centroid_x_px == 104
+    assert clutter.hits == 20 and clutter.misses == 1

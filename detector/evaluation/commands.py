@@ -52,6 +52,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "--config's")
     p.add_argument("--coast", default=None, help="comma list of tracker.coast_frames to score the alerts table at "
                    "(default: the tracker's own)")
+    p.add_argument("--also-fixed-region", action="store_true", help="also score the alerts table with the tracker's "
+                   "near and crossing aircraft settings off (tracker.merge_px, region_covers_object, max_rate_px_s: "
+                   "the paper's fixed region around the last centroid), for comparison")
     p.add_argument("--write-docs", nargs="?", const="docs/results.md", default=None, metavar="PATH",
                    help="also write the summary, the command and the run's conditions to docs/results.md (or "
                    "PATH), with the plots beside it; a hand-written '## Real clutter' section there is kept")
@@ -77,6 +80,8 @@ def _command(args: argparse.Namespace) -> str:
         parts.append("--untrained")
     if args.stabilised:
         parts.append("--stabilised")
+    if args.also_fixed_region:
+        parts.append("--also-fixed-region")
     parts += ["--out", str(args.out), "--write-docs"]
     if args.write_docs != "docs/results.md":
         parts.append(args.write_docs)
@@ -159,8 +164,9 @@ def _ints(text: str) -> list[int] | None:
 
 
 def _alert_trackers(args: argparse.Namespace, tracker: TrackerConfig) -> list[TrackerConfig]:
-    """The tracker settings of the alerts table: ``--tracker-from``'s tracker section (else ``tracker``), at
-    each of ``--coast``'s coast_frames (else its own)."""
+    """The tracker settings of the alerts table: ``--tracker-from``'s tracker section (else ``tracker``), and
+    with ``--also-fixed-region`` the same without its near and crossing aircraft settings, at each of
+    ``--coast``'s coast_frames (else its own)."""
     from dataclasses import replace
 
     from detector.config import load_section, load_yaml
@@ -171,12 +177,17 @@ def _alert_trackers(args: argparse.Namespace, tracker: TrackerConfig) -> list[Tr
             tracker = load_section(TrackerConfig, section, "tracker")
         except ConfigError as e:
             raise ConfigError(f"--tracker-from {args.tracker_from}: {e}") from None
+    trackers = [tracker]
+    if args.also_fixed_region:
+        fixed = replace(tracker, merge_px=None, region_covers_object=False, max_rate_px_s=None)
+        if fixed != tracker:
+            trackers.append(fixed)
     if args.coast is None:
-        return [tracker]
+        return trackers
     coasts = _ints(args.coast)
     if not coasts or any(c < 0 for c in coasts):
         raise ConfigError(f"--coast: {args.coast!r} is not allowed (a comma list of integers >= 0)")
-    return [replace(tracker, coast_frames=c) for c in dict.fromkeys(coasts)]
+    return [replace(t, coast_frames=c) for t in trackers for c in dict.fromkeys(coasts)]
 
 
 def _evaluate(args: argparse.Namespace) -> int:

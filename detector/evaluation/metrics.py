@@ -120,7 +120,9 @@ class AlertScore:
     ``reported``: those in which a confirmed track has a candidate on it (the service sends a detection);
     ``reconfirmations``: later tracks confirmed on an aircraft already detected (its track ended and it is
     announced again, under a new id, a window later); ``false_confirmations``: confirmed tracks on no aircraft;
-    ``false_reports``: (frame, track) pairs of a confirmed track whose candidate lies on no aircraft.
+    ``false_reports``: (frame, track) pairs of a confirmed track whose candidate lies on no aircraft;
+    ``aircraft``: aircraft the records show, ``detected``: those a confirmed track found, and
+    ``range_sum_m`` the sum of their true ranges at that first detection (:attr:`mean_range_m`).
     """
 
     frames: int = 0
@@ -128,6 +130,14 @@ class AlertScore:
     reconfirmations: int = 0
     false_confirmations: int = 0
     false_reports: int = 0
+    aircraft: int = 0
+    detected: int = 0
+    range_sum_m: float = 0.0
+
+    @property
+    def mean_range_m(self) -> float | None:
+        """The mean true range at the aircraft's first detections (None: none detected)."""
+        return self.range_sum_m / self.detected if self.detected else None
 
     def __add__(self, other: AlertScore) -> AlertScore:
         return AlertScore(*(a + b for a, b in zip(dataclasses.astuple(self), dataclasses.astuple(other),
@@ -144,6 +154,7 @@ def alert_continuity(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 1
     scored: set[int] = set()  # confirmed tracks whose confirmation was scored
     first: set[int] = set()
     frames = reported = again = false_conf = false_rep = 0
+    range_sum = 0.0
     for pos, fr in enumerate(rec.frames):
         seen: set[int] = set()
         for t in tracker.update(list(fr.candidates), pos, fr.t_us):
@@ -158,6 +169,7 @@ def alert_continuity(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 1
                     again += 1
                 else:
                     first.add(a.id)
+                    range_sum += a.range_m
             if t.candidate is None:
                 continue  # coasting: nothing is sent for this frame
             if a is None:
@@ -168,7 +180,8 @@ def alert_continuity(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 1
             if a.id in first and a.visible and a.bbox is not None:
                 frames += 1
                 reported += a.id in seen
-    return AlertScore(frames, reported, again, false_conf, false_rep)
+    ids = {a.id for fr in rec.frames for a in fr.aircraft}
+    return AlertScore(frames, reported, again, false_conf, false_rep, len(ids), len(first), range_sum)
 
 
 def score_tracks(

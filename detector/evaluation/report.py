@@ -164,6 +164,12 @@ def _tracker_label(cfg: TrackerConfig) -> str:
         extra.append(f"region {cfg.region_px:g} px + {cfg.region_px_per_s:g} px/s")
     else:
         extra.append(f"region {cfg.region_px:g} px")
+    if cfg.region_covers_object:
+        extra.append("covering the object")
+    if cfg.merge_px is not None:
+        extra.append(f"fragments within {cfg.merge_px:g} px merged")
+    if cfg.max_rate_px_s is not None:
+        extra.append(f"constant velocity up to {cfg.max_rate_px_s:g} px/s")
     return f"{rule}, " + ", ".join(extra)
 
 
@@ -287,13 +293,17 @@ def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) 
                   "frames that show an aircraft after its first detection, the share in which a confirmed track "
                   "has a candidate on it (a detection goes out); re-announced: tracks confirmed on an aircraft "
                   "already detected (its track had ended: a window of frames without detections, then a new id); "
-                  "false: confirmed tracks on no aircraft, and (frame, track) reports off every aircraft.", "",
-                  "| method | tracker | frames reported | re-announced | false tracks | false reports |",
-                  "|---|---|---:|---:|---:|---:|"]  # fmt: skip
+                  "false: confirmed tracks on no aircraft, and (frame, track) reports off every aircraft; "
+                  "aircraft detected: of all the encounters' aircraft, those a confirmed track found, and their "
+                  "mean true range at that first detection.", "",
+                  "| method | tracker | aircraft detected | first detection, mean m | frames reported | re-announced "
+                  "| false tracks | false reports |",
+                  "|---|---|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
         for (m, cfg), a in res.alerts.items():
             share = f"{a.reported / a.frames:.3f} ({a.frames})" if a.frames else "- (no detection)"
-            lines.append(f"| {m} | {_tracker_label(cfg)} | {share} | {a.reconfirmations} | {a.false_confirmations} "
-                         f"| {a.false_reports} |")  # fmt: skip
+            mean = "-" if a.mean_range_m is None else f"{a.mean_range_m:.0f}"
+            lines.append(f"| {m} | {_tracker_label(cfg)} | {a.detected} / {a.aircraft} | {mean} | {share} "
+                         f"| {a.reconfirmations} | {a.false_confirmations} | {a.false_reports} |")  # fmt: skip
     lines += ["", "## Processing time", ""]
     if res.work:
         lines += ["Schemes emulated from the whole-frame candidates (`-k<k>`, `-b<k>`) did not run: their row gives "

@@ -17,8 +17,8 @@ allows, as ``WindowTracker(cfg, confirm_gate)`` does; the gate sees the track's 
 as ``(frame_pos, x, y)``.
 
 It equals ``WindowTracker`` fed frame by frame with frame index = position (tested on cluttered records);
-settings it does not cover (coasting, ``window_s``, a growing region) are refused, and callers fall back
-to the tracker itself.
+settings it does not cover (coasting, ``window_s``, a growing region, the near and crossing aircraft
+settings) are refused, and callers fall back to the tracker itself.
 """
 
 from __future__ import annotations
@@ -44,7 +44,8 @@ def candidate_centroids(frames: Iterable) -> Frames:
 
 def supported(cfg: TrackerConfig) -> bool:
     """Whether :func:`confirmations_by_window` reproduces ``WindowTracker(cfg)``."""
-    return cfg.coast_frames == 0 and cfg.window_s is None and cfg.region_px_per_s is None
+    return (cfg.coast_frames == 0 and cfg.window_s is None and cfg.region_px_per_s is None
+            and cfg.max_rate_px_s is None and cfg.merge_px is None and not cfg.region_covers_object)  # fmt: skip
 
 
 def allowance(cfg: TrackerConfig) -> int:
