@@ -763,8 +763,9 @@ frames take longer than 0.3 s, every other frame would be whole; `tests/test_key
 The whole-frame scheme's cost comes in bursts: a whole frame takes longer than a 15 Hz camera's frame
 interval on these cores, so the camera frames that arrive meanwhile are dropped, and the frames after it
 wait. With `detector.keyframe_scan: bands` each processed frame instead runs one of k horizontal bands of
-the frame in turn (its core a k-th of the rows, with the windows' 48 px margin above and below, so the
-core's candidates are the whole frame's; every band one height, one compiled input size), plus the windows
+the frame in turn (its core a k-th of the rows, with 32 rows above and below: the network's context for a
+block that starts on its stride, so the core's candidates are the whole frame's; every band one height, one
+compiled input size), plus the windows
 around recent candidates outside that band's core or near its edge. A new object is again found at most k - 1 processed
 frames late, and every frame costs about the same. The service's configuration (configs/companion.yaml)
 runs bands with k = 6, and keeps the camera's pace by stepping k up to 8, then 12, while its band frames

@@ -144,7 +144,7 @@ class DetectorConfig:
     # detector starts).
     keyframe_every: int = check(in_range(1, 30), 1)
     # whole: the whole frame every k-th frame. bands: every frame runs one of k horizontal bands in turn
-    # (with a quarter window's margin), so each frame costs about the same (detector.keyframe).
+    # (with the network's context as margin), so each frame costs about the same (detector.keyframe).
     keyframe_scan: Literal["whole", "bands"] = "whole"
     keyframe_window_px: int = check(in_range(144, 1024), 192)
     keyframe_max_windows: int = check(in_range(1, 64), 8)

@@ -116,6 +116,16 @@ class Detector:
         return getattr(self.backend, "context_px", None)
 
     @property
+    def aligned_context_px(self) -> int | None:
+        """:attr:`context_px` for a block that starts and ends on the network's stride (a band's core; 30 for
+        the paper's SegNet): known where the network's shape is; a model file gives its context for any block
+        (an over-estimate); None where neither is known."""
+        cfg = getattr(self.model, "cfg", None)
+        if isinstance(cfg, ModelConfig):
+            return context_px(cfg, aligned=True)
+        return getattr(self.backend, "context_px", None)
+
+    @property
     def backend_name(self) -> str:
         """Which engine and precision runs the network, e.g. ``torch-bf16`` or ``openvino-int8``."""
         if self.backend is not None:

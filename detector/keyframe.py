@@ -21,13 +21,18 @@ which is what :func:`emulate` computes from cached whole-frame candidates for th
 Bands (``scan="bands"``): instead of the whole frame every k-th frame, every frame runs one of k horizontal
 bands of the frame (in turn, top to bottom), plus the windows. Band i keeps the candidates whose centroid
 lies in its core rows (a k-th of the frame); the network runs on the core and ``margin`` rows above and
-below it (``window_px / 4``, the windows' margin; at the frame's edges the band is moved inside the frame),
-so the core's probabilities are the whole frame's, as in a window's core. Every band has the same height
-(one compiled input size); the windows go around recent candidates outside the band's core, or within
-``BAND_SLACK_PX`` rows of its edge (they may have crossed it since). A new object is still found at most
-k - 1 frames late, but every frame costs
-about the same (about a k-th of a frame plus the margins, and the windows) instead of one whole frame
-and k - 1 cheap ones: on a CPU that takes longer than a camera frame interval for a whole frame, the whole-frame
+below it (at the frame's edges the band is moved inside the frame), so the core's probabilities are the
+whole frame's, as in a window's core. The margin is the network's context for a block that starts and ends
+on its stride (:func:`detector.segnet.context_px`, aligned: 30 rows for the paper's SegNet, 32 rounded up
+to the stride; the cores are placed so), where the detector knows its network's shape, else its context
+for any block (35: 40), else a quarter window (48): the margins are most of a band's rows (64 of the 144
+rows of one of 12 bands), so this is the band scan's cost. A component that reaches past its core into the
+margin sees less context there than in the whole frame, so its pixels beyond the core may differ. Every
+band has the same height (one compiled input size); the windows go around recent candidates outside the
+band's core, or within ``BAND_SLACK_PX`` rows of its edge (they may have crossed it since). A new object is
+still found at most k - 1 frames late, but every frame costs about the same (about a k-th of a frame plus
+the margins, and the windows) instead of one whole frame and k - 1 cheap ones: on a CPU that takes longer
+than a camera frame interval for a whole frame, the whole-frame
 scheme drops the camera frames that arrive meanwhile, and the band scheme processes them all.
 
 Pace (``pace``, bands only): the band counts the scan may step up to when its frames take longer than the
@@ -65,7 +70,7 @@ from detector.config import check_pace
 from detector.errors import ConfigError
 
 __all__ = ["KeyframeDetector", "KeyframePlan", "BandPace", "Band", "Look", "SCANS", "SchemeWork", "bands_for",
-           "in_core", "scheme_tag", "emulate", "emulate_work"]
+           "band_margin_for", "in_core", "scheme_tag", "emulate", "emulate_work"]
 
 log = logging.getLogger("detector.keyframe")
 
@@ -73,9 +78,10 @@ SCANS = ("whole", "bands")
 # Bumped when what the scheme returns for the same frames changes (2: overlapping windows keep each core's own
 # values; 3: a window's core reaches the frame's edge where the window touches it; 4: a recent candidate near
 # its band core's edge gets a window, BAND_SLACK_PX; 5: a band frame with more windows than max_windows runs
-# the first max_windows, not the whole frame), so the evaluation's cached
-# candidates of a scheme run for real are not reused across the change.
-VERSION = 5
+# the first max_windows, not the whole frame; 6: a band's margin is the network's aligned context, 32 rows,
+# not a quarter window), so the evaluation's cached candidates of a scheme run for real are not reused across
+# the change.
+VERSION = 6
 # A recent candidate within this many rows of the band's core edge gets a window although it lay in the core:
 # the target (and the airframe's rotation left by the attitude shift) moves it a few px per processed frame,
 # and one that crossed the core's edge was in neither the band's core nor a window (on the evaluation suite
@@ -189,7 +195,8 @@ class KeyframePlan:
     """
 
     def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 3,
-                 max_gap_s: float | None = None, scan: str = "whole") -> None:  # fmt: skip
+                 max_gap_s: float | None = None, scan: str = "whole", band_margin: int | None = None
+                 ) -> None:  # fmt: skip
         if scan not in SCANS:
             raise ValueError(f"scan must be one of {', '.join(SCANS)}, got {scan!r}")
         if every < 1:
@@ -202,17 +209,19 @@ class KeyframePlan:
         self.memory = memory
         self.max_gap_s = max_gap_s
         self.scan = scan
+        # rows of image around a band's core (rounded up to the stride); None: a quarter window
+        self.band_margin = window_px // 4 if band_margin is None else band_margin
         self._bands: dict[tuple[int, int], list[Band]] = {}
         self._height: int | None = None  # the last frame's (where set_every continues the sweep)
         self.reset()
 
     def bands(self, height: int, every: int | None = None) -> list[Band]:
-        """The band scan's bands for frames of ``height`` rows (margin: a quarter window), ``every`` of them
-        (default: the plan's)."""
+        """The band scan's bands for frames of ``height`` rows (margin: :attr:`band_margin`), ``every`` of
+        them (default: the plan's)."""
         key = (height, self.every if every is None else every)
         got = self._bands.get(key)
         if got is None:
-            got = self._bands[key] = bands_for(height, key[1], self.window_px // 4, self.stride)
+            got = self._bands[key] = bands_for(height, key[1], self.band_margin, self.stride)
         return got
 
     def set_every(self, every: int) -> None:
@@ -395,6 +404,17 @@ class BandPace:
         return new
 
 
+def band_margin_for(detector: Any) -> int | None:
+    """The rows of image a band needs around its core for ``detector``'s network: its context for a
+    stride-aligned block (:attr:`detector.inference.Detector.aligned_context_px`), else its context for any
+    block; None where it does not say (the plan then keeps a quarter window)."""
+    for name in ("aligned_context_px", "context_px"):
+        v = getattr(detector, name, None)
+        if isinstance(v, int):
+            return v
+    return None
+
+
 class KeyframeDetector:
     """A :class:`detector.inference.Detector` run on whole frames every ``every``-th frame, windows between.
 
@@ -416,7 +436,7 @@ class KeyframeDetector:
             )
         self.detector = detector
         self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
-                                 max_gap_s, scan)  # fmt: skip
+                                 max_gap_s, scan, band_margin_for(detector))  # fmt: skip
         self.pace = BandPace((every, *pace), None)
         self.set_camera_fps(camera_fps)
         self.whole_frames = 0
@@ -526,8 +546,8 @@ class SchemeWork:
 
 
 def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 192,
-            max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole"
-            ) -> list[tuple[Candidate, ...]]:  # fmt: skip
+            max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole",
+            band_margin: int | None = None) -> list[tuple[Candidate, ...]]:  # fmt: skip
     """What :class:`KeyframeDetector` would have returned, from each frame's whole-frame candidates.
 
     Exact where the module docstring's argument holds (candidates in window cores); used by the evaluation
@@ -535,14 +555,15 @@ def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, w
     network again.
     """
     return emulate_work(frames, every, height=height, width=width, window_px=window_px, max_windows=max_windows,
-                        stride=stride, memory=memory, scan=scan)[0]  # fmt: skip
+                        stride=stride, memory=memory, scan=scan, band_margin=band_margin)[0]  # fmt: skip
 
 
 def emulate_work(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int,
-                 window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole"
-                 ) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
-    """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`)."""
-    plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan)
+                 window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole",
+                 band_margin: int | None = None) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
+    """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`); ``band_margin`` as
+    :class:`KeyframePlan`'s (the detector's: :func:`band_margin_for`)."""
+    plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan, band_margin=band_margin)
     out: list[tuple[Candidate, ...]] = []
     area = height * width
     pixels = whole = 0

@@ -542,3 +542,28 @@ def test_a_gap_shorter_than_a_whole_frame_takes_brings_no_whole_frame():
     fast.detect(frame, gap_s=0.05)
     fast.detect(frame, gap_s=0.35)
     assert (fast.whole_frames, fast.band_frames) == (2, 1)
+
+
+def test_a_bands_margin_is_the_networks_context_for_an_aligned_core():
+    """The band scan's margin is the network's context for a block that starts and ends on its stride (30
+    rows for the paper's SegNet: 32 on the stride), not a quarter window (48): the margins are most of a
+    band's rows (64 of 144 for one of 12 bands at 960 rows, instead of 96 of 176). A detector that knows only
+    its context for any block (a model file: 35) runs 40; one that says nothing, a quarter window."""
+    from types import SimpleNamespace
+
+    from detector.config import ModelConfig
+    from detector.keyframe import band_margin_for
+
+    det = Detector.untrained(ModelConfig(width=8), DetectorConfig(backend="torch", precision="fp32"))
+    assert det.aligned_context_px == 30 and det.context_px == 35 and band_margin_for(det) == 30
+    kf = KeyframeDetector(det, every=12, scan="bands")
+    band = kf.plan.bands(960)[5]
+    assert (band.core0 - band.y0, band.y1 - band.core1, band.y1 - band.y0) == (32, 32, 144)
+    assert band_margin_for(SimpleNamespace(context_px=35)) == 35  # a model file's context for any block
+
+    def rows(margin):
+        b = KeyframePlan(12, 192, 8, 8, scan="bands", band_margin=margin).bands(960)[5]
+        return b.y1 - b.y0
+
+    assert rows(35) == 80 + 2 * 40 and rows(None) == 80 + 2 * 48  # None: a quarter of the 192 px window
+    assert band_margin_for(SimpleNamespace()) is None
