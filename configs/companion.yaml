@@ -40,9 +40,10 @@ tracker:
                              # several, and the nearest one's centroid jumps): one centroid, its whole size
   region_covers_object: true # the region is at least the object's size (a near aircraft spans tens of px)
   max_rate_px_s: 600         # a track also follows its own motion up to 600 px/s (40 px per frame): an
-                             # aircraft crossing the view moves more than the region per frame. On the
-                             # suites: crossing aircraft 6 of 6 found instead of 3 of 6, no false track
-                             # more (docs/results-crossing.md, docs/results-service.md)
+                             # aircraft crossing the view moves more than the region per frame. With the
+                             # two above: all 6 aircraft of the crossing suite found instead of 3 (its 3
+                             # crossers), 15 of the paper suite's 18 instead of 14, no false track
+                             # (docs/results-crossing.md, docs/results-service.md)
 ground:                      # ground-motion test (detector.parallax): a track that moves as a fixed point on the
   reject: true               # ground does (parallax from the own ship's flight) is not confirmed while it does
   min_motion_px: 4.0         # below this predicted ground motion over the track's hits the test says nothing
