@@ -134,6 +134,7 @@ class BenchResult:
     roi: dict[str, Any] | None = None
     cascade: dict[str, Any] | None = None
     tracks: dict[str, Any] | None = None
+    bands: dict[str, Any] | None = None  # the band scan's margins: context against a quarter window
     weights: str = "untrained (He init, seed 0)"
     load: list[float] = field(default_factory=list)  # 1-minute load average at start and end
     gpu: list[dict[str, Any]] = field(default_factory=list)  # CUDA variants: the network alone, batch 1
@@ -423,6 +424,9 @@ def run_bench(
         log(f"bench: rendering {calib_frames} INT8 calibration frames")
         calibration = calibration_frames(calib_frames, height, width_px)
     best: dict[int, tuple[float, Any]] = {}
+    # the narrow width's variants by (band margin, p50): the band line runs the one whose network shape is
+    # known (the service's: the aligned context) and fastest
+    narrow: list[tuple[int, float, Any]] = []
     with tempfile.TemporaryDirectory(prefix="saa-bench-") as d:
         for w in widths:
             model, src = _model(w, weights_dir)
@@ -471,6 +475,10 @@ def run_bench(
                 log(f"bench: width {w} {v}: p50 {p50:.1f} ms ({len(lat)} runs), build {build_s:.1f} s")
                 if w in (min(widths), max(widths)) and (w not in best or p50 < best[w][0]):
                     best[w] = (p50, det)
+                if w == min(widths):
+                    from detector.keyframe import band_margin_for
+
+                    narrow.append((band_margin_for(det) or 48, p50, det))
                 del det
         # The horizon band, on the fastest variant of the widest model.
         if best:
@@ -509,7 +517,27 @@ def run_bench(
                            "ms": statistics.median(lat) * 1e3, "full_frame_ms": ref_ms,
                            "speedup": ref_ms / (statistics.median(lat) * 1e3), "threshold": cascade_threshold}
             log(f"bench: cascade {res.cascade['ms']:.0f} ms with {res.cascade['windows']} windows")
+        # The band scan's margins: the network's context for a stride-aligned core against a quarter window,
+        # on the fastest narrow model (the service's), one band of 6 and of 12, interleaved.
+        if narrow:
+            from detector.keyframe import bands_for
+
+            context, _, fast = min(narrow, key=lambda m: m[:2])
+            res.bands = {"width": min(widths), "backend": fast.backend_name, "margin": -(-context // fast.stride)
+                         * fast.stride, "quarter": 48, "rows": []}  # fmt: skip
+            for k in (6, 12):
+                new, old = (bands_for(height, k, m, fast.stride)[k // 2] for m in (context, 48))
+                runs = [lambda b=old: fast.detect(frame, roi=(b.y0, b.y1)),
+                        lambda b=new: fast.detect(frame, roi=(b.y0, b.y1))]
+                t_old, t_new = time_interleaved(runs, min_iters=min_iters, max_iters=max_iters, budget_s=budget_s)
+                core = [[c for c in fast.detect(frame, roi=(b.y0, b.y1)) if b.holds(c)] for b in (old, new)]
+                res.bands["rows"].append({"bands": k, "rows_new": new.y1 - new.y0, "rows_old": old.y1 - old.y0,
+                                          "ms_new": statistics.median(t_new) * 1e3,
+                                          "ms_old": statistics.median(t_old) * 1e3,
+                                          "same_core_candidates": core[0] == core[1]})  # fmt: skip
+                log(f"bench: one of {k} bands: {statistics.median(t_old) / statistics.median(t_new):.2f}x")
         best.clear()
+        narrow.clear()
         # Identical confirmed tracks on a short encounter, every variant against torch fp32.
         if track_frames:
             w = min(widths)
@@ -644,6 +672,15 @@ def format_extras(res: BenchResult) -> str:
             f"against {c['full_frame_ms']:.0f} ms for the whole frame, {c['speedup']:.1f}x. Its accuracy (the fast "
             f"model's recall at that threshold) needs trained weights and the evaluation suite."
         )
+    if res.bands:
+        b = res.bands
+        parts = [f"one of {r['bands']} bands, {r['rows_new']} rows against {r['rows_old']}: {r['ms_old']:.1f} -> "
+                 f"{r['ms_new']:.1f} ms, {r['ms_old'] / r['ms_new']:.2f}x, same candidates in the core: "
+                 f"{r['same_core_candidates']}" for r in b["rows"]]  # fmt: skip
+        out.append(f"Band scan margins ({b['backend']}, width {b['width']}): a band runs its core and "
+                   f"{b['margin']} rows above and below it (the network's context for a core that starts on its "
+                   f"stride, `detector.keyframe.band_margin_for`) instead of a quarter window's {b['quarter']}, "
+                   f"timed interleaved on one frame: " + "; ".join(parts) + ".")
     if res.tracks:
         t = res.tracks
         ref = next(iter(t["tracks"].values()))

@@ -233,6 +233,10 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
     cap = float(re.search(r"at the float32 product's rate at least \d+ ms a frame, at most ([\d.]+) frames/s",
                           doc).group(1))
     assert cap == pytest.approx(mm / gflop, rel=0.02, abs=0.01)
+    # The band scan's margins: the network's context (32 rows) against a quarter window (48), same core
+    line = re.search(r"Band scan margins \(.*\.", doc).group(0)
+    assert "32 rows above and below" in line and "quarter window's 48" in line
+    assert line.count("same candidates in the core: True") == 2
 
 
 def test_bench_runs_the_gpu_variants_where_there_is_a_gpu_and_says_why_not_elsewhere(capsys):
