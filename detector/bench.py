@@ -427,6 +427,10 @@ def run_bench(
     # the narrow width's variants by (band margin, p50): the band line runs the one whose network shape is
     # known (the service's: the aligned context) and fastest
     narrow: list[tuple[int, float, Any]] = []
+    from detector.config import DetectorConfig
+    from detector.keyframe import band_margin_for, bands_for
+
+    quarter = DetectorConfig().keyframe_window_px // 4  # the margin a band had before: a quarter window
     with tempfile.TemporaryDirectory(prefix="saa-bench-") as d:
         for w in widths:
             model, src = _model(w, weights_dir)
@@ -476,9 +480,7 @@ def run_bench(
                 if w in (min(widths), max(widths)) and (w not in best or p50 < best[w][0]):
                     best[w] = (p50, det)
                 if w == min(widths):
-                    from detector.keyframe import band_margin_for
-
-                    narrow.append((band_margin_for(det) or 48, p50, det))
+                    narrow.append((band_margin_for(det) or quarter, p50, det))
                 del det
         # The horizon band, on the fastest variant of the widest model.
         if best:
@@ -520,13 +522,11 @@ def run_bench(
         # The band scan's margins: the network's context for a stride-aligned core against a quarter window,
         # on the fastest narrow model (the service's), one band of 6 and of 12, interleaved.
         if narrow:
-            from detector.keyframe import bands_for
-
             context, _, fast = min(narrow, key=lambda m: m[:2])
             res.bands = {"width": min(widths), "backend": fast.backend_name, "margin": -(-context // fast.stride)
-                         * fast.stride, "quarter": 48, "rows": []}  # fmt: skip
+                         * fast.stride, "quarter": quarter, "rows": []}  # fmt: skip
             for k in (6, 12):
-                new, old = (bands_for(height, k, m, fast.stride)[k // 2] for m in (context, 48))
+                new, old = (bands_for(height, k, m, fast.stride)[k // 2] for m in (context, quarter))
                 runs = [lambda b=old: fast.detect(frame, roi=(b.y0, b.y1)),
                         lambda b=new: fast.detect(frame, roi=(b.y0, b.y1))]
                 t_old, t_new = time_interleaved(runs, min_iters=min_iters, max_iters=max_iters, budget_s=budget_s)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-__all__ = ["Candidate", "candidates_from_probability", "candidates_from_mask", "merge_fragments", "box_gap_px"]
+__all__ = ["Candidate", "candidates_from_probability", "candidates_from_mask", "merge_fragments"]
 
 
 @dataclass(frozen=True)
@@ -124,16 +124,9 @@ def candidates_from_probability(
     )
 
 
-def box_gap_px(a: Candidate, b: Candidate) -> int:
-    """The gap between two candidates' boxes: the larger of the empty columns and rows between them (0 when
-    they touch or overlap)."""
-    gx = max(a.bbox_x_px - (b.bbox_x_px + b.bbox_w_px), b.bbox_x_px - (a.bbox_x_px + a.bbox_w_px), 0)
-    gy = max(a.bbox_y_px - (b.bbox_y_px + b.bbox_h_px), b.bbox_y_px - (a.bbox_y_px + a.bbox_h_px), 0)
-    return max(gx, gy)
-
-
 def merge_fragments(cands: list[Candidate], gap_px: float, max_span_px: float = 64.0) -> list[Candidate]:
-    """Candidates whose boxes lie within ``gap_px`` of each other (:func:`box_gap_px`, in chains) merged into
+    """Candidates whose boxes lie within ``gap_px`` of each other (empty rows or columns between them, in
+    chains) merged into
     one: an aircraft a kilometre out spans tens of pixels and the threshold often splits it into blobs that
     change from frame to frame, each with its own centroid; merged, the object has one centroid (pixel
     weighted) and its whole box. A group whose box would exceed ``max_span_px`` (a row of clutter, a road)

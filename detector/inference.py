@@ -118,12 +118,10 @@ class Detector:
     @property
     def aligned_context_px(self) -> int | None:
         """:attr:`context_px` for a block that starts and ends on the network's stride (a band's core; 30 for
-        the paper's SegNet): known where the network's shape is; a model file gives its context for any block
-        (an over-estimate); None where neither is known."""
+        the paper's SegNet); None where the network's shape is not known (a model file records only
+        :attr:`context_px`)."""
         cfg = getattr(self.model, "cfg", None)
-        if isinstance(cfg, ModelConfig):
-            return context_px(cfg, aligned=True)
-        return getattr(self.backend, "context_px", None)
+        return context_px(cfg, aligned=True) if isinstance(cfg, ModelConfig) else None
 
     @property
     def backend_name(self) -> str:

@@ -267,30 +267,28 @@ class WindowTracker:
         d2 = d2all[tis, cis].tolist()
         hits = [-self._tracks[t].hits for t in tis.tolist()]
         if by_hits:
-            rank = [max(h, -PRIORITY_HITS) for h in hits]
-            keys = zip(rank, d2, hits, tis.tolist(), cis.tolist(), strict=True)
-        else:
-            keys = zip(d2, hits, hits, tis.tolist(), cis.tolist(), strict=True)
-        for _, _, _, ti, ci in sorted(keys):
+            d2, hits = [max(h, -PRIORITY_HITS) for h in hits], d2  # (rank, distance) instead of the reverse
+        for _, _, ti, ci in sorted(zip(d2, hits, tis.tolist(), cis.tolist(), strict=True)):
             if ti in used_t or ci in used_c:
                 continue
             used_t.add(ti)
             used_c.add(ci)
             self._hit(self._tracks[ti], candidates[ci], frame_index, timestamp_us)
 
-    def _moving_gates(self, t_us: int, gate: np.ndarray, dx: np.ndarray, dy: np.ndarray, region: np.ndarray,
+    def _moving_gates(self, t_us: int, gate: np.ndarray, dx: np.ndarray, dy: np.ndarray, fixed: np.ndarray,
                       d2: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
         """``max_rate_px_s``: the gates of each track's motion (computed before this frame's hits move the
-        tracks). A track with a velocity (:meth:`_velocity`) whose predicted step is longer than its region
-        holds takes a candidate inside the region around its predicted position, grown by ``STEP_TOLERANCE``
-        of the step (distance from the prediction where only that gate holds it); a track of one hit, one
-        within ``max_rate_px_s`` times the time since that hit (plus its region) around it. Returns the
-        region gates (around the last and the predicted positions: the fragment test's), the pairing's gates
-        (those and the first steps) and the distances."""
+        tracks; ``fixed``: the regions around the last centroids). A track with a velocity
+        (:meth:`_velocity`) whose predicted step is longer than its region holds takes a candidate inside the
+        region around its predicted position, grown by ``STEP_TOLERANCE`` of the step (distance from the
+        prediction where only that gate holds it); a track of one hit, one within ``max_rate_px_s`` times
+        the time since that hit (plus its region) around it. Returns the region gates (around the last and
+        the predicted positions: the fragment test's), the pairing's gates (those and the first steps) and
+        the distances."""
         rate = self.cfg.max_rate_px_s
         half = self.cfg.region_px / 2.0
-        region_fixed, region = region, region.copy()
-        acquire = np.zeros_like(region)
+        region = fixed.copy()
+        acquire = np.zeros_like(fixed)
         for ti, st in enumerate(self._tracks):
             last = st.history[-1]
             if last.timestamp_us is None or t_us <= last.timestamp_us:
@@ -307,7 +305,7 @@ class WindowTracker:
             g = max(gate[ti], half + STEP_TOLERANCE * max(abs(v[0]), abs(v[1])) * dt)
             near = (np.abs(ex) <= g) & (np.abs(ey) <= g)
             region[ti] |= near
-            d2[ti] = np.where(near & ~region_fixed[ti], ex**2 + ey**2, d2[ti])
+            d2[ti] = np.where(near & ~fixed[ti], ex**2 + ey**2, d2[ti])
         return region, region | acquire, d2
 
     def _velocity(self, st: _State) -> tuple[float, float] | None:

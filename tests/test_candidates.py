@@ -73,13 +73,12 @@ def test_merge_fragments_joins_blobs_within_the_gap_into_one_object():
     the three are one candidate (pixel-weighted centroid, the union of their boxes, pixels summed, the peak
     and the pixel-weighted mean probability) in the place of the strongest, the far one stays as it was; with
     a 4 px gap only the first two merge."""
-    from detector.candidates import Candidate, box_gap_px, merge_fragments
+    from detector.candidates import Candidate, merge_fragments
 
     a = Candidate(102.0, 50.0, 100, 48, 5, 5, 20, 0.9999, 0.9995)  # x 100..104
     far = Candidate(300.0, 300.0, 299, 299, 3, 3, 9, 0.99995, 0.9998)
     b = Candidate(110.0, 51.0, 108, 49, 5, 4, 10, 0.9993, 0.9992)  # x 108..112: 3 px from a
     c = Candidate(121.0, 52.0, 119, 50, 4, 4, 10, 0.9991, 0.9991)  # x 119..122: 6 px from b, 14 from a
-    assert box_gap_px(a, b) == 3 and box_gap_px(b, c) == 6 and box_gap_px(a, c) == 14 and box_gap_px(a, a) == 0
     merged = merge_fragments([a, far, b, c], 8)
     assert len(merged) == 2 and merged[1] == far
     m = merged[0]
