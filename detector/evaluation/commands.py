@@ -129,7 +129,8 @@ as a fixed point on the ground does, by the parallax of the own ship's flight (o
 the simulated flat ground at each frame), is not confirmed while it does. The service (configs/companion.yaml:
 one of 6 bands per frame, W = 31, tracking frame, ground test on) is what the `segnet-b6-stab-gnd` rows at
 that window describe; on a CPU that cannot keep the camera's pace with 6 bands it runs 8 or 12
-(`detector.keyframe_pace`), the `segnet-b8-stab-gnd` and `segnet-b12-stab-gnd` rows."""
+(`detector.keyframe_pace`), the `segnet-b8-stab-gnd` and `segnet-b12-stab-gnd` rows where the report has them
+(`--bands`)."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later

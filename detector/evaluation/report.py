@@ -289,7 +289,8 @@ def write_report(out: str | Path, res: SweepResult, edr_range_m: float = 300.0) 
             lines.append(f"| {m} | " + " | ".join(cells) + " |")
     if res.alerts:
         lines += ["", "## Alerts after the first detection", "",
-                  "The tracker as the service runs it (its settings below), over each method's candidates: of the "
+                  "A window tracker over each method's candidates, with the settings in the tracker column (the "
+                  "service's when the report was made with `--tracker-from configs/companion.yaml`): of the "
                   "frames that show an aircraft after its first detection, the share in which a confirmed track "
                   "has a candidate on it (a detection goes out); re-announced: tracks confirmed on an aircraft "
                   "already detected (its track had ended: a window of frames without detections, then a new id); "
