@@ -55,6 +55,8 @@ __all__ = [
 ]
 
 WIDTHS = (16, 32, 64)
+# The margin bands and windows had before they took the network's context: a quarter of a 192 px window
+QUARTER_BEFORE = 48
 CUDA_VARIANTS = ("torch-cuda-fp32", "torch-cuda-bf16", "torch-cuda-compile")
 VARIANTS = ("torch-fp32", "torch-bf16", "openvino-fp32", "openvino-bf16", "openvino-int8", "openvino-int8-bf16",
             "onnxruntime-fp32", *CUDA_VARIANTS)
@@ -173,6 +175,31 @@ def time_interleaved(fns: Sequence[Callable[[], Any]], *, min_iters: int, max_it
 
 MATMUL_N = 2048
 
+
+
+def _window_margins(det: Any, frame: np.ndarray, margin: int, quarter: int, **timing: Any) -> dict[str, Any]:
+    """One window around a core of two quarter margins (96 px), with ``margin`` on each side against
+    ``quarter``: both timed interleaved, around the frame's strongest candidate (else its centre), and the
+    core's candidates compared."""
+    from detector.cascade import candidates_in_windows, window_core
+
+    height, width = frame.shape
+    core = 2 * quarter
+    top = det.detect(frame)[:1]
+    cy, cx = (top[0].centroid_y_px, top[0].centroid_x_px) if top else (height / 2, width / 2)
+    half = core // 2 + quarter
+    cy = int(min(max(cy, half), height - half)) // det.stride * det.stride
+    cx = int(min(max(cx, half), width - half)) // det.stride * det.stride
+    old, new = ((cy - s // 2, cy + s // 2, cx - s // 2, cx + s // 2) for s in (core + 2 * quarter, core + 2 * margin))
+    runs = [lambda: candidates_in_windows(det, frame, [old]), lambda: candidates_in_windows(det, frame, [new], margin)]
+    t_old, t_new = time_interleaved(runs, **timing)
+    cy0, cy1, cx0, cx1 = window_core(new, margin=margin)
+    inside = [[(c.centroid_x_px, c.centroid_y_px, c.pixel_count) for c in cands
+               if cy0 <= c.centroid_y_px < cy1 and cx0 <= c.centroid_x_px < cx1]
+              for cands in (candidates_in_windows(det, frame, [old]), candidates_in_windows(det, frame, [new], margin))]
+    return {"core": core, "px_new": core + 2 * margin, "px_old": core + 2 * quarter,
+            "ms_new": statistics.median(t_new) * 1e3, "ms_old": statistics.median(t_old) * 1e3,
+            "same_core_candidates": inside[0] == inside[1], "core_candidates": len(inside[1])}  # fmt: skip
 
 def matmul_gflops(dtype: str = "float32", n: int = MATMUL_N, *, min_iters: int = 3, budget_s: float = 2.0) -> float:
     """GFLOP/s of a dense n x n matrix product (``torch.mm``, 2 n**3 operations) on this process's cores.
@@ -427,10 +454,9 @@ def run_bench(
     # the narrow width's variants by (band margin, p50): the band line runs the one whose network shape is
     # known (the service's: the aligned context) and fastest
     narrow: list[tuple[int, float, Any]] = []
-    from detector.config import DetectorConfig
-    from detector.keyframe import band_margin_for, bands_for
+    from detector.keyframe import bands_for, margin_for
 
-    quarter = DetectorConfig().keyframe_window_px // 4  # the margin a band had before: a quarter window
+    quarter = QUARTER_BEFORE
     with tempfile.TemporaryDirectory(prefix="saa-bench-") as d:
         for w in widths:
             model, src = _model(w, weights_dir)
@@ -480,7 +506,7 @@ def run_bench(
                 if w in (min(widths), max(widths)) and (w not in best or p50 < best[w][0]):
                     best[w] = (p50, det)
                 if w == min(widths):
-                    narrow.append((band_margin_for(det) or quarter, p50, det))
+                    narrow.append((margin_for(det) or quarter, p50, det))
                 del det
         # The horizon band, on the fastest variant of the widest model.
         if best:
@@ -536,6 +562,13 @@ def run_bench(
                                           "ms_old": statistics.median(t_old) * 1e3,
                                           "same_core_candidates": core[0] == core[1]})  # fmt: skip
                 log(f"bench: one of {k} bands: {statistics.median(t_old) / statistics.median(t_new):.2f}x")
+            # A window: the same 96 px core with the context as margin (160 px) against a quarter window (192 px),
+            # around the frame's strongest candidate (else its centre), interleaved; the core's candidates compared.
+            if min(height, width_px) >= 4 * quarter:  # (the quick mode's frames are smaller)
+                res.bands["window"] = _window_margins(fast, frame, res.bands["margin"], quarter, min_iters=min_iters,
+                                                      max_iters=max_iters, budget_s=budget_s)  # fmt: skip
+                w = res.bands["window"]
+                log(f"bench: one window: {w['ms_old'] / w['ms_new']:.2f}x")
         best.clear()
         narrow.clear()
         # Identical confirmed tracks on a short encounter, every variant against torch fp32.
@@ -679,8 +712,15 @@ def format_extras(res: BenchResult) -> str:
                  f"{r['same_core_candidates']}" for r in b["rows"]]  # fmt: skip
         out.append(f"Band scan margins ({b['backend']}, width {b['width']}): a band runs its core and "
                    f"{b['margin']} rows above and below it (the network's context for a core that starts on its "
-                   f"stride, `detector.keyframe.band_margin_for`) instead of a quarter window's {b['quarter']}, "
-                   f"timed interleaved on one frame: " + "; ".join(parts) + ".")
+                   f"stride, `detector.keyframe.margin_for`) instead of a quarter of a 192 px window's "
+                   f"{b['quarter']}, timed interleaved on one frame: " + "; ".join(parts) + ".")
+        if "window" in b:
+            w = b["window"]
+            out.append(f"Window margins ({b['backend']}, width {b['width']}): a window around a {w['core']} px core "
+                       f"is {w['px_new']} px with the same margin instead of {w['px_old']} px with a quarter "
+                       f"window's, timed interleaved at the frame's centre: {w['ms_old']:.1f} -> {w['ms_new']:.1f} "
+                       f"ms, {w['ms_old'] / w['ms_new']:.2f}x, same candidates in the core: "
+                       f"{w['same_core_candidates']} ({w['core_candidates']}).")
     if res.tracks:
         t = res.tracks
         ref = next(iter(t["tracks"].values()))
@@ -785,7 +825,7 @@ proposals. The service runs whole frames all the same: an aircraft above the hor
 band's margin of one receptive field), so the band's gain is not worth the sky it leaves unwatched.
 
 What the service uses instead is time: `detector.keyframe_every: k` (detector/keyframe.py) runs the whole
-frame every k-th processed frame and, in between, only 192 px windows around the candidates of the last
+frame every k-th processed frame and, in between, only 160 px windows around the candidates of the last
 `detector.keyframe_memory` (3) processed frames, moved by the airframe's rotation since the last processed
 frame (from attitude). Candidates in the
 windows' cores equal the whole frame's (tested); a new object is found at most k - 1 processed frames late.

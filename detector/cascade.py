@@ -23,10 +23,10 @@ from detector.inference import Detector, align_roi
 __all__ = ["Cascade", "window_core", "windows_for", "candidates_in_windows"]
 
 
-def window_core(window: tuple[int, int, int, int], height: int | None = None,
-                width: int | None = None) -> tuple[int, int, int, int]:  # fmt: skip
-    """The core (y0, y1, x0, x1) of a window: a quarter of its size in from each edge, where (the margin
-    exceeding the network's receptive field) its probabilities are the whole frame's.
+def window_core(window: tuple[int, int, int, int], height: int | None = None, width: int | None = None,
+                margin: int | None = None) -> tuple[int, int, int, int]:  # fmt: skip
+    """The core (y0, y1, x0, x1) of a window: ``margin`` px in from each edge (None: a quarter of its size),
+    where (the margin holding the network's context) its probabilities are the whole frame's.
 
     Given the frame's ``height`` and ``width``, a window edge on the frame's edge keeps no margin there: the
     window sees the frame's own edge (the same zero padding, the same stride-aligned start), so its
@@ -35,7 +35,7 @@ def window_core(window: tuple[int, int, int, int], height: int | None = None,
     between the band scan's passes over its rows.
     """
     y0, y1, x0, x1 = window
-    my, mx = (y1 - y0) // 4, (x1 - x0) // 4
+    my, mx = ((y1 - y0) // 4, (x1 - x0) // 4) if margin is None else (margin, margin)
     cy0, cy1, cx0, cx1 = y0 + my, y1 - my, x0 + mx, x1 - mx
     if height is not None:
         cy0, cy1 = (0 if y0 <= 0 else cy0), (y1 if y1 >= height else cy1)
@@ -45,15 +45,17 @@ def window_core(window: tuple[int, int, int, int], height: int | None = None,
 
 
 def windows_for(
-    cands: list[Candidate], height: int, width: int, size: int, stride: int
+    cands: list[Candidate], height: int, width: int, size: int, stride: int, margin: int | None = None
 ) -> list[tuple[int, int, int, int]]:
     """Square windows (y0, y1, x0, x1) of ``size`` px centred on each candidate, stride-aligned and inside
-    the frame; windows whose centre is already inside an earlier window's core are dropped."""
+    the frame; windows whose centre is already inside an earlier window's core (``margin``: see
+    :func:`window_core`) are dropped."""
     out: list[tuple[int, int, int, int]] = []
     size_y, size_x = min(size, height), min(size, width)
     for c in cands:
         cx, cy = c.centroid_x_px, c.centroid_y_px
-        if any(cy0 <= cy < cy1 and cx0 <= cx < cx1 for cy0, cy1, cx0, cx1 in map(window_core, out)):
+        cores = (window_core(w, margin=margin) for w in out)
+        if any(cy0 <= cy < cy1 and cx0 <= cx < cx1 for cy0, cy1, cx0, cx1 in cores):
             continue
         y0 = int(np.clip(round(cy - size_y / 2), 0, height - size_y))
         x0 = int(np.clip(round(cx - size_x / 2), 0, width - size_x))
@@ -63,10 +65,12 @@ def windows_for(
     return out
 
 
-def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, int, int, int]]) -> list[Candidate]:
+def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, int, int, int]],
+                          margin: int | None = None) -> list[Candidate]:  # fmt: skip
     """``detector``'s candidates from its probabilities on the windows (y0, y1, x0, x1) only, in frame
-    coordinates. Where windows overlap, a pixel in some window's core (a quarter of the window from each
-    edge not on the frame's edge, where the window's probabilities are the whole frame's) takes that window's
+    coordinates. Where windows overlap, a pixel in some window's core (``margin`` px, else a quarter of the
+    window, from each edge not on the frame's edge, where the window's probabilities are the whole frame's:
+    :func:`window_core`) takes that window's
     value; elsewhere the larger probability. So a window's inexact margin never overwrites another's core.
     The components are found over the windows' bounding box, not the whole frame (this runs on every frame
     not processed whole)."""
@@ -84,7 +88,7 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
     if len(windows) > 1:
         h, w = frame.shape[:2]
         for (y0, _, x0, _), p in zip(windows, probs, strict=True):
-            cy0, cy1, cx0, cx1 = window_core((y0, y0 + p.shape[0], x0, x0 + p.shape[1]), h, w)
+            cy0, cy1, cx0, cx1 = window_core((y0, y0 + p.shape[0], x0, x0 + p.shape[1]), h, w, margin)
             canvas[cy0 - by0:cy1 - by0, cx0 - bx0:cx1 - bx0] = p[cy0 - y0:cy1 - y0, cx0 - x0:cx1 - x0]
     cfg = detector.cfg
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,

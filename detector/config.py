@@ -139,24 +139,26 @@ class DetectorConfig:
     # frame, as the paper).
     # A new object is found at most k - 1 frames late; more than keyframe_max_windows windows and the frame
     # is processed whole (with bands: the band and the first keyframe_max_windows windows, the live tracks'
-    # first; the rest wait for their band). A quarter of the window must hold the network's context
-    # (detector.segnet.context_px: 35 px for the shipped networks, so at least 140 px; checked when the
-    # detector starts).
+    # first; the rest wait for their band). A window is its core plus the network's context on each side
+    # (detector.keyframe.margin_for: 32 px for the shipped networks, stride-aligned; 40 for a model file;
+    # a quarter window where the network's context is unknown): 160 px is a 96 px core, as 192 px windows
+    # with quarter-window margins had (80 px for a model file). The context may take at most a quarter of
+    # the window (at least 128 px for the shipped networks; checked when the detector starts).
     keyframe_every: int = check(in_range(1, 30), 1)
     # whole: the whole frame every k-th frame. bands: every frame runs one of k horizontal bands in turn
     # (with the network's context as margin), so each frame costs about the same (detector.keyframe).
     keyframe_scan: Literal["whole", "bands"] = "whole"
-    keyframe_window_px: int = check(in_range(144, 1024), 192)
+    keyframe_window_px: int = check(in_range(144, 1024), 160)
     keyframe_max_windows: int = check(in_range(1, 64), 8)
     # How many processed frames' candidates place the windows: a target the network misses on a frame (a
     # dim aircraft at long range) is still looked at on the next keyframe_memory - 1 frames. With the band
-    # scan of 6 on the evaluation suite, 3 runs the network on 0.304 of the pixels (2: 0.296) and finds the
-    # aircraft in 0.772 of the frames at 1-2 km (2: 0.745; whole frames 0.801); with the service's coasting
-    # tracker it reports the aircraft as often as whole frames do (docs/results-service.md).
+    # scan of 6 on the evaluation suite, 3 finds the aircraft in more frames at 1-2 km than 2 does, for a few
+    # windows more (detector evaluate --bands 6 with each value); with the service's coasting tracker it
+    # reports the aircraft as often as whole frames do (docs/results-service.md).
     keyframe_memory: int = check(in_range(1, 30), 3)
-    # A processed frame more than this after the last one is a whole frame: a window's core (a quarter of
-    # the window from each edge, 48 px at 192) holds the target only while its image motion since the last
-    # candidates stays below that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth). Not after
+    # A processed frame more than this after the last one is a whole frame: a window's core (48 px from its
+    # centre at 160 px) holds the target only while its image motion since the last candidates stays below
+    # that; 0.3 s covers 160 px/s (the tracker's 150 px/s region growth). Not after
     # a whole frame: its own time made the gap; nor for a gap shorter than a whole frame takes (it would make
     # a longer one: detector.keyframe.KeyframePlan.next).
     keyframe_max_gap_s: float = check(in_range(0.0, 60.0, lo_open=True), 0.3)

@@ -12,21 +12,24 @@ Exactness: a pixel of SegNet's output depends on the input rows and columns with
 3x3 convolutions per stage; 30 px around a block that starts and ends on the stride:
 :func:`detector.segnet.context_px` follows each layer). Windows are ``window_px`` square, aligned to the
 network's stride (so the pooling grid is the whole frame's) and only candidates whose centroid lies in a
-window's core (``window_px / 4`` = 48 px from its edges, checked against the network's context at start; to
-the frame's edge where the window touches it, which the window sees as the whole frame does) are kept: there
-the window's probabilities equal the whole frame's, and so do those of a component that reaches up to 13 px
-past the core. So the candidates on an in-between frame are exactly the whole-frame candidates in the cores,
-which is what :func:`emulate` computes from cached whole-frame candidates for the evaluation.
+window's core are kept: the window less ``margin`` px from each edge, the network's context for an aligned
+block rounded up to the stride (:func:`margin_for`: 32 px, so a 160 px window has a 96 px core; 40 for a
+model file that records only its context for any block; a quarter window where the network's context is
+unknown), and to the frame's edge where the window touches it, which the window sees as the whole frame
+does. There the window's probabilities equal the whole frame's. A component that reaches past the core into
+the margin sees less context there than in the whole frame, so its pixels beyond the core may differ. So the
+candidates on an in-between frame are the whole-frame candidates in the cores, which is what :func:`emulate`
+computes from cached whole-frame candidates for the evaluation. The margins were a quarter window (48 px of
+a 192 px window around the same 96 px core) before: 1.44 times the pixels per window.
 
 Bands (``scan="bands"``): instead of the whole frame every k-th frame, every frame runs one of k horizontal
 bands of the frame (in turn, top to bottom), plus the windows. Band i keeps the candidates whose centroid
 lies in its core rows (a k-th of the frame); the network runs on the core and ``margin`` rows above and
 below it (at the frame's edges the band is moved inside the frame), so the core's probabilities are the
 whole frame's, as in a window's core. The margin is the network's context for a block that starts and ends
-on its stride (:func:`detector.segnet.context_px`, aligned: 30 rows for the paper's SegNet, 32 rounded up
-to the stride; the cores are placed so), where the detector knows its network's shape, else its context
-for any block (35: 40), else a quarter window (48): the margins are most of a band's rows (64 of the 144
-rows of one of 12 bands), so this is the band scan's cost. A component that reaches past its core into the
+on its stride (:func:`margin_for`, as a window's: 32 rows for the paper's SegNet; the cores are placed
+so): the margins are most of a band's rows (64 of the 144 rows of one of 12 bands), so this is the band
+scan's cost. A component that reaches past its core into the
 margin sees less context there than in the whole frame, so its pixels beyond the core may differ. Every
 band has the same height (one compiled input size); the windows go around recent candidates outside the
 band's core, or within ``BAND_SLACK_PX`` rows of its edge (they may have crossed it since). A new object is
@@ -70,7 +73,7 @@ from detector.config import check_pace
 from detector.errors import ConfigError
 
 __all__ = ["KeyframeDetector", "KeyframePlan", "BandPace", "Band", "Look", "SCANS", "SchemeWork", "bands_for",
-           "band_margin_for", "in_core", "scheme_tag", "emulate", "emulate_work"]
+           "margin_for", "in_core", "scheme_tag", "emulate", "emulate_work"]
 
 log = logging.getLogger("detector.keyframe")
 
@@ -79,9 +82,9 @@ SCANS = ("whole", "bands")
 # values; 3: a window's core reaches the frame's edge where the window touches it; 4: a recent candidate near
 # its band core's edge gets a window, BAND_SLACK_PX; 5: a band frame with more windows than max_windows runs
 # the first max_windows, not the whole frame; 6: a band's margin is the network's aligned context, 32 rows,
-# not a quarter window), so the evaluation's cached candidates of a scheme run for real are not reused across
-# the change.
-VERSION = 6
+# not a quarter window; 7: so is a window's, around the same 96 px core, in 160 px windows instead of 192),
+# so the evaluation's cached candidates of a scheme run for real are not reused across the change.
+VERSION = 7
 # A recent candidate within this many rows of the band's core edge gets a window although it lay in the core:
 # the target (and the airframe's rotation left by the attitude shift) moves it a few px per processed frame,
 # and one that crossed the core's edge was in neither the band's core nor a window (on the evaluation suite
@@ -113,11 +116,13 @@ def _moved(cands: list[Candidate], shift: Shift | None) -> list[Candidate]:
     return out
 
 
-def in_core(c: Candidate, windows: Sequence[Window], height: int | None = None, width: int | None = None) -> bool:
-    """Whether the candidate's centroid lies in some window's core (a quarter of its size from each edge; with
-    the frame's size, to the frame's edge where a window touches it: :func:`detector.cascade.window_core`)."""
+def in_core(c: Candidate, windows: Sequence[Window], height: int | None = None, width: int | None = None,
+            margin: int | None = None) -> bool:  # fmt: skip
+    """Whether the candidate's centroid lies in some window's core (``margin`` px from each edge, None: a
+    quarter of its size; with the frame's size, to the frame's edge where a window touches it:
+    :func:`detector.cascade.window_core`)."""
     for win in windows:
-        cy0, cy1, cx0, cx1 = window_core(win, height, width)
+        cy0, cy1, cx0, cx1 = window_core(win, height, width, margin)
         if cy0 <= c.centroid_y_px < cy1 and cx0 <= c.centroid_x_px < cx1:
             return True
     return False
@@ -157,10 +162,11 @@ class Look:
     windows: list[Window]
     height: int | None = None  # the frame's size: window cores reach the frame's edges
     width: int | None = None
+    margin: int | None = None  # the windows' margin around their cores (None: a quarter window)
 
     def holds(self, c: Candidate) -> bool:
         """Whether the candidate is one this frame keeps: in the band's core or in a window's core."""
-        return self.band.holds(c) or in_core(c, self.windows, self.height, self.width)
+        return self.band.holds(c) or in_core(c, self.windows, self.height, self.width, self.margin)
 
 
 def bands_for(height: int, every: int, margin: int, stride: int) -> list[Band]:
@@ -195,7 +201,7 @@ class KeyframePlan:
     """
 
     def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 3,
-                 max_gap_s: float | None = None, scan: str = "whole", band_margin: int | None = None
+                 max_gap_s: float | None = None, scan: str = "whole", margin: int | None = None
                  ) -> None:  # fmt: skip
         if scan not in SCANS:
             raise ValueError(f"scan must be one of {', '.join(SCANS)}, got {scan!r}")
@@ -209,8 +215,11 @@ class KeyframePlan:
         self.memory = memory
         self.max_gap_s = max_gap_s
         self.scan = scan
-        # rows of image around a band's core (rounded up to the stride); None: a quarter window
-        self.band_margin = window_px // 4 if band_margin is None else band_margin
+        # px of image around a band's or a window's core, rounded up to the stride (so a core starts and ends
+        # on it: the network's context for an aligned block applies); None: a quarter window, as the windows
+        # of a network whose context is unknown keep
+        self.margin = -(-margin // stride) * stride if margin is not None else None
+        self.band_margin = window_px // 4 if margin is None else self.margin
         self._bands: dict[tuple[int, int], list[Band]] = {}
         self._height: int | None = None  # the last frame's (where set_every continues the sweep)
         self.reset()
@@ -223,6 +232,11 @@ class KeyframePlan:
         if got is None:
             got = self._bands[key] = bands_for(height, key[1], self.band_margin, self.stride)
         return got
+
+    @property
+    def core_px(self) -> int:
+        """The side of a window's core (inside the frame): the window less its margin on each side."""
+        return self.window_px - 2 * (self.window_px // 4 if self.margin is None else self.margin)
 
     def set_every(self, every: int) -> None:
         """Change the band count; the sweep goes on from the row it had reached (the next band is the new
@@ -260,7 +274,7 @@ class KeyframePlan:
         prev = self.prev
         if not focus:
             return prev
-        r2 = (self.window_px / 4) ** 2
+        r2 = (self.core_px / 2) ** 2
         first: list[int] = []
         for fx, fy in focus[: self.max_windows]:  # only as many as get windows matter
             best, best_d = None, r2
@@ -330,7 +344,7 @@ class KeyframePlan:
         prev = self.prev
         if not prev:
             return "none"
-        wins = windows_for(prev, height, width, self.window_px, self.stride)
+        wins = windows_for(prev, height, width, self.window_px, self.stride, self.margin)
         return "full" if len(wins) > self.max_windows else wins
 
     def _look(self, i: int, height: int, width: int, focus: Sequence[tuple[float, float]]) -> str | Look:
@@ -341,11 +355,11 @@ class KeyframePlan:
         # A recent candidate near its band core's edge gets a window too: it may have moved out of the core
         # since, and the core keeps only what is inside it.
         prev = [c for c in self._ordered(focus) if not band.holds_deep(c, BAND_SLACK_PX, height)]
-        wins = windows_for(prev, height, width, self.window_px, self.stride)
+        wins = windows_for(prev, height, width, self.window_px, self.stride, self.margin)
         if len(wins) > self.max_windows:
             self.capped += 1
             wins = wins[: self.max_windows]
-        return Look(band, wins, height, width)
+        return Look(band, wins, height, width, self.margin)
 
     def done(self, cands: list[Candidate]) -> None:
         """This frame's candidates (they place the next frames' windows)."""
@@ -404,10 +418,11 @@ class BandPace:
         return new
 
 
-def band_margin_for(detector: Any) -> int | None:
-    """The rows of image a band needs around its core for ``detector``'s network: its context for a
-    stride-aligned block (:attr:`detector.inference.Detector.aligned_context_px`), else its context for any
-    block; None where it does not say (the plan then keeps a quarter window)."""
+def margin_for(detector: Any) -> int | None:
+    """The px of image a band or a window needs around its core for ``detector``'s network: its context for a
+    stride-aligned block (:attr:`detector.inference.Detector.aligned_context_px`; bands and windows start on
+    the stride), else its context for any block; None where it does not say (the plan then keeps a quarter
+    window)."""
     for name in ("aligned_context_px", "context_px"):
         v = getattr(detector, name, None)
         if isinstance(v, int):
@@ -422,21 +437,22 @@ class KeyframeDetector:
     detector's. ``whole_frames`` and ``window_frames`` count what ran.
     """
 
-    def __init__(self, detector: Any, every: int = 2, window_px: int = 192, max_windows: int = 8,
+    def __init__(self, detector: Any, every: int = 2, window_px: int = 160, max_windows: int = 8,
                  memory: int = 3, max_gap_s: float | None = None, scan: str = "whole", pace: Sequence[int] = (),
                  camera_fps: float | None = None) -> None:  # fmt: skip
         check_pace(every, scan, tuple(pace))
-        need = getattr(detector, "context_px", None)
-        margin = window_core((0, window_px, 0, window_px))[0]  # the image a window keeps around its core
-        if isinstance(need, int) and margin < need:
-            raise ConfigError(
-                f"detector.keyframe_window_px: {window_px} px windows keep {margin} px of image around "
-                f"their cores, and this network needs {need} px there for a core to equal the whole frame; "
-                f"use at least {4 * need}"
-            )
+        stride = int(getattr(detector, "stride", 8))
+        margin = margin_for(detector)
+        if margin is not None:  # the margin is the network's context; it may take a quarter of the window
+            need = -(-margin // stride) * stride
+            if window_px < 4 * need:
+                raise ConfigError(
+                    f"detector.keyframe_window_px: {window_px} px windows are too small for this network: it "
+                    f"needs {need} px of image around a window's core for the core to equal the whole frame, "
+                    f"which leaves a core under half the window; use at least {4 * need}"
+                )
         self.detector = detector
-        self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
-                                 max_gap_s, scan, band_margin_for(detector))  # fmt: skip
+        self.plan = KeyframePlan(every, window_px, max_windows, stride, memory, max_gap_s, scan, margin)
         self.pace = BandPace((every, *pace), None)
         self.set_camera_fps(camera_fps)
         self.whole_frames = 0
@@ -517,15 +533,16 @@ class KeyframeDetector:
             t0 = time.perf_counter()
             band = what.band
             cands = [c for c in self.detector.detect(frame, roi=(band.y0, band.y1)) if band.holds(c)]
-            cands += [c for c in candidates_in_windows(self.detector, frame, what.windows)
-                      if in_core(c, what.windows, h, w) and not band.holds(c)]  # fmt: skip
+            cands += [c for c in candidates_in_windows(self.detector, frame, what.windows, what.margin)
+                      if in_core(c, what.windows, h, w, what.margin) and not band.holds(c)]  # fmt: skip
             cands = strongest(cands, getattr(self.detector.cfg, "max_candidates", None))  # as a whole frame
             self.band_frames += 1
             self.windows_run += len(what.windows)
             every = self.pace.observe(self.plan.every, time.perf_counter() - t0, lambda k: self._band_rows(h, k))
             self.plan.set_every(every)
         else:
-            cands = [c for c in candidates_in_windows(self.detector, frame, what) if in_core(c, what, h, w)]
+            m = self.plan.margin
+            cands = [c for c in candidates_in_windows(self.detector, frame, what, m) if in_core(c, what, h, w, m)]
             self.window_frames += 1
             self.windows_run += len(what)
         self.plan.done(cands)
@@ -545,9 +562,9 @@ class SchemeWork:
     whole_share: float
 
 
-def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 192,
+def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 160,
             max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole",
-            band_margin: int | None = None) -> list[tuple[Candidate, ...]]:  # fmt: skip
+            margin: int | None = None) -> list[tuple[Candidate, ...]]:  # fmt: skip
     """What :class:`KeyframeDetector` would have returned, from each frame's whole-frame candidates.
 
     Exact where the module docstring's argument holds (candidates in window cores); used by the evaluation
@@ -555,15 +572,15 @@ def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, w
     network again.
     """
     return emulate_work(frames, every, height=height, width=width, window_px=window_px, max_windows=max_windows,
-                        stride=stride, memory=memory, scan=scan, band_margin=band_margin)[0]  # fmt: skip
+                        stride=stride, memory=memory, scan=scan, margin=margin)[0]  # fmt: skip
 
 
 def emulate_work(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int,
-                 window_px: int = 192, max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole",
-                 band_margin: int | None = None) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
-    """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`); ``band_margin`` as
-    :class:`KeyframePlan`'s (the detector's: :func:`band_margin_for`)."""
-    plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan, band_margin=band_margin)
+                 window_px: int = 160, max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole",
+                 margin: int | None = None) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
+    """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`); ``margin`` as
+    :class:`KeyframePlan`'s (the detector's: :func:`margin_for`)."""
+    plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan, margin=margin)
     out: list[tuple[Candidate, ...]] = []
     area = height * width
     pixels = whole = 0
@@ -583,7 +600,7 @@ def emulate_work(frames: Iterable[Sequence[Candidate]], every: int, *, height: i
             cur = [c for c in cands if what.holds(c)]
             pixels += (what.band.y1 - what.band.y0) * width + window_px_sum(what.windows)
         else:
-            cur = [c for c in cands if in_core(c, what, height, width)]
+            cur = [c for c in cands if in_core(c, what, height, width, plan.margin)]
             pixels += window_px_sum(what)
         plan.done(cur)
         out.append(tuple(cur))

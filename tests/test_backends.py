@@ -235,8 +235,21 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
     assert cap == pytest.approx(mm / gflop, rel=0.02, abs=0.01)
     # The band scan's margins: the network's context (32 rows) against a quarter window (48), same core
     line = re.search(r"Band scan margins \(.*\.", doc).group(0)
-    assert "32 rows above and below" in line and "quarter window's 48" in line
+    assert "32 rows above and below" in line and "quarter of a 192 px window's 48" in line
     assert line.count("same candidates in the core: True") == 2
+
+
+def test_bench_window_margins_time_both_windows_around_one_core():
+    """The bench's window line: a 160 px window (the network's context as margin) and a 192 px one (a quarter
+    window) around the same 96 px core give the same candidates in that core, both timed."""
+    from detector.bench import _window_margins
+
+    det = Detector.untrained(ModelConfig(width=4), DetectorConfig(backend="torch", precision="fp32", threshold=0.6))
+    frame = np.random.default_rng(3).integers(0, 255, (256, 320), dtype=np.uint8)
+    got = _window_margins(det, frame, 32, 48, min_iters=2, max_iters=3, budget_s=0.5)
+    assert (got["core"], got["px_new"], got["px_old"]) == (96, 160, 192)
+    assert got["core_candidates"] > 0 and got["same_core_candidates"]
+    assert got["ms_new"] > 0 and got["ms_old"] > 0
 
 
 def test_bench_runs_the_gpu_variants_where_there_is_a_gpu_and_says_why_not_elsewhere(capsys):

@@ -8,7 +8,7 @@ import pytest
 from detector.candidates import Candidate
 from detector.config import Config, DetectorConfig
 from detector.inference import Detector
-from detector.keyframe import KeyframeDetector, KeyframePlan, Look, bands_for, emulate, in_core
+from detector.keyframe import KeyframeDetector, KeyframePlan, Look, bands_for, emulate, in_core, margin_for
 from detector.sim.encounter import simulate
 from detector.sim.params import load_suite, replace
 from detector.weights import shipped_weights
@@ -112,9 +112,9 @@ def test_keyframe_detector_gives_the_whole_frame_candidates_in_the_windows(clip)
     det = Detector.from_config(cfg, path)
     whole = [det.detect(f) for f in clip]
     assert all(whole), "the aircraft should be a candidate in every frame"
-    kf = KeyframeDetector(det, every=3, window_px=192, max_windows=8)
+    kf = KeyframeDetector(det, every=3, max_windows=8)  # 160 px windows, the network's context as margin
     got = [tuple(kf.detect(f)) for f in clip]
-    want = emulate(whole, 3, height=384, width=512, window_px=192, stride=det.stride)
+    want = emulate(whole, 3, height=384, width=512, stride=det.stride, margin=margin_for(det))
     assert kf.whole_frames == 2 and kf.window_frames == 4 and kf.windows_run >= 4
     for g, w in zip(got, want, strict=True):
         assert [(round(c.centroid_x_px, 3), round(c.centroid_y_px, 3), c.pixel_count) for c in g] == \
@@ -131,9 +131,9 @@ def test_band_scan_gives_the_whole_frame_candidates_in_band_and_window_cores(cli
     cfg = Config(detector=DetectorConfig(backend="torch", precision="fp32"))
     det = Detector.from_config(cfg, path)
     whole = [det.detect(f) for f in clip]
-    kf = KeyframeDetector(det, every=3, window_px=192, max_windows=8, scan="bands")
+    kf = KeyframeDetector(det, every=3, max_windows=8, scan="bands")
     got = [tuple(kf.detect(f)) for f in clip]
-    want = emulate(whole, 3, height=384, width=512, window_px=192, stride=det.stride, scan="bands")
+    want = emulate(whole, 3, height=384, width=512, stride=det.stride, scan="bands", margin=margin_for(det))
     assert kf.whole_frames == 1 and kf.band_frames == 5
     for g, w in zip(got, want, strict=True):
         assert [(round(c.centroid_x_px, 3), round(c.centroid_y_px, 3), c.pixel_count) for c in g] == \
@@ -298,21 +298,25 @@ def test_a_window_margin_never_overwrites_another_window_core():
 
 
 def test_windows_too_small_for_the_networks_context_are_refused():
-    """A window's core is exact only when a quarter of the window holds the network's context
-    (detector.segnet.context_px): a deeper network (depth 4: 75 px) with the default 192 px windows is
-    refused at start, naming the key and the least window that works; the paper's SegNet (35 px) runs with
-    the smallest window the config allows (144 px)."""
+    """A window is its core plus the network's context on each side (for a block on the stride, rounded up to
+    it), which may take at most a quarter of the window: a deeper network (depth 4: 62 px, 64 on its stride
+    of 16) with 192 px windows is refused at start, naming the key and the least window that works; the
+    paper's SegNet (30 px: 32) runs with the smallest window the config allows (144 px: an 80 px core), and
+    the default 160 px windows have the 96 px core that 192 px windows with quarter-window margins had."""
     from detector.config import ModelConfig
     from detector.errors import ConfigError
 
     deep = Detector.untrained(ModelConfig(width=4, depth=4), DetectorConfig(precision="fp32"))
-    assert deep.context_px == 75
-    with pytest.raises(ConfigError, match=r"detector\.keyframe_window_px: 192 px .*needs 75 px.*at least 300"):
+    assert deep.aligned_context_px == 62
+    with pytest.raises(ConfigError, match=r"detector\.keyframe_window_px: 192 px .*needs 64 px.*at least 256"):
         KeyframeDetector(deep, every=3, window_px=192, scan="bands")
-    KeyframeDetector(deep, every=3, window_px=300)
+    KeyframeDetector(deep, every=3, window_px=256)
     paper = Detector.untrained(ModelConfig(width=4), DetectorConfig(precision="fp32"))
-    assert paper.context_px == 35
-    KeyframeDetector(paper, every=3, window_px=144)
+    assert paper.aligned_context_px == 30
+    assert KeyframeDetector(paper, every=3, window_px=144).plan.core_px == 80
+    plan = KeyframeDetector(paper, every=3, window_px=DetectorConfig().keyframe_window_px).plan
+    assert (plan.window_px, plan.margin, plan.core_px) == (160, 32, 96)
+    assert KeyframePlan(3, 192, 8, 8).core_px == 96  # a network that does not say: a quarter window
 
 
 def test_a_window_on_the_frame_edge_keeps_its_candidates_up_to_that_edge():
@@ -326,6 +330,8 @@ def test_a_window_on_the_frame_edge_keeps_its_candidates_up_to_that_edge():
     assert window_core((768, 960, 400, 592), 960, 1280) == (816, 960, 448, 544)
     assert window_core((768, 960, 400, 592)) == (816, 912, 448, 544)
     assert window_core((0, 192, 1088, 1280), 960, 1280) == (0, 144, 1136, 1280)
+    assert window_core((768, 928, 400, 560), margin=32) == (800, 896, 432, 528)  # the network's context
+    assert window_core((800, 960, 1120, 1280), 960, 1280, margin=32) == (832, 960, 1152, 1280)
     low = cand(500, 940)
     frames = [[low]] + [[low]] * 6  # the first frame whole, then bands; the aircraft stays 20 px above the edge
     got = emulate(frames, 6, height=960, width=1280, window_px=192, scan="bands")
@@ -552,18 +558,17 @@ def test_a_bands_margin_is_the_networks_context_for_an_aligned_core():
     from types import SimpleNamespace
 
     from detector.config import ModelConfig
-    from detector.keyframe import band_margin_for
 
     det = Detector.untrained(ModelConfig(width=8), DetectorConfig(backend="torch", precision="fp32"))
-    assert det.aligned_context_px == 30 and det.context_px == 35 and band_margin_for(det) == 30
+    assert det.aligned_context_px == 30 and det.context_px == 35 and margin_for(det) == 30
     kf = KeyframeDetector(det, every=12, scan="bands")
     band = kf.plan.bands(960)[5]
     assert (band.core0 - band.y0, band.y1 - band.core1, band.y1 - band.y0) == (32, 32, 144)
-    assert band_margin_for(SimpleNamespace(context_px=35)) == 35  # a model file's context for any block
+    assert margin_for(SimpleNamespace(context_px=35)) == 35  # a model file's context for any block
 
     def rows(margin):
-        b = KeyframePlan(12, 192, 8, 8, scan="bands", band_margin=margin).bands(960)[5]
+        b = KeyframePlan(12, 192, 8, 8, scan="bands", margin=margin).bands(960)[5]
         return b.y1 - b.y0
 
     assert rows(35) == 80 + 2 * 40 and rows(None) == 80 + 2 * 48  # None: a quarter of the 192 px window
-    assert band_margin_for(SimpleNamespace()) is None
+    assert margin_for(SimpleNamespace()) is None

@@ -284,12 +284,12 @@ def _evaluate(args: argparse.Namespace) -> int:
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
     for scan, k in schemes:  # scored with the detector config's windows, as the service would run them
-        from detector.keyframe import band_margin_for, scheme_tag
+        from detector.keyframe import margin_for, scheme_tag
 
         records[f"segnet-{scheme_tag(scan, k)}"] = keyframe_records(
             records["segnet"], sources, k, stride=det.stride, window_px=dc.keyframe_window_px,
             max_windows=dc.keyframe_max_windows, memory=dc.keyframe_memory, scan=scan,
-            band_margin=band_margin_for(det))  # fmt: skip
+            margin=margin_for(det))  # fmt: skip
     if args.stabilised:
         from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 
