@@ -718,8 +718,8 @@ def format_extras(res: BenchResult) -> str:
             w = b["window"]
             out.append(f"Window margins ({b['backend']}, width {b['width']}): a window around a {w['core']} px core "
                        f"is {w['px_new']} px with the same margin instead of {w['px_old']} px with a quarter "
-                       f"window's, timed interleaved at the frame's centre: {w['ms_old']:.1f} -> {w['ms_new']:.1f} "
-                       f"ms, {w['ms_old'] / w['ms_new']:.2f}x, same candidates in the core: "
+                       f"window's, timed interleaved around the frame's strongest candidate: {w['ms_old']:.1f} -> "
+                       f"{w['ms_new']:.1f} ms, {w['ms_old'] / w['ms_new']:.2f}x, same candidates in the core: "
                        f"{w['same_core_candidates']} ({w['core_candidates']}).")
     if res.tracks:
         t = res.tracks
