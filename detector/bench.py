@@ -176,7 +176,6 @@ def time_interleaved(fns: Sequence[Callable[[], Any]], *, min_iters: int, max_it
 MATMUL_N = 2048
 
 
-
 def _window_margins(det: Any, frame: np.ndarray, margin: int, quarter: int, **timing: Any) -> dict[str, Any]:
     """One window around a core of two quarter margins (96 px), with ``margin`` on each side against
     ``quarter``: both timed interleaved, around the frame's strongest candidate (else its centre), and the
@@ -200,6 +199,7 @@ def _window_margins(det: Any, frame: np.ndarray, margin: int, quarter: int, **ti
     return {"core": core, "px_new": core + 2 * margin, "px_old": core + 2 * quarter,
             "ms_new": statistics.median(t_new) * 1e3, "ms_old": statistics.median(t_old) * 1e3,
             "same_core_candidates": inside[0] == inside[1], "core_candidates": len(inside[1])}  # fmt: skip
+
 
 def matmul_gflops(dtype: str = "float32", n: int = MATMUL_N, *, min_iters: int = 3, budget_s: float = 2.0) -> float:
     """GFLOP/s of a dense n x n matrix product (``torch.mm``, 2 n**3 operations) on this process's cores.
@@ -454,7 +454,7 @@ def run_bench(
     # the narrow width's variants by (band margin, p50): the band line runs the one whose network shape is
     # known (the service's: the aligned context) and fastest
     narrow: list[tuple[int, float, Any]] = []
-    from detector.keyframe import bands_for, margin_for
+    from detector.keyframe import bands_for, margin_for, on_stride
 
     quarter = QUARTER_BEFORE
     with tempfile.TemporaryDirectory(prefix="saa-bench-") as d:
@@ -549,8 +549,8 @@ def run_bench(
         # on the fastest narrow model (the service's), one band of 6 and of 12, interleaved.
         if narrow:
             context, _, fast = min(narrow, key=lambda m: m[:2])
-            res.bands = {"width": min(widths), "backend": fast.backend_name, "margin": -(-context // fast.stride)
-                         * fast.stride, "quarter": quarter, "rows": []}  # fmt: skip
+            res.bands = {"width": min(widths), "backend": fast.backend_name, "margin": on_stride(context, fast.stride),
+                         "quarter": quarter, "rows": []}  # fmt: skip
             for k in (6, 12):
                 new, old = (bands_for(height, k, m, fast.stride)[k // 2] for m in (context, quarter))
                 runs = [lambda b=old: fast.detect(frame, roi=(b.y0, b.y1)),

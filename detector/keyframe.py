@@ -73,7 +73,7 @@ from detector.config import check_pace
 from detector.errors import ConfigError
 
 __all__ = ["KeyframeDetector", "KeyframePlan", "BandPace", "Band", "Look", "SCANS", "SchemeWork", "bands_for",
-           "margin_for", "in_core", "scheme_tag", "emulate", "emulate_work"]
+           "margin_for", "on_stride", "in_core", "scheme_tag", "emulate", "emulate_work"]
 
 log = logging.getLogger("detector.keyframe")
 
@@ -169,6 +169,11 @@ class Look:
         return self.band.holds(c) or in_core(c, self.windows, self.height, self.width, self.margin)
 
 
+def on_stride(px: int, stride: int) -> int:
+    """``px`` rounded up to a multiple of ``stride`` (a margin whose core starts and ends on the stride)."""
+    return -(-max(0, px) // stride) * stride
+
+
 def bands_for(height: int, every: int, margin: int, stride: int) -> list[Band]:
     """The ``every`` bands of a ``height``-row frame: cores that tile the rows, each with ``margin`` rows
     (rounded up to the stride) around it, all of one height and inside the frame.
@@ -178,7 +183,7 @@ def bands_for(height: int, every: int, margin: int, stride: int) -> list[Band]:
     """
     if every < 1:
         raise ValueError(f"every must be >= 1, got {every}")
-    margin = -(-max(0, margin) // stride) * stride
+    margin = on_stride(margin, stride)
     cuts = [min(height, round(i * height / every / stride) * stride) for i in range(every)] + [height]
     rows = max(b - a for a, b in zip(cuts, cuts[1:], strict=False)) + 2 * margin
     rows = min(height, rows)
@@ -218,8 +223,7 @@ class KeyframePlan:
         # px of image around a band's or a window's core, rounded up to the stride (so a core starts and ends
         # on it: the network's context for an aligned block applies); None: a quarter window, as the windows
         # of a network whose context is unknown keep
-        self.margin = -(-margin // stride) * stride if margin is not None else None
-        self.band_margin = window_px // 4 if margin is None else self.margin
+        self.margin = on_stride(margin, stride) if margin is not None else None
         self._bands: dict[tuple[int, int], list[Band]] = {}
         self._height: int | None = None  # the last frame's (where set_every continues the sweep)
         self.reset()
@@ -234,9 +238,14 @@ class KeyframePlan:
         return got
 
     @property
+    def band_margin(self) -> int:
+        """Rows a band runs above and below its core: :attr:`margin`, else a quarter window."""
+        return self.window_px // 4 if self.margin is None else self.margin
+
+    @property
     def core_px(self) -> int:
         """The side of a window's core (inside the frame): the window less its margin on each side."""
-        return self.window_px - 2 * (self.window_px // 4 if self.margin is None else self.margin)
+        return self.window_px - 2 * self.band_margin
 
     def set_every(self, every: int) -> None:
         """Change the band count; the sweep goes on from the row it had reached (the next band is the new
@@ -441,18 +450,16 @@ class KeyframeDetector:
                  memory: int = 3, max_gap_s: float | None = None, scan: str = "whole", pace: Sequence[int] = (),
                  camera_fps: float | None = None) -> None:  # fmt: skip
         check_pace(every, scan, tuple(pace))
-        stride = int(getattr(detector, "stride", 8))
-        margin = margin_for(detector)
-        if margin is not None:  # the margin is the network's context; it may take a quarter of the window
-            need = -(-margin // stride) * stride
-            if window_px < 4 * need:
-                raise ConfigError(
-                    f"detector.keyframe_window_px: {window_px} px windows are too small for this network: it "
-                    f"needs {need} px of image around a window's core for the core to equal the whole frame, "
-                    f"which leaves a core under half the window; use at least {4 * need}"
-                )
+        self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
+                                 max_gap_s, scan, margin_for(detector))  # fmt: skip
+        need = self.plan.margin  # the network's context, on the stride; it may take a quarter of the window
+        if need is not None and window_px < 4 * need:
+            raise ConfigError(
+                f"detector.keyframe_window_px: {window_px} px windows are too small for this network: it "
+                f"needs {need} px of image around a window's core for the core to equal the whole frame, "
+                f"which leaves a core under half the window; use at least {4 * need}"
+            )
         self.detector = detector
-        self.plan = KeyframePlan(every, window_px, max_windows, stride, memory, max_gap_s, scan, margin)
         self.pace = BandPace((every, *pace), None)
         self.set_camera_fps(camera_fps)
         self.whole_frames = 0
