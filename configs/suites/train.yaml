@@ -108,6 +108,39 @@ encounters:
     target: {albedo: 0.06}
     scene: {visibility_km: 15.0, sun_elevation_deg: 30.0, sun_azimuth_deg: 297.0, cloud_cover: 0.5, illumination: 1.0}
     encounter: {kind: ground-vehicles, seed: 1021, closing_speed_m_s: 120.0, vertical_sep_m: 130.0, miss_distance_m: 200.0, miss_side: right, start_range_m: 5000.0, n_vehicles: 4}
+  # train25-train30: a second aircraft crossing the view (side-on, 600-3000 m away, 40-110 m/s), the aspect
+  # the head-on encounters never show. Listed before train22 so that, with data.val_fraction 0.1, the
+  # validation encounters stay train22-train24.
+  train25:
+    own_ship: {heading_deg: 12.0, agl_m: 860.0, roll_turb_deg: 2.0}
+    target: {albedo: 0.3}
+    scene: {visibility_km: 25.0, sun_elevation_deg: 40.0, sun_azimuth_deg: 150.0, cloud_cover: 0.2, illumination: 1.0}
+    encounter: {kind: multiple, seed: 1025, closing_speed_m_s: 110.0, vertical_sep_m: 120.0, miss_distance_m: 50.0, miss_side: left, start_range_m: 4000.0, second_range_m: 900.0, second_speed_m_s: 50.0, second_sep_m: 60.0}
+  train26:
+    own_ship: {heading_deg: 205.0, agl_m: 890.0, roll_turb_deg: 1.0}
+    target: {albedo: 0.8}
+    scene: {visibility_km: 40.0, sun_elevation_deg: 60.0, sun_azimuth_deg: 20.0, cloud_cover: 0.0, illumination: 1.3}
+    encounter: {kind: multiple, seed: 1026, closing_speed_m_s: 130.0, vertical_sep_m: 60.0, miss_distance_m: 120.0, miss_side: right, start_range_m: 4500.0, second_range_m: 1500.0, second_speed_m_s: 70.0, second_sep_m: 120.0}
+  train27:
+    own_ship: {heading_deg: 98.0, agl_m: 870.0, roll_turb_deg: 3.0}
+    target: {albedo: 0.1}
+    scene: {visibility_km: 35.0, sun_elevation_deg: 55.0, sun_azimuth_deg: 240.0, cloud_cover: 0.0, illumination: 1.0}
+    encounter: {kind: multiple, seed: 1027, closing_speed_m_s: 120.0, vertical_sep_m: 100.0, miss_distance_m: 0.0, miss_side: left, start_range_m: 4000.0, second_range_m: 2200.0, second_speed_m_s: 60.0, second_sep_m: 100.0}
+  train28:
+    own_ship: {heading_deg: 300.0, agl_m: 900.0, roll_turb_deg: 2.0}
+    target: {albedo: 0.6}
+    scene: {visibility_km: 50.0, sun_elevation_deg: 30.0, sun_azimuth_deg: 80.0, cloud_cover: 0.2, illumination: 0.7}
+    encounter: {kind: multiple, seed: 1028, closing_speed_m_s: 100.0, vertical_sep_m: 160.0, miss_distance_m: 80.0, miss_side: right, start_range_m: 5000.0, second_range_m: 3000.0, second_speed_m_s: 90.0, second_sep_m: 200.0}
+  train29:
+    own_ship: {heading_deg: 160.0, agl_m: 850.0, roll_turb_deg: 1.0}
+    target: {albedo: 0.15}
+    scene: {visibility_km: 20.0, sun_elevation_deg: 20.0, sun_azimuth_deg: 190.0, cloud_cover: 0.5, illumination: 1.0}
+    encounter: {kind: multiple, seed: 1029, closing_speed_m_s: 140.0, vertical_sep_m: 90.0, miss_distance_m: 30.0, miss_side: left, start_range_m: 4500.0, second_range_m: 1200.0, second_speed_m_s: 100.0, second_sep_m: 40.0}
+  train30:
+    own_ship: {heading_deg: 250.0, agl_m: 880.0, roll_turb_deg: 2.0}
+    target: {albedo: 0.3}
+    scene: {visibility_km: 30.0, sun_elevation_deg: 75.0, sun_azimuth_deg: 300.0, cloud_cover: 0.0, illumination: 1.3}
+    encounter: {kind: multiple, seed: 1030, closing_speed_m_s: 110.0, vertical_sep_m: 200.0, miss_distance_m: 200.0, miss_side: right, start_range_m: 4000.0, second_range_m: 2600.0, second_speed_m_s: 45.0, second_sep_m: 250.0}
   train22:
     own_ship: {heading_deg: 316.9, agl_m: 881.0, roll_turb_deg: 1.0}
     target: {albedo: 0.1}
