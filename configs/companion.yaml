@@ -32,8 +32,8 @@ tracker:
   region_px_per_s: 150       # the region grows by 10 px per 1/15 s since the last hit when frames are dropped
   coast_frames: 5            # a confirmed track survives 5 processed frames without a hit (the paper's 0 ends
                              # it at the first miss: announced again under a new id a window later); on the
-                             # suite, 0.872 of the frames after a first detection report it instead of 0.845,
-                             # 2 re-announcements instead of 5, no false report (docs/results-service.md)
+                             # suite, 0.968 of the frames after a first detection report it instead of 0.905,
+                             # 3 re-announcements instead of 10, no false report (docs/results-service.md)
   fragments_start_no_track: true  # a second blob in the region of a track continued in that frame is part
                              # of the same object (a near aircraft seen as two blobs), not a new track
   merge_px: 8                # blobs within 8 px of each other are one object (a near aircraft comes as

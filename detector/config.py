@@ -152,8 +152,8 @@ class DetectorConfig:
     keyframe_max_windows: int = check(in_range(1, 64), 8)
     # How many processed frames' candidates place the windows: a target the network misses on a frame (a
     # dim aircraft at long range) is still looked at on the next keyframe_memory - 1 frames. With the band
-    # scan of 6 on the evaluation suite, 3 runs the network on 0.258 of the pixels (2: 0.254) and finds the
-    # aircraft in 0.772 of the frames at 1-2 km (2: 0.745; whole frames 0.801; detector evaluate --bands 6
+    # scan of 6 on the evaluation suite, 3 runs the network on 0.250 of the pixels (2: 0.248) and finds the
+    # aircraft in 0.894 of the frames at 1-2 km (2: 0.881; whole frames 0.918; detector evaluate --bands 6
     # with each value); with the service's coasting tracker it reports the aircraft as often as whole frames
     # do (docs/results-service.md).
     keyframe_memory: int = check(in_range(1, 30), 3)

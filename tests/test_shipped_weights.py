@@ -11,7 +11,7 @@ from detector.sim.params import load_suite, replace
 from detector.weights import load_model, shipped_weights
 
 # Measured on this clip (T1 of configs/suites/paper.yaml from 2 km, every 8th of 40 frames): width 16
-# (fine-tuned on real clutter) IoU 0.73, precision 0.80, recall 0.89; SegNet-64 IoU 0.68,
+# (fine-tuned on real clutter, then with crossing aircraft) IoU 0.76, precision 0.81, recall 0.92; SegNet-64 IoU 0.68,
 # precision 0.86, recall 0.76.
 IOU_FLOOR = {"fast": 0.40, "segnet64": 0.40}
 

@@ -95,7 +95,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="8" name="Constant_80494" type="Const" version="opset1">
+		<layer id="8" name="Constant_80492" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 1, 3, 3" offset="12" size="144" />
 			<output>
 				<port id="0" precision="I8">
@@ -106,7 +106,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="9" name="Convert_80495" type="Convert" version="opset1">
+		<layer id="9" name="Convert_80493" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -125,7 +125,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="10" name="Constant_80496" type="Const" version="opset1">
+		<layer id="10" name="Constant_80494" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="156" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -287,7 +287,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="21" name="Constant_80498" type="Const" version="opset1">
+		<layer id="21" name="Constant_80496" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="292" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -298,7 +298,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="22" name="Convert_80499" type="Convert" version="opset1">
+		<layer id="22" name="Convert_80497" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -317,7 +317,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="23" name="Constant_80500" type="Const" version="opset1">
+		<layer id="23" name="Constant_80498" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="2596" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -504,7 +504,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="35" name="Constant_80502" type="Const" version="opset1">
+		<layer id="35" name="Constant_80500" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="2728" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -515,7 +515,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="36" name="Convert_80503" type="Convert" version="opset1">
+		<layer id="36" name="Convert_80501" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -534,7 +534,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="37" name="Constant_80504" type="Const" version="opset1">
+		<layer id="37" name="Constant_80502" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="5032" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -696,7 +696,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="48" name="Constant_80506" type="Const" version="opset1">
+		<layer id="48" name="Constant_80504" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="5164" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -707,7 +707,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="49" name="Convert_80507" type="Convert" version="opset1">
+		<layer id="49" name="Convert_80505" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -726,7 +726,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="50" name="Constant_80508" type="Const" version="opset1">
+		<layer id="50" name="Constant_80506" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="7468" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -913,7 +913,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="62" name="Constant_80510" type="Const" version="opset1">
+		<layer id="62" name="Constant_80508" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="7600" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -924,7 +924,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="63" name="Convert_80511" type="Convert" version="opset1">
+		<layer id="63" name="Convert_80509" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -943,7 +943,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="64" name="Constant_80512" type="Const" version="opset1">
+		<layer id="64" name="Constant_80510" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="9904" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -1105,7 +1105,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="75" name="Constant_80514" type="Const" version="opset1">
+		<layer id="75" name="Constant_80512" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="10036" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -1116,7 +1116,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="76" name="Convert_80515" type="Convert" version="opset1">
+		<layer id="76" name="Convert_80513" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -1135,7 +1135,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="77" name="Constant_80516" type="Const" version="opset1">
+		<layer id="77" name="Constant_80514" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="12340" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -1845,7 +1845,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="127" name="Constant_80518" type="Const" version="opset1">
+		<layer id="127" name="Constant_80516" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="12528" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -1856,7 +1856,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="128" name="Convert_80519" type="Convert" version="opset1">
+		<layer id="128" name="Convert_80517" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -1875,7 +1875,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="129" name="Constant_80520" type="Const" version="opset1">
+		<layer id="129" name="Constant_80518" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="14832" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -2037,7 +2037,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="140" name="Constant_80522" type="Const" version="opset1">
+		<layer id="140" name="Constant_80520" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="14964" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -2048,7 +2048,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="141" name="Convert_80523" type="Convert" version="opset1">
+		<layer id="141" name="Convert_80521" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -2067,7 +2067,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="142" name="Constant_80524" type="Const" version="opset1">
+		<layer id="142" name="Constant_80522" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="17268" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -2782,7 +2782,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="193" name="Constant_80526" type="Const" version="opset1">
+		<layer id="193" name="Constant_80524" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="17400" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -2793,7 +2793,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="194" name="Convert_80527" type="Convert" version="opset1">
+		<layer id="194" name="Convert_80525" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -2812,7 +2812,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="195" name="Constant_80528" type="Const" version="opset1">
+		<layer id="195" name="Constant_80526" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="19704" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -2974,7 +2974,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="206" name="Constant_80530" type="Const" version="opset1">
+		<layer id="206" name="Constant_80528" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="19836" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -2985,7 +2985,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="207" name="Convert_80531" type="Convert" version="opset1">
+		<layer id="207" name="Convert_80529" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -3004,7 +3004,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="208" name="Constant_80532" type="Const" version="opset1">
+		<layer id="208" name="Constant_80530" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="22140" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -3719,7 +3719,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="259" name="Constant_80534" type="Const" version="opset1">
+		<layer id="259" name="Constant_80532" type="Const" version="opset1">
 			<data element_type="i8" shape="16, 16, 3, 3" offset="22272" size="2304" />
 			<output>
 				<port id="0" precision="I8">
@@ -3730,7 +3730,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="260" name="Convert_80535" type="Convert" version="opset1">
+		<layer id="260" name="Convert_80533" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -3749,7 +3749,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="261" name="Constant_80536" type="Const" version="opset1">
+		<layer id="261" name="Constant_80534" type="Const" version="opset1">
 			<data element_type="f32" shape="16, 1, 1, 1" offset="24576" size="64" />
 			<output>
 				<port id="0" precision="FP32">
@@ -3911,7 +3911,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="272" name="Constant_80538" type="Const" version="opset1">
+		<layer id="272" name="Constant_80536" type="Const" version="opset1">
 			<data element_type="i8" shape="2, 16, 3, 3" offset="24708" size="288" />
 			<output>
 				<port id="0" precision="I8">
@@ -3922,7 +3922,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="273" name="Convert_80539" type="Convert" version="opset1">
+		<layer id="273" name="Convert_80537" type="Convert" version="opset1">
 			<data destination_type="f32" />
 			<input>
 				<port id="0" precision="I8">
@@ -3941,7 +3941,7 @@
 				</port>
 			</output>
 		</layer>
-		<layer id="274" name="Constant_80540" type="Const" version="opset1">
+		<layer id="274" name="Constant_80538" type="Const" version="opset1">
 			<data element_type="f32" shape="2, 1, 1, 1" offset="24996" size="8" />
 			<output>
 				<port id="0" precision="FP32">
@@ -4370,7 +4370,7 @@
 		<saa>
 			<context_px value="35" />
 			<stride value="8" />
-			<weights_sha256 value="f35e7b6b1b31d210418010913bf788eed4fc50ee37d6cb81d79c9fb54c345405" />
+			<weights_sha256 value="aa184fb2ed359d021a0b3b6b6f65646e11d2b303dc24ca74bdb206eb2882d1c1" />
 			<width value="16" />
 		</saa>
 	</rt_info>
