@@ -6,7 +6,7 @@ loaded by the same checked loader, so every error names ``section.key``, the val
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
@@ -108,6 +108,11 @@ class CompanionConfig:
     threat: ThreatConfig = field(default_factory=ThreatConfig)
     mavlink: BridgeConfig = field(default_factory=BridgeConfig)
     service: ServiceConfig = field(default_factory=ServiceConfig)
+
+    def __post_init__(self) -> None:
+        # Hysteresis: weak candidates (detector.hold_threshold) continue tracks; only the threshold's start one.
+        if self.detector.hold_threshold is not None and self.tracker.start_threshold is None:
+            object.__setattr__(self, "tracker", replace(self.tracker, start_threshold=self.detector.threshold))
 
 
 def load_companion_config(path: str | Path | None, overrides: dict | None = None) -> CompanionConfig:

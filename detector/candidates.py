@@ -112,16 +112,32 @@ def candidates_from_probability(
     *,
     min_pixels: int = 1,
     max_candidates: int | None = None,
+    hold: float | None = None,
 ) -> list[Candidate]:
     """Pixels with p(aircraft) > threshold, grouped into connected components (the paper's candidates).
+
+    ``hold`` (below ``threshold``): after those, the components of pixels above ``hold`` that hold no pixel
+    above ``threshold`` (weak candidates: peak <= threshold), strongest first; ``max_candidates`` bounds
+    both together, so a weak one never displaces one above the threshold. The threshold's own candidates
+    are the same with or without ``hold``.
 
     contract: probability (H, W) float in [0, 1] -> list of Candidate, strongest first.
     """
     if probability.ndim != 2:
         raise ValueError(f"probability must be 2-D (H, W), got shape {probability.shape}")
-    return candidates_from_mask(
+    cands = candidates_from_mask(
         probability > threshold, probability, min_pixels=min_pixels, max_candidates=max_candidates
     )
+    if hold is None or (max_candidates is not None and len(cands) >= max_candidates):
+        return cands
+    if hold >= threshold:
+        raise ValueError(f"hold ({hold}) must be below threshold ({threshold})")
+    # Components above hold, strongest first: those that hold a pixel above the threshold come first (their
+    # peak is above it) and are the threshold's candidates, grown; the rest are the weak ones.
+    low = candidates_from_mask(probability > hold, probability, min_pixels=min_pixels)
+    weak = [c for c in low if c.peak_probability <= threshold]
+    room = None if max_candidates is None else max_candidates - len(cands)
+    return cands + (weak if room is None else weak[:room])
 
 
 def merge_fragments(cands: list[Candidate], gap_px: float, max_span_px: float = 64.0) -> list[Candidate]:

@@ -117,6 +117,12 @@ class DetectorConfig:
 
     weights: str | None = None
     threshold: float = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), 0.999)
+    # Hysteresis: candidates also down to this p(aircraft): groups of pixels above it with none above
+    # ``threshold`` (weak candidates, after the threshold's own). The tracker lets a weak candidate continue a
+    # live track, never start one (``tracker.start_threshold``, which the companion and the evaluation set to
+    # ``threshold``): a target found at the threshold is held through frames in which it falls just under it.
+    # None: the threshold's candidates only (the paper's).
+    hold_threshold: float | None = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), None)
     min_pixels: int = check(at_least(1), 1)
     max_candidates: int = check(at_least(1), 64)
     device: str = "cpu"
@@ -172,6 +178,9 @@ class DetectorConfig:
 
     def __post_init__(self) -> None:
         check_pace(self.keyframe_every, self.keyframe_scan, self.keyframe_pace)
+        if self.hold_threshold is not None and self.hold_threshold >= self.threshold:
+            raise ConfigError(f"detector.hold_threshold: {self.hold_threshold} is not allowed (must be below "
+                              f"detector.threshold = {self.threshold})")
 
 
 @dataclass(frozen=True)
@@ -219,6 +228,12 @@ class TrackerConfig:
     # unconfirmed W-in-a-row track) and restarts the count. False: the paper's rule, every unpaired
     # candidate starts a track.
     fragments_start_no_track: bool = True
+    # Hysteresis: a candidate whose peak p(aircraft) is not above this starts no track; it can only continue a
+    # live one. With the detector's candidates taken down to a lower ``detector.hold_threshold``, a target
+    # that a track has found at the detector's threshold is held through frames in which it falls just under
+    # it (a far aircraft seen side-on: 0.75-0.99 for dozens of frames), while a new track still needs a
+    # candidate above it. None: every candidate starts a track (the paper's).
+    start_threshold: float | None = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), None)
 
     def __post_init__(self) -> None:
         if self.rule == "m_of_n" and self.m > self.n:

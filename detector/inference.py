@@ -195,7 +195,8 @@ class Detector:
             y0, y1 = align_roi(roi, frame.shape[0], self.stride)
             p = self.probability(frame[y0:y1])
         cands = candidates_from_probability(
-            p, self.cfg.threshold, min_pixels=self.cfg.min_pixels, max_candidates=self.cfg.max_candidates
+            p, self.cfg.threshold, min_pixels=self.cfg.min_pixels, max_candidates=self.cfg.max_candidates,
+            hold=self.cfg.hold_threshold,
         )
         if y0:
             cands = [replace(c, centroid_y_px=c.centroid_y_px + y0, bbox_y_px=c.bbox_y_px + y0) for c in cands]

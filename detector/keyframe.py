@@ -206,8 +206,8 @@ class KeyframePlan:
     """
 
     def __init__(self, every: int, window_px: int, max_windows: int, stride: int, memory: int = 3,
-                 max_gap_s: float | None = None, scan: str = "whole", margin: int | None = None
-                 ) -> None:  # fmt: skip
+                 max_gap_s: float | None = None, scan: str = "whole", margin: int | None = None,
+                 seed_above: float | None = None) -> None:  # fmt: skip
         if scan not in SCANS:
             raise ValueError(f"scan must be one of {', '.join(SCANS)}, got {scan!r}")
         if every < 1:
@@ -224,6 +224,10 @@ class KeyframePlan:
         # on it: the network's context for an aligned block applies); None: a quarter window, as the windows
         # of a network whose context is unknown keep
         self.margin = on_stride(margin, stride) if margin is not None else None
+        # Hysteresis (detector.hold_threshold): a weak candidate (peak at or below this, the detector's
+        # threshold) places a window only as the one nearest a focus point (a live track): in clutter the weak
+        # candidates outnumber the threshold's by about 25 to 1, and only those a track continues matter.
+        self.seed_above = seed_above
         self._bands: dict[tuple[int, int], list[Band]] = {}
         self._height: int | None = None  # the last frame's (where set_every continues the sweep)
         self.reset()
@@ -279,10 +283,12 @@ class KeyframePlan:
 
     def _ordered(self, focus: Sequence[tuple[float, float]]) -> list[Candidate]:
         """:attr:`prev` with the candidate nearest each focus point (within a window's margin) first, in the
-        focus points' order: they get windows first when there are more than ``max_windows``."""
+        focus points' order: they get windows first when there are more than ``max_windows``. Weak candidates
+        (:attr:`seed_above`) are kept only as a focus point's nearest."""
         prev = self.prev
+        seed = self.seed_above
         if not focus:
-            return prev
+            return prev if seed is None else [c for c in prev if c.peak_probability > seed]
         r2 = (self.core_px / 2) ** 2
         first: list[int] = []
         for fx, fy in focus[: self.max_windows]:  # only as many as get windows matter
@@ -293,7 +299,8 @@ class KeyframePlan:
                     best, best_d = i, d
             if best is not None:
                 first.append(best)
-        return [prev[i] for i in first] + [c for i, c in enumerate(prev) if i not in first]
+        return [prev[i] for i in first] + [c for i, c in enumerate(prev)
+                                           if i not in first and (seed is None or c.peak_probability > seed)]
 
     def next(self, height: int, width: int, shift: Shift | None = None, gap_s: float | None = None,
              focus: Sequence[tuple[float, float]] = ()) -> str | list[Window] | Look:  # fmt: skip
@@ -350,7 +357,7 @@ class KeyframePlan:
             return self._look(i, height, width, focus)
         if i % self.every == 0:
             return "full"
-        prev = self.prev
+        prev = self._ordered(focus)
         if not prev:
             return "none"
         wins = windows_for(prev, height, width, self.window_px, self.stride, self.margin)
@@ -439,6 +446,13 @@ def margin_for(detector: Any) -> int | None:
     return None
 
 
+def seed_above(detector: Any) -> float | None:
+    """The peak a candidate must pass to place a window by itself: the detector's threshold where it gives
+    weak candidates too (``detector.hold_threshold``), else None (every candidate places one)."""
+    cfg = getattr(detector, "cfg", None)
+    return cfg.threshold if getattr(cfg, "hold_threshold", None) is not None else None
+
+
 class KeyframeDetector:
     """A :class:`detector.inference.Detector` run on whole frames every ``every``-th frame, windows between.
 
@@ -451,7 +465,7 @@ class KeyframeDetector:
                  camera_fps: float | None = None) -> None:  # fmt: skip
         check_pace(every, scan, tuple(pace))
         self.plan = KeyframePlan(every, window_px, max_windows, int(getattr(detector, "stride", 8)), memory,
-                                 max_gap_s, scan, margin_for(detector))  # fmt: skip
+                                 max_gap_s, scan, margin_for(detector), seed_above(detector))  # fmt: skip
         need = self.plan.margin  # the network's context, on the stride; it may take a quarter of the window
         if need is not None and window_px < 4 * need:
             raise ConfigError(
@@ -571,7 +585,7 @@ class SchemeWork:
 
 def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int, window_px: int = 160,
             max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole",
-            margin: int | None = None) -> list[tuple[Candidate, ...]]:  # fmt: skip
+            margin: int | None = None, seed_above: float | None = None) -> list[tuple[Candidate, ...]]:  # fmt: skip
     """What :class:`KeyframeDetector` would have returned, from each frame's whole-frame candidates.
 
     Exact where the module docstring's argument holds (candidates in window cores); used by the evaluation
@@ -579,15 +593,18 @@ def emulate(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, w
     network again.
     """
     return emulate_work(frames, every, height=height, width=width, window_px=window_px, max_windows=max_windows,
-                        stride=stride, memory=memory, scan=scan, margin=margin)[0]  # fmt: skip
+                        stride=stride, memory=memory, scan=scan, margin=margin, seed_above=seed_above)[0]  # fmt: skip
 
 
 def emulate_work(frames: Iterable[Sequence[Candidate]], every: int, *, height: int, width: int,
                  window_px: int = 160, max_windows: int = 8, stride: int = 8, memory: int = 3, scan: str = "whole",
-                 margin: int | None = None) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
-    """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`); ``margin`` as
-    :class:`KeyframePlan`'s (the detector's: :func:`margin_for`)."""
-    plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan, margin=margin)
+                 margin: int | None = None, seed_above: float | None = None,
+                 ) -> tuple[list[tuple[Candidate, ...]], SchemeWork]:  # fmt: skip
+    """:func:`emulate`, and what the network would have run on (:class:`SchemeWork`); ``margin`` and
+    ``seed_above`` as :class:`KeyframePlan`'s (the detector's: :func:`margin_for`, :func:`seed_above`).
+    There is no tracker here, so no focus point: a weak candidate places no window."""
+    plan = KeyframePlan(every, window_px, max_windows, stride, memory, scan=scan, margin=margin,
+                        seed_above=seed_above)  # fmt: skip
     out: list[tuple[Candidate, ...]] = []
     area = height * width
     pixels = whole = 0

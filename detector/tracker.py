@@ -248,6 +248,8 @@ class WindowTracker:
         for ci, c in enumerate(candidates):
             if ci in used_c or (fragment is not None and fragment[ci]):
                 continue
+            if cfg.start_threshold is not None and c.peak_probability <= cfg.start_threshold:
+                continue  # a weak candidate only continues a track
             if len(self._tracks) >= cfg.max_tracks:
                 break  # candidates come strongest first; the weakest are not tracked under clutter
             st = _State(self._next_id, frame_index, c, timestamp_us, cfg)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from detector.candidates import candidates_from_probability
 
@@ -33,6 +34,27 @@ def test_diagonal_pixels_are_one_component_and_limits_apply():
     assert len(candidates_from_probability(p, 0.5, min_pixels=2)) == 1
     assert len(candidates_from_probability(p, 0.5, max_candidates=1)) == 1
     assert candidates_from_probability(np.zeros((4, 4), np.float32), 0.5) == []
+
+
+def test_hold_adds_the_weak_components_after_the_thresholds_own_which_stay_the_same():
+    """With ``hold``, groups above it that hold no pixel above the threshold come after the threshold's
+    candidates (which are unchanged, not grown by the weaker pixels around them); ``max_candidates`` bounds
+    both together and never drops a strong one for a weak one; a hold at or above the threshold is refused."""
+    p = np.zeros((40, 40), np.float32)
+    p[2:4, 2:4] = 0.9995
+    p[3:7, 3:7] = np.maximum(p[3:7, 3:7], 0.95)  # the strong blob's weaker surroundings
+    p[20:22, 20:22] = 0.95  # weak
+    p[30, 30] = 0.97  # weak, stronger
+    p[10, 30] = 0.5  # below the hold
+    strong = candidates_from_probability(p, 0.999)
+    both = candidates_from_probability(p, 0.999, hold=0.9)
+    assert len(strong) == 1 and both[0] == strong[0]
+    assert [(c.centroid_x_px, c.centroid_y_px, c.peak_probability) for c in both[1:]] == [
+        (30.0, 30.0, pytest.approx(0.97)), (20.5, 20.5, pytest.approx(0.95))]
+    assert candidates_from_probability(p, 0.999, hold=0.9, max_candidates=2) == both[:2]
+    assert candidates_from_probability(p, 0.999, hold=0.9, max_candidates=1) == strong
+    with pytest.raises(ValueError, match="below threshold"):
+        candidates_from_probability(p, 0.999, hold=0.999)
 
 
 def test_components_match_opencv_statistics_bit_for_bit():

@@ -19,6 +19,17 @@ def test_shipped_companion_config_loads():
     assert all(not o.adsb for o in cfg.mavlink.outputs)
 
 
+def test_a_hold_threshold_makes_the_tracker_start_only_at_the_detectors_threshold(tmp_path):
+    """detector.hold_threshold (hysteresis) sets the tracker's start threshold to the detector's threshold,
+    unless the tracker section sets its own; without it the tracker starts at every candidate (the paper's)."""
+    p = tmp_path / "c.yaml"
+    p.write_text("detector:\n  threshold: 0.998\n  hold_threshold: 0.9\n")
+    assert load_companion_config(p).tracker.start_threshold == 0.998
+    p.write_text("detector:\n  hold_threshold: 0.9\ntracker:\n  start_threshold: 0.9999\n")
+    assert load_companion_config(p).tracker.start_threshold == 0.9999
+    assert load_companion_config(REPO / "configs" / "companion.yaml").tracker.start_threshold is None
+
+
 @pytest.mark.parametrize(
     "text, match",
     [
@@ -45,6 +56,9 @@ def test_shipped_companion_config_loads():
          r"detector\.keyframe_pace: \[6\] is not allowed"),
         ("detector:\n  keyframe_every: 6\n  keyframe_scan: bands\n  keyframe_pace: eight\n",
          r"detector\.keyframe_pace: 'eight' is not allowed"),
+        ("detector:\n  hold_threshold: 0.999\n", r"detector\.hold_threshold: 0\.999 is not allowed \(must be below "
+         r"detector\.threshold = 0\.999\)"),
+        ("detector:\n  hold_threshold: 1.5\n", r"detector\.hold_threshold: 1\.5 is not allowed"),
         ("detector:\n  keyframe_scan: rows\n", r"detector\.keyframe_scan: 'rows' is not allowed \(must be one of "
          r"'whole', 'bands'\)"),
     ],

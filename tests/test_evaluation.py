@@ -169,6 +169,47 @@ def test_the_replay_under_a_confirmation_gate_equals_the_tracker_under_it(rule):
     assert replayed != plain  # the gate held some confirmations back
 
 
+@pytest.mark.parametrize("rule", ["consecutive", "m_of_n"])
+def test_the_replay_with_hysteresis_equals_the_tracker_with_it(rule):
+    """With a start threshold (detector.hold_threshold's weak candidates), a weak candidate continues a track
+    and starts none, in the replay as in the tracker, with and without a gate; the threshold changes what
+    confirms, and a strong-only record confirms the same with or without it."""
+    rng = np.random.default_rng(5)
+    base = cluttered_record()
+    # every candidate's peak drawn: about 40% weak (0.9-0.999), the rest strong
+    frames = tuple(replace(fr, candidates=tuple(replace(c, peak_probability=float(rng.choice([0.95, 0.9999],
+                                                                                          p=[0.4, 0.6])))
+                                                  for c in fr.candidates)) for fr in base.frames)  # fmt: skip
+    rec = replace(base, frames=frames)
+    windows = list(range(1, 41))
+    arrays = candidate_centroids(rec.frames)
+    peaks = [[c.peak_probability for c in fr.candidates] for fr in rec.frames]
+
+    def gate(track_id, pts):
+        return track_id % 3 != 0 or len(pts) >= 12
+
+    for g in (None, gate):
+        cfgs = [replace(rule_config(rule, w, start_threshold=0.999), max_tracks=64) for w in windows]
+        replayed = confirmations_by_window(arrays, cfgs, g, peaks)
+        plain = confirmations_by_window(arrays, [replace(c, start_threshold=None) for c in cfgs], g)
+        for cfg, got in zip(cfgs, replayed, strict=True):
+            tg = None if g is None else (lambda tid, h: gate(tid, [(p.frame_index, p.x_px, p.y_px) for p in h]))
+            t = WindowTracker(cfg, confirm_gate=tg)
+            want = [(pos, *c) for pos, fr in enumerate(rec.frames)
+                    for c in t.update_confirmations(list(fr.candidates), pos)]  # fmt: skip
+            assert got == want, (rule, cfg.window, g)
+        assert replayed != plain
+    strong = candidate_centroids(base.frames)
+    cfgs = [rule_config(rule, w) for w in windows]
+    assert confirmations_by_window(strong, [replace(c, start_threshold=0.999) for c in cfgs], None,
+                                   [[c.peak_probability for c in fr.candidates] for fr in base.frames]) == \
+        confirmations_by_window(strong, cfgs)  # fmt: skip
+    with pytest.raises(ValueError, match="peaks"):
+        confirmations_by_window(arrays, [rule_config(rule, 5, start_threshold=0.999)])
+    assert score_windows(rec, rule, [5, 20], start_threshold=0.999) == {
+        w: score_encounter(rec, rule_config(rule, w, start_threshold=0.999)) for w in (5, 20)}
+
+
 def test_replay_refuses_what_it_does_not_reproduce():
     """Coasting, time windows and a growing region change a track's life with its confirmation or its
     timestamps: the replay refuses them rather than answer differently from the tracker."""
@@ -211,6 +252,40 @@ def test_found_by_range_counts_frames_with_a_candidate_on_the_aircraft_per_range
     text = write_report(tmp_path, res)["summary"].read_text()
     assert "| segnet | 0.889 (9) | 0.800 (10) | 1.000 (1) |" in text
     assert "| segnet-stab | 0." not in text
+
+
+def test_a_sweep_with_hysteresis_holds_a_flickering_aircraft_that_the_papers_rule_loses():
+    """An aircraft above the threshold in every third frame and just under it (weak) in the others, and a
+    clutter spot that is weak in every frame: with ``starts`` the SegNet rows' trackers (rules and alerts)
+    start at the strong candidates only and let weak ones continue, so W = 10 confirms the aircraft and never
+    the clutter; without, the weak candidates are candidates like any other and the clutter is confirmed too;
+    strong-only, W = 10 never confirms. The per-range row counts only the threshold's candidates; a method not
+    in ``starts`` is scored as before."""
+    from dataclasses import replace as dc_replace
+
+    from detector.evaluation.metrics import found_by_range
+
+    def weak(x, y):
+        return dc_replace(cand(x, y), peak_probability=0.95)
+
+    rec = encounter(n=20)
+    frames = [dc_replace(fr, candidates=((cand(500.4, 300.2),) if i % 3 == 0 else (weak(500.4, 300.2),))
+                         + (weak(100, 700),)) for i, fr in enumerate(rec.frames)]  # fmt: skip
+    held = dc_replace(rec, frames=tuple(frames))
+    strong_only = dc_replace(rec, frames=tuple(dc_replace(fr, candidates=tuple(
+        c for c in fr.candidates if c.peak_probability > 0.999)) for fr in frames))  # fmt: skip
+    recs = {"segnet": [held], "plain": [held], "paper": [strong_only]}
+    alerts = [TrackerConfig(window=10)]
+    res = sweep(recs, [10], ["consecutive"], alerts=alerts, starts={"segnet": 0.999})
+    hit = res.scores[("segnet", "consecutive", 10)][0]
+    assert hit.detection_range_m[1] == 2100.0 and hit.false_tracks == 0  # frame 9, every frame since 0
+    plain = res.scores[("plain", "consecutive", 10)][0]
+    assert plain.detection_range_m[1] == 2100.0 and plain.false_tracks == 1  # the weak clutter, as candidates
+    assert res.scores[("paper", "consecutive", 10)][0].detection_range_m[1] is None
+    a = res.alerts[("segnet", alerts[0])]
+    assert (a.detected, a.false_confirmations, a.reported, a.frames) == (1, 0, 11, 11)
+    assert res.alerts[("plain", alerts[0])].false_confirmations == 1
+    assert res.found["segnet"] == found_by_range([strong_only]) != found_by_range([held])
 
 
 def test_alerts_after_the_first_detection_count_reports_re_announcements_and_false_tracks(tmp_path):
@@ -285,12 +360,19 @@ def test_close_minus_open_finds_small_dark_and_bright_blobs():
 
 
 class _DarkBlobs:
-    """A stand-in detector for the counting logic: every dark blob is a candidate."""
+    """A stand-in detector for the counting logic: every dark blob is a candidate; with ``hold``, grey blobs
+    (50-99) are weak ones (p 0.8, under the 0.999 threshold, above the 0.5 hold threshold)."""
+
+    def __init__(self, hold: bool = False):
+        from detector.config import DetectorConfig
+
+        self.cfg = DetectorConfig(hold_threshold=0.5 if hold else None)
 
     def detect(self, frame):
-        from detector.candidates import candidates_from_mask
+        from detector.candidates import candidates_from_probability
 
-        return candidates_from_mask(frame < 50)
+        p = np.where(frame < 50, 0.9999, np.where(frame < 100, 0.8, 0.0)).astype(np.float32)
+        return candidates_from_probability(p, self.cfg.threshold, hold=self.cfg.hold_threshold)
 
 
 def test_clutter_counts_false_candidates_off_the_object_box_and_splits_held_out_frames(tmp_path):
@@ -314,6 +396,15 @@ def test_clutter_counts_false_candidates_off_the_object_box_and_splits_held_out_
     assert stats["held-out"].false_candidates == [3] and stats["trained-on"].false_candidates == [0, 2]
     assert stats["all"].false_pixels == 5 * 16
     assert "| held-out | 1 | 3.0 / 3 | 1 |" in format_table(stats)
+    # With a hold threshold, weak candidates (a grey blob in frame 1) are counted in a column of their own and
+    # the other figures stay the threshold's.
+    f = cv2.imread(str(tmp_path / "f1.png"), cv2.IMREAD_GRAYSCALE)
+    f[100:104, 20:24] = 80
+    cv2.imwrite(str(tmp_path / "f1.png"), f)
+    held = clutter_stats(_DarkBlobs(hold=True), tmp_path, holdout_every=3)
+    assert held["all"].false_candidates == [0, 2, 3] and held["all"].weak_candidates == [0, 1, 0]
+    assert "| all | 3 | 1.7 / 2 | 2 | 27 | 1/1 | 0.3 |" in format_table(held)
+    assert "weak" not in format_table(stats)
     (tmp_path / "index.json").write_text("[{")
     with pytest.raises(LabelError, match="index.json:1"):
         clutter_stats(_DarkBlobs(), tmp_path)
@@ -552,6 +643,36 @@ def _turbulent_params(n_frames=90):
     return make_params(camera={"width_px": 1280, "height_px": 960},
                        own_ship={"roll_turb_deg": 4.0, "pitch_turb_deg": 2.0, "yaw_turb_deg": 2.0},
                        encounter={"seed": 7, "max_frames": n_frames})  # fmt: skip
+
+
+def test_evaluate_with_a_hold_threshold_caches_apart_says_so_and_its_bands_equal_the_emulation(tmp_path):
+    """detector.hold_threshold: the candidates (weak ones among them) are cached apart from the paper's, the
+    page says the rows run with hysteresis, and the band scan run as the service runs it (weak candidates
+    placing no window without a tracker) equals the one emulated from the whole-frame candidates."""
+    from detector.cli import main
+
+    (tmp_path / "suite.yaml").write_text(TINY_SUITE)
+    common = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "15", "--methods", "segnet",
+              "--max-window", "6"]  # fmt: skip
+    for name, extra in (("whole", ""), ("hold", "  hold_threshold: 0.5\n"),
+                        ("hold-bands", "  hold_threshold: 0.5\n  keyframe_every: 3\n  keyframe_scan: bands\n")):
+        (tmp_path / f"{name}.yaml").write_text("detector:\n  backend: openvino\n" + extra)
+    doc = tmp_path / "results-hold.md"
+    assert main([*common, "--config", str(tmp_path / "whole.yaml"), "--out", str(tmp_path / "rep")]) == 0
+    assert main([*common, "--config", str(tmp_path / "hold.yaml"), "--bands", "3", "--out", str(tmp_path / "rep"),
+                 "--write-docs", str(doc)]) == 0  # fmt: skip
+    assert main([*common, "--config", str(tmp_path / "hold-bands.yaml"), "--out", str(tmp_path / "real")]) == 0
+    cached = sorted((tmp_path / "rep" / "cache" / "segnet").iterdir())
+    assert len(cached) == 2  # the same encounter, with and without weak candidates
+    recs = [load_record(p) for p in cached]
+    weak = [sum(c.peak_probability <= 0.999 for fr in r.frames for c in fr.candidates) for r in recs]
+    assert sorted(weak)[0] == 0 and sorted(weak)[1] > 0
+    assert "Hysteresis (`detector.hold_threshold: 0.5`)" in doc.read_text()
+
+    def b3_rows(d):
+        return [r.split(",")[1:] for r in (d / "results.csv").read_text().splitlines() if r.startswith("segnet-b3,")]
+
+    assert b3_rows(tmp_path / "real") == b3_rows(tmp_path / "rep") and b3_rows(tmp_path / "rep")
 
 
 def test_the_angular_frame_keeps_an_earth_fixed_direction_where_it_is_while_the_camera_turns():

@@ -406,6 +406,35 @@ def test_in_clutter_the_band_scan_keeps_its_cost_and_the_tracked_aircraft_keeps_
     assert look.holds(cand(1170, 900))
 
 
+def test_with_hysteresis_a_weak_candidate_places_a_window_only_where_a_track_is():
+    """With seed_above (the detector's threshold, where it gives weak candidates too), weak candidates place
+    no window of their own, so the clutter the hold threshold brings does not fill the windows; the weak
+    candidate nearest a focus point (a live track) keeps its window; strong candidates keep theirs."""
+    from dataclasses import replace as dc_replace
+
+    weak = [dc_replace(cand(80 + 150 * i, 200), peak_probability=0.95) for i in range(8)]
+    tracked = dc_replace(cand(1200, 900), peak_probability=0.95)
+    strong = cand(600, 700)
+    for scan in ("bands", "whole"):
+        plan = KeyframePlan(6, 160, 8, 8, scan=scan, seed_above=0.999)
+        assert plan.next(960, 1280) == "full"
+        plan.done([strong, *weak, tracked])
+        what = plan.next(960, 1280, focus=[(1200.0, 900.0)])
+        wins = what.windows if isinstance(what, Look) else what
+        assert len(wins) == 2 and in_core(tracked, wins[:1], 960, 1280) and in_core(strong, wins, 960, 1280)
+        plain = KeyframePlan(6, 160, 8, 8, scan=scan)
+        plain.next(960, 1280)
+        plain.done([strong, *weak, tracked])
+        what = plain.next(960, 1280, focus=[(1200.0, 900.0)])
+        assert what == "full" if scan == "whole" else len(what.windows) == 8  # without: the weak fill them
+    # without a focus point (the evaluation's emulation) no weak candidate places a window: the second frame's
+    # band (rows 0-160) holds none of them, so only the strong one comes back
+    frame = [strong, *weak, tracked]
+    assert emulate([frame, frame], 6, height=960, width=1280, window_px=160, scan="bands",
+                   seed_above=0.999)[1] == (strong,)
+    assert len(emulate([frame, frame], 6, height=960, width=1280, window_px=160, scan="bands")[1]) == 8  # cap
+
+
 def test_a_band_count_change_goes_on_sweeping_from_the_row_it_had_reached():
     """Stepping from 6 to 8 bands mid-sweep: the next band is the new one whose core holds the row the old
     sweep had reached, and the sweep goes on from there, so every row is in some core within one sweep of

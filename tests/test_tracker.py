@@ -360,3 +360,26 @@ def test_an_old_clutter_track_does_not_take_a_passing_aircraft():
     clutter, aircraft = out[20]  # the clutter track is confirmed and coasts through its miss
     assert aircraft.hits == 9 > PRIORITY_HITS and aircraft.centroid_x_px == 104
     assert clutter.hits == 20 and clutter.misses == 1
+
+
+def weak(x: float, y: float) -> Candidate:
+    """A candidate under the detector's threshold (detector.hold_threshold's), peak 0.95."""
+    return Candidate(x, y, int(x) - 1, int(y) - 1, 3, 3, 4, 0.95, 0.93)
+
+
+def test_hysteresis_weak_candidates_continue_a_track_and_start_none():
+    """With a start threshold a track starts only at a candidate above it; weak candidates then carry it to
+    its W-th frame (where without hysteresis they would not exist, or would each start a track), and weak
+    candidates alone never make a track."""
+    cfg = TrackerConfig(window=6, start_threshold=0.999)
+    t = WindowTracker(cfg)
+    frames = [[cand(100, 50), weak(400, 300)]] + [[weak(100 + 0.5 * i, 50), weak(400, 300)] for i in range(1, 6)]
+    out = run(t, frames)
+    assert [len(tr) for tr in out] == [1, 1, 1, 1, 1, 1]  # only the strong start; the weak spot has no track
+    assert out[-1][0].confirmed and out[-1][0].hits == 6 and out[-1][0].candidate.peak_probability == 0.95
+    # without the start threshold, the same candidates are all candidates: the weak spot is tracked too
+    out = run(WindowTracker(TrackerConfig(window=6)), frames)
+    assert len(out[-1]) == 2 and all(tr.confirmed for tr in out[-1])
+    # a weak candidate at the start threshold itself starts none ("not above")
+    t = WindowTracker(cfg)
+    assert t.update([Candidate(5, 5, 4, 4, 3, 3, 4, 0.999, 0.99)], 0) == []

@@ -32,11 +32,18 @@ class ClutterStats:
     false_pixels: int = 0
     objects: int = 0  # frames with a flying object box
     objects_found: int = 0  # ... where a candidate lies on it
+    # per frame, off the box, under the threshold (detector.hold_threshold's weak candidates: they continue a
+    # track and start none); None without a hold threshold
+    weak_candidates: list[int] | None = None
 
-    def add(self, n_false: int, false_px: int, has_object: bool, found: bool) -> None:
+    def add(self, n_false: int, false_px: int, has_object: bool, found: bool, n_weak: int | None = None) -> None:
         """Count one frame."""
         self.frames += 1
         self.false_candidates.append(n_false)
+        if n_weak is not None:
+            if self.weak_candidates is None:
+                self.weak_candidates = []
+            self.weak_candidates.append(n_weak)
         self.false_pixels += false_px
         self.objects += has_object
         self.objects_found += found
@@ -51,6 +58,7 @@ class ClutterStats:
             "frames_with_false": sum(1 for n in fc if n),
             "false_pixels_per_frame": self.false_pixels / self.frames if self.frames else float("nan"),
             "objects_found": f"{self.objects_found}/{self.objects}",
+            "weak_per_frame_mean": statistics.fmean(self.weak_candidates) if self.weak_candidates else None,
         }
 
 
@@ -70,6 +78,8 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
     from detector.training.data import LabelError, is_held_out, read_negatives_index
 
     root = Path(root)
+    cfg = getattr(detector, "cfg", None)
+    threshold, hold = getattr(cfg, "threshold", None), getattr(cfg, "hold_threshold", None)  # weak: apart
     index, entries = read_negatives_index(root)
     out = {"all": ClutterStats()}
     if holdout_every:
@@ -82,8 +92,11 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
             raise LabelError(f"{root / e['file']}: not an image OpenCV can read")
         box = e.get("flying_object_box_xywh", e.get("box"))
         cands = detector.detect(frame)
+        weak = [c for c in cands if hold is not None and c.peak_probability <= threshold]
+        cands = [c for c in cands if not (hold is not None and c.peak_probability <= threshold)]
         false = [c for c in cands if not _on_box(c, box, tol_px)]
-        args = (len(false), sum(c.pixel_count for c in false), box is not None, len(false) < len(cands))
+        n_weak = None if hold is None else sum(1 for c in weak if not _on_box(c, box, tol_px))
+        args = (len(false), sum(c.pixel_count for c in false), box is not None, len(false) < len(cands), n_weak)
         out["all"].add(*args)
         if holdout_every:
             out["held-out" if is_held_out(i, holdout_every) else "trained-on"].add(*args)
@@ -91,14 +104,20 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
 
 
 def format_table(stats: dict[str, ClutterStats]) -> str:
-    """A markdown table, one row per set."""
+    """A markdown table, one row per set (with a hold threshold, a column of the weak candidates off the box:
+    the other columns count the threshold's candidates only)."""
+    weak = any(s.weak_candidates is not None for s in stats.values())
     lines = ["| frames | n | false candidates per frame, mean / median | frames with any | false pixels per frame "
-             "| flying objects found |", "|---|---:|---:|---:|---:|---:|"]  # fmt: skip
+             "| flying objects found |" + (" weak candidates per frame |" if weak else ""),
+             "|---|---:|---:|---:|---:|---:|" + ("---:|" if weak else "")]  # fmt: skip
     for name, s in stats.items():
         r = s.row()
         mean_median = f"{r['false_per_frame_mean']:.1f} / {r['false_per_frame_median']:g}"
+        extra = ""
+        if weak:
+            extra = " - |" if r["weak_per_frame_mean"] is None else f" {r['weak_per_frame_mean']:.1f} |"
         lines.append(f"| {name} | {r['frames']} | {mean_median} | {r['frames_with_false']} | "
-                     f"{r['false_pixels_per_frame']:.0f} | {r['objects_found']} |")  # fmt: skip
+                     f"{r['false_pixels_per_frame']:.0f} | {r['objects_found']} |{extra}")  # fmt: skip
     return "\n".join(lines)
 
 

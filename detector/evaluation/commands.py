@@ -90,7 +90,8 @@ def _command(args: argparse.Namespace) -> str:
 
 def write_results_page(path: str | Path, out: Path, command: str, *, encounters: list[str], frames: int,
                        methods: list[str], weights: str, backend: str, t_run_s: float, computed: int,
-                       load: list[float], t_sweep_s: float | None = None) -> Path:  # fmt: skip
+                       load: list[float], t_sweep_s: float | None = None,
+                       hold: tuple[float, float] | None = None) -> Path:  # fmt: skip
     """``docs/results.md``: how the figures were made, then the report's summary.md, then the plots."""
     path = Path(path)
     body = (out / "summary.md").read_text().split("\n", 1)[1].strip()
@@ -131,6 +132,17 @@ one of 6 bands per frame, W = 31, tracking frame, ground test on) is what the `s
 that window describe; on a CPU that cannot keep the camera's pace with 6 bands it runs 8 or 12
 (`detector.keyframe_pace`), the `segnet-b8-stab-gnd` and `segnet-b12-stab-gnd` rows where the report has them
 (`--bands`)."""
+    held = ""
+    if hold is not None:
+        threshold, low = hold
+        held = f"""
+
+Hysteresis (`detector.hold_threshold: {low:g}`): the network's candidates include weak ones, groups of pixels
+above {low:g} with none above the threshold {threshold:g}. In every SegNet row (each rule and window, and the
+alerts) a weak candidate continues a live track and starts none (`tracker.start_threshold` = {threshold:g}, as
+the companion sets it); the per-range rows count only the threshold's candidates, the network's own detection
+rate. In the band rows a weak candidate places no window (in the service one does where it is nearest a live
+track; the evaluation has no tracker to say where those are), so they hold tracks less than the service can."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
@@ -144,7 +156,7 @@ run computes only what is missing):
 weights `{weights}` on {backend}. {timing}. The per-frame times below are the mean over each encounter's run.
 All figures are on simulated encounters (docs/simulator.md): the simulated targets are probably more
 conspicuous than real ones, so the ranges are not comparable one-to-one with the paper's flight data (its
-head-on ZFA mean was 1560 m +- 109 m at W=31).{stab}
+head-on ZFA mean was 1560 m +- 109 m at W=31).{stab}{held}
 
 {body}
 
@@ -269,7 +281,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         else:
             name = "segnet"
             methods.append(SegNetMethod(det))
-        keys[name] = hashlib.sha256(f"{wkey}-{dc.threshold}-{det.backend_name}".encode()).hexdigest()[:12]
+        hold = "" if dc.hold_threshold is None else f"-hold{dc.hold_threshold}"  # the paper's keys unchanged
+        keys[name] = hashlib.sha256(f"{wkey}-{dc.threshold}{hold}-{det.backend_name}".encode()).hexdigest()[:12]
     if "framediff" in methods_wanted:
         methods.append(FrameDifferencing())
         keys["framediff"] = "v1"
@@ -284,12 +297,12 @@ def _evaluate(args: argparse.Namespace) -> int:
     records = run_suite(sources, methods, out / "cache", keys)
     t_run = time.monotonic() - t0
     for scan, k in schemes:  # scored with the detector config's windows, as the service would run them
-        from detector.keyframe import margin_for, scheme_tag
+        from detector.keyframe import margin_for, scheme_tag, seed_above
 
         records[f"segnet-{scheme_tag(scan, k)}"] = keyframe_records(
             records["segnet"], sources, k, stride=det.stride, window_px=dc.keyframe_window_px,
             max_windows=dc.keyframe_max_windows, memory=dc.keyframe_memory, scan=scan,
-            margin=margin_for(det))  # fmt: skip
+            margin=margin_for(det), seed_above=seed_above(det))  # fmt: skip
     if args.stabilised:
         from detector.evaluation.stabilise import GROUND_SUFFIX, SUFFIX, ground_records, stabilised_records
 
@@ -303,7 +316,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     new = {p.name for p in (out / "cache").glob("*/*.json.gz")} - cached_before
     computed = sum(s.n_frames for s in sources if any(n.startswith(f"{s.name}-{s.key}-") for n in new))
     t1 = time.monotonic()
-    res = sweep(records, list(range(1, args.max_window + 1)), rules, alerts=alert_trackers)
+    # Hysteresis (detector.hold_threshold): the SegNet rows' records hold weak candidates too, which continue
+    # tracks but start none, as the companion's tracker does (tracker.start_threshold = the threshold).
+    starts = {m: det.cfg.threshold for m in records if m.startswith("segnet")} if det and det.cfg.hold_threshold else {}
+    res = sweep(records, list(range(1, args.max_window + 1)), rules, alerts=alert_trackers, starts=starts)
     paths = write_report(out, res, args.edr_range_m)
     t_sweep = time.monotonic() - t1
     frames = sum(s.n_frames for s in sources)
@@ -319,6 +335,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         doc = write_results_page(args.write_docs, out, _command(args), encounters=[s.name for s in sources],
                                  frames=frames, methods=list(records), weights=str(weights),
                                  backend=det.backend_name if det else "-", t_run_s=t_run,
-                                 computed=computed, load=load, t_sweep_s=t_sweep)  # fmt: skip
+                                 computed=computed, load=load, t_sweep_s=t_sweep,
+                                 hold=(det.cfg.threshold, det.cfg.hold_threshold) if starts else None)  # fmt: skip
         print(f"evaluate: wrote {doc}")
     return 0

@@ -47,12 +47,14 @@ __all__ = [
 RULES = ("consecutive", "m_of_n")
 
 
-def rule_config(rule: str, w: int, region_px: float = 10.0) -> TrackerConfig:
-    """The tracker for window W: ``consecutive`` = W in a row; ``m_of_n`` = W hits in ceil(1.5 W) frames."""
+def rule_config(rule: str, w: int, region_px: float = 10.0, start_threshold: float | None = None) -> TrackerConfig:
+    """The tracker for window W: ``consecutive`` = W in a row; ``m_of_n`` = W hits in ceil(1.5 W) frames
+    (``start_threshold``: hysteresis, :attr:`TrackerConfig.start_threshold`)."""
     if rule == "consecutive":
-        return TrackerConfig(rule="consecutive", window=w, region_px=region_px)
+        return TrackerConfig(rule="consecutive", window=w, region_px=region_px, start_threshold=start_threshold)
     if rule == "m_of_n":
-        return TrackerConfig(rule="m_of_n", m=w, n=max(w, math.ceil(1.5 * w)), region_px=region_px)
+        return TrackerConfig(rule="m_of_n", m=w, n=max(w, math.ceil(1.5 * w)), region_px=region_px,
+                             start_threshold=start_threshold)  # fmt: skip
     raise ValueError(f"unknown rule {rule!r} (allowed: {', '.join(RULES)})")
 
 
@@ -92,11 +94,13 @@ RANGE_BINS_M = (0.0, 500.0, 1000.0, 2000.0, 3000.0, 4000.0, math.inf)
 
 
 def found_by_range(recs: Iterable[EncounterRecord], tol_px: float = 10.0,
-                   bins: Sequence[float] = RANGE_BINS_M) -> list[tuple[float, float, int, int]]:  # fmt: skip
+                   bins: Sequence[float] = RANGE_BINS_M, min_peak: float | None = None,
+                   ) -> list[tuple[float, float, int, int]]:  # fmt: skip
     """Per range bin [lo, hi): (lo, hi, aircraft-frames, those with a candidate on the aircraft), over the
     records' frames: the network's per-frame detection probability against range, before any tracking (a
     candidate finds an aircraft when its centroid lies in the aircraft's true box grown by ``tol_px``, as a
-    confirmation does). Only visible aircraft count."""
+    confirmation does; ``min_peak``: only candidates whose peak is above it, the threshold's where records
+    hold weak candidates too). Only visible aircraft count."""
     seen = [0] * (len(bins) - 1)
     found = [0] * (len(bins) - 1)
     for rec in recs:
@@ -108,7 +112,8 @@ def found_by_range(recs: Iterable[EncounterRecord], tol_px: float = 10.0,
                 if i is None:
                     continue
                 seen[i] += 1
-                found[i] += any(_inside(c.centroid_x_px, c.centroid_y_px, a.bbox, tol_px) for c in fr.candidates)
+                found[i] += any(_inside(c.centroid_x_px, c.centroid_y_px, a.bbox, tol_px) for c in fr.candidates
+                                if min_peak is None or c.peak_probability > min_peak)  # fmt: skip
     return [(bins[k], bins[k + 1], seen[k], found[k]) for k in range(len(bins) - 1) if seen[k]]
 
 
@@ -223,20 +228,21 @@ def score_encounter(rec: EncounterRecord, cfg: TrackerConfig, tol_px: float = 10
 
 def score_windows(
     rec: EncounterRecord, rule: str, windows: Sequence[int], tol_px: float = 10.0, region_px: float = 10.0,
-    arrays: Frames | None = None,
+    arrays: Frames | None = None, start_threshold: float | None = None,
 ) -> dict[int, EncounterScore]:  # fmt: skip
-    """``score_encounter(rec, rule_config(rule, w))`` for every w in ``windows``.
+    """``score_encounter(rec, rule_config(rule, w, region_px, start_threshold))`` for every w in ``windows``.
 
     Replayed on arrays, windows with the same miss allowance in one pass (:mod:`detector.evaluation.
     sweeptrack`, which equals the tracker); ``arrays`` are the record's :func:`candidate_centroids` when
     the caller has them already. Settings the replay does not cover run the tracker once per window.
     """
-    cfgs = {w: rule_config(rule, w, region_px) for w in windows}
+    cfgs = {w: rule_config(rule, w, region_px, start_threshold) for w in windows}
     fast = [w for w in windows if supported(cfgs[w])]
     out: dict[int, EncounterScore] = {}
     if fast:
         frames = arrays if arrays is not None else candidate_centroids(rec.frames)
-        events = confirmations_by_window(frames, [cfgs[w] for w in fast], rec.ground_gate)
+        peaks = None if start_threshold is None else [[c.peak_probability for c in fr.candidates] for fr in rec.frames]
+        events = confirmations_by_window(frames, [cfgs[w] for w in fast], rec.ground_gate, peaks)
         out.update({w: score_tracks(rec, ev, tol_px) for w, ev in zip(fast, events, strict=True)})
     return {w: out[w] if w in out else score_encounter(rec, cfgs[w], tol_px) for w in windows}
 

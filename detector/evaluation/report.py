@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -59,16 +59,16 @@ _ARRAYS: dict[str, list[Frames]] = {}
 Scores = dict[tuple[str, str, int], tuple[EncounterScore, ...]]  # (method, rule, W) -> per encounter
 
 
-def _score_group(task: tuple[str, str, tuple[int, ...], float]) -> Scores:
-    method, rule, ws, tol_px = task
-    per_rec = [score_windows(r, rule, ws, tol_px, arrays=a)
+def _score_group(task: tuple[str, str, tuple[int, ...], float, float | None]) -> Scores:
+    method, rule, ws, tol_px, start = task
+    per_rec = [score_windows(r, rule, ws, tol_px, arrays=a, start_threshold=start)
                for r, a in zip(_RECORDS[method], _ARRAYS[method], strict=True)]  # fmt: skip
     return {(method, rule, w): tuple(s[w] for s in per_rec) for w in ws}
 
 
 def _score_all(
     records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float,
-    workers: int,
+    workers: int, starts: Mapping[str, float] | None = None,
 ) -> dict[tuple[str, str, int], tuple[EncounterScore, ...]]:  # fmt: skip
     """Scores of every (method, rule, window). Windows whose tracks evolve alike (the same miss allowance:
     every W of W-in-a-row, pairs of W for M-of-N) share one replay; the replays are spread over ``workers``
@@ -81,7 +81,7 @@ def _score_all(
             groups: dict[int, list[int]] = {}
             for w in windows:
                 groups.setdefault(allowance(rule_config(rule, w)), []).append(w)
-            tasks += [(method, rule, tuple(ws), tol_px) for ws in groups.values()]
+            tasks += [(method, rule, tuple(ws), tol_px, (starts or {}).get(method)) for ws in groups.values()]
     n = workers or (os.cpu_count() or 1)
     _RECORDS.clear()
     _RECORDS.update(records)
@@ -110,17 +110,23 @@ def _score_all(
 
 def sweep(
     records: dict[str, list[EncounterRecord]], windows: Sequence[int], rules: Sequence[str], tol_px: float = 10.0,
-    workers: int = 0, alerts: Sequence[TrackerConfig] = (),
+    workers: int = 0, alerts: Sequence[TrackerConfig] = (), starts: Mapping[str, float] | None = None,
 ) -> SweepResult:  # fmt: skip
     """Replay cached candidates through the tracker for every window and rule, and score them; with
     ``alerts``, also score each method's alerts after the first detection under each of those tracker settings
-    (:func:`detector.evaluation.metrics.alert_continuity`)."""
+    (:func:`detector.evaluation.metrics.alert_continuity`).
+
+    ``starts``: method -> the detector's threshold, for records that hold weak candidates too
+    (``detector.hold_threshold``): every tracker run on that method's records (each rule and window, each
+    alert setting without its own) has it as ``start_threshold``, and its per-frame detection row counts only
+    the candidates above it."""
+    starts = dict(starts or {})
     cats: list[str] = []
     for recs in records.values():
         for r in recs:
             if r.category not in cats:
                 cats.append(r.category)
-    scores = _score_all(records, windows, rules, tol_px, workers)
+    scores = _score_all(records, windows, rules, tol_px, workers, starts)
     points: dict[tuple[str, str, str], tuple[CategoryPoint, ...]] = {}
     for method in records:
         for rule in rules:
@@ -135,13 +141,19 @@ def sweep(
     spf = {m: (sum(r.seconds_per_frame * len(r.frames) for r in recs) / max(sum(len(r.frames) for r in recs), 1))
            for m, recs in records.items()}  # fmt: skip
     # Tracking-frame rows (-stab, -stab-gnd) hold their method's candidates, moved: one row per candidate set.
-    found = {m: found_by_range(recs, tol_px) for m, recs in records.items() if "-stab" not in m}
+    found = {m: found_by_range(recs, tol_px, min_peak=starts.get(m)) for m, recs in records.items()
+             if "-stab" not in m}  # fmt: skip
     work = {}
     for m, recs in records.items():
         ws = [r.work for r in recs if r.work is not None and r.work.frames]
         if n := sum(w.frames for w in ws):
             work[m] = (sum(w.pixel_share * w.frames for w in ws) / n, sum(w.whole_share * w.frames for w in ws) / n)
-    alert = {(m, cfg): sum((alert_continuity(r, cfg, tol_px) for r in recs), AlertScore())
+    def started(cfg: TrackerConfig, m: str) -> TrackerConfig:
+        if m not in starts or cfg.start_threshold is not None:
+            return cfg
+        return dataclasses.replace(cfg, start_threshold=starts[m])
+
+    alert = {(m, cfg): sum((alert_continuity(r, started(cfg, m), tol_px) for r in recs), AlertScore())
              for m, recs in records.items() for cfg in alerts}  # fmt: skip
     return SweepResult(tuple(windows), scores, points, (*cats, "all"), tuple(records), tuple(rules), spf, found, tol_px,
                        work, alert)  # fmt: skip

@@ -153,7 +153,8 @@ def _truth(rec: dict[str, Any]) -> tuple[tuple[TruthAircraft, ...], tuple[tuple[
 
 def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSource], every: int, *,
                      window_px: int = 160, max_windows: int = 8, stride: int = 8, memory: int = 3,
-                     scan: str = "whole", margin: int | None = None) -> list[EncounterRecord]:  # fmt: skip
+                     scan: str = "whole", margin: int | None = None, seed_above: float | None = None,
+                     ) -> list[EncounterRecord]:  # fmt: skip
     """A method's records as :class:`detector.keyframe.KeyframeDetector` would have produced them (whole
     frames every ``every``-th frame, windows between; or with ``scan="bands"`` one of ``every`` bands per
     frame and windows), computed from its cached whole-frame candidates. Method ``<m>-k<every>`` (whole)
@@ -169,7 +170,7 @@ def keyframe_records(records: list[EncounterRecord], sources: list[EncounterSour
         h, w = sizes.get(rec.name) or (1 << 20, 1 << 20)  # unknown size: windows are never clipped
         cands, work = emulate_work((fr.candidates for fr in rec.frames), every, height=h, width=w,
                                    window_px=window_px, max_windows=max_windows, stride=stride, memory=memory,
-                                   scan=scan, margin=margin)  # fmt: skip
+                                   scan=scan, margin=margin, seed_above=seed_above)  # fmt: skip
         frames = tuple(replace(fr, candidates=c) for fr, c in zip(rec.frames, cands, strict=True))
         out.append(replace(rec, method=f"{rec.method}-{scheme_tag(scan, every)}", frames=frames, work=work))
     return out

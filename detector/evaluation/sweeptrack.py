@@ -12,9 +12,10 @@ The replay here gives the same confirmations with work proportional to candidate
 - Misses are ``now - last hit``; a track is looked at for its death only in the frame it would die; a
   grid of cells twice the gate gives each candidate the few tracks whose gate can hold it.
 
-With a ``gate`` (the ground-motion test) a track whose rule is met confirms at the first hit the gate
-allows, as ``WindowTracker(cfg, confirm_gate)`` does; the gate sees the track's last ``history_len`` hits
-as ``(frame_pos, x, y)``.
+With ``start_threshold`` (hysteresis) a candidate whose peak is not above it (``peaks``) continues a track
+but starts none, as in the tracker. With a ``gate`` (the ground-motion test) a track whose rule is met
+confirms at the first hit the gate allows, as ``WindowTracker(cfg, confirm_gate)`` does; the gate sees the
+track's last ``history_len`` hits as ``(frame_pos, x, y)``.
 
 It equals ``WindowTracker`` fed frame by frame with frame index = position (tested on cluttered records);
 settings it does not cover (coasting, ``window_s``, a growing region, the near and crossing aircraft
@@ -54,12 +55,14 @@ def allowance(cfg: TrackerConfig) -> int:
 
 
 def confirmations_by_window(
-    frames: Frames, cfgs: Sequence[TrackerConfig], gate: Gate | None = None
-) -> list[list[tuple[int, int, float, float]]]:
+    frames: Frames, cfgs: Sequence[TrackerConfig], gate: Gate | None = None,
+    peaks: Sequence[Sequence[float]] | None = None,
+) -> list[list[tuple[int, int, float, float]]]:  # fmt: skip
     """For each config, the confirmations ``(frame_pos, track_id, x, y)`` that ``WindowTracker(cfg, gate)``
     reports when fed these frames with frame index = position (``update_confirmations``).
 
-    The configs must be :func:`supported` and agree on rule, region, track limit and history length.
+    The configs must be :func:`supported` and agree on rule, region, track limit, history length and start
+    threshold; with a start threshold, ``peaks`` holds each frame's candidates' peak probabilities.
     """
     out: list[list[tuple[int, int, float, float]]] = [[] for _ in cfgs]
     if not cfgs:
@@ -68,15 +71,18 @@ def confirmations_by_window(
     for c in cfgs:
         if not supported(c):
             raise ValueError(f"tracker settings not covered by the replay: {c}")
-        if (c.rule, c.region_px, c.max_tracks, c.fragments_start_no_track, c.history_len) != (
-                first.rule, first.region_px, first.max_tracks, first.fragments_start_no_track, first.history_len):
-            raise ValueError("configs must share rule, region_px, max_tracks, fragments_start_no_track and "
-                             "history_len")
+        if (c.rule, c.region_px, c.max_tracks, c.fragments_start_no_track, c.history_len, c.start_threshold) != (
+                first.rule, first.region_px, first.max_tracks, first.fragments_start_no_track, first.history_len,
+                first.start_threshold):  # fmt: skip
+            raise ValueError("configs must share rule, region_px, max_tracks, fragments_start_no_track, "
+                             "history_len and start_threshold")
+    if first.start_threshold is not None and peaks is None:
+        raise ValueError("a start_threshold needs the candidates' peaks")
     groups: dict[int, list[int]] = {}
     for i, c in enumerate(cfgs):
         groups.setdefault(allowance(c), []).append(i)
     for allowed, idx in groups.items():
-        events = _one_pass(frames, [cfgs[i] for i in idx], allowed, gate)
+        events = _one_pass(frames, [cfgs[i] for i in idx], allowed, gate, peaks)
         for i, ev in zip(idx, events, strict=True):
             out[i] = ev
     return out
@@ -104,8 +110,9 @@ class _Track:
 
 
 def _one_pass(
-    frames: Frames, cfgs: list[TrackerConfig], allowed: int, gate: Gate | None = None
-) -> list[list[tuple[int, int, float, float]]]:
+    frames: Frames, cfgs: list[TrackerConfig], allowed: int, gate: Gate | None = None,
+    peaks: Sequence[Sequence[float]] | None = None,
+) -> list[list[tuple[int, int, float, float]]]:  # fmt: skip
     """One replay for configs that share the miss allowance: the tracker's rules with lazy state.
 
     Per frame the work is proportional to candidates, hits and deaths, not to live tracks: misses are
@@ -117,6 +124,7 @@ def _one_pass(
     cell_px = 4.0 * half  # two gates wide: a gate spans one or two cells along each axis
     max_tracks = cfgs[0].max_tracks
     fragments = cfgs[0].fragments_start_no_track
+    start = cfgs[0].start_threshold
     k = len(cfgs)
     consecutive = rule == "consecutive"
     by_window = {c.window: j for j, c in enumerate(cfgs)}  # W-in-a-row: the config a run of W confirms
@@ -181,6 +189,8 @@ def _one_pass(
         for ci, (x, y) in enumerate(zip(xs, ys, strict=True)):
             if ci in used_c or ci in frag:
                 continue
+            if start is not None and peaks[pos][ci] <= start:  # type: ignore[index]
+                continue  # a weak candidate only continues a track
             if len(tracks) >= max_tracks:
                 break
             t = _Track(next_id, x, y, pos, cell_of(x, y), k, history)
