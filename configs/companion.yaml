@@ -14,6 +14,9 @@ detector:
   weights: null              # null: the weights shipped in the package
   backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch
   threshold: 0.999
+  hold_threshold: null       # hysteresis, off: at 0.9 candidates under 0.999 may continue a track (never start
+                             # one); on the suite 17 of 18 aircraft instead of 15, but weak ground clutter
+                             # carries tracks too: false reports and false alarms (docs/results-hold.md)
   precision: auto            # bf16 where the CPU has it, else fp32; int8: the INT8 network (docs/int8.md)
   keyframe_every: 6          # one of 6 horizontal bands per processed frame in turn, plus windows around the
   keyframe_scan: bands       # last candidates: every frame costs about the same (docs/performance.md, end to
