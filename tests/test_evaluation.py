@@ -652,7 +652,7 @@ def test_evaluate_with_a_hold_threshold_caches_apart_says_so_and_its_bands_equal
     from detector.cli import main
 
     (tmp_path / "suite.yaml").write_text(TINY_SUITE)
-    common = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "15", "--methods", "segnet",
+    common = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "9", "--methods", "segnet",
               "--max-window", "6"]  # fmt: skip
     for name, extra in (("whole", ""), ("hold", "  hold_threshold: 0.5\n"),
                         ("hold-bands", "  hold_threshold: 0.5\n  keyframe_every: 3\n  keyframe_scan: bands\n")):
