@@ -357,7 +357,7 @@ class KeyframePlan:
             return self._look(i, height, width, focus)
         if i % self.every == 0:
             return "full"
-        prev = self._ordered(focus)
+        prev = self.prev if self.seed_above is None else self._ordered(focus)  # weak ones: a track's nearest only
         if not prev:
             return "none"
         wins = windows_for(prev, height, width, self.window_px, self.stride, self.margin)
