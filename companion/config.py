@@ -111,8 +111,9 @@ class CompanionConfig:
 
     def __post_init__(self) -> None:
         # Hysteresis: weak candidates (detector.hold_threshold) continue tracks; only the threshold's start one.
-        if self.detector.hold_threshold is not None and self.tracker.start_threshold is None:
-            object.__setattr__(self, "tracker", replace(self.tracker, start_threshold=self.detector.threshold))
+        start = self.detector.start_threshold
+        if start is not None and self.tracker.start_threshold is None:
+            object.__setattr__(self, "tracker", replace(self.tracker, start_threshold=start))
 
 
 def load_companion_config(path: str | Path | None, overrides: dict | None = None) -> CompanionConfig:

@@ -125,16 +125,20 @@ def candidates_from_probability(
     """
     if probability.ndim != 2:
         raise ValueError(f"probability must be 2-D (H, W), got shape {probability.shape}")
+    if hold is not None and hold >= threshold:
+        raise ValueError(f"hold ({hold}) must be below threshold ({threshold})")
     cands = candidates_from_mask(
         probability > threshold, probability, min_pixels=min_pixels, max_candidates=max_candidates
     )
     if hold is None or (max_candidates is not None and len(cands) >= max_candidates):
         return cands
-    if hold >= threshold:
-        raise ValueError(f"hold ({hold}) must be below threshold ({threshold})")
     # Components above hold, strongest first: those that hold a pixel above the threshold come first (their
-    # peak is above it) and are the threshold's candidates, grown; the rest are the weak ones.
-    low = candidates_from_mask(probability > hold, probability, min_pixels=min_pixels)
+    # peak is above it: the threshold's candidates, grown, at most one per candidate), then the weak ones; so
+    # the first max_candidates hold every weak one that fits, and a cluttered frame's thousands of weak
+    # components are never built into candidates. (With min_pixels > 1 a grown component may hold only strong
+    # pixels too few to be a candidate, so there every component is kept.)
+    cap = max_candidates if min_pixels == 1 else None
+    low = candidates_from_mask(probability > hold, probability, min_pixels=min_pixels, max_candidates=cap)
     weak = [c for c in low if c.peak_probability <= threshold]
     room = None if max_candidates is None else max_candidates - len(cands)
     return cands + (weak if room is None else weak[:room])

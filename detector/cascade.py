@@ -92,8 +92,7 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
             canvas[cy0 - by0:cy1 - by0, cx0 - bx0:cx1 - bx0] = p[cy0 - y0:cy1 - y0, cx0 - x0:cx1 - x0]
     cfg = detector.cfg
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
-                                        max_candidates=cfg.max_candidates,
-                                        hold=getattr(cfg, "hold_threshold", None))  # fmt: skip
+                                        max_candidates=cfg.max_candidates, hold=cfg.hold_threshold)  # fmt: skip
     if not (by0 or bx0):
         return cands
     return [replace(c, centroid_x_px=c.centroid_x_px + bx0, centroid_y_px=c.centroid_y_px + by0,

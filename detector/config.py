@@ -182,6 +182,12 @@ class DetectorConfig:
             raise ConfigError(f"detector.hold_threshold: {self.hold_threshold} is not allowed (must be below "
                               f"detector.threshold = {self.threshold})")
 
+    @property
+    def start_threshold(self) -> float | None:
+        """The peak a candidate must pass to start a track or place a band-scan window by itself: the threshold
+        where ``hold_threshold`` gives weak candidates too; None where every candidate is above it."""
+        return self.threshold if self.hold_threshold is not None else None
+
 
 @dataclass(frozen=True)
 class TrackerConfig:

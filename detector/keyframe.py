@@ -447,10 +447,9 @@ def margin_for(detector: Any) -> int | None:
 
 
 def seed_above(detector: Any) -> float | None:
-    """The peak a candidate must pass to place a window by itself: the detector's threshold where it gives
-    weak candidates too (``detector.hold_threshold``), else None (every candidate places one)."""
-    cfg = getattr(detector, "cfg", None)
-    return cfg.threshold if getattr(cfg, "hold_threshold", None) is not None else None
+    """The peak a candidate must pass to place a window by itself (:attr:`DetectorConfig.start_threshold`;
+    None for a detector without a config: every candidate places one)."""
+    return getattr(getattr(detector, "cfg", None), "start_threshold", None)
 
 
 class KeyframeDetector:

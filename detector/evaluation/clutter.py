@@ -78,8 +78,7 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
     from detector.training.data import LabelError, is_held_out, read_negatives_index
 
     root = Path(root)
-    cfg = getattr(detector, "cfg", None)
-    threshold, hold = getattr(cfg, "threshold", None), getattr(cfg, "hold_threshold", None)  # weak: apart
+    start = getattr(getattr(detector, "cfg", None), "start_threshold", None)  # weak candidates: counted apart
     index, entries = read_negatives_index(root)
     out = {"all": ClutterStats()}
     if holdout_every:
@@ -91,11 +90,11 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
         if frame is None:
             raise LabelError(f"{root / e['file']}: not an image OpenCV can read")
         box = e.get("flying_object_box_xywh", e.get("box"))
-        cands = detector.detect(frame)
-        weak = [c for c in cands if hold is not None and c.peak_probability <= threshold]
-        cands = [c for c in cands if not (hold is not None and c.peak_probability <= threshold)]
+        cands, weak = [], []
+        for c in detector.detect(frame):
+            (weak if start is not None and c.peak_probability <= start else cands).append(c)
         false = [c for c in cands if not _on_box(c, box, tol_px)]
-        n_weak = None if hold is None else sum(1 for c in weak if not _on_box(c, box, tol_px))
+        n_weak = None if start is None else sum(1 for c in weak if not _on_box(c, box, tol_px))
         args = (len(false), sum(c.pixel_count for c in false), box is not None, len(false) < len(cands), n_weak)
         out["all"].add(*args)
         if holdout_every:

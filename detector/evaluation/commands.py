@@ -318,7 +318,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     t1 = time.monotonic()
     # Hysteresis (detector.hold_threshold): the SegNet rows' records hold weak candidates too, which continue
     # tracks but start none, as the companion's tracker does (tracker.start_threshold = the threshold).
-    starts = {m: det.cfg.threshold for m in records if m.startswith("segnet")} if det and det.cfg.hold_threshold else {}
+    start = det.cfg.start_threshold if det else None
+    starts = {m: start for m in records if m.startswith("segnet")} if start is not None else {}
     res = sweep(records, list(range(1, args.max_window + 1)), rules, alerts=alert_trackers, starts=starts)
     paths = write_report(out, res, args.edr_range_m)
     t_sweep = time.monotonic() - t1
