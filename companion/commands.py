@@ -104,6 +104,12 @@ def register_soak(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--preload", action="store_true",
                    help="decode each pass's frames before it starts, as a camera delivers them (the service's "
                         "own rate, without a PNG decode per frame; memory: the whole flight)")  # fmt: skip
+    p.add_argument("--one-service", action="store_true",
+                   help="run one service for the whole time on the looped flight (as the systemd unit runs in "
+                        "flight) instead of a service start and stop per pass; prints memory, threads, open "
+                        "files and rates every --every seconds")  # fmt: skip
+    p.add_argument("--every", type=float, default=60.0, metavar="SECONDS",
+                   help="with --one-service: seconds between samples (default 60)")
     p.add_argument("--write-docs", nargs="?", const="docs/performance.md", default=None, metavar="PATH",
                    help="write the figures as the end-to-end section of docs/performance.md (or PATH)")
     p.set_defaults(func=_soak)
@@ -122,8 +128,13 @@ def _soak(args: argparse.Namespace) -> int:
         from detector.errors import ConfigError
 
         raise ConfigError(f"--speed: {args.speed} is not allowed (0.1 to 10)")
+    if not args.every > 0:
+        from detector.errors import ConfigError
+
+        raise ConfigError(f"--every: {args.every} is not allowed (must be > 0 seconds)")
     logging.basicConfig(level=logging.WARNING)
-    command = f"companion soak --minutes {args.minutes:g} --speed {args.speed:g}"
+    command = "companion soak" + (" --one-service" if args.one_service else "")
+    command += f" --minutes {args.minutes:g} --speed {args.speed:g}"
     if args.config:
         command += f" --config {args.config}"
     if args.scenario:
@@ -137,6 +148,13 @@ def _soak(args: argparse.Namespace) -> int:
     from companion.config import load_companion_config
 
     cfg = load_companion_config(args.config) if args.config else None
+    if args.one_service:
+        from companion.soak import soak_service
+
+        soak_service(args.minutes, args.scenario, args.out, args.weights, speed=args.speed,
+                     write_docs=args.write_docs, command=command, config=cfg, every_s=args.every,
+                     preload=args.preload)  # fmt: skip
+        return 0
     soak(args.minutes, args.scenario, args.out, args.weights, speed=args.speed, write_docs=args.write_docs,
          command=command, config=cfg, preload=args.preload)
     return 0

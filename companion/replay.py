@@ -18,6 +18,7 @@ import logging
 import math
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +27,7 @@ from companion.pipeline import TrackReport
 from companion.service import Health
 from companion.sources import Frame, IterableSource
 
-__all__ = ["demo_params", "ensure_scenario", "replay", "ReplayResult"]
+__all__ = ["demo_params", "ensure_scenario", "replay", "replay_config", "start_autopilot", "ReplayResult"]
 
 log = logging.getLogger("companion")
 
@@ -125,8 +126,6 @@ async def _replay_async(
 ) -> ReplayResult:
     from companion.app import build_service, run_until_signalled
     from detector.sim.io import read_scenario
-    from mavlink_bridge.config import OutputLinkConfig, TelemetryConfig
-    from mavlink_bridge.fake_autopilot import FakeAutopilot
     from mavlink_bridge.trajectory import read_telemetry
 
     scenario, frames_it = read_scenario(scenario_dir, masks=False)
@@ -134,22 +133,8 @@ async def _replay_async(
         frames_it = iter(list(frames_it))
     truth: list[dict[str, Any]] = []
     rows = _lead_in(read_telemetry(scenario_dir / "telemetry.csv"), LEAD_IN_S)
-    run_dir = Path(cfg.service.state_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    # Home on the simulated ground, so the autopilot's height above home is the height above ground, as
-    # for a flight from a field (the ground-motion test reads it).
-    home = scenario.get("own_ship", {}).get("ground_msl_m")
-    fake = FakeAutopilot(rows, "udpin:127.0.0.1:0", speed=speed, loop=False, tlog=run_dir / "autopilot.tlog",
-                         home_alt_m=home).start()  # fmt: skip
+    fake, cfg = start_autopilot(rows, cfg, scenario, speed, mavlink=mavlink)
     try:
-        outputs = [OutputLinkConfig(url=f"udpout:127.0.0.1:{fake.port}", adsb=True)]
-        outputs += [OutputLinkConfig(url=u, adsb=True) for u in mavlink]
-        bridge = dataclasses.replace(
-            cfg.mavlink,
-            telemetry=TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=10.0),
-            outputs=tuple(outputs),
-        )
-        cfg = dataclasses.replace(cfg, mavlink=bridge)
         t_file0 = rows[0].t_us
 
         def clock(src_t_us: int) -> float:
@@ -229,6 +214,56 @@ async def _replay_async(
                         reports, truth)  # fmt: skip
 
 
+def replay_config(scen: Path, config: CompanionConfig | None, out: Path) -> tuple[dict[str, Any], CompanionConfig]:
+    """The scenario's description and the service's configuration for replaying it: ``config`` (or the
+    defaults) with the flight's camera, a tracker that counts time as well as frames, and a fresh run
+    directory under ``out`` for state and logs."""
+    if not (scen / "scenario.json").is_file():
+        raise FileNotFoundError(f"{scen}: not a flight directory (needs scenario.json, frames/, truth.jsonl, "
+                                "telemetry.csv)")  # fmt: skip
+    scen_data = json.loads((scen / "scenario.json").read_text())
+    base = config or CompanionConfig()
+    camera = _camera_from_scenario(scen_data)
+    # Persistence in time as well as frames, and an association region that grows with the time between
+    # processed frames: a CPU that cannot keep up with the camera confirms after W camera frames' worth of
+    # time and keeps a target that the own ship's motion moved between two processed frames.
+    tracker = dataclasses.replace(
+        base.tracker,
+        window_s=base.tracker.window_s or base.tracker.window / camera.fps,
+        region_px_per_s=base.tracker.region_px_per_s or base.tracker.region_px * camera.fps,
+    )
+    run_dir = out / f"run-{time.strftime('%Y%m%d-%H%M%S')}"
+    cfg = dataclasses.replace(base, camera=camera, tracker=tracker,
+                              service=dataclasses.replace(base.service if config else ServiceConfig(),
+                                                          state_dir=str(run_dir), ready_timeout_s=10.0,
+                                                          health_interval_s=5.0))  # fmt: skip
+    return scen_data, cfg
+
+
+def start_autopilot(rows, cfg: CompanionConfig, scenario: dict[str, Any], speed: float, *, loop: bool = False,
+                    mavlink: Sequence[str] = (), max_kept: int = 20_000):  # fmt: skip
+    """Start the fake autopilot playing ``rows`` on a loopback port (its tlog in the run directory) and
+    point the service's telemetry and output links at it; returns (autopilot, config with the links)."""
+    from mavlink_bridge.config import OutputLinkConfig, TelemetryConfig
+    from mavlink_bridge.fake_autopilot import FakeAutopilot
+
+    run_dir = Path(cfg.service.state_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    # Home on the simulated ground, so the autopilot's height above home is the height above ground, as
+    # for a flight from a field (the ground-motion test reads it).
+    home = scenario.get("own_ship", {}).get("ground_msl_m")
+    fake = FakeAutopilot(rows, "udpin:127.0.0.1:0", speed=speed, loop=loop, tlog=run_dir / "autopilot.tlog",
+                         home_alt_m=home, max_kept=max_kept).start()  # fmt: skip
+    outputs = [OutputLinkConfig(url=f"udpout:127.0.0.1:{fake.port}", adsb=True)]
+    outputs += [OutputLinkConfig(url=u, adsb=True) for u in mavlink]
+    bridge = dataclasses.replace(
+        cfg.mavlink,
+        telemetry=TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=10.0),
+        outputs=tuple(outputs),
+    )
+    return fake, dataclasses.replace(cfg, mavlink=bridge)
+
+
 def replay(
     scenario: str | None = None,
     *,
@@ -253,35 +288,16 @@ def replay(
         from detector.errors import ConfigError
 
         raise ConfigError(f"--speed: {speed} is not allowed (must be > 0)")
-    root = Path(out)
-    scen = Path(scenario) if scenario else ensure_scenario(demo_params(), root / "scenarios")
-    if not (scen / "scenario.json").is_file():
-        raise FileNotFoundError(f"{scen}: not a flight directory (needs scenario.json, frames/, truth.jsonl, "
-                                "telemetry.csv)")  # fmt: skip
-    scen_data = json.loads((scen / "scenario.json").read_text())
-    base = config or CompanionConfig()
-    camera = _camera_from_scenario(scen_data)
-    # Persistence in time as well as frames, and an association region that grows with the time between
-    # processed frames: a CPU that cannot keep up with the camera confirms after W camera frames' worth of
-    # time and keeps a target that the own ship's motion moved between two processed frames.
-    tracker = dataclasses.replace(
-        base.tracker,
-        window_s=base.tracker.window_s or base.tracker.window / camera.fps,
-        region_px_per_s=base.tracker.region_px_per_s or base.tracker.region_px * camera.fps,
-    )
-    run_dir = root / f"run-{time.strftime('%Y%m%d-%H%M%S')}"
-    cfg = dataclasses.replace(base, camera=camera, tracker=tracker,
-                              service=dataclasses.replace(base.service if config else ServiceConfig(),
-                                                          state_dir=str(run_dir), ready_timeout_s=10.0,
-                                                          health_interval_s=5.0))  # fmt: skip
+    scen = Path(scenario) if scenario else ensure_scenario(demo_params(), Path(out) / "scenarios")
+    scen_data, cfg = replay_config(scen, config, Path(out))
     det = detector or build_detector(cfg, weights)
     if hasattr(det, "reset"):
         det.reset()  # a detector kept across replays (soak) starts each flight with a whole frame
     if not quiet:
         print(f"replay: {scen_data.get('name', scen.name)} ({scen_data['encounter']['kind']}), "
-              f"{scen_data.get('n_frames', '?')} frames at {camera.fps:g} Hz, speed x{speed:g}, "
+              f"{scen_data.get('n_frames', '?')} frames at {cfg.camera.fps:g} Hz, speed x{speed:g}, "
               f"weights {getattr(det, 'weights_path', None) or 'given'}")  # fmt: skip
-        print(f"replay: fake autopilot on UDP loopback; service state and logs in {run_dir}")
+        print(f"replay: fake autopilot on UDP loopback; service state and logs in {cfg.service.state_dir}")
     res = asyncio.run(_replay_async(scen, cfg, det, speed, list(mavlink or []), video, quiet, preload))
     if hasattr(det, "counts"):
         res.scheme = det.counts()

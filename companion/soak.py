@@ -3,17 +3,26 @@
 Each pass is a full SITL replay (fake autopilot, MAVSDK, detector, publisher, log) of the same flight at
 the camera's rate; the command reports frames processed and dropped, latency percentiles and maximum,
 and the process's memory at the start and end, so a leak or a slowdown shows as a trend across passes.
+
+``--one-service`` runs one service for the whole time instead, as the systemd unit does in flight: the
+fake autopilot loops the flight's telemetry and the camera loops its frames, and the command prints the
+memory, threads, open files and rates every interval, so a leak in a running service shows as a trend
+over time rather than across restarts.
 """
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
+import os
 import resource
+import threading
 import time
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["rss_mb", "soak", "write_e2e_section"]
+__all__ = ["rss_mb", "soak", "soak_service", "write_e2e_section"]
 
 
 def rss_mb() -> float:
@@ -90,6 +99,155 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     if write_docs:
         print(f"soak: wrote {write_e2e_section(write_docs, summary, command)}")
     return summary
+
+
+def open_files() -> int | None:
+    """File descriptors this process holds (None where /proc is missing)."""
+    try:
+        return len(os.listdir("/proc/self/fd"))
+    except OSError:
+        return None
+
+
+class _Histogram:
+    """Millisecond values in 1 ms bins up to ``top`` (the last bin holds the rest): percentiles over any
+    number of values in constant memory, so a soak of hours does not grow by what it measures."""
+
+    def __init__(self, top: int = 10_000) -> None:
+        self.counts = np.zeros(top + 1, np.int64)
+        self.max = float("nan")
+
+    def add(self, ms: float) -> None:
+        self.counts[min(max(int(ms), 0), len(self.counts) - 1)] += 1
+        self.max = ms if not self.max >= ms else self.max
+
+    def pct(self, q: float) -> float:
+        n = int(self.counts.sum())
+        if n == 0:
+            return float("nan")
+        return float(np.searchsorted(np.cumsum(self.counts), q / 100 * n)) + 0.5  # the bin's middle
+
+
+def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
+                 speed: float = 1.0, write_docs: str | None = None, command: str = "companion soak --one-service",
+                 config=None, every_s: float = 60.0, preload: bool = False) -> dict:  # fmt: skip
+    """Run one service for ``minutes`` on the looped flight; print a line every ``every_s`` and a summary.
+
+    ``preload``: the flight's frames are decoded once, before the service starts, and looped from memory.
+
+    The summary's ``rss_growth_mb_per_h`` is the slope of a straight line through the interval samples
+    after the first quarter of the run (start-up and the allocator's first growth left out).
+    """
+    from companion.app import build_detector
+    from companion.replay import demo_params, ensure_scenario, replay_config
+
+    scen = Path(scenario) if scenario else ensure_scenario(demo_params(), Path(out) / "scenarios")
+    scen_data, cfg = replay_config(scen, config, Path(out))
+    det = build_detector(cfg, weights)
+    rss0 = rss_mb()
+    print(f"soak: one service for {minutes:g} min on {scen} looped, at {speed:g}x the camera rate, detector "
+          f"{det.backend_name}; memory at start {rss0:.0f} MB; state and logs in {cfg.service.state_dir}")
+    summary = asyncio.run(_soak_service_async(scen, scen_data, cfg, det, speed, minutes, every_s, preload))
+    summary["rss_start_mb"] = rss0
+    summary["backend"] = det.backend_name + (f", {det.scheme}" if hasattr(det, "scheme") else "")
+    summary["speed"] = speed
+    print(
+        "soak summary: " + ", ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items())
+    )
+    if write_docs:
+        print(f"soak: wrote {write_e2e_section(write_docs, summary, command)}")
+    return summary
+
+
+async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: float, minutes: float,
+                              every_s: float, preload: bool) -> dict:  # fmt: skip
+    from companion.app import build_service, run_until_signalled
+    from companion.replay import LEAD_IN_S, start_autopilot
+    from companion.sources import IterableSource
+    from detector.sim.io import read_scenario
+    from mavlink_bridge.trajectory import read_telemetry
+
+    rows = read_telemetry(scen / "telemetry.csv")
+    # The autopilot loops the flight, each lap continuing from the last one's time, and so does the camera;
+    # frames start LEAD_IN_S into the first lap, so that MAVSDK is connected when they arrive.
+    fake, cfg = start_autopilot(rows, cfg, scen_data, speed, loop=True, max_kept=2_000)
+    lap_us = rows[-1].t_us - rows[0].t_us
+    t_file0 = rows[0].t_us
+    stop = asyncio.Event()
+    laps = {"n": 0}
+    kept = [(rf.frame, int(rf.truth["t_us"])) for rf in read_scenario(scen, masks=False)[1]] if preload else None
+
+    def clock(src_t_us: int) -> float:
+        return fake.start_monotonic_s + (src_t_us - t_file0) / 1e6 / speed
+
+    def frames():
+        lap = 0
+        while not stop.is_set():
+            flight = kept if kept is not None else ((rf.frame, int(rf.truth["t_us"]))
+                                                    for rf in read_scenario(scen, masks=False)[1])  # fmt: skip
+            for image, t_us in flight:
+                t = t_us + lap * lap_us
+                if t - t_file0 >= LEAD_IN_S * 1e6:
+                    yield image, t
+            lap += 1
+            laps["n"] = lap
+
+    latency, inference = _Histogram(), _Histogram()
+    holder: dict = {}
+
+    def on_report(frame, tracks, reports) -> None:
+        h = holder["service"].health
+        inference.add(h.inference_ms[-1])
+        if reports:
+            latency.add(h.latency_ms[-1])
+
+    source = IterableSource(frames(), clock, (cfg.camera.width_px, cfg.camera.height_px))
+    service = build_service(cfg, detector=det, source=source, on_report=on_report)
+    holder["service"] = service
+    samples: list[tuple[float, float]] = []  # (minutes, RSS MB)
+
+    async def sampler() -> None:
+        t0 = time.monotonic()
+        last_in = last_done = 0
+        last_t = t0
+        while not stop.is_set():
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(stop.wait(), min(every_s, max(0.1, t0 + minutes * 60 - time.monotonic())))
+            now = time.monotonic()
+            h = service.health
+            dt = max(now - last_t, 1e-9)
+            samples.append(((now - t0) / 60, rss_mb()))
+            print(f"soak: {samples[-1][0]:6.1f} min: memory {samples[-1][1]:.0f} MB, threads "
+                  f"{threading.active_count()}, open files {open_files()}, frames in "
+                  f"{(h.frames_in - last_in) / dt:.1f}/s, processed {(h.processed - last_done) / dt:.1f}/s, "
+                  f"{h.dropped} dropped so far, laps {laps['n']}, SAA_DETECTION received "
+                  f"{fake.counts.get('SAA_DETECTION', 0)}, errors {h.detector_errors + h.send_errors}",
+                  flush=True)  # fmt: skip
+            last_in, last_done, last_t = h.frames_in, h.processed, now
+            if now - t0 >= minutes * 60:
+                stop.set()
+
+    task = asyncio.create_task(sampler())
+    try:
+        health = await run_until_signalled(service, stop)
+    finally:
+        stop.set()
+        await task
+        fake.stop()
+    span_s = (health.last_processed_mono or 0) - (health.first_processed_mono or 0)
+    tail = [s for s in samples if s[0] >= samples[-1][0] / 4] if samples else []
+    slope = float(np.polyfit([s[0] for s in tail], [s[1] for s in tail], 1)[0]) * 60 if len(tail) >= 3 else float("nan")
+    return {
+        "minutes": samples[-1][0] if samples else 0.0, "laps": laps["n"], "frames_in": health.frames_in,
+        "processed": health.processed, "dropped": health.dropped,
+        "detections_received": fake.counts.get("SAA_DETECTION", 0),
+        "input_fps": health.frames_in / span_s if span_s > 0 else float("nan"),
+        "processed_fps": (health.processed - 1) / span_s if span_s > 0 else float("nan"),
+        "latency_ms_p50": latency.pct(50), "latency_ms_p99": latency.pct(99), "latency_ms_max": latency.max,
+        "inference_ms_p50": inference.pct(50), "inference_ms_p99": inference.pct(99),
+        "errors": health.detector_errors + health.send_errors, "rss_end_mb": rss_mb(),
+        "rss_after_quarter_mb": tail[0][1] if tail else float("nan"), "rss_growth_mb_per_h": slope,
+    }  # fmt: skip
 
 
 E2E_HEADER = ("| command | detector | load | frames in | in frames/s | processed | processed frames/s | detections | "

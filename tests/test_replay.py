@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import re
 
+import numpy as np
 import pytest
 
 from companion.geometry import az_el_to_direction, ned_offset_m
@@ -113,6 +114,47 @@ def test_short_soak_reports_every_figure_and_writes_the_end_to_end_section(scena
     assert text.startswith("# Performance\n\nbench tables") and "old figures" not in text
     assert text.count("## End to end") == 1 and "| `companion soak --minutes 0.25 --speed 1" in text
     assert text.count("| `companion soak") == 1
+
+
+def test_one_service_soak_loops_the_flight_through_one_running_service(scenario, tmp_path, capsys):
+    """--one-service: one service runs the whole time while the autopilot and the camera loop the flight;
+    more frames go through it than the flight has, in order and without error, a sample line comes every
+    interval, and the threads and open files stay as they were (nothing is started per lap)."""
+    from companion.cli import main
+
+    n_flight = sum(1 for line in (scenario / "truth.jsonl").read_text().splitlines() if line.strip())
+    rc = main(["soak", "--one-service", "--minutes", "0.3", "--every", "4", "--scenario", str(scenario),
+               "--weights", str(shipped_weights("fast")), "--out", str(tmp_path), "--preload"])
+    assert rc == 0
+    out = capsys.readouterr().out
+    summary = dict(kv.rsplit(" ", 1) for kv in out.split("soak summary: ", 1)[1].splitlines()[0].split(", "))
+    assert int(summary["laps"]) >= 1 and int(summary["frames_in"]) > n_flight
+    assert int(summary["frames_in"]) == int(summary["processed"]) + int(summary["dropped"])
+    assert int(summary["processed"]) > 0 and int(summary["detections_received"]) > 0
+    assert int(summary["errors"]) == 0 and float(summary["latency_ms_p99"]) < 5000
+    lines = [ln for ln in out.splitlines() if " min: memory " in ln]
+    assert len(lines) >= 4
+    threads = {int(ln.split(" threads ", 1)[1].split(",", 1)[0]) for ln in lines[1:]}
+    files = {int(ln.split(" open files ", 1)[1].split(",", 1)[0]) for ln in lines[1:]}
+    assert len(threads) == 1 and max(files) - min(files) <= 2
+    logs = list(tmp_path.glob("run-*/log/*.jsonl"))
+    assert logs and any('"detection"' in f.read_text() for f in logs)
+
+
+def test_histogram_percentiles_match_numpy():
+    """The soak's constant-memory percentiles are those of the values, to the 1 ms bin."""
+    from companion.soak import _Histogram
+
+    rng = np.random.default_rng(3)
+    values = rng.gamma(2.0, 30.0, 5000)
+    h = _Histogram(top=200)
+    for v in values:
+        h.add(float(v))
+    assert h.max == values.max()
+    for q in (50, 90, 99):
+        want = min(float(np.percentile(values, q)), 200.5)
+        assert abs(h.pct(q) - want) <= 1.0, q
+    assert np.isnan(_Histogram().pct(50))
 
 
 def test_end_to_end_section_keeps_one_row_per_command(tmp_path):
