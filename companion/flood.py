@@ -292,8 +292,8 @@ async def _flood_async(seconds: float, rate_hz: float, detect: Callable | None, 
 
     from companion.app import build_detector, build_service
     from companion.config import CompanionConfig
+    from companion.procstat import rss_mb
     from companion.service import read_status
-    from companion.soak import rss_mb
     from companion.sources import IterableSource
     from mavlink_bridge.config import OutputLinkConfig, TelemetryConfig
     from mavlink_bridge.fake_autopilot import FakeAutopilot

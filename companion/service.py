@@ -34,6 +34,7 @@ from companion.config import CompanionConfig
 from companion.detlog import DetectionLog
 from companion.geometry import image_motion
 from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_at
+from companion.procstat import open_files, os_threads, rss_mb
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
 from mavlink_bridge.messages import MAV_STATE, MAV_STATE_NAME
@@ -144,6 +145,11 @@ class Health:
             last_frame_age_s=None if self.last_processed_mono is None else now - self.last_processed_mono,
             pid=os.getpid(),
             time_unix_s=time.time(),
+            uptime_s=time.time() - self.started_unix_s,
+            # The process's (MAVSDK and OpenVINO run in it): a leak shows as a trend in status and journal
+            memory_mb=round(rss_mb(), 1),
+            threads=os_threads(),
+            open_files=open_files(),
         )
         return d
 
@@ -491,11 +497,11 @@ class Service:
             snap = self.health.snapshot()
             log.info(
                 "health: in %d (%.1f/s, %d missed), processed %d (%.1f/s), dropped %d, inference p50 %s ms, "
-                "latency p99 %s ms, link %s, incoming rejected %d, unexpected system %d",
+                "latency p99 %s ms, link %s, incoming rejected %d, unexpected system %d, memory %.0f MB",
                 snap["frames_in"], snap["input_fps"] or 0.0, snap["frames_missed"], snap["processed"],
                 snap["processed_fps"] or 0.0, snap["dropped"], _r(snap["inference_ms_p50"]),
                 _r(snap["capture_to_message_ms_p99"]), "up" if snap["link"].get("connected") else "down",
-                snap["incoming"].get("rejected", 0), snap["incoming"].get("unexpected_system", 0),
+                snap["incoming"].get("rejected", 0), snap["incoming"].get("unexpected_system", 0), snap["memory_mb"],
             )  # fmt: skip
             self._write_status(snap)
             with contextlib.suppress(TimeoutError):

@@ -14,26 +14,15 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import os
-import resource
 import threading
 import time
 from pathlib import Path
 
 import numpy as np
 
+from companion.procstat import cpu_times, open_files, os_threads, rss_mb, steal_share
+
 __all__ = ["rss_mb", "soak", "soak_service", "write_e2e_section"]
-
-
-def rss_mb() -> float:
-    """Resident memory of this process now (MB), from /proc; falls back to the peak on other systems."""
-    try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
-    except OSError:
-        pass
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
 def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
@@ -99,14 +88,6 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     if write_docs:
         print(f"soak: wrote {write_e2e_section(write_docs, summary, command)}")
     return summary
-
-
-def open_files() -> int | None:
-    """File descriptors this process holds (None where /proc is missing)."""
-    try:
-        return len(os.listdir("/proc/self/fd"))
-    except OSError:
-        return None
 
 
 class _Histogram:
@@ -205,11 +186,13 @@ async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: floa
     service = build_service(cfg, detector=det, source=source, on_report=on_report)
     holder["service"] = service
     samples: list[tuple[float, float]] = []  # (minutes, RSS MB)
+    steals: list[float | None] = []
 
     async def sampler() -> None:
         t0 = time.monotonic()
         last_in = last_done = 0
         last_t = t0
+        last_cpu = cpu_times()
         while not stop.is_set():
             with contextlib.suppress(TimeoutError):
                 await asyncio.wait_for(stop.wait(), min(every_s, max(0.1, t0 + minutes * 60 - time.monotonic())))
@@ -217,13 +200,16 @@ async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: floa
             h = service.health
             dt = max(now - last_t, 1e-9)
             samples.append(((now - t0) / 60, rss_mb()))
+            cpu = cpu_times()
+            steal = steal_share(last_cpu, cpu)
+            steals.append(steal)
             print(f"soak: {samples[-1][0]:6.1f} min: memory {samples[-1][1]:.0f} MB, threads "
-                  f"{threading.active_count()}, open files {open_files()}, frames in "
+                  f"{threading.active_count()} ({os_threads()} in all), open files {open_files()}, frames in "
                   f"{(h.frames_in - last_in) / dt:.1f}/s, processed {(h.processed - last_done) / dt:.1f}/s, "
                   f"{h.dropped} dropped so far, laps {laps['n']}, SAA_DETECTION received "
-                  f"{fake.counts.get('SAA_DETECTION', 0)}, errors {h.detector_errors + h.send_errors}",
-                  flush=True)  # fmt: skip
-            last_in, last_done, last_t = h.frames_in, h.processed, now
+                  f"{fake.counts.get('SAA_DETECTION', 0)}, errors {h.detector_errors + h.send_errors}, host steal "
+                  f"{'-' if steal is None else f'{steal:.0%}'}", flush=True)  # fmt: skip
+            last_in, last_done, last_t, last_cpu = h.frames_in, h.processed, now, cpu
             if now - t0 >= minutes * 60:
                 stop.set()
 
@@ -247,6 +233,8 @@ async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: floa
         "inference_ms_p50": inference.pct(50), "inference_ms_p99": inference.pct(99),
         "errors": health.detector_errors + health.send_errors, "rss_end_mb": rss_mb(),
         "rss_after_quarter_mb": tail[0][1] if tail else float("nan"), "rss_growth_mb_per_h": slope,
+        "log_mb": sum(f.stat().st_size for f in (Path(cfg.service.state_dir) / "log").glob("*")) / 1e6,
+        "host_steal_pct": 100 * float(np.mean(got)) if (got := [v for v in steals if v is not None]) else float("nan"),
     }  # fmt: skip
 
 

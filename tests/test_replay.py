@@ -134,7 +134,7 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     assert int(summary["errors"]) == 0 and float(summary["latency_ms_p99"]) < 5000
     lines = [ln for ln in out.splitlines() if " min: memory " in ln]
     assert len(lines) >= 4
-    threads = {int(ln.split(" threads ", 1)[1].split(",", 1)[0]) for ln in lines[1:]}
+    threads = {ln.split(" threads ", 1)[1].split(",", 1)[0] for ln in lines[1:]}  # Python's (the process's)
     files = {int(ln.split(" open files ", 1)[1].split(",", 1)[0]) for ln in lines[1:]}
     assert len(threads) == 1 and max(files) - min(files) <= 2
     logs = list(tmp_path.glob("run-*/log/*.jsonl"))

@@ -110,7 +110,8 @@ def publisher_to(port: int, tmp_path) -> Publisher:
 def test_slow_detector_keeps_heartbeats_and_bounds_latency(tmp_path):
     """A detector 6x slower than the camera: heartbeats still leave at 1 Hz (the loop never blocks),
     the newest frame replaces the waiting one (dropped frames are counted, nothing queues up), and the
-    capture-to-message latency stays near one inference time instead of growing."""
+    capture-to-message latency stays near one inference time instead of growing. The status file carries
+    the process's memory, threads and open files (a leak in a long-running service shows in it)."""
     gcs = Listener()
     try:
         pub = publisher_to(gcs.port, tmp_path)
@@ -130,6 +131,9 @@ def test_slow_detector_keeps_heartbeats_and_bounds_latency(tmp_path):
     assert health.processed + health.dropped == 60
     assert max(health.latency_ms) < 1500  # one inference plus waiting for the next, never a backlog
     assert gcs.of("SAA_DETECTION")  # and detections still went out
+    st = read_status(tmp_path)
+    assert 10 < st["memory_mb"] < 100_000 and st["threads"] >= 2 and st["open_files"] >= 3
+    assert 0 < st["uptime_s"] < 120 and st["state"] == "stopped"
 
 
 def _service_until_signalled(state_dir: str, port: int) -> int:
