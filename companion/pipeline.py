@@ -31,7 +31,13 @@ from detector.tracker import Track, TrackPoint, WindowTracker
 from mavlink_bridge.attitude import Attitude, Position
 from mavlink_bridge.messages import DetectionReport, TrafficReport
 
-__all__ = ["TrackReport", "Pipeline", "intrinsics_for", "mount_for", "position_at"]
+__all__ = ["TrackReport", "Pipeline", "REPORT_ID_MAX", "intrinsics_for", "mount_for", "position_at"]
+
+# Reported track ids run 1..REPORT_ID_MAX in the order tracks are confirmed, then start again at 1:
+# SAA_DETECTION.track_id is a uint16. The tracker numbers every tentative track (a cluttered scene starts
+# one per false candidate, tens of thousands an hour), so its ids are internal: they would outgrow the
+# field within a flight, and an operator should read T3 for the third aircraft, not T48213.
+REPORT_ID_MAX = 65535
 
 # Below this apparent size (px) the range estimate is too coarse for ADS-B traffic or the operator's alert
 # (one pixel of a 3 px blob is a third of the range); SAA_DETECTION still carries it with its sigma.
@@ -68,6 +74,7 @@ class TrackReport:
     traffic: TrafficReport | None
     alert_text: str
     alert_severity: int
+    report_id: int  # the id it goes out with (SAA_DETECTION, ADSB_VEHICLE, alerts, the log): see REPORT_ID_MAX
 
 
 @dataclass
@@ -86,6 +93,10 @@ class Pipeline:
     (:mod:`detector.parallax`): a track that moves in the tracking frame as a fixed point on the ground does,
     seen from the own positions of its hits and the height above ground, is held back while it does.
     ``newly_held`` lists the tracks first held back in the last step, with the test's figures (for logs).
+
+    Confirmed tracks are reported under their own ids, 1, 2, 3, ... in the order of confirmation
+    (:data:`REPORT_ID_MAX`); ``ended_report_ids`` maps the tracker ids of the tracks that ended in the last
+    step to the ids they were reported under.
     """
 
     def __init__(
@@ -118,6 +129,17 @@ class Pipeline:
         self._orig: dict[int, Candidate] = {}
         self._index_of: dict[int, int] = {}  # id(tracker-space candidate) -> index of the image candidate
         self._last_px: dict[int, tuple[float, float]] = {}
+        self._report_ids: dict[int, int] = {}  # tracker id -> reported id, for live confirmed tracks
+        self._next_report_id = 1
+        self.ended_report_ids: dict[int, int] = {}
+
+    def report_id(self, tracker_id: int) -> int:
+        """The id a confirmed track is reported under, given at its first report."""
+        rid = self._report_ids.get(tracker_id)
+        if rid is None:
+            rid = self._report_ids[tracker_id] = self._next_report_id
+            self._next_report_id = self._next_report_id % REPORT_ID_MAX + 1
+        return rid
 
     def _stabilise(self, candidates: list[Candidate], attitude: Attitude | None) -> dict[int, Candidate]:
         """Tracker-space candidates keyed by the index of the original (image) candidate.
@@ -179,7 +201,10 @@ class Pipeline:
         self._note_own(position, attitude is not None)
         tracks = [self._unstabilise(t, stab) for t in self.tracker.update(list(stab.values()), self.frame_index, t_us)]
         self.ended = [self._unstabilise(t, stab) for t in self.tracker.ended]
+        self.ended_report_ids = {}
         for tr in self.ended:
+            if tr.track_id in self._report_ids:
+                self.ended_report_ids[tr.track_id] = self._report_ids.pop(tr.track_id)
             self._hist.pop(tr.track_id, None)
             self._last_px.pop(tr.track_id, None)
             self.held.pop(tr.track_id, None)
@@ -215,6 +240,7 @@ class Pipeline:
                 h.el.popleft()
             if not tr.confirmed:
                 continue
+            rid = self.report_id(tr.track_id)
             rng = range_from_angular_size(size_deg, self.threat.assumed_span_m, self.threat.span_sigma_m)
             tau = tau_s(list(h.t), list(h.size))
             rates = bearing_rate_deg_s(list(h.t), list(h.az), list(h.el))
@@ -231,14 +257,14 @@ class Pipeline:
                     h.pos.popleft()
                 motion = traffic_motion(list(h.pos))
                 traffic = TrafficReport(
-                    tr.track_id, lat, lon, alt,
+                    rid, lat, lon, alt,
                     heading_deg=motion[0] if motion else None,
                     hor_speed_m_s=motion[1] if motion else None,
                     climb_rate_m_s=motion[2] if motion else None,
                 )  # fmt: skip
             det = DetectionReport(
                 time_unix_us=unix_us,
-                track_id=tr.track_id,
+                track_id=rid,
                 frames_in_track=min(tr.hits, 65535),
                 confidence=float(min(max(c.peak_probability, 0.0), 1.0)),
                 azimuth_body_deg=bearing.azimuth_body_deg,
@@ -255,10 +281,10 @@ class Pipeline:
                 collision_course=collision,
             )
             shown = range_m if size_px >= MIN_RANGE_PX else None
-            text = alert_text(tr.track_id, bearing.azimuth_body_deg, bearing.elevation_body_deg, shown, collision)
+            text = alert_text(rid, bearing.azimuth_body_deg, bearing.elevation_body_deg, shown, collision)
             reports.append(
                 TrackReport(tr, bearing, size_deg, range_m, det.range_sigma_m, tau, az_rate, el_rate, collision, det,
-                            traffic, text, alert_severity(collision, tau))  # fmt: skip
+                            traffic, text, alert_severity(collision, tau), rid)  # fmt: skip
             )
         return tracks, reports
 

@@ -335,7 +335,7 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
         print(f"  {label}: " + ("not confirmed" if r is None else f"first confirmed at {r:.0f} m (true range)"))
     est = [(pos, r) for pos, r in res.reports if r.range_m is not None and r.track.newly_confirmed]
     for _pos, r in est[:4]:
-        print(f"  track T{r.track.track_id} at confirmation: bearing {_deg(r.bearing.azimuth_deg)} true, "
+        print(f"  track T{r.report_id} at confirmation: bearing {_deg(r.bearing.azimuth_deg)} true, "
               f"elevation {_deg(r.bearing.elevation_deg)}, range estimate {r.range_m:.0f} "
               f"+- {r.range_sigma_m or 0:.0f} m")  # fmt: skip
     got = ", ".join(f"{k} {v}" for k, v in sorted(res.received.items()) if k in

@@ -390,19 +390,22 @@ class Service:
             h.first_processed_mono = now_mono
         unix_us = int((time.time() - (time.monotonic_ns() // 1000 - frame.t_us) / 1e6) * 1e6)
         tracks, reports = self.pipeline.step(cands, frame.t_us, unix_us, att, pos)
-        for tid, g in self.pipeline.newly_held:
+        for tid, g in self.pipeline.newly_held:  # tentative tracks: the tracker's id, no reported id yet
             h.ground_held_tracks += 1
-            log.info("track %d held back by the ground-motion test: %s", tid, g.describe())
-            self._log_event("track_held_ground", track_id=tid, frame_seq=frame.seq, capture_t_us=frame.t_us,
+            log.info("tracker track %d held back by the ground-motion test: %s", tid, g.describe())
+            self._log_event("track_held_ground", tracker_id=tid, frame_seq=frame.seq, capture_t_us=frame.t_us,
                             observed_px=[round(v, 2) for v in g.observed_px],
                             ground_px=[round(v, 2) for v in g.predicted_px], hits=g.hits,
                             height_source=self.pipeline.height_source)  # fmt: skip
         for tr in self.pipeline.ended:
-            if tr.confirmed:
-                self._log_event("track_ended", track_id=tr.track_id, hits=tr.hits, last_frame=tr.last_hit_frame)
+            rid = self.pipeline.ended_report_ids.get(tr.track_id)
+            if rid is None:  # never reported: nothing went out under an id
+                continue
+            self._log_event("track_ended", track_id=rid, tracker_id=tr.track_id, hits=tr.hits,
+                            last_frame=tr.last_hit_frame)  # fmt: skip
             if self.publisher is not None:
-                self.publisher.end_track(tr.track_id)
-            self._announced.discard(tr.track_id)
+                self.publisher.end_track(rid)
+            self._announced.discard(rid)
         for r in reports:
             self._publish(frame, r)
         if reports:
@@ -411,7 +414,7 @@ class Service:
             self.on_report(frame, tracks, reports)
 
     def _publish(self, frame: Frame, r: TrackReport) -> None:
-        tid = r.track.track_id
+        tid = r.report_id
         first = tid not in self._announced
         if first:
             self._announced.add(tid)
@@ -420,6 +423,7 @@ class Service:
         self._log_event(
             "track_confirmed" if first else "detection",
             track_id=tid,
+            tracker_id=r.track.track_id,
             frame_seq=frame.seq,
             capture_t_us=frame.t_us,
             source_t_us=frame.source_t_us,
@@ -466,7 +470,7 @@ class Service:
         d = self.detlog.directory / "snapshots"
         with contextlib.suppress(OSError):
             d.mkdir(parents=True, exist_ok=True)
-            cv2.imwrite(str(d / f"track{r.track.track_id:05d}-frame{frame.seq:07d}.png"), crop)
+            cv2.imwrite(str(d / f"track{r.report_id:05d}-frame{frame.seq:07d}.png"), crop)
 
     def _log_event(self, event: str, **fields: Any) -> None:
         if self.detlog is not None:

@@ -166,7 +166,8 @@ async def test_the_service_logs_a_held_ground_track_once_and_confirms_the_aircra
     held = [r for r in records if r["event"] == "track_held_ground"]
     confirmed = [r for r in records if r["event"] == "track_confirmed"]
     assert len(held) == 1 and held[0]["height_source"] == "home", held
-    assert len(confirmed) == 1 and confirmed[0]["track_id"] != held[0]["track_id"], confirmed
+    assert len(confirmed) == 1 and confirmed[0]["tracker_id"] != held[0]["tracker_id"], confirmed
+    assert confirmed[0]["track_id"] == 1  # the first track reported, whatever the tracker numbered it
     assert svc.health.ground_held_tracks == 1
 
 

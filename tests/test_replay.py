@@ -79,7 +79,7 @@ def test_adsb_position_lies_on_the_true_bearing(result, scenario):
     assert checked > 0
     sent = {(round(r.traffic.lat_deg, 7), round(r.traffic.lon_deg, 7)) for _, r in result.reports if r.traffic}
     got = result.fake.messages("ADSB_VEHICLE")
-    tracks = {icao_for_track(r.track.track_id) for _, r in result.reports if r.traffic}
+    tracks = {icao_for_track(r.report_id) for _, r in result.reports if r.traffic}
     assert got and {m.ICAO_address for m in got} <= tracks
     assert any((round(m.lat / 1e7, 7), round(m.lon / 1e7, 7)) in sent for m in got)
 

@@ -136,6 +136,29 @@ def test_slow_detector_keeps_heartbeats_and_bounds_latency(tmp_path):
     assert 0 < st["uptime_s"] < 120 and st["state"] == "stopped"
 
 
+def test_detections_go_out_when_the_tracker_has_numbered_more_tracks_than_the_message_holds(tmp_path):
+    """A long flight in clutter: the tracker has numbered 70,000 tentative tracks (more than
+    SAA_DETECTION.track_id's uint16 holds). The next confirmed track still goes out, as track 1, in every
+    message and in the log (which also names the tracker's id); no message is refused."""
+    gcs = Listener()
+    try:
+        pub = publisher_to(gcs.port, tmp_path)
+        svc = Service(cfg_for(tmp_path, window=3), slow_detector(0.0), IterableSource(frames(15), clock_for()),
+                      publisher=pub, detlog=DetectionLog(tmp_path / "log"), status_dir=tmp_path)  # fmt: skip
+        svc.pipeline.tracker._next_id = 70_001
+        health = asyncio.run(svc.run(asyncio.Event()))
+        assert gcs.wait_for("SAA_DETECTION", 10, 5.0)
+        pub.close()
+    finally:
+        gcs.close()
+    assert health.send_errors == 0
+    assert {m.track_id for _, m in gcs.of("SAA_DETECTION")} == {1}
+    texts = {m.text for _, m in gcs.of("STATUSTEXT")}
+    assert any(t.endswith(" T1") for t in texts), texts
+    recs = [r for r in read_log(tmp_path / "log").records if r["event"] in ("track_confirmed", "detection")]
+    assert recs and {(r["track_id"], r["tracker_id"]) for r in recs} == {(1, 70_001)}
+
+
 def _service_until_signalled(state_dir: str, port: int) -> int:
     """The child of the SIGTERM test: the service with a slow detector, run until a signal arrives."""
     tmp = Path(state_dir)

@@ -1,0 +1,66 @@
+"""The ids tracks are reported under: 1, 2, 3, ... in the order of confirmation, whatever the tracker
+numbered them (it numbers every tentative track, and clutter starts thousands), wrapping within
+SAA_DETECTION's uint16."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from companion.config import CameraConfig, ThreatConfig
+from companion.pipeline import REPORT_ID_MAX, Pipeline
+from detector.candidates import Candidate
+from detector.config import TrackerConfig
+from mavlink_bridge.attitude import Attitude
+
+FPS = 15.0
+
+
+def cand(x: float, y: float) -> Candidate:
+    return Candidate(x, y, int(x) - 2, int(y) - 2, 5, 5, 20, 0.9999, 1.0)
+
+
+def run(p: Pipeline, frames: range, aircraft, rng) -> list:
+    """Step ``p`` through ``frames``: the aircraft where ``aircraft(i)`` says (None: not seen), plus three
+    clutter candidates a frame at random places, each starting a tentative track of its own."""
+    out = []
+    for i in frames:
+        t = int(i * 1e6 / FPS)
+        cands = [cand(*xy) for xy in rng.uniform((100, 100), (1180, 860), (3, 2))]
+        a = aircraft(i)
+        if a is not None:
+            cands.append(cand(*a))
+        _, reports = p.step(cands, t, 1_700_000_000_000_000 + t, Attitude((1.0, 0.0, 0.0, 0.0), t), None)
+        out.append((i, reports, dict(p.ended_report_ids)))
+    return out
+
+
+def test_confirmed_tracks_are_reported_as_1_2_3_while_clutter_consumes_tracker_ids():
+    """Two aircraft one after the other among flickering clutter: the first goes out as 1 (message, alert
+    text), the second as 2, though the tracker numbered both in the hundreds; the first's end names the id
+    it was reported under."""
+    rng = np.random.default_rng(5)
+    p = Pipeline(CameraConfig(), TrackerConfig(window=10, coast_frames=0), ThreatConfig())
+    first = run(p, range(0, 60), lambda i: (640.0, 480.0) if 20 <= i < 40 else None, rng)
+    second = run(p, range(60, 100), lambda i: (300.0, 700.0) if 70 <= i else None, rng)
+    reports = [r for _, rs, _ in first + second for r in rs]
+    assert reports, "nothing confirmed"
+    by_id = {}
+    for r in reports:
+        by_id.setdefault(r.report_id, set()).add(r.track.track_id)
+        assert r.detection.track_id == r.report_id and r.alert_text.endswith(f" T{r.report_id}")
+    assert sorted(by_id) == [1, 2] and all(len(v) == 1 for v in by_id.values())
+    tracker_first, tracker_second = next(iter(by_id[1])), next(iter(by_id[2]))
+    assert tracker_first > 50 and tracker_second > 200  # the clutter's tentative tracks came first
+    ended = {k: v for _, _, e in first + second for k, v in e.items()}
+    assert ended == {tracker_first: 1}
+
+
+def test_reported_ids_wrap_within_the_message_field():
+    """After REPORT_ID_MAX confirmations the next track is 1 again (SAA_DETECTION.track_id is a uint16)."""
+    rng = np.random.default_rng(1)
+    p = Pipeline(CameraConfig(), TrackerConfig(window=5, coast_frames=0), ThreatConfig())
+    p._next_report_id = REPORT_ID_MAX
+    out = run(p, range(0, 10), lambda i: (640.0, 480.0) if i < 7 else None, rng)
+    out += run(p, range(10, 20), lambda i: (300.0, 700.0), rng)
+    ids = [r.report_id for _, rs, _ in out for r in rs]
+    assert ids[0] == REPORT_ID_MAX and ids[-1] == 1 and set(ids) == {REPORT_ID_MAX, 1}
