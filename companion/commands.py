@@ -110,6 +110,9 @@ def register_soak(sub: argparse._SubParsersAction) -> None:
                         "files and rates every --every seconds")  # fmt: skip
     p.add_argument("--every", type=float, default=60.0, metavar="SECONDS",
                    help="with --one-service: seconds between samples (default 60)")
+    p.add_argument("--drop-link-every", type=float, default=None, metavar="SECONDS",
+                   help="with --one-service: the autopilot goes silent that often for longer than the link's "
+                        "timeout, so MAVSDK's session is lost and rebuilt each time (a flaky link in flight)")
     p.add_argument("--write-docs", nargs="?", const="docs/performance.md", default=None, metavar="PATH",
                    help="write the figures as the end-to-end section of docs/performance.md (or PATH)")
     p.set_defaults(func=_soak)
@@ -132,9 +135,15 @@ def _soak(args: argparse.Namespace) -> int:
         from detector.errors import ConfigError
 
         raise ConfigError(f"--every: {args.every} is not allowed (must be > 0 seconds)")
+    if args.drop_link_every is not None and not args.one_service:
+        from detector.errors import ConfigError
+
+        raise ConfigError("--drop-link-every: is not allowed without --one-service")
     logging.basicConfig(level=logging.WARNING)
     command = "companion soak" + (" --one-service" if args.one_service else "")
     command += f" --minutes {args.minutes:g} --speed {args.speed:g}"
+    if args.drop_link_every:
+        command += f" --drop-link-every {args.drop_link_every:g}"
     if args.config:
         command += f" --config {args.config}"
     if args.scenario:
@@ -153,7 +162,7 @@ def _soak(args: argparse.Namespace) -> int:
 
         soak_service(args.minutes, args.scenario, args.out, args.weights, speed=args.speed,
                      write_docs=args.write_docs, command=command, config=cfg, every_s=args.every,
-                     preload=args.preload)  # fmt: skip
+                     preload=args.preload, drop_link_every_s=args.drop_link_every)  # fmt: skip
         return 0
     soak(args.minutes, args.scenario, args.out, args.weights, speed=args.speed, write_docs=args.write_docs,
          command=command, config=cfg, preload=args.preload)

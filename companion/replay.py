@@ -243,8 +243,9 @@ def replay_config(scen: Path, config: CompanionConfig | None, out: Path) -> tupl
 def start_autopilot(rows, cfg: CompanionConfig, scenario: dict[str, Any], speed: float, *, loop: bool = False,
                     mavlink: Sequence[str] = (), max_kept: int = 20_000):  # fmt: skip
     """Start the fake autopilot playing ``rows`` on a loopback port (its tlog in the run directory) and
-    point the service's telemetry and output links at it; returns (autopilot, config with the links)."""
-    from mavlink_bridge.config import OutputLinkConfig, TelemetryConfig
+    point the service's telemetry link (the config's other telemetry settings kept) and an output link at
+    it; returns (autopilot, config with the links)."""
+    from mavlink_bridge.config import OutputLinkConfig
     from mavlink_bridge.fake_autopilot import FakeAutopilot
 
     run_dir = Path(cfg.service.state_dir)
@@ -258,7 +259,7 @@ def start_autopilot(rows, cfg: CompanionConfig, scenario: dict[str, Any], speed:
     outputs += [OutputLinkConfig(url=u, adsb=True) for u in mavlink]
     bridge = dataclasses.replace(
         cfg.mavlink,
-        telemetry=TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=10.0),
+        telemetry=dataclasses.replace(cfg.mavlink.telemetry, url=f"udpout://127.0.0.1:{fake.port}"),
         outputs=tuple(outputs),
     )
     return fake, dataclasses.replace(cfg, mavlink=bridge)

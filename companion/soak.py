@@ -109,10 +109,20 @@ class _Histogram:
         return float(np.searchsorted(np.cumsum(self.counts), q / 100 * n)) + 0.5  # the bin's middle
 
 
+def link_drop_s(cfg) -> float:
+    """How long the autopilot stays silent for each ``--drop-link-every``: past the link's timeout."""
+    return cfg.mavlink.telemetry.connect_timeout_s + 2.0
+
+
 def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
                  speed: float = 1.0, write_docs: str | None = None, command: str = "companion soak --one-service",
-                 config=None, every_s: float = 60.0, preload: bool = False) -> dict:  # fmt: skip
+                 config=None, every_s: float = 60.0, preload: bool = False,
+                 drop_link_every_s: float | None = None) -> dict:  # fmt: skip
     """Run one service for ``minutes`` on the looped flight; print a line every ``every_s`` and a summary.
+
+    ``drop_link_every_s``: the autopilot reboots that often, silent for 2 s longer than the telemetry
+    link's ``connect_timeout_s``, so the link is lost and MAVSDK's session is rebuilt each time, as on a
+    flaky radio or serial link in flight (a leak per reconnect shows in the memory's trend).
 
     ``preload``: the flight's frames are decoded once, before the service starts, and looped from memory.
 
@@ -124,11 +134,17 @@ def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/s
 
     scen = Path(scenario) if scenario else ensure_scenario(demo_params(), Path(out) / "scenarios")
     scen_data, cfg = replay_config(scen, config, Path(out))
+    if drop_link_every_s is not None and not drop_link_every_s > link_drop_s(cfg):
+        from detector.errors import ConfigError
+
+        raise ConfigError(f"--drop-link-every: {drop_link_every_s:g} is not allowed (must be more than the "
+                          f"{link_drop_s(cfg):g} s each drop lasts: mavlink.telemetry.connect_timeout_s + 2 s)")
     det = build_detector(cfg, weights)
     rss0 = rss_mb()
     print(f"soak: one service for {minutes:g} min on {scen} looped, at {speed:g}x the camera rate, detector "
           f"{det.backend_name}; memory at start {rss0:.0f} MB; state and logs in {cfg.service.state_dir}")
-    summary = asyncio.run(_soak_service_async(scen, scen_data, cfg, det, speed, minutes, every_s, preload))
+    summary = asyncio.run(_soak_service_async(scen, scen_data, cfg, det, speed, minutes, every_s, preload,
+                                              drop_link_every_s))  # fmt: skip
     summary["rss_start_mb"] = rss0
     summary["backend"] = det.backend_name + (f", {det.scheme}" if hasattr(det, "scheme") else "")
     summary["speed"] = speed
@@ -141,7 +157,7 @@ def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/s
 
 
 async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: float, minutes: float,
-                              every_s: float, preload: bool) -> dict:  # fmt: skip
+                              every_s: float, preload: bool, drop_link_every_s: float | None) -> dict:  # fmt: skip
     from companion.app import build_service, run_until_signalled
     from companion.replay import LEAD_IN_S, start_autopilot
     from companion.sources import IterableSource
@@ -207,18 +223,33 @@ async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: floa
                   f"{threading.active_count()} ({os_threads()} in all), open files {open_files()}, frames in "
                   f"{(h.frames_in - last_in) / dt:.1f}/s, processed {(h.processed - last_done) / dt:.1f}/s, "
                   f"{h.dropped} dropped so far, laps {laps['n']}, SAA_DETECTION received "
-                  f"{fake.counts.get('SAA_DETECTION', 0)}, errors {h.detector_errors + h.send_errors}, host steal "
+                  f"{fake.counts.get('SAA_DETECTION', 0)}, errors {h.detector_errors + h.send_errors}, link "
+                  f"{'up' if h.link.get('connected') else 'down'} ({h.link.get('reconnects', 0)} reconnects), "
+                  "host steal "
                   f"{'-' if steal is None else f'{steal:.0%}'}", flush=True)  # fmt: skip
             last_in, last_done, last_t, last_cpu = h.frames_in, h.processed, now, cpu
             if now - t0 >= minutes * 60:
                 stop.set()
 
-    task = asyncio.create_task(sampler())
+    drops = {"n": 0}
+
+    async def dropper() -> None:
+        offline_s = link_drop_s(cfg)
+        while not stop.is_set():
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(stop.wait(), drop_link_every_s)
+            if not stop.is_set():
+                fake.reboot(offline_s)
+                drops["n"] += 1
+
+    tasks = [asyncio.create_task(sampler())]
+    if drop_link_every_s:
+        tasks.append(asyncio.create_task(dropper()))
     try:
         health = await run_until_signalled(service, stop)
     finally:
         stop.set()
-        await task
+        await asyncio.gather(*tasks)
         fake.stop()
     span_s = (health.last_processed_mono or 0) - (health.first_processed_mono or 0)
     tail = [s for s in samples if s[0] >= samples[-1][0] / 4] if samples else []
@@ -231,7 +262,8 @@ async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: floa
         "processed_fps": (health.processed - 1) / span_s if span_s > 0 else float("nan"),
         "latency_ms_p50": latency.pct(50), "latency_ms_p99": latency.pct(99), "latency_ms_max": latency.max,
         "inference_ms_p50": inference.pct(50), "inference_ms_p99": inference.pct(99),
-        "errors": health.detector_errors + health.send_errors, "rss_end_mb": rss_mb(),
+        "errors": health.detector_errors + health.send_errors, "link_drops": drops["n"],
+        "reconnects": health.link.get("reconnects", 0), "rss_end_mb": rss_mb(),
         "rss_after_quarter_mb": tail[0][1] if tail else float("nan"), "rss_growth_mb_per_h": slope,
         "log_mb": sum(f.stat().st_size for f in (Path(cfg.service.state_dir) / "log").glob("*")) / 1e6,
         "host_steal_pct": 100 * float(np.mean(got)) if (got := [v for v in steals if v is not None]) else float("nan"),

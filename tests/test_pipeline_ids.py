@@ -41,7 +41,7 @@ def test_confirmed_tracks_are_reported_as_1_2_3_while_clutter_consumes_tracker_i
     rng = np.random.default_rng(5)
     p = Pipeline(CameraConfig(), TrackerConfig(window=10, coast_frames=0), ThreatConfig())
     first = run(p, range(0, 60), lambda i: (640.0, 480.0) if 20 <= i < 40 else None, rng)
-    second = run(p, range(60, 100), lambda i: (300.0, 700.0) if 70 <= i else None, rng)
+    second = run(p, range(60, 100), lambda i: (300.0, 700.0) if i >= 70 else None, rng)
     reports = [r for _, rs, _ in first + second for r in rs]
     assert reports, "nothing confirmed"
     by_id = {}

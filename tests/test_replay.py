@@ -118,13 +118,17 @@ def test_short_soak_reports_every_figure_and_writes_the_end_to_end_section(scena
 
 def test_one_service_soak_loops_the_flight_through_one_running_service(scenario, tmp_path, capsys):
     """--one-service: one service runs the whole time while the autopilot and the camera loop the flight;
-    more frames go through it than the flight has, in order and without error, a sample line comes every
-    interval, and the threads and open files stay as they were (nothing is started per lap)."""
+    more frames go through it than the flight has, without error, a sample line comes every interval, and
+    the threads and open files stay as they were (nothing is started per lap). With --drop-link-every the
+    autopilot falls silent past the link's timeout (2 s here) and the link comes back each time."""
     from companion.cli import main
 
     n_flight = sum(1 for line in (scenario / "truth.jsonl").read_text().splitlines() if line.strip())
-    rc = main(["soak", "--one-service", "--minutes", "0.3", "--every", "4", "--scenario", str(scenario),
-               "--weights", str(shipped_weights("fast")), "--out", str(tmp_path), "--preload"])
+    config = tmp_path / "companion.yaml"
+    config.write_text("mavlink:\n  telemetry:\n    connect_timeout_s: 2\n")
+    rc = main(["soak", "--one-service", "--minutes", "0.35", "--every", "3", "--scenario", str(scenario),
+               "--weights", str(shipped_weights("fast")), "--out", str(tmp_path), "--preload",
+               "--config", str(config), "--drop-link-every", "7"])  # fmt: skip
     assert rc == 0
     out = capsys.readouterr().out
     summary = dict(kv.rsplit(" ", 1) for kv in out.split("soak summary: ", 1)[1].splitlines()[0].split(", "))
@@ -132,8 +136,9 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     assert int(summary["frames_in"]) == int(summary["processed"]) + int(summary["dropped"])
     assert int(summary["processed"]) > 0 and int(summary["detections_received"]) > 0
     assert int(summary["errors"]) == 0 and float(summary["latency_ms_p99"]) < 5000
+    assert int(summary["link_drops"]) >= 2 and int(summary["reconnects"]) >= 1
     lines = [ln for ln in out.splitlines() if " min: memory " in ln]
-    assert len(lines) >= 4
+    assert len(lines) >= 5
     threads = {ln.split(" threads ", 1)[1].split(",", 1)[0] for ln in lines[1:]}  # Python's (the process's)
     files = {int(ln.split(" open files ", 1)[1].split(",", 1)[0]) for ln in lines[1:]}
     assert len(threads) == 1 and max(files) - min(files) <= 2
