@@ -34,9 +34,10 @@ from mavlink_bridge.messages import DetectionReport, TrafficReport
 __all__ = ["TrackReport", "Pipeline", "REPORT_ID_MAX", "intrinsics_for", "mount_for", "position_at"]
 
 # Reported track ids run 1..REPORT_ID_MAX in the order tracks are confirmed, then start again at 1:
-# SAA_DETECTION.track_id is a uint16. The tracker numbers every tentative track (a cluttered scene starts
-# one per false candidate, tens of thousands an hour), so its ids are internal: they would outgrow the
-# field within a flight, and an operator should read T3 for the third aircraft, not T48213.
+# SAA_DETECTION.track_id is a uint16. The tracker numbers every tentative track, up to one per false
+# candidate (1.7 a frame on real clutter, docs/results-hold.md: up to 92,000 an hour at 15 frames/s), so
+# its ids are internal: they can outgrow the field within a flight, and an operator should read T3 for
+# the third aircraft, not T48213.
 REPORT_ID_MAX = 65535
 
 # Below this apparent size (px) the range estimate is too coarse for ADS-B traffic or the operator's alert
