@@ -127,6 +127,7 @@ class Pipeline:
         self.focus: list[tuple[float, float]] = []  # live tracks' image positions, most important first
         self._stab = _Stabiliser(self.k.fx_px)
         self._stab_attitude: Attitude | None = None  # the attitude the tracker's frame is built from
+        self._stale = False  # the last frame had no fresh attitude (the frame above was kept)
         self._orig: dict[int, Candidate] = {}
         self._index_of: dict[int, int] = {}  # id(tracker-space candidate) -> index of the image candidate
         self._last_px: dict[int, tuple[float, float]] = {}
@@ -153,7 +154,10 @@ class Pipeline:
 
         out: dict[int, Candidate] = {}
         if attitude is not None:
+            if self._stale and self._stab_attitude is not None:
+                self._reanchor(self._stab_attitude, attitude)
             self._stab_attitude = attitude
+        self._stale = attitude is None
         attitude = self._stab_attitude
         if attitude is None:
             self._orig = dict(enumerate(candidates))
@@ -168,6 +172,20 @@ class Pipeline:
             self._orig[i] = c
         self._index_of = {id(c): i for i, c in out.items()}
         return out
+
+    def _reanchor(self, last: Attitude, fresh: Attitude) -> None:
+        """Attitude is back after frames without it: the tracker's frame switches from the last attitude
+        known to the fresh one, which moves every target by the airframe's rotation during the outage (a
+        degree is 56 px at 3200 px focal length). Each live track is moved by as much, from its last image
+        position, so it goes on under its id instead of ending and being confirmed again a window later."""
+        offsets = {}
+        for tid, (px, py) in self._last_px.items():
+            a = pixel_bearing(px, py, self.k, self.mount, last)
+            b = pixel_bearing(px, py, self.k, self.mount, fresh)
+            xa, ya = self._stab(a.azimuth_deg, a.elevation_deg, last.euler_deg[2])
+            xb, yb = self._stab(b.azimuth_deg, b.elevation_deg, fresh.euler_deg[2])
+            offsets[tid] = (xb - xa, yb - ya)
+        self.tracker.shift(offsets)
 
     def _unstabilise(self, tr: Track, stab: dict[int, Candidate]) -> Track:
         """The track as the image shows it: its candidate and centroid in frame pixels."""

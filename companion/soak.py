@@ -109,9 +109,15 @@ class _Histogram:
         return float(np.searchsorted(np.cumsum(self.counts), q / 100 * n)) + 0.5  # the bin's middle
 
 
+# MAVSDK calls a system disconnected after 3 s without its heartbeat; the link's connect_timeout_s runs
+# from then (mavlink_bridge.telemetry), so a drop must outlast both to make the session be rebuilt.
+MAVSDK_HEARTBEAT_TIMEOUT_S = 3.0
+
+
 def link_drop_s(cfg) -> float:
-    """How long the autopilot stays silent for each ``--drop-link-every``: past the link's timeout."""
-    return cfg.mavlink.telemetry.connect_timeout_s + 2.0
+    """How long the autopilot stays silent for each ``--drop-link-every``: 2 s past the point where the
+    link gives the session up (MAVSDK's heartbeat timeout plus ``connect_timeout_s``)."""
+    return MAVSDK_HEARTBEAT_TIMEOUT_S + cfg.mavlink.telemetry.connect_timeout_s + 2.0
 
 
 def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/soak", weights: str | None = None,
@@ -120,9 +126,9 @@ def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/s
                  drop_link_every_s: float | None = None) -> dict:  # fmt: skip
     """Run one service for ``minutes`` on the looped flight; print a line every ``every_s`` and a summary.
 
-    ``drop_link_every_s``: the autopilot reboots that often, silent for 2 s longer than the telemetry
-    link's ``connect_timeout_s``, so the link is lost and MAVSDK's session is rebuilt each time, as on a
-    flaky radio or serial link in flight (a leak per reconnect shows in the memory's trend).
+    ``drop_link_every_s``: the autopilot reboots that often, silent for longer than the link waits
+    (:func:`link_drop_s`), so the link is lost and MAVSDK's session is rebuilt each time, as on a flaky
+    radio or serial link in flight (a leak per reconnect shows in the memory's trend).
 
     ``preload``: the flight's frames are decoded once, before the service starts, and looped from memory.
 
@@ -130,15 +136,17 @@ def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/s
     after the first quarter of the run (start-up and the allocator's first growth left out).
     """
     from companion.app import build_detector
+    from companion.config import CompanionConfig
     from companion.replay import demo_params, ensure_scenario, replay_config
 
-    scen = Path(scenario) if scenario else ensure_scenario(demo_params(), Path(out) / "scenarios")
-    scen_data, cfg = replay_config(scen, config, Path(out))
-    if drop_link_every_s is not None and not drop_link_every_s > link_drop_s(cfg):
+    drop_s = link_drop_s(config or CompanionConfig())  # checked before a flight is rendered
+    if drop_link_every_s is not None and not drop_link_every_s > drop_s:
         from detector.errors import ConfigError
 
         raise ConfigError(f"--drop-link-every: {drop_link_every_s:g} is not allowed (must be more than the "
-                          f"{link_drop_s(cfg):g} s each drop lasts: mavlink.telemetry.connect_timeout_s + 2 s)")
+                          f"{drop_s:g} s each drop lasts: mavlink.telemetry.connect_timeout_s + 5 s)")
+    scen = Path(scenario) if scenario else ensure_scenario(demo_params(), Path(out) / "scenarios")
+    scen_data, cfg = replay_config(scen, config, Path(out))
     det = build_detector(cfg, weights)
     rss0 = rss_mb()
     print(f"soak: one service for {minutes:g} min on {scen} looped, at {speed:g}x the camera rate, detector "

@@ -165,6 +165,19 @@ class WindowTracker:
         self._last_frame = None
         self.ended = []
 
+    def shift(self, offsets: dict[int, tuple[float, float]]) -> None:
+        """Move live tracks (by id) and their histories by (dx, dy) px: the frame they are tracked in
+        changed under them (companion.pipeline, when attitude returns after an outage)."""
+        for st in self._tracks:
+            d = offsets.get(st.track_id)
+            if d is None:
+                continue
+            dx, dy = d
+            st.x += dx
+            st.y += dy
+            st.history = deque((TrackPoint(h.frame_index, h.timestamp_us, h.x_px + dx, h.y_px + dy)
+                                for h in st.history), maxlen=st.history.maxlen)  # fmt: skip
+
     def update(
         self, candidates: list[Candidate], frame_index: int, timestamp_us: int | None = None
     ) -> list[Track]:

@@ -46,6 +46,19 @@ def test_missing_weights_exits_2(tmp_path):
     assert r.stderr.strip() == f"detector: error: {missing}: weights file not found"
 
 
+@pytest.mark.parametrize("args,message", [
+    (["--drop-link-every", "30"], "--drop-link-every: is not allowed without --one-service"),
+    (["--one-service", "--drop-link-every", "12"],
+     "--drop-link-every: 12 is not allowed (must be more than the 15 s each drop lasts"),
+    (["--one-service", "--every", "0"], "--every: 0.0 is not allowed (must be > 0 seconds)"),
+])  # fmt: skip
+def test_bad_soak_arguments_exit_2_before_any_work(tmp_path, args, message):
+    """companion soak refuses what it cannot do with one line naming the option, before rendering a flight."""
+    r = run("-m", "companion.cli", "soak", "--out", str(tmp_path), *args)
+    assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert not (tmp_path / "scenarios").exists()
+
+
 def test_missing_image_exits_2(tmp_path):
     """An image path that does not exist: exit 2 and a line naming it."""
     r = run("-m", "detector.cli", "detect", str(tmp_path / "x.png"), "--untrained")

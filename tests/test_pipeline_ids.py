@@ -64,3 +64,33 @@ def test_reported_ids_wrap_within_the_message_field():
     out += run(p, range(10, 20), lambda i: (300.0, 700.0), rng)
     ids = [r.report_id for _, rs, _ in out for r in rs]
     assert ids[0] == REPORT_ID_MAX and ids[-1] == 1 and set(ids) == {REPORT_ID_MAX, 1}
+
+
+def test_a_track_keeps_its_id_when_attitude_returns_after_an_outage():
+    """Attitude stops arriving for 2 s while the airframe yaws 0.05 deg a frame (the aircraft moves 3 px a
+    frame in the image, which the tracker follows in the last attitude's frame), then comes back: the
+    tracking frame switches to the fresh attitude, 1.5 deg (84 px) away. The track is moved into the new
+    frame from its last image position, so it goes on under its id: no second confirmation, no second
+    alert, no window of frames without a report."""
+    from companion.geometry import body_direction_to_pixel
+    from companion.pipeline import intrinsics_for, mount_for
+    from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
+
+    cam = CameraConfig()
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    p = Pipeline(cam, TrackerConfig(window=10, coast_frames=0), ThreatConfig())
+    target = np.array([np.cos(np.radians(3)), np.sin(np.radians(3)), np.tan(np.radians(2))])  # NED, fixed
+    ids, confirmations = set(), 0
+    for i in range(90):
+        t = int(i * 1e6 / FPS)
+        yaw = 0.0 if i < 30 else 0.05 * min(i - 30, 30)  # yaws 1.5 deg during frames 30-59, then holds
+        q = euler_to_quaternion(0.0, 0.0, yaw)
+        body = quaternion_to_matrix(q).T @ target
+        px = body_direction_to_pixel(body, k, mount)
+        att = None if 30 <= i < 60 else Attitude(q, t)  # no attitude for frames 30-59
+        _, reports = p.step([cand(*px)], t, 1_700_000_000_000_000 + t, att, None)
+        if i >= 10:
+            assert reports, f"frame {i}: no report"
+        ids |= {r.report_id for r in reports}
+        confirmations += sum(r.track.newly_confirmed for r in reports)
+    assert ids == {1} and confirmations == 1

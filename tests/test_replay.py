@@ -120,15 +120,15 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     """--one-service: one service runs the whole time while the autopilot and the camera loop the flight;
     more frames go through it than the flight has, without error, a sample line comes every interval, and
     the threads and open files stay as they were (nothing is started per lap). With --drop-link-every the
-    autopilot falls silent past the link's timeout (2 s here) and the link comes back each time."""
+    autopilot falls silent past the link's timeout (1 s here, 6 s silent) and the link comes back each time."""
     from companion.cli import main
 
     n_flight = sum(1 for line in (scenario / "truth.jsonl").read_text().splitlines() if line.strip())
     config = tmp_path / "companion.yaml"
-    config.write_text("mavlink:\n  telemetry:\n    connect_timeout_s: 2\n")
+    config.write_text("mavlink:\n  telemetry:\n    connect_timeout_s: 1\n")
     rc = main(["soak", "--one-service", "--minutes", "0.35", "--every", "3", "--scenario", str(scenario),
                "--weights", str(shipped_weights("fast")), "--out", str(tmp_path), "--preload",
-               "--config", str(config), "--drop-link-every", "7"])  # fmt: skip
+               "--config", str(config), "--drop-link-every", "8"])  # fmt: skip
     assert rc == 0
     out = capsys.readouterr().out
     summary = dict(kv.rsplit(" ", 1) for kv in out.split("soak summary: ", 1)[1].splitlines()[0].split(", "))
