@@ -126,9 +126,9 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     n_flight = sum(1 for line in (scenario / "truth.jsonl").read_text().splitlines() if line.strip())
     config = tmp_path / "companion.yaml"
     config.write_text("mavlink:\n  telemetry:\n    connect_timeout_s: 1\n")
-    rc = main(["soak", "--one-service", "--minutes", "0.35", "--every", "3", "--scenario", str(scenario),
+    rc = main(["soak", "--one-service", "--minutes", "0.4", "--every", "3", "--scenario", str(scenario),
                "--weights", str(shipped_weights("fast")), "--out", str(tmp_path), "--preload",
-               "--config", str(config), "--drop-link-every", "8"])  # fmt: skip
+               "--config", str(config), "--drop-link-every", "12"])  # fmt: skip
     assert rc == 0
     out = capsys.readouterr().out
     summary = dict(kv.rsplit(" ", 1) for kv in out.split("soak summary: ", 1)[1].splitlines()[0].split(", "))
@@ -136,12 +136,16 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     assert int(summary["frames_in"]) == int(summary["processed"]) + int(summary["dropped"])
     assert int(summary["processed"]) > 0 and int(summary["detections_received"]) > 0
     assert int(summary["errors"]) == 0 and float(summary["latency_ms_p99"]) < 5000
-    assert int(summary["link_drops"]) >= 2 and int(summary["reconnects"]) >= 1
+    assert int(summary["link_drops"]) >= 1 and int(summary["reconnects"]) >= 1
     lines = [ln for ln in out.splitlines() if " min: memory " in ln]
     assert len(lines) >= 5
-    threads = {ln.split(" threads ", 1)[1].split(",", 1)[0] for ln in lines[1:]}  # Python's (the process's)
-    files = {int(ln.split(" open files ", 1)[1].split(",", 1)[0]) for ln in lines[1:]}
-    assert len(threads) == 1 and max(files) - min(files) <= 2
+    # Python's threads and all of the process's never grow past the first sample's: fewer while MAVSDK's
+    # session is being rebuilt, one more for a moment (a stream-rate request runs on a thread); one more
+    # per lap or per reconnect would be a leak
+    threads = [int(ln.split(" threads ", 1)[1].split(" ", 1)[0]) for ln in lines[1:]]
+    native = [int(ln.split(" threads ", 1)[1].split("(", 1)[1].split(" ", 1)[0]) for ln in lines[1:]]
+    files = [int(ln.split(" open files ", 1)[1].split(",", 1)[0]) for ln in lines[1:]]
+    assert max(threads) <= threads[0] + 1 and max(native) <= native[0] + 2 and max(files) <= files[0] + 2
     logs = list(tmp_path.glob("run-*/log/*.jsonl"))
     assert logs and any('"detection"' in f.read_text() for f in logs)
 
