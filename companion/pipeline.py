@@ -96,8 +96,8 @@ class Pipeline:
     ``newly_held`` lists the tracks first held back in the last step, with the test's figures (for logs).
 
     Confirmed tracks are reported under their own ids, 1, 2, 3, ... in the order of confirmation
-    (:data:`REPORT_ID_MAX`); ``ended_report_ids`` maps the tracker ids of the tracks that ended in the last
-    step to the ids they were reported under.
+    (:data:`REPORT_ID_MAX`); ``report_ids`` maps the tracker ids of live confirmed tracks to those ids, and
+    ``ended_report_ids`` those of the tracks that ended in the last step.
     """
 
     def __init__(
@@ -131,15 +131,15 @@ class Pipeline:
         self._orig: dict[int, Candidate] = {}
         self._index_of: dict[int, int] = {}  # id(tracker-space candidate) -> index of the image candidate
         self._last_px: dict[int, tuple[float, float]] = {}
-        self._report_ids: dict[int, int] = {}  # tracker id -> reported id, for live confirmed tracks
+        self.report_ids: dict[int, int] = {}  # tracker id -> reported id, for live confirmed tracks
         self._next_report_id = 1
         self.ended_report_ids: dict[int, int] = {}
 
     def report_id(self, tracker_id: int) -> int:
         """The id a confirmed track is reported under, given at its first report."""
-        rid = self._report_ids.get(tracker_id)
+        rid = self.report_ids.get(tracker_id)
         if rid is None:
-            rid = self._report_ids[tracker_id] = self._next_report_id
+            rid = self.report_ids[tracker_id] = self._next_report_id
             self._next_report_id = self._next_report_id % REPORT_ID_MAX + 1
         return rid
 
@@ -163,11 +163,9 @@ class Pipeline:
             self._orig = dict(enumerate(candidates))
             self._index_of = {id(c): i for i, c in self._orig.items()}
             return dict(self._orig)
-        heading = attitude.euler_deg[2]
         self._orig = {}
         for i, c in enumerate(candidates):
-            b = pixel_bearing(c.centroid_x_px, c.centroid_y_px, self.k, self.mount, attitude)
-            x, y = self._stab(b.azimuth_deg, b.elevation_deg, heading)
+            x, y = self._tracker_xy(c.centroid_x_px, c.centroid_y_px, attitude)
             out[i] = dc_replace(c, centroid_x_px=x, centroid_y_px=y)
             self._orig[i] = c
         self._index_of = {id(c): i for i, c in out.items()}
@@ -180,12 +178,15 @@ class Pipeline:
         position, so it goes on under its id instead of ending and being confirmed again a window later."""
         offsets = {}
         for tid, (px, py) in self._last_px.items():
-            a = pixel_bearing(px, py, self.k, self.mount, last)
-            b = pixel_bearing(px, py, self.k, self.mount, fresh)
-            xa, ya = self._stab(a.azimuth_deg, a.elevation_deg, last.euler_deg[2])
-            xb, yb = self._stab(b.azimuth_deg, b.elevation_deg, fresh.euler_deg[2])
+            xa, ya = self._tracker_xy(px, py, last)
+            xb, yb = self._tracker_xy(px, py, fresh)
             offsets[tid] = (xb - xa, yb - ya)
         self.tracker.shift(offsets)
+
+    def _tracker_xy(self, x_px: float, y_px: float, attitude: Attitude) -> tuple[float, float]:
+        """An image point in the tracker's frame under ``attitude``."""
+        b = pixel_bearing(x_px, y_px, self.k, self.mount, attitude)
+        return self._stab(b.azimuth_deg, b.elevation_deg, attitude.euler_deg[2])
 
     def _unstabilise(self, tr: Track, stab: dict[int, Candidate]) -> Track:
         """The track as the image shows it: its candidate and centroid in frame pixels."""
@@ -222,8 +223,8 @@ class Pipeline:
         self.ended = [self._unstabilise(t, stab) for t in self.tracker.ended]
         self.ended_report_ids = {}
         for tr in self.ended:
-            if tr.track_id in self._report_ids:
-                self.ended_report_ids[tr.track_id] = self._report_ids.pop(tr.track_id)
+            if tr.track_id in self.report_ids:
+                self.ended_report_ids[tr.track_id] = self.report_ids.pop(tr.track_id)
             self._hist.pop(tr.track_id, None)
             self._last_px.pop(tr.track_id, None)
             self.held.pop(tr.track_id, None)

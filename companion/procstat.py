@@ -16,11 +16,12 @@ __all__ = ["rss_mb", "os_threads", "open_files", "cpu_times", "steal_share"]
 def rss_mb() -> float:
     """Resident memory of this process now (MB), from /proc; falls back to the peak on other systems."""
     try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
+        lines = Path("/proc/self/status").read_text().splitlines()
     except OSError:
-        pass
+        lines = []
+    for line in lines:
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 

@@ -165,7 +165,7 @@ async def _replay_async(
                 if r.track.newly_confirmed:
                     confirmations.append((pos, r.track.track_id, r.track.centroid_x_px, r.track.centroid_y_px))
             if writer is not None:
-                writer.write(frame.image, tracks, reps)
+                writer.write(frame.image, tracks, reps, service.pipeline.report_ids)
 
         service = build_service(cfg, detector=detector, source=source, on_report=on_report)
         alerts: list[tuple[float, int, str]] = []

@@ -80,6 +80,11 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
         "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),
         "rss_start_mb": rss0, "rss_end_mb": rss_mb(), "rss_after_first_pass_mb": passes[0],
     }  # fmt: skip
+    return _report(summary, det, speed, write_docs, command)
+
+
+def _report(summary: dict, det, speed: float, write_docs: str | None, command: str) -> dict:
+    """Add the detector and speed to a soak's summary, print it as one line, and write the docs row."""
     summary["backend"] = det.backend_name + (f", {det.scheme}" if hasattr(det, "scheme") else "")
     summary["speed"] = speed
     print(
@@ -154,14 +159,7 @@ def soak_service(minutes: float, scenario: str | None = None, out: str = "runs/s
     summary = asyncio.run(_soak_service_async(scen, scen_data, cfg, det, speed, minutes, every_s, preload,
                                               drop_link_every_s))  # fmt: skip
     summary["rss_start_mb"] = rss0
-    summary["backend"] = det.backend_name + (f", {det.scheme}" if hasattr(det, "scheme") else "")
-    summary["speed"] = speed
-    print(
-        "soak summary: " + ", ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}" for k, v in summary.items())
-    )
-    if write_docs:
-        print(f"soak: wrote {write_e2e_section(write_docs, summary, command)}")
-    return summary
+    return _report(summary, det, speed, write_docs, command)
 
 
 async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: float, minutes: float,
@@ -198,17 +196,15 @@ async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: floa
             laps["n"] = lap
 
     latency, inference = _Histogram(), _Histogram()
-    holder: dict = {}
 
-    def on_report(frame, tracks, reports) -> None:
-        h = holder["service"].health
+    def on_report(frame, tracks, reports) -> None:  # called by the service below, once it runs
+        h = service.health
         inference.add(h.inference_ms[-1])
         if reports:
             latency.add(h.latency_ms[-1])
 
     source = IterableSource(frames(), clock, (cfg.camera.width_px, cfg.camera.height_px))
     service = build_service(cfg, detector=det, source=source, on_report=on_report)
-    holder["service"] = service
     samples: list[tuple[float, float]] = []  # (minutes, RSS MB)
     steals: list[float | None] = []
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import asyncio
 import glob
 import time
-from collections.abc import AsyncIterator, Callable, Iterator
+from collections.abc import AsyncIterator, Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -410,13 +410,13 @@ class VideoSink:
         if not self._w.isOpened():
             raise SourceError(f"--video: cannot write {self.path} (unsupported extension or codec)")
         self.frames = 0
-        self._report_ids: dict[int, int] = {}  # tracker id -> the id its reports go out with
 
-    def write(self, image: np.ndarray, tracks: list, reports: list) -> None:
-        """Draw tracks (grey: tentative, green: confirmed, red: collision course) and write the frame."""
+    def write(self, image: np.ndarray, tracks: list, reports: list, report_ids: Mapping[int, int]) -> None:
+        """Draw tracks (grey: tentative, green: confirmed, red: collision course) and write the frame;
+        confirmed tracks are labelled with the ids they are reported under (``report_ids``, by tracker id:
+        :attr:`companion.pipeline.Pipeline.report_ids`, which also holds those of coasting tracks)."""
         img = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
         by_id = {r.track.track_id: r for r in reports}
-        self._report_ids.update({t: r.report_id for t, r in by_id.items()})  # a coasting track keeps its label
         for tr in tracks:
             c = tr.candidate
             if c is not None:
@@ -429,7 +429,7 @@ class VideoSink:
             colour = (0, 0, 255) if r is not None and r.collision else (0, 220, 0)
             x, y = int(tr.centroid_x_px), int(tr.centroid_y_px)
             cv2.rectangle(img, (x - 14, y - 14), (x + 14, y + 14), colour, 2)
-            label = f"T{self._report_ids.get(tr.track_id, '?')}"
+            label = f"T{report_ids.get(tr.track_id, '?')}"
             if r is not None:
                 az = r.bearing.azimuth_deg if r.bearing.azimuth_deg is not None else r.bearing.azimuth_body_deg
                 label += f" az {az:.1f}"
@@ -438,8 +438,6 @@ class VideoSink:
                 if r.tau_s is not None:
                     label += f" tau {r.tau_s:.0f}s"
             cv2.putText(img, label, (x + 18, y - 8), cv2.FONT_HERSHEY_SIMPLEX, 0.55, colour, 1, cv2.LINE_AA)
-        live = {tr.track_id for tr in tracks}
-        self._report_ids = {t: v for t, v in self._report_ids.items() if t in live}
         white = (255, 255, 255)
         cv2.putText(img, f"frame {self.frames}", (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6, white, 1, cv2.LINE_AA)
         self._w.write(img)

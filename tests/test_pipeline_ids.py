@@ -94,3 +94,28 @@ def test_a_track_keeps_its_id_when_attitude_returns_after_an_outage():
         ids |= {r.report_id for r in reports}
         confirmations += sum(r.track.newly_confirmed for r in reports)
     assert ids == {1} and confirmations == 1
+
+
+def test_the_video_labels_tracks_with_their_reported_ids_through_a_coast(tmp_path):
+    """companion replay --video: a confirmed track is drawn with the id it goes out with, also in the
+    frames it coasts through (no report then), and the file holds every frame written."""
+    import cv2
+
+    from companion.sources import VideoSink
+
+    rng = np.random.default_rng(2)
+    p = Pipeline(CameraConfig(), TrackerConfig(window=5, coast_frames=3), ThreatConfig())
+    sink = VideoSink(tmp_path / "out.mp4", 1280, 960)
+    labels = []
+    for i in range(14):
+        t = int(i * 1e6 / FPS)
+        cands = [cand(*xy) for xy in rng.uniform((100, 100), (1180, 860), (2, 2))]
+        if i < 10:
+            cands.append(cand(640.0, 480.0))
+        tracks, reports = p.step(cands, t, 1_700_000_000_000_000 + t, Attitude((1.0, 0.0, 0.0, 0.0), t), None)
+        sink.write(np.zeros((960, 1280), np.uint8), tracks, reports, p.report_ids)
+        labels.append([p.report_ids.get(tr.track_id) for tr in tracks if tr.confirmed])
+    sink.close()
+    assert labels[6] == [1] and labels[11] == [1]  # reported at frame 6; coasting (no candidate) at 11
+    cap = cv2.VideoCapture(str(tmp_path / "out.mp4"))
+    assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 14 == sink.frames
