@@ -68,6 +68,9 @@ class ServiceConfig:
     ready_timeout_s: float = check(in_range(0.0, 3600.0), 30.0)  # READY even without autopilot after this
     drain_timeout_s: float = check(in_range(0.1, 600.0), 10.0)  # time for the frame in flight at shutdown
     frame_stall_s: float = check(in_range(0.1, 600.0), 5.0)  # no processed frame this long: unhealthy
+    # Without attitude (a link drop) the tracker and the keyframe scan follow the background's image motion
+    # (detector.egomotion) instead of taking the image as still: tracks survive the airframe's turns.
+    image_motion: bool = True
     weights_fast: bool = True  # null detector.weights: the shipped width-16 model (false: SegNet-64, for GPUs)
     # The interpreter's GIL switch interval while the service runs: the event loop (heartbeats, answers to
     # TIMESYNC and commands, frames in) waits at most this long for the detector thread's Python code.

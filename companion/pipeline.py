@@ -12,6 +12,8 @@ from collections import deque
 from dataclasses import dataclass
 from dataclasses import replace as dc_replace
 
+import numpy as np
+
 from companion.config import CameraConfig, ServiceGroundConfig, ThreatConfig
 from companion.geometry import Bearing, CameraIntrinsics, CameraMount, destination_point, ned_offset_m, pixel_bearing
 from companion.threat import (
@@ -26,6 +28,7 @@ from companion.threat import (
 )
 from detector.candidates import Candidate, merge_fragments
 from detector.config import TrackerConfig
+from detector.egomotion import apply_affine, compose_affine, invert_affine
 from detector.parallax import GroundMotion, ground_motion_frame
 from detector.tracker import Track, TrackPoint, WindowTracker
 from mavlink_bridge.attitude import Attitude, Position
@@ -128,9 +131,12 @@ class Pipeline:
         self._stab = _Stabiliser(self.k.fx_px)
         self._stab_attitude: Attitude | None = None  # the attitude the tracker's frame is built from
         self._stale = False  # the last frame had no fresh attitude (the frame above was kept)
+        self._to_ref: np.ndarray | None = None  # this frame's pixels to the reference image's (None: the same)
         self._orig: dict[int, Candidate] = {}
         self._index_of: dict[int, int] = {}  # id(tracker-space candidate) -> index of the image candidate
-        self._last_px: dict[int, tuple[float, float]] = {}
+        self._last_px: dict[int, tuple[float, float]] = {}  # tracker id -> image position of the last hit
+        self._last_ref: dict[int, tuple[float, float]] = {}  # and in the reference image (see _ref_point)
+        self._ref_pts: dict[int, tuple[float, float]] = {}  # candidate index -> its reference-image point
         self.report_ids: dict[int, int] = {}  # tracker id -> reported id, for live confirmed tracks
         self._next_report_id = 1
         self.ended_report_ids: dict[int, int] = {}
@@ -143,43 +149,68 @@ class Pipeline:
             self._next_report_id = self._next_report_id % REPORT_ID_MAX + 1
         return rid
 
-    def _stabilise(self, candidates: list[Candidate], attitude: Attitude | None) -> dict[int, Candidate]:
+    def _stabilise(
+        self, candidates: list[Candidate], attitude: Attitude | None, motion: np.ndarray | None
+    ) -> dict[int, Candidate]:
         """Tracker-space candidates keyed by the index of the original (image) candidate.
 
         Without a fresh attitude the last one known keeps the tracker's frame (tracking only: bearings use
         the frame's own attitude, so they go out in body frame). Switching to raw image pixels instead would
         move every target by the stabilisation offset at once and restart every track, costing a window of
-        frames of detections and a second alert for the same aircraft when attitude stops arriving.
+        frames of detections and a second alert for the same aircraft when attitude stops arriving. The
+        airframe goes on turning meanwhile; ``motion``, the background's image motion since the last
+        processed frame (detector.egomotion), takes each frame back into the last attitude's image, so a
+        target keeps its place in the tracker's eyes. A frame without it is taken as not moved.
         """
-
-        out: dict[int, Candidate] = {}
+        to_ref = self._to_ref
+        if motion is not None and (attitude is None or self._stale):
+            back = invert_affine(motion)
+            to_ref = back if to_ref is None else compose_affine(to_ref, back)
         if attitude is not None:
-            if self._stale and self._stab_attitude is not None:
-                self._reanchor(self._stab_attitude, attitude)
-            self._stab_attitude = attitude
+            if self._stale:
+                self._reanchor(attitude, to_ref)
+            self._stab_attitude, to_ref = attitude, None
+        self._to_ref = to_ref
         self._stale = attitude is None
-        attitude = self._stab_attitude
-        if attitude is None:
-            self._orig = dict(enumerate(candidates))
-            self._index_of = {id(c): i for i, c in self._orig.items()}
-            return dict(self._orig)
-        self._orig = {}
-        for i, c in enumerate(candidates):
-            x, y = self._tracker_xy(c.centroid_x_px, c.centroid_y_px, attitude)
+        self._orig = dict(enumerate(candidates))
+        self._ref_pts = {}
+        out = {}
+        for i, c in self._orig.items():
+            r = self._ref_pts[i] = self._ref_point(c.centroid_x_px, c.centroid_y_px)
+            x, y = self._ref_to_tracker(*r)
             out[i] = dc_replace(c, centroid_x_px=x, centroid_y_px=y)
-            self._orig[i] = c
         self._index_of = {id(c): i for i, c in out.items()}
         return out
 
-    def _reanchor(self, last: Attitude, fresh: Attitude) -> None:
+    def wants_motion(self, attitude: Attitude | None) -> bool:
+        """Whether :meth:`step` uses the image motion for a frame with this attitude: without one, and on
+        the first frame it is back (the tracks are moved into its frame from where the motion took them)."""
+        return attitude is None or self._stale
+
+    def _ref_point(self, x_px: float, y_px: float) -> tuple[float, float]:
+        """An image point of this frame in the reference image: the last attitude's frame's, after the image
+        motion since it (the first attitude-less frame's when none has come yet); this frame's with attitude."""
+        return apply_affine(self._to_ref, x_px, y_px) if self._to_ref is not None else (x_px, y_px)
+
+    def _ref_to_tracker(self, x_px: float, y_px: float) -> tuple[float, float]:
+        """A point of the reference image in the tracker's frame (the image's own pixels before any attitude)."""
+        if self._stab_attitude is None:
+            return x_px, y_px
+        return self._tracker_xy(x_px, y_px, self._stab_attitude)
+
+    def _reanchor(self, fresh: Attitude, to_ref: np.ndarray | None) -> None:
         """Attitude is back after frames without it: the tracker's frame switches from the last attitude
-        known to the fresh one, which moves every target by the airframe's rotation during the outage (a
-        degree is 56 px at 3200 px focal length). Each live track is moved by as much, from its last image
-        position, so it goes on under its id instead of ending and being confirmed again a window later."""
+        known (and the image motion since) to the fresh one. Without the image motion that moves every
+        target by the airframe's rotation during the outage (a degree is 56 px at 3200 px focal length);
+        with it, by the error the motion built up. Each live track is moved by as much, from its last hit
+        (taken into this frame by the image motion, ``to_ref`` this frame's to the reference image), so it
+        goes on under its id instead of ending and being confirmed again a window later."""
+        forward = invert_affine(to_ref) if to_ref is not None else None
         offsets = {}
-        for tid, (px, py) in self._last_px.items():
-            xa, ya = self._tracker_xy(px, py, last)
-            xb, yb = self._tracker_xy(px, py, fresh)
+        for tid, (rx, ry) in self._last_ref.items():
+            xa, ya = self._ref_to_tracker(rx, ry)
+            qx, qy = apply_affine(forward, rx, ry) if forward is not None else (rx, ry)
+            xb, yb = self._tracker_xy(qx, qy, fresh)
             offsets[tid] = (xb - xa, yb - ya)
         self.tracker.shift(offsets)
 
@@ -195,8 +226,10 @@ class Pipeline:
             # A miss: keep the last image position we reported for this track.
             last = self._last_px.get(tr.track_id)
             return dc_replace(tr, centroid_x_px=last[0], centroid_y_px=last[1]) if last else tr
-        orig = self._orig[self._index_of[id(tr.candidate)]]
+        i = self._index_of[id(tr.candidate)]
+        orig = self._orig[i]
         self._last_px[tr.track_id] = (orig.centroid_x_px, orig.centroid_y_px)
+        self._last_ref[tr.track_id] = self._ref_pts[i]
         return dc_replace(tr, candidate=orig, centroid_x_px=orig.centroid_x_px, centroid_y_px=orig.centroid_y_px)
 
     def step(
@@ -206,18 +239,21 @@ class Pipeline:
         unix_us: int,
         attitude: Attitude | None,
         position: Position | None,
+        motion: np.ndarray | None = None,
     ) -> tuple[list[Track], list[TrackReport]]:
         """One processed frame: every live track, and a report for each confirmed track seen in it.
 
         ``t_us`` is the capture time on the companion's monotonic clock, ``unix_us`` the same instant in
         Unix time (for the messages). Frames are counted as processed frames: dropped camera frames are
-        not misses (the effective rate is reported by the service).
+        not misses (the effective rate is reported by the service). ``motion`` (used only without attitude)
+        is the 2x3 affine transform from the last processed frame's pixels to this one's that the background
+        moved by (detector.egomotion.BackgroundMotion).
         """
         self.frame_index += 1
         self.newly_held = []
         if self._merge_px is not None:
             candidates = merge_fragments(candidates, self._merge_px)
-        stab = self._stabilise(candidates, attitude)
+        stab = self._stabilise(candidates, attitude, motion)
         self._note_own(position, attitude is not None)
         tracks = [self._unstabilise(t, stab) for t in self.tracker.update(list(stab.values()), self.frame_index, t_us)]
         self.ended = [self._unstabilise(t, stab) for t in self.tracker.ended]
@@ -227,6 +263,7 @@ class Pipeline:
                 self.ended_report_ids[tr.track_id] = self.report_ids.pop(tr.track_id)
             self._hist.pop(tr.track_id, None)
             self._last_px.pop(tr.track_id, None)
+            self._last_ref.pop(tr.track_id, None)
             self.held.pop(tr.track_id, None)
         for tr in tracks:
             if tr.confirmed:

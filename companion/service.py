@@ -37,6 +37,7 @@ from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_a
 from companion.procstat import open_files, os_threads, rss_mb
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
+from detector.egomotion import BackgroundMotion, apply_affine
 from mavlink_bridge.messages import MAV_STATE, MAV_STATE_NAME
 
 __all__ = ["Service", "Health", "LatestSlot", "measured_fps", "read_status"]
@@ -126,6 +127,10 @@ class Health:
     # What a keyframe detector ran (detector.keyframe.KeyframeDetector.counts): whole frames, band frames,
     # windows-only frames, windows, band frames with more windows than it runs. None: whole frames only.
     scheme: dict[str, int] | None = None
+    # Frames processed without a fresh attitude: placed in the tracker's frame by the background's image
+    # motion (detector.egomotion), or taken as not moved (no measurement: too little texture, no fit).
+    motion_frames: int = 0
+    motion_unmeasured: int = 0
 
     def snapshot(self) -> dict[str, Any]:
         """A JSON-ready view with p50/p99 latencies and the effective processing rate."""
@@ -230,6 +235,7 @@ class Service:
         self._set_camera_fps = getattr(owner, "set_camera_fps", None)
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
+        self._egomotion = BackgroundMotion() if cfg.service.image_motion else None
         self._in_flight: asyncio.Future | None = None
         self._announced: set[int] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -341,7 +347,6 @@ class Service:
             if self.telemetry is not None:
                 pos = position_at(self.telemetry.position, self.telemetry.velocity, frame.t_us)
             t0 = time.perf_counter()
-            detect = self.detect
             # A keyframe detector: tell it how the image moved since the last processed frame, how long ago
             # that was (after a long gap it looks at the whole frame), and where the live tracks were.
             extra: dict = {}
@@ -355,16 +360,17 @@ class Service:
                 extra["gap_s"] = None if last is None else (frame.t_us - last) / 1e6
             if self._detect_takes_focus:  # the live tracks' positions in the last processed frame
                 extra["focus"] = tuple(self.pipeline.focus)
-            if extra:
-                detect = functools.partial(self.detect, **extra)
-            self._in_flight = loop.run_in_executor(self._executor, detect, frame.image)
+            # Without attitude (or, for the detector, without the last frame's) the background's image motion
+            # stands in: measured in the detector's thread, before the detector that takes it.
+            measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or extra.get("shift", 0) is None)
+            self._in_flight = loop.run_in_executor(self._executor, self._detect_frame, frame.image, extra, measure)
             try:
-                cands = await asyncio.shield(self._in_flight)
+                cands, motion = await asyncio.shield(self._in_flight)
             except asyncio.CancelledError:
                 # Shutdown: finish the frame in flight (bounded), then stop.
                 with contextlib.suppress(Exception):
-                    cands = await asyncio.wait_for(self._in_flight, self.cfg.service.drain_timeout_s)
-                    self._handle(frame, cands, att, pos, t0)
+                    cands, motion = await asyncio.wait_for(self._in_flight, self.cfg.service.drain_timeout_s)
+                    self._handle(frame, cands, att, pos, t0, motion)
                 raise
             except Exception as e:  # a detector failure skips the frame, never the service
                 self.health.detector_errors += 1
@@ -373,15 +379,28 @@ class Service:
             finally:
                 self._in_flight = None
             try:
-                self._handle(frame, cands, att, pos, t0)
+                self._handle(frame, cands, att, pos, t0, motion)
             except Exception as e:  # a bug in one frame's handling must not end the service in flight
                 self.health.detector_errors += 1
                 log.exception("handling frame %d failed: %s", frame.seq, e)
         stop.set()  # the source ended: the whole service winds down
 
-    def _handle(self, frame: Frame, cands: list, att, pos, t0: float) -> None:
+    def _detect_frame(self, image: np.ndarray, extra: dict, measure: bool) -> tuple[list, np.ndarray | None]:
+        """In the detector's thread: the image motion since the last processed frame (when ``measure``;
+        a keyframe detector without an attitude-based shift gets it as its shift), then the candidates."""
+        motion = self._egomotion.update(image, measure) if self._egomotion is not None else None
+        if motion is not None and "shift" in extra and extra["shift"] is None:
+            extra = {**extra, "shift": functools.partial(apply_affine, motion)}
+        return self.detect(image, **extra), motion
+
+    def _handle(self, frame: Frame, cands: list, att, pos, t0: float, motion: np.ndarray | None = None) -> None:
         inf_ms = (time.perf_counter() - t0) * 1000
         h = self.health
+        if att is None and self._egomotion is not None:
+            if motion is not None:
+                h.motion_frames += 1
+            else:
+                h.motion_unmeasured += 1
         h.inference_ms.append(inf_ms)
         h.processed += 1
         now_mono = time.monotonic()
@@ -389,7 +408,7 @@ class Service:
         if h.first_processed_mono is None:
             h.first_processed_mono = now_mono
         unix_us = int((time.time() - (time.monotonic_ns() // 1000 - frame.t_us) / 1e6) * 1e6)
-        tracks, reports = self.pipeline.step(cands, frame.t_us, unix_us, att, pos)
+        tracks, reports = self.pipeline.step(cands, frame.t_us, unix_us, att, pos, motion)
         for tid, g in self.pipeline.newly_held:  # tentative tracks: the tracker's id, no reported id yet
             h.ground_held_tracks += 1
             log.info("tracker track %d held back by the ground-motion test: %s", tid, g.describe())

@@ -120,7 +120,8 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     """--one-service: one service runs the whole time while the autopilot and the camera loop the flight;
     more frames go through it than the flight has, without error, a sample line comes every interval, and
     the threads and open files stay as they were (nothing is started per lap). With --drop-link-every the
-    autopilot falls silent past the link's timeout (1 s here, 6 s silent) and the link comes back each time."""
+    autopilot falls silent past the link's timeout (1 s here, 6 s silent) and the link comes back each time;
+    meanwhile the tracker follows the image motion measured from the frames."""
     from companion.cli import main
 
     n_flight = sum(1 for line in (scenario / "truth.jsonl").read_text().splitlines() if line.strip())
@@ -137,6 +138,8 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     assert int(summary["processed"]) > 0 and int(summary["detections_received"]) > 0
     assert int(summary["errors"]) == 0 and float(summary["latency_ms_p99"]) < 5000
     assert int(summary["link_drops"]) >= 1 and int(summary["reconnects"]) >= 1
+    # the frames without attitude were placed by the background's image motion, measured in nearly all
+    assert int(summary["motion_frames"]) > 10 * int(summary["motion_unmeasured"]) >= 0
     lines = [ln for ln in out.splitlines() if " min: memory " in ln]
     assert len(lines) >= 5
     # Python's threads and all of the process's never grow past the first sample's: fewer while MAVSDK's
