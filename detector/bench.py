@@ -142,6 +142,7 @@ class BenchResult:
     gpu: list[dict[str, Any]] = field(default_factory=list)  # CUDA variants: the network alone, batch 1
     matmul: dict[str, float] = field(default_factory=dict)  # dtype -> GFLOP/s of a dense matrix product here
     matmul_n: int = 0
+    egomotion: dict[str, Any] | None = None  # the background's image motion between two frames (no network)
 
 
 def time_calls(fn: Callable[[], Any], *, min_iters: int, max_iters: int, budget_s: float) -> list[float]:
@@ -174,6 +175,26 @@ def time_interleaved(fns: Sequence[Callable[[], Any]], *, min_iters: int, max_it
 
 
 MATMUL_N = 2048
+
+
+def egomotion_ms(frames: Sequence[np.ndarray], **timing: Any) -> dict[str, Any]:
+    """What the service adds to a frame processed without attitude: the background's image motion since
+    the frame before (detector.egomotion), timed over the consecutive pairs of ``frames`` in turn."""
+    from detector.egomotion import BackgroundMotion
+
+    bm = BackgroundMotion()
+    pairs = list(zip(frames[:-1], frames[1:], strict=True))
+    done = {"n": 0, "measured": 0}
+
+    def call() -> None:
+        a, b = pairs[done["n"] % len(pairs)]
+        done["n"] += 1
+        bm.update(a, measure=False)  # a frame with attitude: kept, nothing computed
+        done["measured"] += bm.update(b) is not None
+
+    lat = time_calls(call, **timing)
+    return {"p50_ms": statistics.median(lat) * 1e3, "p99_ms": _percentile(lat, 99) * 1e3, "runs": len(lat),
+            "pairs": len(pairs), "measured": done["measured"] / done["n"]}  # fmt: skip
 
 
 def _window_margins(det: Any, frame: np.ndarray, margin: int, quarter: int, **timing: Any) -> dict[str, Any]:
@@ -440,10 +461,13 @@ def run_bench(
     for dt in ("float32", "bfloat16") if _cpu_bf16_ok() else ("float32",):
         res.matmul[dt] = matmul_gflops(dt, res.matmul_n, min_iters=min_iters, budget_s=min(budget_s, 2.0))
         log(f"bench: {dt} matrix product {res.matmul[dt]:.0f} GFLOP/s")
-    n_frames = max(track_frames, 1)
+    n_frames = max(track_frames, 2)
     log(f"bench: rendering {n_frames} simulator frames at {width_px}x{height}")
     frames, sim = encounter_frames(n_frames, height, width_px)
     frame = frames[0].frame
+    res.egomotion = egomotion_ms([f.frame for f in frames], min_iters=min_iters, max_iters=max(max_iters, 50),
+                                 budget_s=min(budget_s, 2.0))  # fmt: skip
+    log(f"bench: image motion {res.egomotion['p50_ms']:.1f} ms p50")
     calibration: list[np.ndarray] = []
     if any("int8" in v for v in todo):  # the frames `detector export --int8` calibrates on: far and near aircraft
         from detector.export import calibration_frames
@@ -729,6 +753,12 @@ def format_extras(res: BenchResult) -> str:
         out.append(f"Confirmed tracks, width {t['width']}, {t['frames']} simulated frames, W={t['window']}, "
                    f"threshold {t['threshold']:.6g} "
                    f"({len(ref)} tracks with torch fp32): {same}.")
+    if res.egomotion:
+        e = res.egomotion
+        out.append(f"Image motion (detector.egomotion, on frames processed while no attitude comes): "
+                   f"{e['p50_ms']:.1f} ms p50, {e['p99_ms']:.1f} ms p99 per frame at {res.width_px}x{res.height} "
+                   f"over {e['runs']} runs on {e['pairs']} consecutive frame pairs of the encounter "
+                   f"({100 * e['measured']:.0f}% measured).")
     for g in res.gpu:
         out.append(
             f"GPU, width {g['width']} {g['backend']}: the network alone (batch 1, input on the device) "

@@ -220,6 +220,7 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
     assert "1.0x" in text
     doc = out.read_text()
     assert "detector bench --quick" in doc and "cores" in doc and "1-minute load average" in doc
+    assert "Image motion (detector.egomotion, on frames processed while no attitude comes): " in doc
     # The compute bound: the quick frame's operations, and a matrix product's rate that caps the frame rate.
     import re
 
