@@ -81,6 +81,9 @@ def register_replay(sub: argparse._SubParsersAction) -> None:
                    help="companion config to start from: detector scheme, tracker, threat, ... (default: the "
                         "service's, configs/companion.yaml; the camera comes from the flight)")  # fmt: skip
     p.add_argument("--out", default="runs/replay", help="where scenarios and run state go")
+    p.add_argument("--camera-lag-ms", type=float, default=0.0, metavar="MS",
+                   help="deliver and stamp each frame this long after its exposure, as a camera with that latency "
+                        "does (0 to 1000; camera.latency_ms and latency_auto take it back out)")  # fmt: skip
     p.set_defaults(func=_replay)
 
 

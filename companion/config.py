@@ -42,6 +42,12 @@ class CameraConfig:
     mount_yaw_deg: float = check(in_range(-180.0, 180.0), 0.0)
     mount_pitch_deg: float = check(in_range(-90.0, 90.0), 0.0)
     mount_roll_deg: float = check(in_range(-180.0, 180.0), 0.0)
+    # From the exposure to the frame's stamp (after grab: readout, transfer, driver, a stream's buffering):
+    # a frame's attitude and position are those this long before its stamp. With latency_auto the service
+    # measures it in flight from the images against the attitude (companion.latency) and uses what it
+    # measures once the measurement is trusted; this value is where it starts.
+    latency_ms: float = check(in_range(-50.0, 500.0), 0.0)
+    latency_auto: bool = True
     reopen_max_s: float = check(in_range(0.1, 600.0), 10.0)
 
 

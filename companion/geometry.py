@@ -123,6 +123,19 @@ def camera_ray_to_pixel(ray: np.ndarray, k: CameraIntrinsics) -> tuple[float, fl
     return k.fx_px * x + k.cx_px, k.fy_px * y + k.cy_px
 
 
+def camera_rays_to_pixels(rays: np.ndarray, k: CameraIntrinsics) -> np.ndarray:
+    """:func:`camera_ray_to_pixel` for an array of rays (..., 3): pixels (..., 2), NaN behind the camera."""
+    z = rays[..., 2]
+    front = z > 1e-12
+    z = np.where(front, z, 1.0)
+    x, y = rays[..., 0] / z, rays[..., 1] / z
+    if k.distorted:
+        x, y = _distort(x, y, k)
+    out = np.stack([k.fx_px * x + k.cx_px, k.fy_px * y + k.cy_px], axis=-1)
+    out[~front] = np.nan
+    return out
+
+
 def _rz(a: float) -> np.ndarray:
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -22,7 +22,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from companion.config import CameraConfig, CompanionConfig, ServiceConfig
+from companion.geometry import az_el_to_direction
 from companion.pipeline import TrackReport
 from companion.service import Health
 from companion.sources import Frame, IterableSource
@@ -122,7 +125,7 @@ def _lead_in(rows, seconds: float):
 
 async def _replay_async(
     scenario_dir: Path, cfg: CompanionConfig, detector, speed: float, mavlink: list[str], video: str | None,
-    quiet: bool, preload: bool = False,
+    quiet: bool, preload: bool = False, camera_lag_ms: float = 0.0,
 ) -> ReplayResult:
     from companion.app import build_service, run_until_signalled
     from detector.sim.io import read_scenario
@@ -137,8 +140,8 @@ async def _replay_async(
     try:
         t_file0 = rows[0].t_us
 
-        def clock(src_t_us: int) -> float:
-            return fake.start_monotonic_s + (src_t_us - t_file0) / 1e6 / speed
+        def clock(src_t_us: int) -> float:  # a camera with latency delivers (and stamps) each frame that late
+            return fake.start_monotonic_s + (src_t_us - t_file0) / 1e6 / speed + camera_lag_ms / 1e3
 
         def frames():
             for rf in frames_it:
@@ -223,7 +226,9 @@ def replay_config(scen: Path, config: CompanionConfig | None, out: Path) -> tupl
                                 "telemetry.csv)")  # fmt: skip
     scen_data = json.loads((scen / "scenario.json").read_text())
     base = config or CompanionConfig()
-    camera = _camera_from_scenario(scen_data)
+    # the flight's camera; how its latency is taken is the config's (camera.latency_ms, latency_auto)
+    camera = dataclasses.replace(_camera_from_scenario(scen_data), latency_ms=base.camera.latency_ms,
+                                 latency_auto=base.camera.latency_auto)  # fmt: skip
     # Persistence in time as well as frames, and an association region that grows with the time between
     # processed frames: a CPU that cannot keep up with the camera confirms after W camera frames' worth of
     # time and keeps a target that the own ship's motion moved between two processed frames.
@@ -277,18 +282,22 @@ def replay(
     quiet: bool = False,
     detector=None,
     preload: bool = False,
+    camera_lag_ms: float = 0.0,
 ) -> ReplayResult:
     """Run a replay and print its alerts and summary; returns what it found.
 
     ``preload``: decode every frame before the replay starts (memory: the whole flight), so the replayed
     camera costs what a real one does instead of a PNG decode per frame on the service's cores.
+    ``camera_lag_ms``: each frame is delivered and stamped this long after its exposure, as by a camera with
+    that latency (the service's ``camera.latency_ms`` and ``latency_auto`` are what take it back out).
     """
     from companion.app import build_detector
+    from detector.errors import ConfigError
 
     if not speed > 0:
-        from detector.errors import ConfigError
-
         raise ConfigError(f"--speed: {speed} is not allowed (must be > 0)")
+    if not 0 <= camera_lag_ms <= 1000:
+        raise ConfigError(f"--camera-lag-ms: {camera_lag_ms:g} is not allowed (must be 0 to 1000 ms)")
     scen = Path(scenario) if scenario else ensure_scenario(demo_params(), Path(out) / "scenarios")
     scen_data, cfg = replay_config(scen, config, Path(out))
     det = detector or build_detector(cfg, weights)
@@ -299,12 +308,32 @@ def replay(
               f"{scen_data.get('n_frames', '?')} frames at {cfg.camera.fps:g} Hz, speed x{speed:g}, "
               f"weights {getattr(det, 'weights_path', None) or 'given'}")  # fmt: skip
         print(f"replay: fake autopilot on UDP loopback; service state and logs in {cfg.service.state_dir}")
-    res = asyncio.run(_replay_async(scen, cfg, det, speed, list(mavlink or []), video, quiet, preload))
+    res = asyncio.run(_replay_async(scen, cfg, det, speed, list(mavlink or []), video, quiet, preload,
+                                    camera_lag_ms))  # fmt: skip
     if hasattr(det, "counts"):
         res.scheme = det.counts()
     if not quiet:
         print_summary(res, cfg)
     return res
+
+
+def bearing_errors_deg(res: ReplayResult, max_px: float = 30.0) -> list[float]:
+    """The angle between each earth-frame report's bearing and the true direction to the aircraft it shows
+    (the visible aircraft whose true centroid is nearest the track's, within ``max_px``), in degrees."""
+    out = []
+    for pos, r in res.reports:
+        b = r.bearing
+        if not b.earth_frame or pos < 0:
+            continue
+        x, y = r.track.centroid_x_px, r.track.centroid_y_px
+        near = [(math.hypot(a["centroid_x_px"] - x, a["centroid_y_px"] - y), a) for a in res.truth[pos]["aircraft"]
+                if a.get("visible") and a.get("centroid_x_px") is not None]  # fmt: skip
+        if not near or min(near, key=lambda d: d[0])[0] > max_px:
+            continue
+        a = min(near, key=lambda d: d[0])[1]
+        d = az_el_to_direction(b.azimuth_deg, b.elevation_deg) @ az_el_to_direction(a["az_ned_deg"], a["el_ned_deg"])
+        out.append(math.degrees(math.acos(max(-1.0, min(1.0, float(d))))))
+    return out
 
 
 def _truth_range_at(res: ReplayResult, pos: int, aircraft_id: int) -> float | None:
@@ -330,6 +359,12 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
                  if cfg.detector.keyframe_pace else "")  # fmt: skip
         print(f"  detector: whole frames {c['whole']}, band frames {c['band']}, windows only {c['windows_only']} "
               f"({c['windows']} windows run{capped}{paced})")  # fmt: skip
+    lat = h.get("camera_latency")
+    if lat:
+        print(f"  camera latency: {lat['in_use_ms']:.0f} ms in use, {lat['measured_ms']:.0f} ms measured over "
+              f"{lat['samples']} samples (rms {lat['rms_px']:.2f} px a point; {lat['rms_px_in_use']:.2f} px at the "
+              f"one in use), {'trusted' if lat['trusted'] else 'not trusted yet'}"
+              f"{'' if lat['auto'] else ', camera.latency_auto off'}")  # fmt: skip
     print(f"  confirmed tracks: {len(res.confirmations)}; false alarms: {res.false_tracks}")
     for aid, r in sorted(res.detection_range_m.items()):
         label = "known aircraft" if aid == 1 else f"aircraft {aid}"
@@ -339,6 +374,10 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
         print(f"  track T{r.report_id} at confirmation: bearing {_deg(r.bearing.azimuth_deg)} true, "
               f"elevation {_deg(r.bearing.elevation_deg)}, range estimate {r.range_m:.0f} "
               f"+- {r.range_sigma_m or 0:.0f} m")  # fmt: skip
+    errs = bearing_errors_deg(res)
+    if errs:
+        print(f"  earth-frame bearings against the truth: p50 {np.percentile(errs, 50):.3f} deg, p95 "
+              f"{np.percentile(errs, 95):.3f} deg over {len(errs)} reports")  # fmt: skip
     got = ", ".join(f"{k} {v}" for k, v in sorted(res.received.items()) if k in
                     ("SAA_DETECTION", "ADSB_VEHICLE", "STATUSTEXT", "HEARTBEAT"))  # fmt: skip
     print(f"  the autopilot received: {got}")
@@ -359,5 +398,5 @@ def main_replay(args) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
     cfg = load_companion_config(args.config) if args.config else None
     replay(args.scenario, speed=args.speed, mavlink=args.mavlink, video=args.video, weights=args.weights,
-           out=args.out, config=cfg)  # fmt: skip
+           out=args.out, config=cfg, camera_lag_ms=args.camera_lag_ms)  # fmt: skip
     return 0

@@ -33,6 +33,7 @@ import numpy as np
 from companion.config import CompanionConfig
 from companion.detlog import DetectionLog
 from companion.geometry import image_motion
+from companion.latency import LatencyEstimator
 from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_at
 from companion.procstat import open_files, os_threads, rss_mb
 from companion.sdnotify import Notifier
@@ -48,6 +49,13 @@ SEVERITY_NOTICE = 5
 SEVERITY_WARNING = 4
 INPUT_RATE_WINDOW_S = 2.0  # the camera's input rate in health is measured over this many recent seconds
 PACE_EVERY_FRAMES = 15  # how often a paced detector is told the camera's measured rate (frames in)
+# The camera's latency (companion.latency): two samples a second; used once 30 samples that tell latencies
+# apart fit within 3 px a point at a minimum inside the grid, better than at the latency in use and 5 ms or
+# more away from it.
+LATENCY_SAMPLE_S = 0.5
+LATENCY_MIN_SAMPLES = 30
+LATENCY_MAX_RMS_PX = 3.0
+LATENCY_STEP_MS = 5.0
 
 
 class LatestSlot:
@@ -131,6 +139,8 @@ class Health:
     # motion (detector.egomotion), or taken as not moved (no measurement: too little texture, no fit).
     motion_frames: int = 0
     motion_unmeasured: int = 0
+    # The camera's latency against the attitude: in use, measured (companion.latency), and how well it fits.
+    camera_latency: dict[str, Any] | None = None
 
     def snapshot(self) -> dict[str, Any]:
         """A JSON-ready view with p50/p99 latencies and the effective processing rate."""
@@ -236,6 +246,13 @@ class Service:
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
         self._egomotion = BackgroundMotion() if cfg.service.image_motion else None
+        self._latency_us = int(round(cfg.camera.latency_ms * 1000))  # in use: the stamp less this is the exposure
+        self._latency = None  # measures it from the image motion against the attitude (companion.latency)
+        if self._egomotion is not None and telemetry is not None and hasattr(telemetry, "attitude_between"):
+            self._latency = LatencyEstimator(self.pipeline.k, self.pipeline.mount)
+        self._latency_next_mono = 0.0
+        self._prev_t_us: int | None = None  # the last processed frame's stamp
+        self._latency_pending: deque = deque(maxlen=8)  # samples waiting for their attitude
         self._in_flight: asyncio.Future | None = None
         self._announced: set[int] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -342,10 +359,11 @@ class Service:
             frame = await self.slot.get()
             if frame is None:
                 break
-            att = self.telemetry.attitude_at(frame.t_us) if self.telemetry is not None else None
+            t_us = frame.t_us - self._latency_us  # the exposure, on the companion's clock
+            att = self.telemetry.attitude_at(t_us) if self.telemetry is not None else None
             pos = None
             if self.telemetry is not None:
-                pos = position_at(self.telemetry.position, self.telemetry.velocity, frame.t_us)
+                pos = position_at(self.telemetry.position, self.telemetry.velocity, t_us)
             t0 = time.perf_counter()
             # A keyframe detector: tell it how the image moved since the last processed frame, how long ago
             # that was (after a long gap it looks at the whole frame), and where the live tracks were.
@@ -362,7 +380,11 @@ class Service:
                 extra["focus"] = tuple(self.pipeline.focus)
             # Without attitude (or, for the detector, without the last frame's) the background's image motion
             # stands in: measured in the detector's thread, before the detector that takes it.
-            measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or extra.get("shift", 0) is None)
+            # And twice a second, with attitude, to measure the camera's latency against it (companion.latency).
+            prev_t_us, self._prev_t_us = self._prev_t_us, frame.t_us
+            sample = self._latency_sample_due(att, prev_t_us, frame.t_us)
+            measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or extra.get("shift", 0) is None
+                                                       or sample)  # fmt: skip
             self._in_flight = loop.run_in_executor(self._executor, self._detect_frame, frame.image, extra, measure)
             try:
                 cands, motion = await asyncio.shield(self._in_flight)
@@ -370,7 +392,7 @@ class Service:
                 # Shutdown: finish the frame in flight (bounded), then stop.
                 with contextlib.suppress(Exception):
                     cands, motion = await asyncio.wait_for(self._in_flight, self.cfg.service.drain_timeout_s)
-                    self._handle(frame, cands, att, pos, t0, motion)
+                    self._handle(frame, t_us, cands, att, pos, t0, motion)
                 raise
             except Exception as e:  # a detector failure skips the frame, never the service
                 self.health.detector_errors += 1
@@ -379,7 +401,11 @@ class Service:
             finally:
                 self._in_flight = None
             try:
-                self._handle(frame, cands, att, pos, t0, motion)
+                self._handle(frame, t_us, cands, att, pos, t0, motion)
+                if sample and motion is not None:
+                    self._latency_pending.append((prev_t_us, frame.t_us, motion))
+                if self._latency_pending:
+                    self._note_latency()
             except Exception as e:  # a bug in one frame's handling must not end the service in flight
                 self.health.detector_errors += 1
                 log.exception("handling frame %d failed: %s", frame.seq, e)
@@ -393,7 +419,57 @@ class Service:
             extra = {**extra, "shift": functools.partial(apply_affine, motion)}
         return self.detect(image, **extra), motion
 
-    def _handle(self, frame: Frame, cands: list, att, pos, t0: float, motion: np.ndarray | None = None) -> None:
+    def _latency_sample_due(self, att, prev_t_us: int | None, t_us: int) -> bool:
+        """Whether this frame is a latency sample: a second since the last, with attitude, and the frame
+        before processed at most 0.5 s earlier (the motion between them stays within the flow's reach)."""
+        if self._latency is None or att is None or prev_t_us is None or t_us - prev_t_us > 500_000:
+            return False
+        now = time.monotonic()
+        if now < self._latency_next_mono:
+            return False
+        self._latency_next_mono = now + LATENCY_SAMPLE_S
+        return True
+
+    def _note_latency(self) -> None:
+        """The latency samples waiting (raw stamps of two frames and the image motion between them) whose
+        attitude has all come (the grid reaches past the newer stamp); the estimate in health, and in use
+        from here on when ``camera.latency_auto`` and it is trusted."""
+        before, after = self._latency.span_us
+        latest = self.telemetry.buffer.latest
+        added = False
+        while self._latency_pending:
+            t_a_us, t_b_us, motion = self._latency_pending[0]
+            waiting = latest is not None and latest.timestamp_us < t_b_us + after
+            if waiting and time.monotonic_ns() // 1000 - t_b_us < 2_000_000:
+                break  # its attitude is still to come (or never will: dropped after 2 s)
+            self._latency_pending.popleft()
+            ts, qs = self.telemetry.attitude_between(t_a_us - before - 100_000, t_b_us + after + 100_000)
+            added |= self._latency.add(t_a_us, t_b_us, motion, ts, qs, self.telemetry.buffer.stale_us)
+        if not added:
+            return
+        in_use = self._latency_us / 1000
+        est = self._latency.estimate(in_use)
+        if est is None:
+            return
+        cam = self.cfg.camera
+        trusted = est.trusted(LATENCY_MIN_SAMPLES, LATENCY_MAX_RMS_PX)
+        apply = (cam.latency_auto and trusted and abs(est.latency_ms - in_use) >= LATENCY_STEP_MS
+                 and est.rms_px < est.rms_px_in_use)  # fmt: skip
+        if apply:
+            self._latency_us = int(round(est.latency_ms * 1000))
+            log.info("camera latency: %.0f ms measured over %d samples (rms %.2f px, %.2f px at the %.0f ms in "
+                     "use); in use from now", est.latency_ms, est.samples, est.rms_px, est.rms_px_in_use, in_use)
+            self._log_event("camera_latency", latency_ms=round(est.latency_ms, 1), was_ms=round(in_use, 1),
+                            samples=est.samples, rms_px=round(est.rms_px, 3), rms_px_was=round(est.rms_px_in_use, 3))
+        self.health.camera_latency = {
+            "in_use_ms": round(self._latency_us / 1000, 1), "measured_ms": round(est.latency_ms, 1),
+            "samples": est.samples, "rms_px": round(est.rms_px, 2), "rms_px_in_use": round(est.rms_px_in_use, 2),
+            "trusted": trusted, "auto": cam.latency_auto,
+        }  # fmt: skip
+
+    def _handle(self, frame: Frame, t_us: int, cands: list, att, pos, t0: float,
+                motion: np.ndarray | None = None) -> None:  # fmt: skip
+        """One processed frame; ``t_us`` its exposure on the companion's clock (the stamp less the latency)."""
         inf_ms = (time.perf_counter() - t0) * 1000
         h = self.health
         if att is None and self._egomotion is not None:
@@ -407,8 +483,8 @@ class Service:
         h.last_processed_mono = now_mono
         if h.first_processed_mono is None:
             h.first_processed_mono = now_mono
-        unix_us = int((time.time() - (time.monotonic_ns() // 1000 - frame.t_us) / 1e6) * 1e6)
-        tracks, reports = self.pipeline.step(cands, frame.t_us, unix_us, att, pos, motion)
+        unix_us = int((time.time() - (time.monotonic_ns() // 1000 - t_us) / 1e6) * 1e6)
+        tracks, reports = self.pipeline.step(cands, t_us, unix_us, att, pos, motion)
         for tid, g in self.pipeline.newly_held:  # tentative tracks: the tracker's id, no reported id yet
             h.ground_held_tracks += 1
             log.info("tracker track %d held back by the ground-motion test: %s", tid, g.describe())

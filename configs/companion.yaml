@@ -10,6 +10,9 @@ camera:
   mount_yaw_deg: 0           # camera relative to the airframe (ZYX), pitch negative = looking down
   mount_pitch_deg: -3
   mount_roll_deg: 0
+  latency_ms: 0              # exposure to the frame's stamp: attitude is looked up this much earlier
+  latency_auto: true         # measured in flight from the image motion against the attitude, used once
+                             # trusted (status: camera_latency; an RTSP stream is often 100-300 ms)
 detector:
   weights: null              # null: the weights shipped in the package
   backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch

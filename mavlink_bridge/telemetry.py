@@ -31,6 +31,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quaternion, normalize, slerp
 from mavlink_bridge.config import TelemetryConfig
 from mavlink_bridge.errors import LinkError
@@ -132,6 +134,15 @@ class AttitudeBuffer:
             return None
         return Attitude(slerp(self._q[i], self._q[i + 1], (t_us - t0) / (t1 - t0)), t_us)
 
+    def between(self, t0_us: int, t1_us: int) -> tuple[np.ndarray, np.ndarray]:
+        """The samples from the last one at or before ``t0_us`` to the first at or after ``t1_us``: their
+        times (int64 us, increasing) and quaternions (n, 4), for interpolating many instants at once."""
+        ts = list(self._t)
+        i = max(bisect.bisect_right(ts, t0_us) - 1, 0)
+        j = min(bisect.bisect_left(ts, t1_us) + 1, len(ts))
+        q = list(self._q)[i:j]
+        return np.asarray(ts[i:j], dtype=np.int64), np.asarray(q, dtype=np.float64).reshape(-1, 4)
+
 
 @dataclass(frozen=True)
 class TelemetryHealth:
@@ -196,6 +207,10 @@ class TelemetryLink:
     def attitude_at(self, t_us: int) -> Attitude | None:
         """Attitude at companion time ``t_us`` (slerp), or None when unknown or stale."""
         return self.buffer.at(t_us)
+
+    def attitude_between(self, t0_us: int, t1_us: int) -> tuple[np.ndarray, np.ndarray]:
+        """The attitude samples around [t0_us, t1_us] (:meth:`AttitudeBuffer.between`)."""
+        return self.buffer.between(t0_us, t1_us)
 
     @property
     def position(self) -> Position | None:

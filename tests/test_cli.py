@@ -59,6 +59,14 @@ def test_bad_soak_arguments_exit_2_before_any_work(tmp_path, args, message):
     assert not (tmp_path / "scenarios").exists()
 
 
+def test_a_camera_lag_out_of_range_exits_2_before_any_work(tmp_path):
+    """companion replay --camera-lag-ms outside 0-1000 ms: one line naming the option, no flight rendered."""
+    r = run("-m", "companion.cli", "replay", "--out", str(tmp_path), "--camera-lag-ms", "2000")
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert "--camera-lag-ms: 2000 is not allowed (must be 0 to 1000 ms)" in r.stderr
+    assert not (tmp_path / "scenarios").exists()
+
+
 def test_missing_image_exits_2(tmp_path):
     """An image path that does not exist: exit 2 and a line naming it."""
     r = run("-m", "detector.cli", "detect", str(tmp_path / "x.png"), "--untrained")

@@ -1,0 +1,144 @@
+"""The camera's latency against the autopilot's attitude, measured in flight from the images.
+
+A frame is stamped when the companion gets it, after the exposure, the sensor's readout, the transfer and
+the driver: tens of milliseconds for a USB camera, 100-300 ms for an RTSP stream. Its attitude is looked up
+at that stamp, so in turbulence it is the attitude of a moment after the picture was taken: with the
+airframe rolling 2 deg at 1.5 Hz, 120 ms of latency moves a target by 5 px a frame against the tracker's
+stabilisation at 3200 px focal length, and every bearing by the rotation in that time.
+
+Twice a second the service measures the background's image motion between two consecutive processed frames
+(detector.egomotion) and sets it against the motion the attitude predicts for each latency on a grid
+(-50 to 500 ms in 5 ms steps): the rotation between the attitudes at the two stamps minus that latency,
+applied to points across the frame. The squared differences, summed over the last two minutes of samples,
+are smallest at the latency the images show. The ground's parallax from the own ship's travel is in the
+images and not in the attitude, but it is the same for every latency, so it does not move the minimum.
+
+contract: :meth:`LatencyEstimator.add` takes one sample; :meth:`LatencyEstimator.estimate` the latency
+that fits best, with the figures that say whether to trust it (:class:`LatencyEstimate`).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from companion.geometry import CameraIntrinsics, CameraMount, camera_rays_to_pixels, mount_matrix, pixel_to_camera_ray
+from detector.egomotion import apply_affine
+
+__all__ = ["LatencyEstimate", "LatencyEstimator", "interpolate_quaternions"]
+
+LAGS_MS = np.arange(-50, 501, 5)
+# A sample tells latencies apart when their predictions differ by this much (squared px, summed over the
+# points): about 1 px at each point. Straight and level in still air, samples tell nothing and are not counted.
+INFORMATIVE_SPREAD_PX2 = 5.0
+
+
+def interpolate_quaternions(t_us: np.ndarray, q: np.ndarray, at_us: np.ndarray, max_gap_us: int) -> np.ndarray:
+    """Attitudes (n, 4) at the instants ``at_us`` from samples ``q`` (m, 4) at ``t_us`` (increasing):
+    normalised linear interpolation along the shorter arc (within 1e-5 rad of slerp between samples 20 ms
+    apart); NaN rows outside the samples or across a gap longer than ``max_gap_us``."""
+    n = len(t_us)
+    if n == 0:
+        return np.full((len(at_us), 4), np.nan)
+    i = np.searchsorted(t_us, at_us, side="right") - 1
+    inside = i >= 0
+    i = np.clip(i, 0, n - 1)
+    j = np.minimum(i + 1, n - 1)
+    t0, t1 = t_us[i], t_us[j]
+    on_sample = inside & (at_us == t0)
+    between = inside & (j > i) & (t1 - t0 <= max_gap_us)
+    ok = on_sample | between
+    f = np.where(between, (at_us - t0) / np.where(j > i, t1 - t0, 1), 0.0)[:, None]
+    a, b = q[i], q[j]
+    b = np.where((a * b).sum(axis=1, keepdims=True) < 0, -b, b)
+    out = a + f * (b - a)
+    out /= np.linalg.norm(out, axis=1, keepdims=True)
+    out[~ok] = np.nan
+    return out
+
+
+def _matrices(q: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) body-to-NED rotation matrices of quaternions (n, 4) (w, x, y, z)."""
+    w, x, y, z = q.T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1),
+    ], axis=-2)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class LatencyEstimate:
+    """The best latency (ms) over ``samples`` informative samples, the fit's rms error (px per point and
+    frame) there and at the latency in use, and whether the minimum is sharp and inside the grid."""
+
+    latency_ms: float
+    samples: int
+    rms_px: float
+    rms_px_in_use: float
+    interior: bool
+
+    def trusted(self, min_samples: int, max_rms_px: float) -> bool:
+        """Enough samples that tell latencies apart, a minimum inside the grid, and a good fit there."""
+        return self.samples >= min_samples and self.interior and self.rms_px <= max_rms_px
+
+
+class LatencyEstimator:
+    """Squared differences between measured and predicted image motion, per latency, over recent samples."""
+
+    def __init__(self, k: CameraIntrinsics, mount: CameraMount, keep: int = 120) -> None:
+        w, h = k.width_px, k.height_px
+        self._pts = [(0.15 * w, 0.15 * h), (0.85 * w, 0.15 * h), (0.5 * w, 0.5 * h), (0.15 * w, 0.85 * h),
+                     (0.85 * w, 0.85 * h)]  # fmt: skip
+        self._rays = np.stack([pixel_to_camera_ray(u, v, k) for u, v in self._pts])  # (5, 3) camera frame
+        self._c = mount_matrix(mount)  # camera -> body
+        self.k = k
+        self.lags_us = (LAGS_MS * 1000).astype(np.int64)
+        self._rows: deque[np.ndarray] = deque(maxlen=keep)
+
+    @property
+    def span_us(self) -> tuple[int, int]:
+        """How far before (and after) a sample's stamps the attitudes it needs reach."""
+        return int(self.lags_us.max()), int(-self.lags_us.min())
+
+    def add(self, t_a_us: int, t_b_us: int, motion: np.ndarray, t_us: np.ndarray, q: np.ndarray,
+            max_gap_us: int) -> bool:  # fmt: skip
+        """One sample: the 2x3 image motion from the frame stamped ``t_a_us`` to the one stamped ``t_b_us``,
+        and the attitude samples (``t_us`` increasing, ``q`` (m, 4)) around them. Returns whether it was
+        kept (attitude known at every latency of the grid)."""
+        qa = interpolate_quaternions(t_us, q, t_a_us - self.lags_us, max_gap_us)
+        qb = interpolate_quaternions(t_us, q, t_b_us - self.lags_us, max_gap_us)
+        if np.isnan(qa).any() or np.isnan(qb).any():
+            return False
+        # camera (frame a) -> body a -> NED -> body b -> camera (frame b), one matrix per latency
+        m = self._c.T @ np.transpose(_matrices(qb), (0, 2, 1)) @ _matrices(qa) @ self._c
+        predicted = camera_rays_to_pixels(np.einsum("nij,pj->npi", m, self._rays), self.k)  # (n, 5, 2)
+        measured = np.array([apply_affine(motion, u, v) for u, v in self._pts])
+        row = np.nansum((predicted - measured) ** 2, axis=(1, 2))
+        row[np.isnan(predicted).any(axis=(1, 2))] = np.inf
+        if not np.isfinite(row).any():
+            return False
+        self._rows.append(row)
+        return True
+
+    def estimate(self, in_use_ms: float) -> LatencyEstimate | None:
+        """The latency that fits the informative samples best (None before any), refined between grid
+        steps by a parabola through the minimum and its neighbours."""
+        rows = [r for r in self._rows if np.isfinite(r).all() and r.max() - r.min() >= INFORMATIVE_SPREAD_PX2]
+        if not rows:
+            return None
+        total = np.sum(rows, axis=0)
+        j = int(np.argmin(total))
+        lag = float(LAGS_MS[j])
+        interior = 0 < j < len(total) - 1
+        if interior:
+            a, b, c = total[j - 1], total[j], total[j + 1]
+            den = a - 2 * b + c
+            if den > 0:
+                lag += 0.5 * (a - c) / den * float(LAGS_MS[1] - LAGS_MS[0])
+        n_pts = len(self._pts)
+        in_use = float(np.interp(in_use_ms, LAGS_MS, total))
+        return LatencyEstimate(float(lag), len(rows), float(np.sqrt(total[j] / len(rows) / n_pts)),
+                               float(np.sqrt(in_use / len(rows) / n_pts)), interior)  # fmt: skip

@@ -1,0 +1,115 @@
+"""The camera's latency against the attitude (companion.latency), measured from the image motion: on
+simulator frames stamped late, and through the whole service in a replay with a lagging camera."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from companion.config import CameraConfig
+from companion.geometry import CameraIntrinsics, camera_ray_to_pixel, camera_rays_to_pixels
+from companion.latency import LatencyEstimator, interpolate_quaternions
+from companion.pipeline import intrinsics_for, mount_for
+from detector.egomotion import BackgroundMotion
+from mavlink_bridge.attitude import Attitude, euler_to_quaternion, slerp
+from mavlink_bridge.telemetry import AttitudeBuffer
+
+
+@pytest.fixture(scope="module")
+def flight():
+    """Four seconds of a rendered encounter (turbulence moves the camera) and each frame pair's motion."""
+    from detector.sim.encounter import Simulation
+    from detector.sim.params import make_params
+
+    frames = list(Simulation(make_params({"encounter": {"seed": 1, "max_frames": 60}})).frames())
+    bm = BackgroundMotion()
+    motions = [bm.update(f.frame) for f in frames]
+    ts = np.array([f.telemetry.t_us for f in frames], np.int64)
+    qs = np.array([(f.telemetry.q_w, f.telemetry.q_x, f.telemetry.q_y, f.telemetry.q_z) for f in frames])
+    return frames, motions, ts, qs
+
+
+@pytest.mark.parametrize("lag_ms", [0, 40, 123])
+def test_the_latency_of_frames_stamped_late_is_measured(flight, lag_ms):
+    """Frames stamped ``lag_ms`` after their exposure: the estimate is within 5 ms of it, the fit's error
+    there is under a pixel a point, and at no latency (for a late camera) it is several times that."""
+    frames, motions, ts, qs = flight
+    est = LatencyEstimator(intrinsics_for(CameraConfig()), mount_for(CameraConfig()))
+    kept = 0
+    for i in range(1, len(frames)):
+        assert motions[i] is not None
+        t_a, t_b = frames[i - 1].truth.t_us + lag_ms * 1000, frames[i].truth.t_us + lag_ms * 1000
+        kept += est.add(t_a, t_b, motions[i], ts, qs, 1_000_000)  # not the first ones: attitude starts with them
+    assert kept >= 40
+    e = est.estimate(0.0)
+    assert e is not None and e.trusted(30, 3.0)
+    assert abs(e.latency_ms - lag_ms) < 5.0, e
+    assert e.rms_px < 1.0
+    if lag_ms >= 40:
+        assert e.rms_px_in_use > 2 * e.rms_px
+
+
+def test_samples_without_rotation_or_attitude_count_for_nothing():
+    """A camera that does not turn tells latencies apart no better than chance: no estimate. Nor is a sample
+    kept whose attitude does not cover every latency of the grid."""
+    est = LatencyEstimator(intrinsics_for(CameraConfig()), mount_for(CameraConfig()))
+    ts = np.arange(0, 3_000_000, 20_000, dtype=np.int64)
+    qs = np.tile(np.array(euler_to_quaternion(0.0, 0.0, 10.0)), (len(ts), 1))
+    still = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    for t in range(1_000_000, 2_000_000, 66_667):
+        assert est.add(t, t + 66_667, still, ts, qs, 200_000)
+    assert est.estimate(0.0) is None
+    assert not est.add(100_000, 166_667, still, ts, qs, 200_000)  # 500 ms before it: no attitude yet
+
+
+def test_quaternion_interpolation_is_slerp_and_refuses_gaps():
+    q0, q1 = euler_to_quaternion(1.0, -2.0, 30.0), euler_to_quaternion(1.5, -1.0, 31.0)
+    t = np.array([0, 20_000, 500_000], np.int64)
+    q = np.array([q0, q1, q1])
+    got = interpolate_quaternions(t, q, np.array([5_000, 20_000, 30_000, -1, 600_000]), max_gap_us=100_000)
+    assert np.allclose(got[0], slerp(q0, q1, 0.25), atol=1e-5) and np.allclose(got[1], q1)
+    assert np.isnan(got[2:]).all()  # across the 480 ms gap, before the first and after the last sample
+
+
+def test_rays_project_like_the_single_ray_function_with_distortion():
+    k = CameraIntrinsics(3200.0, 3150.0, 640.0, 470.0, 1280, 960, k1=-0.2, k2=0.05, p1=1e-3, p2=-5e-4)
+    rays = np.array([[0.1, -0.05, 1.0], [-0.2, 0.15, 0.9], [0.0, 0.0, -1.0]])
+    got = camera_rays_to_pixels(rays, k)
+    for r, g in zip(rays[:2], got[:2], strict=True):
+        assert np.allclose(g, camera_ray_to_pixel(r, k))
+    assert np.isnan(got[2]).all()
+
+
+def test_the_attitude_buffer_hands_out_the_samples_around_a_span():
+    buf = AttitudeBuffer(size=64)
+    for i in range(10):
+        buf.add(Attitude(euler_to_quaternion(0.0, 0.0, float(i)), 1_000 * i))
+    ts, qs = buf.between(2_500, 5_000)
+    assert ts.tolist() == [2_000, 3_000, 4_000, 5_000] and qs.shape == (4, 4)
+    ts, _ = buf.between(-5_000, 100_000)
+    assert ts.tolist() == [1_000 * i for i in range(10)]
+
+
+def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path, monkeypatch):
+    """A replay whose camera delivers each frame 120 ms after its exposure: the service measures the latency
+    from the image motion against the autopilot's attitude, puts it in health and the log, and uses it
+    (sampling every processed frame here, so that a short flight gives enough samples)."""
+    import companion.service as service
+    from companion.config import load_companion_config
+    from companion.detlog import read_log
+    from companion.replay import ensure_scenario, replay
+    from detector.sim.params import load_suite, replace
+    from detector.weights import shipped_weights
+
+    monkeypatch.setattr(service, "LATENCY_SAMPLE_S", 0.0)
+    monkeypatch.setattr(service, "LATENCY_MIN_SAMPLES", 20)
+    t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
+    scen = ensure_scenario(replace(t1, encounter={"start_range_m": 1600.0, "max_frames": 120}), tmp_path / "scen")
+    cfg = load_companion_config("configs/companion.yaml")  # the service's band scan: most frames processed
+    res = replay(str(scen), out=str(tmp_path), weights=str(shipped_weights("fast")), quiet=True, preload=True,
+                 camera_lag_ms=120.0, config=cfg)  # fmt: skip
+    lat = res.health.camera_latency
+    assert lat is not None and lat["trusted"] and lat["samples"] >= 20, lat
+    assert abs(lat["in_use_ms"] - 120.0) < 10.0 and abs(lat["measured_ms"] - 120.0) < 10.0, lat
+    events = [r for d in tmp_path.glob("run-*/log") for r in read_log(d).records if r.get("event") == "camera_latency"]
+    assert events and events[0]["was_ms"] == 0.0 and abs(events[0]["latency_ms"] - 120.0) < 10.0
