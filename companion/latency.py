@@ -6,10 +6,11 @@ at that stamp, so in turbulence it is the attitude of a moment after the picture
 airframe rolling 2 deg at 1.5 Hz, 120 ms of latency moves a target by 5 px a frame against the tracker's
 stabilisation at 3200 px focal length, and every bearing by the rotation in that time.
 
-Twice a second the service measures the background's image motion between two consecutive processed frames
-(detector.egomotion) and sets it against the motion the attitude predicts for each latency on a grid
-(-50 to 500 ms in 5 ms steps): the rotation between the attitudes at the two stamps minus that latency,
-applied to points across the frame. The squared differences, summed over the last two minutes of samples,
+The service measures the background's image motion between two consecutive processed frames
+(detector.egomotion), on every frame until it has 30 samples that tell latencies apart and then twice a
+second, and sets it against the motion the attitude predicts for each latency on a grid (-50 to 500 ms in
+5 ms steps): the rotation between the attitudes at the two stamps minus that latency, applied to points
+across the frame. The squared differences, summed over the last 120 samples (a minute, at two a second),
 are smallest at the latency the images show. The ground's parallax from the own ship's travel is in the
 images and not in the attitude, but it is the same for every latency, so it does not move the minimum.
 

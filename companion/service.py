@@ -49,9 +49,9 @@ SEVERITY_NOTICE = 5
 SEVERITY_WARNING = 4
 INPUT_RATE_WINDOW_S = 2.0  # the camera's input rate in health is measured over this many recent seconds
 PACE_EVERY_FRAMES = 15  # how often a paced detector is told the camera's measured rate (frames in)
-# The camera's latency (companion.latency): two samples a second; used once 30 samples that tell latencies
-# apart fit within 3 px a point at a minimum inside the grid, better than at the latency in use and 5 ms or
-# more away from it.
+# The camera's latency (companion.latency): a sample every processed frame until 30 tell latencies apart,
+# then two a second; the measurement is used once those fit within 3 px a point at a minimum inside the
+# grid, better than at the latency in use and 5 ms or more away from it.
 LATENCY_SAMPLE_S = 0.5
 LATENCY_MIN_SAMPLES = 30
 LATENCY_MAX_RMS_PX = 3.0
@@ -251,6 +251,8 @@ class Service:
         if self._egomotion is not None and telemetry is not None and hasattr(telemetry, "attitude_between"):
             self._latency = LatencyEstimator(self.pipeline.k, self.pipeline.mount)
         self._latency_next_mono = 0.0
+        self._latency_warned = False
+        self._latency_samples = 0  # informative samples behind the last estimate
         self._prev_t_us: int | None = None  # the last processed frame's stamp
         self._latency_pending: deque = deque(maxlen=8)  # samples waiting for their attitude
         self._in_flight: asyncio.Future | None = None
@@ -380,7 +382,7 @@ class Service:
                 extra["focus"] = tuple(self.pipeline.focus)
             # Without attitude (or, for the detector, without the last frame's) the background's image motion
             # stands in: measured in the detector's thread, before the detector that takes it.
-            # And twice a second, with attitude, to measure the camera's latency against it (companion.latency).
+            # And for latency samples, with attitude, to measure the camera's latency against it (companion.latency).
             prev_t_us, self._prev_t_us = self._prev_t_us, frame.t_us
             sample = self._latency_sample_due(att, prev_t_us, frame.t_us)
             measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or extra.get("shift", 0) is None
@@ -420,14 +422,16 @@ class Service:
         return self.detect(image, **extra), motion
 
     def _latency_sample_due(self, att, prev_t_us: int | None, t_us: int) -> bool:
-        """Whether this frame is a latency sample: a second since the last, with attitude, and the frame
-        before processed at most 0.5 s earlier (the motion between them stays within the flow's reach)."""
+        """Whether this frame is a latency sample: with attitude, the frame before processed at most 0.5 s
+        earlier (the motion between them stays within the flow's reach), and every frame until the
+        estimate has its samples (a first measurement within seconds of the airframe moving), then
+        every ``LATENCY_SAMPLE_S``."""
         if self._latency is None or att is None or prev_t_us is None or t_us - prev_t_us > 500_000:
             return False
         now = time.monotonic()
         if now < self._latency_next_mono:
             return False
-        self._latency_next_mono = now + LATENCY_SAMPLE_S
+        self._latency_next_mono = now + (LATENCY_SAMPLE_S if self._latency_samples >= LATENCY_MIN_SAMPLES else 0.0)
         return True
 
     def _note_latency(self) -> None:
@@ -451,6 +455,7 @@ class Service:
         est = self._latency.estimate(in_use)
         if est is None:
             return
+        self._latency_samples = est.samples
         cam = self.cfg.camera
         trusted = est.trusted(LATENCY_MIN_SAMPLES, LATENCY_MAX_RMS_PX)
         apply = (cam.latency_auto and trusted and abs(est.latency_ms - in_use) >= LATENCY_STEP_MS
@@ -461,6 +466,10 @@ class Service:
                      "use); in use from now", est.latency_ms, est.samples, est.rms_px, est.rms_px_in_use, in_use)
             self._log_event("camera_latency", latency_ms=round(est.latency_ms, 1), was_ms=round(in_use, 1),
                             samples=est.samples, rms_px=round(est.rms_px, 3), rms_px_was=round(est.rms_px_in_use, 3))
+        elif trusted and not cam.latency_auto and abs(est.latency_ms - in_use) >= 20.0 and not self._latency_warned:
+            self._latency_warned = True  # once: the operator sets camera.latency_ms (status has the figure)
+            log.warning("camera latency: %.0f ms measured over %d samples against the %.0f ms configured "
+                        "(camera.latency_ms; camera.latency_auto is off)", est.latency_ms, est.samples, in_use)
         self.health.camera_latency = {
             "in_use_ms": round(self._latency_us / 1000, 1), "measured_ms": round(est.latency_ms, 1),
             "samples": est.samples, "rms_px": round(est.rms_px, 2), "rms_px_in_use": round(est.rms_px_in_use, 2),

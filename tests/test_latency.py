@@ -93,7 +93,7 @@ def test_the_attitude_buffer_hands_out_the_samples_around_a_span():
 def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path, monkeypatch):
     """A replay whose camera delivers each frame 120 ms after its exposure: the service measures the latency
     from the image motion against the autopilot's attitude, puts it in health and the log, and uses it
-    (sampling every processed frame here, so that a short flight gives enough samples)."""
+    (a sample every processed frame until the estimate has its samples; 20 here, for a short flight)."""
     import companion.service as service
     from companion.config import load_companion_config
     from companion.detlog import read_log
@@ -101,7 +101,6 @@ def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path,
     from detector.sim.params import load_suite, replace
     from detector.weights import shipped_weights
 
-    monkeypatch.setattr(service, "LATENCY_SAMPLE_S", 0.0)
     monkeypatch.setattr(service, "LATENCY_MIN_SAMPLES", 20)
     t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
     scen = ensure_scenario(replace(t1, encounter={"start_range_m": 1600.0, "max_frames": 120}), tmp_path / "scen")
