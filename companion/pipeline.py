@@ -187,6 +187,15 @@ class Pipeline:
         the first frame it is back (the tracks are moved into its frame from where the motion took them)."""
         return attitude is None or self._stale
 
+    def retime(self, attitude: Attitude) -> None:
+        """The last frame's attitude looked up again at another instant (the camera's latency was measured
+        anew): the tracker's frame switches to it, and the live tracks are moved with it, as when attitude
+        returns after an outage, instead of jumping by the airframe's rotation in the difference."""
+        if self._stale or self._stab_attitude is None:
+            return
+        self._reanchor(attitude, None)
+        self._stab_attitude = attitude
+
     def _ref_point(self, x_px: float, y_px: float) -> tuple[float, float]:
         """An image point of this frame in the reference image: the last attitude's frame's, after the image
         motion since it (the first attitude-less frame's when none has come yet); this frame's with attitude."""

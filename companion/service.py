@@ -462,6 +462,12 @@ class Service:
                  and est.rms_px < est.rms_px_in_use)  # fmt: skip
         if apply:
             self._latency_us = int(round(est.latency_ms * 1000))
+            if self._prev_t_us is not None:  # the last frame under the new latency: tracks go on where they are
+                att = self.telemetry.attitude_at(self._prev_t_us - self._latency_us)
+                if att is not None:
+                    self.pipeline.retime(att)
+                    if self._motion_attitude is not None:
+                        self._motion_attitude = att
             log.info("camera latency: %.0f ms measured over %d samples (rms %.2f px, %.2f px at the %.0f ms in "
                      "use); in use from now", est.latency_ms, est.samples, est.rms_px, est.rms_px_in_use, in_use)
             self._log_event("camera_latency", latency_ms=round(est.latency_ms, 1), was_ms=round(in_use, 1),

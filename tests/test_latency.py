@@ -112,3 +112,38 @@ def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path,
     assert abs(lat["in_use_ms"] - 120.0) < 10.0 and abs(lat["measured_ms"] - 120.0) < 10.0, lat
     events = [r for d in tmp_path.glob("run-*/log") for r in read_log(d).records if r.get("event") == "camera_latency"]
     assert events and events[0]["was_ms"] == 0.0 and abs(events[0]["latency_ms"] - 120.0) < 10.0
+
+
+@pytest.mark.parametrize("retime", [True, False])
+def test_a_track_goes_on_when_the_latency_in_use_changes(retime):
+    """The airframe yaws at 3 deg/s and the camera stamps frames 150 ms late: uncorrected, the tracker's
+    frame is off by 0.45 deg (25 px) but steadily, so the aircraft is tracked. When the measured latency is
+    put in use, the last frame's attitude is looked up again (Pipeline.retime) and the track goes on under
+    its id; without that, the 25 px jump leaves the region and the aircraft is confirmed again."""
+    from companion.config import ThreatConfig
+    from companion.geometry import body_direction_to_pixel
+    from companion.pipeline import Pipeline
+    from detector.candidates import Candidate
+    from detector.config import TrackerConfig
+    from mavlink_bridge.attitude import quaternion_to_matrix
+
+    cam = CameraConfig()
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    p = Pipeline(cam, TrackerConfig(window=5), ThreatConfig())
+    target = np.array([1.0, 0.0, np.tan(np.radians(-3.0))])  # dead ahead at the start, 3 deg low (NED)
+
+    def att(t_s: float) -> Attitude:
+        return Attitude(euler_to_quaternion(0.0, 0.0, -4.0 + 3.0 * t_s), int(t_s * 1e6))
+
+    ids = set()
+    for i in range(40):
+        t = i / 15.0  # the exposure
+        lag = 0.0 if i < 20 else 0.15  # the latency in use: none, then the measured 150 ms
+        if i == 20 and retime:
+            p.retime(att((i - 1) / 15.0))  # the last frame's attitude, at its stamp less 150 ms
+        a = att(t + 0.15 - lag)  # looked up at the stamp (150 ms after the exposure) less the latency in use
+        x, y = body_direction_to_pixel(quaternion_to_matrix(att(t).q).T @ target, k, mount)
+        c = Candidate(x, y, int(x) - 1, int(y) - 1, 3, 3, 9, 0.9999, 0.9995)
+        _, reports = p.step([c], int(t * 1e6), 1_700_000_000_000_000 + int(t * 1e6), a, None)
+        ids |= {r.report_id for r in reports}
+    assert (ids == {1}) if retime else (len(ids) > 1)
