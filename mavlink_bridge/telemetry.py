@@ -91,6 +91,11 @@ class TimeMapper:
         return autopilot_us + self.offset_us
 
 
+# How far past the newest attitude sample the rotation is carried on at its rate (two samples at 50 Hz;
+# beyond that the attitude is held, until stale_us).
+EXTRAPOLATE_US = 40_000
+
+
 class AttitudeBuffer:
     """A bounded ring of attitudes on the companion clock, interpolated (slerp) at any instant inside it."""
 
@@ -116,14 +121,21 @@ class AttitudeBuffer:
         return Attitude(self._q[-1], self._t[-1]) if self._t else None
 
     def at(self, t_us: int) -> Attitude | None:
-        """The attitude at ``t_us``: slerp between the neighbours, or the newest sample held for at most
-        ``stale_us`` past it; None before the oldest sample, after a gap longer than ``stale_us`` or when
-        the newest is too old."""
+        """The attitude at ``t_us``: slerp between the neighbours; past the newest sample, carried on at the
+        last two samples' rate for up to ``EXTRAPOLATE_US`` and then held, for at most ``stale_us`` past it;
+        None before the oldest sample, after a gap longer than ``stale_us`` or when the newest is too old."""
         if not self._t:
             return None
         ts = list(self._t)
         if t_us > ts[-1]:
-            return Attitude(self._q[-1], t_us) if t_us - ts[-1] <= self.stale_us else None
+            if t_us - ts[-1] > self.stale_us:
+                return None
+            if len(ts) < 2 or ts[-1] - ts[-2] > self.stale_us:
+                return Attitude(self._q[-1], t_us)
+            # A frame stamped after the newest sample (a camera faster than the link): the rotation goes on
+            # at the last two samples' rate for up to EXTRAPOLATE_US, then the attitude is held there.
+            ahead = min(t_us - ts[-1], EXTRAPOLATE_US)
+            return Attitude(slerp(self._q[-2], self._q[-1], 1.0 + ahead / (ts[-1] - ts[-2])), t_us)
         i = bisect.bisect_right(ts, t_us) - 1
         if i < 0:
             return None

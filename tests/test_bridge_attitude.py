@@ -47,6 +47,17 @@ def test_buffer_interpolates_between_samples():
     assert yaw == pytest.approx(30.0, abs=0.2) and roll == pytest.approx(7.5, abs=0.2)
 
 
+def test_past_the_newest_sample_the_rotation_goes_on_at_its_rate_then_holds():
+    """A frame stamped 10 ms after the newest sample of an airframe yawing 1 deg per 20 ms gets 0.5 deg more
+    yaw, not the newest sample's; from 40 ms past it the attitude holds (2 deg more) until it goes stale."""
+    buf = AttitudeBuffer(size=8, stale_us=200_000)
+    for i in range(3):
+        buf.add(Attitude(euler_to_quaternion(0, 0, 10 + i), 1_000_000 + 20_000 * i))
+    yaw = [quaternion_to_euler(buf.at(1_040_000 + dt).q)[2] for dt in (0, 10_000, 40_000, 150_000)]
+    assert yaw == pytest.approx([12.0, 12.5, 14.0, 14.0], abs=1e-3)
+    assert buf.at(1_040_000 + 200_001) is None
+
+
 def test_buffer_is_bounded_and_reports_staleness():
     """The ring keeps the newest N samples; a time before them, after a long gap or too late is unknown."""
     buf = AttitudeBuffer(size=4, stale_us=100_000)
