@@ -28,9 +28,20 @@ import numpy as np
 from companion.geometry import CameraIntrinsics, CameraMount, camera_rays_to_pixels, mount_matrix, pixel_to_camera_ray
 from detector.egomotion import apply_affine
 
-__all__ = ["LatencyEstimate", "LatencyEstimator", "interpolate_quaternions"]
+__all__ = ["CameraLatency", "LatencyEstimate", "LatencyEstimator", "LatencyUpdate", "interpolate_quaternions"]
 
 LAGS_MS = np.arange(-50, 501, 5)
+# The service's measurement (CameraLatency): a sample every processed frame for the first FAST_SAMPLES
+# (a measurement within seconds of the airframe moving), then every SAMPLE_S; the measurement is trusted
+# once MIN_SAMPLES tell latencies apart and fit within MAX_RMS_PX a point at a minimum inside the grid, and
+# used when it fits better than the latency in use and is STEP_MS or more away from it.
+SAMPLE_S = 0.5
+FAST_SAMPLES = 60
+MIN_SAMPLES = 30
+MAX_RMS_PX = 3.0
+STEP_MS = 5.0
+WARN_MS = 20.0  # latency_auto off: a trusted measurement this far from the configured one is warned about
+MAX_PAIR_GAP_US = 500_000  # two processed frames further apart than this are no sample (too much motion)
 # A sample tells latencies apart when their predictions differ by this much (squared px, summed over the
 # points): about 1 px at each point. Straight and level in still air, samples tell nothing and are not counted.
 INFORMATIVE_SPREAD_PX2 = 5.0
@@ -143,3 +154,79 @@ class LatencyEstimator:
         in_use = float(np.interp(in_use_ms, LAGS_MS, total))
         return LatencyEstimate(float(lag), len(rows), float(np.sqrt(total[j] / len(rows) / n_pts)),
                                float(np.sqrt(in_use / len(rows) / n_pts)), interior)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class LatencyUpdate:
+    """What new samples did: the estimate, whether it is now in use, whether to warn the operator."""
+
+    estimate: LatencyEstimate
+    applied: bool
+    warn: bool
+    was_ms: float  # the latency in use before
+
+
+class CameraLatency:
+    """The camera's latency in use (``camera.latency_ms`` to start with) and its measurement in flight:
+    which frames are samples, the samples waiting for their attitude, and when the measurement is used
+    (``camera.latency_auto``)."""
+
+    def __init__(self, latency_ms: float, auto: bool, k: CameraIntrinsics, mount: CameraMount) -> None:
+        self.auto = auto
+        self.in_use_us = int(round(latency_ms * 1000))
+        self.estimator = LatencyEstimator(k, mount)
+        self.estimate: LatencyEstimate | None = None
+        self._taken = 0
+        self._next_s = 0.0
+        self._pending: deque[tuple[int, int, np.ndarray]] = deque(maxlen=8)
+        self._warned = False
+
+    def due(self, prev_t_us: int | None, t_us: int, now_s: float) -> bool:
+        """Whether the frame stamped ``t_us`` (a frame with attitude; the last processed one stamped
+        ``prev_t_us``) is a sample, at monotonic time ``now_s``."""
+        if prev_t_us is None or t_us - prev_t_us > MAX_PAIR_GAP_US or now_s < self._next_s:
+            return False
+        self._taken += 1
+        self._next_s = now_s + (SAMPLE_S if self._taken >= FAST_SAMPLES else 0.0)
+        return True
+
+    def offer(self, t_a_us: int, t_b_us: int, motion: np.ndarray) -> None:
+        """A sample: the image motion from the frame stamped ``t_a_us`` to the one stamped ``t_b_us``."""
+        self._pending.append((t_a_us, t_b_us, motion))
+
+    def update(self, attitude_between, latest_us: int | None, max_gap_us: int, now_us: int) -> LatencyUpdate | None:
+        """Take the samples whose attitude has all come (the grid reaches past the newer stamp; one waiting
+        2 s is taken as it is), from ``attitude_between(t0, t1) -> (t_us, q)``, ``latest_us`` the newest
+        sample's time; the estimate and what it changed, or None when nothing was added."""
+        before, after = self.estimator.span_us
+        added = False
+        while self._pending:
+            t_a_us, t_b_us, motion = self._pending[0]
+            if latest_us is not None and latest_us < t_b_us + after and now_us - t_b_us < 2_000_000:
+                break
+            self._pending.popleft()
+            ts, qs = attitude_between(t_a_us - before - 100_000, t_b_us + after + 100_000)
+            added |= self.estimator.add(t_a_us, t_b_us, motion, ts, qs, max_gap_us)
+        if not added:
+            return None
+        in_use = self.in_use_us / 1000
+        est = self.estimate = self.estimator.estimate(in_use)
+        if est is None:
+            return None
+        off = abs(est.latency_ms - in_use)
+        trusted = est.trusted(MIN_SAMPLES, MAX_RMS_PX)
+        applied = self.auto and trusted and off >= STEP_MS and est.rms_px < est.rms_px_in_use
+        if applied:
+            self.in_use_us = int(round(est.latency_ms * 1000))
+        warn = not self.auto and trusted and off >= WARN_MS and not self._warned
+        self._warned |= warn
+        return LatencyUpdate(est, applied, warn, in_use)
+
+    def health(self) -> dict | None:
+        """For the health report: in use, measured, samples, the fit there and at the one in use, trusted."""
+        e = self.estimate
+        if e is None:
+            return None
+        return {"in_use_ms": round(self.in_use_us / 1000, 1), "measured_ms": round(e.latency_ms, 1),
+                "samples": e.samples, "rms_px": round(e.rms_px, 2), "rms_px_in_use": round(e.rms_px_in_use, 2),
+                "trusted": e.trusted(MIN_SAMPLES, MAX_RMS_PX), "auto": self.auto}  # fmt: skip

@@ -33,7 +33,7 @@ import numpy as np
 from companion.config import CompanionConfig
 from companion.detlog import DetectionLog
 from companion.geometry import image_motion
-from companion.latency import LatencyEstimator
+from companion.latency import CameraLatency
 from companion.pipeline import Pipeline, TrackReport, finite_or_none, position_at
 from companion.procstat import open_files, os_threads, rss_mb
 from companion.sdnotify import Notifier
@@ -49,13 +49,6 @@ SEVERITY_NOTICE = 5
 SEVERITY_WARNING = 4
 INPUT_RATE_WINDOW_S = 2.0  # the camera's input rate in health is measured over this many recent seconds
 PACE_EVERY_FRAMES = 15  # how often a paced detector is told the camera's measured rate (frames in)
-# The camera's latency (companion.latency): a sample every processed frame until 30 tell latencies apart,
-# then two a second; the measurement is used once those fit within 3 px a point at a minimum inside the
-# grid, better than at the latency in use and 5 ms or more away from it.
-LATENCY_SAMPLE_S = 0.5
-LATENCY_MIN_SAMPLES = 30
-LATENCY_MAX_RMS_PX = 3.0
-LATENCY_STEP_MS = 5.0
 
 
 class LatestSlot:
@@ -246,15 +239,12 @@ class Service:
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
         self._egomotion = BackgroundMotion() if cfg.service.image_motion else None
-        self._latency_us = int(round(cfg.camera.latency_ms * 1000))  # in use: the stamp less this is the exposure
-        self._latency = None  # measures it from the image motion against the attitude (companion.latency)
-        if self._egomotion is not None and telemetry is not None and hasattr(telemetry, "attitude_between"):
-            self._latency = LatencyEstimator(self.pipeline.k, self.pipeline.mount)
-        self._latency_next_mono = 0.0
-        self._latency_warned = False
-        self._latency_samples = 0  # informative samples behind the last estimate
+        # The camera's latency in use (a frame's stamp less it is its exposure), measured in flight from the
+        # image motion against the attitude (companion.latency) where both are there.
+        self.latency = CameraLatency(cfg.camera.latency_ms, cfg.camera.latency_auto, self.pipeline.k,
+                                     self.pipeline.mount)  # fmt: skip
+        self._measure_latency = self._egomotion is not None and hasattr(telemetry, "attitude_between")
         self._prev_t_us: int | None = None  # the last processed frame's stamp
-        self._latency_pending: deque = deque(maxlen=8)  # samples waiting for their attitude
         self._in_flight: asyncio.Future | None = None
         self._announced: set[int] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -361,7 +351,7 @@ class Service:
             frame = await self.slot.get()
             if frame is None:
                 break
-            t_us = frame.t_us - self._latency_us  # the exposure, on the companion's clock
+            t_us = frame.t_us - self.latency.in_use_us  # the exposure, on the companion's clock
             att = self.telemetry.attitude_at(t_us) if self.telemetry is not None else None
             pos = None
             if self.telemetry is not None:
@@ -384,7 +374,8 @@ class Service:
             # stands in: measured in the detector's thread, before the detector that takes it.
             # And for latency samples, with attitude, to measure the camera's latency against it (companion.latency).
             prev_t_us, self._prev_t_us = self._prev_t_us, frame.t_us
-            sample = self._latency_sample_due(att, prev_t_us, frame.t_us)
+            sample = (self._measure_latency and att is not None
+                      and self.latency.due(prev_t_us, frame.t_us, time.monotonic()))  # fmt: skip
             measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or extra.get("shift", 0) is None
                                                        or sample)  # fmt: skip
             self._in_flight = loop.run_in_executor(self._executor, self._detect_frame, frame.image, extra, measure)
@@ -405,9 +396,9 @@ class Service:
             try:
                 self._handle(frame, t_us, cands, att, pos, t0, motion)
                 if sample and motion is not None:
-                    self._latency_pending.append((prev_t_us, frame.t_us, motion))
-                if self._latency_pending:
-                    self._note_latency()
+                    self.latency.offer(prev_t_us, frame.t_us, motion)
+                if self._measure_latency:
+                    self._update_latency()
             except Exception as e:  # a bug in one frame's handling must not end the service in flight
                 self.health.detector_errors += 1
                 log.exception("handling frame %d failed: %s", frame.seq, e)
@@ -421,66 +412,30 @@ class Service:
             extra = {**extra, "shift": functools.partial(apply_affine, motion)}
         return self.detect(image, **extra), motion
 
-    def _latency_sample_due(self, att, prev_t_us: int | None, t_us: int) -> bool:
-        """Whether this frame is a latency sample: with attitude, the frame before processed at most 0.5 s
-        earlier (the motion between them stays within the flow's reach), and every frame until the
-        estimate has its samples (a first measurement within seconds of the airframe moving), then
-        every ``LATENCY_SAMPLE_S``."""
-        if self._latency is None or att is None or prev_t_us is None or t_us - prev_t_us > 500_000:
-            return False
-        now = time.monotonic()
-        if now < self._latency_next_mono:
-            return False
-        self._latency_next_mono = now + (LATENCY_SAMPLE_S if self._latency_samples >= LATENCY_MIN_SAMPLES else 0.0)
-        return True
-
-    def _note_latency(self) -> None:
-        """The latency samples waiting (raw stamps of two frames and the image motion between them) whose
-        attitude has all come (the grid reaches past the newer stamp); the estimate in health, and in use
-        from here on when ``camera.latency_auto`` and it is trusted."""
-        before, after = self._latency.span_us
-        latest = self.telemetry.buffer.latest
-        added = False
-        while self._latency_pending:
-            t_a_us, t_b_us, motion = self._latency_pending[0]
-            waiting = latest is not None and latest.timestamp_us < t_b_us + after
-            if waiting and time.monotonic_ns() // 1000 - t_b_us < 2_000_000:
-                break  # its attitude is still to come (or never will: dropped after 2 s)
-            self._latency_pending.popleft()
-            ts, qs = self.telemetry.attitude_between(t_a_us - before - 100_000, t_b_us + after + 100_000)
-            added |= self._latency.add(t_a_us, t_b_us, motion, ts, qs, self.telemetry.buffer.stale_us)
-        if not added:
+    def _update_latency(self) -> None:
+        """Latency samples whose attitude has come go into the measurement; when it is put in use, the live
+        tracks move with the last frame's attitude looked up again (Pipeline.retime), and it is logged."""
+        tel = self.telemetry
+        latest = tel.buffer.latest
+        u = self.latency.update(tel.attitude_between, None if latest is None else latest.timestamp_us,
+                                tel.buffer.stale_us, time.monotonic_ns() // 1000)  # fmt: skip
+        if u is None:
             return
-        in_use = self._latency_us / 1000
-        est = self._latency.estimate(in_use)
-        if est is None:
-            return
-        self._latency_samples = est.samples
-        cam = self.cfg.camera
-        trusted = est.trusted(LATENCY_MIN_SAMPLES, LATENCY_MAX_RMS_PX)
-        apply = (cam.latency_auto and trusted and abs(est.latency_ms - in_use) >= LATENCY_STEP_MS
-                 and est.rms_px < est.rms_px_in_use)  # fmt: skip
-        if apply:
-            self._latency_us = int(round(est.latency_ms * 1000))
-            if self._prev_t_us is not None:  # the last frame under the new latency: tracks go on where they are
-                att = self.telemetry.attitude_at(self._prev_t_us - self._latency_us)
-                if att is not None:
-                    self.pipeline.retime(att)
-                    if self._motion_attitude is not None:
-                        self._motion_attitude = att
-            log.info("camera latency: %.0f ms measured over %d samples (rms %.2f px, %.2f px at the %.0f ms in "
-                     "use); in use from now", est.latency_ms, est.samples, est.rms_px, est.rms_px_in_use, in_use)
-            self._log_event("camera_latency", latency_ms=round(est.latency_ms, 1), was_ms=round(in_use, 1),
-                            samples=est.samples, rms_px=round(est.rms_px, 3), rms_px_was=round(est.rms_px_in_use, 3))
-        elif trusted and not cam.latency_auto and abs(est.latency_ms - in_use) >= 20.0 and not self._latency_warned:
-            self._latency_warned = True  # once: the operator sets camera.latency_ms (status has the figure)
+        e = u.estimate
+        if u.applied:
+            att = tel.attitude_at(self._prev_t_us - self.latency.in_use_us) if self._prev_t_us is not None else None
+            if att is not None:
+                self.pipeline.retime(att)
+                if self._motion_attitude is not None:
+                    self._motion_attitude = att
+            log.info("camera latency: %.0f ms measured over %d samples (rms %.2f px a point, %.2f px at the one "
+                     "in use before); in use from now", e.latency_ms, e.samples, e.rms_px, e.rms_px_in_use)
+            self._log_event("camera_latency", latency_ms=round(e.latency_ms, 1), was_ms=round(u.was_ms, 1),
+                            samples=e.samples, rms_px=round(e.rms_px, 3), rms_px_was=round(e.rms_px_in_use, 3))
+        if u.warn:
             log.warning("camera latency: %.0f ms measured over %d samples against the %.0f ms configured "
-                        "(camera.latency_ms; camera.latency_auto is off)", est.latency_ms, est.samples, in_use)
-        self.health.camera_latency = {
-            "in_use_ms": round(self._latency_us / 1000, 1), "measured_ms": round(est.latency_ms, 1),
-            "samples": est.samples, "rms_px": round(est.rms_px, 2), "rms_px_in_use": round(est.rms_px_in_use, 2),
-            "trusted": trusted, "auto": cam.latency_auto,
-        }  # fmt: skip
+                        "(camera.latency_ms; camera.latency_auto is off)", e.latency_ms, e.samples, u.was_ms)
+        self.health.camera_latency = self.latency.health()
 
     def _handle(self, frame: Frame, t_us: int, cands: list, att, pos, t0: float,
                 motion: np.ndarray | None = None) -> None:  # fmt: skip

@@ -94,14 +94,14 @@ def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path,
     """A replay whose camera delivers each frame 120 ms after its exposure: the service measures the latency
     from the image motion against the autopilot's attitude, puts it in health and the log, and uses it
     (a sample every processed frame until the estimate has its samples; 20 here, for a short flight)."""
-    import companion.service as service
+    import companion.latency as latency
     from companion.config import load_companion_config
     from companion.detlog import read_log
     from companion.replay import ensure_scenario, replay
     from detector.sim.params import load_suite, replace
     from detector.weights import shipped_weights
 
-    monkeypatch.setattr(service, "LATENCY_MIN_SAMPLES", 20)
+    monkeypatch.setattr(latency, "MIN_SAMPLES", 20)
     t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
     scen = ensure_scenario(replace(t1, encounter={"start_range_m": 1600.0, "max_frames": 120}), tmp_path / "scen")
     cfg = load_companion_config("configs/companion.yaml")  # the service's band scan: most frames processed
@@ -147,3 +147,15 @@ def test_a_track_goes_on_when_the_latency_in_use_changes(retime):
         _, reports = p.step([c], int(t * 1e6), 1_700_000_000_000_000 + int(t * 1e6), a, None)
         ids |= {r.report_id for r in reports}
     assert (ids == {1}) if retime else (len(ids) > 1)
+
+
+def test_every_frame_is_a_sample_at_first_then_two_a_second():
+    """The first 60 pairs of processed frames are all samples (even in still air, where none tells latencies
+    apart: the fast start ends all the same), then one every 0.5 s; frames 0.5 s apart are no pair."""
+    from companion.latency import FAST_SAMPLES, CameraLatency
+
+    cl = CameraLatency(0.0, True, intrinsics_for(CameraConfig()), mount_for(CameraConfig()))
+    due = [cl.due(None if i == 0 else int((i - 1) * 1e6 / 15), int(i * 1e6 / 15), i / 15) for i in range(1 + 60 + 150)]
+    assert not due[0] and all(due[1 : 1 + FAST_SAMPLES])
+    assert sum(due[1 + FAST_SAMPLES :]) == pytest.approx(150 / 8, abs=1)  # the first frame 0.5 s on: every 8th
+    assert not cl.due(0, 600_000, 1e6)

@@ -138,8 +138,9 @@ def test_one_service_soak_loops_the_flight_through_one_running_service(scenario,
     assert int(summary["processed"]) > 0 and int(summary["detections_received"]) > 0
     assert int(summary["errors"]) == 0 and float(summary["latency_ms_p99"]) < 5000
     assert int(summary["link_drops"]) >= 1 and int(summary["reconnects"]) >= 1
-    # the frames without attitude were placed by the background's image motion, measured in nearly all
-    assert int(summary["motion_frames"]) > 10 * int(summary["motion_unmeasured"]) >= 0
+    # the frames without attitude were placed by the background's image motion, measured in most (not across
+    # the jump where a lap of the flight starts again, nor between frames too far apart)
+    assert int(summary["motion_frames"]) > 2 * int(summary["motion_unmeasured"]) >= 0
     lines = [ln for ln in out.splitlines() if " min: memory " in ln]
     assert len(lines) >= 5
     # Python's threads and all of the process's never grow past the first sample's: fewer while MAVSDK's
