@@ -1,18 +1,20 @@
 """The camera's latency against the autopilot's attitude, measured in flight from the images.
 
 A frame is stamped when the companion gets it, after the exposure, the sensor's readout, the transfer and
-the driver: tens of milliseconds for a USB camera, 100-300 ms for an RTSP stream. Its attitude is looked up
-at that stamp, so in turbulence it is the attitude of a moment after the picture was taken: with the
-airframe rolling 2 deg at 1.5 Hz, 120 ms of latency moves a target by 5 px a frame against the tracker's
-stabilisation at 3200 px focal length, and every bearing by the rotation in that time.
+the driver: tens of milliseconds for a USB camera, 100-300 ms for an RTSP stream. Looked up at the stamp,
+its attitude is that of a moment after the picture was taken: on the demo flight, 150 ms uncorrected leaves
+the image 6-9 px rms a point off the attitude's prediction between two frames at 3200 px focal length
+(`companion replay --camera-lag-ms 150` with ``camera.latency_auto`` off prints it), and every bearing is
+off by the rotation in that time. The service looks the attitude up at the
+stamp less the latency in use (:class:`CameraLatency`).
 
 The service measures the background's image motion between two consecutive processed frames
-(detector.egomotion), on every frame until it has 30 samples that tell latencies apart and then twice a
-second, and sets it against the motion the attitude predicts for each latency on a grid (-50 to 500 ms in
-5 ms steps): the rotation between the attitudes at the two stamps minus that latency, applied to points
-across the frame. The squared differences, summed over the last 120 samples (a minute, at two a second),
-are smallest at the latency the images show. The ground's parallax from the own ship's travel is in the
-images and not in the attitude, but it is the same for every latency, so it does not move the minimum.
+(detector.egomotion), on the first 60 pairs of processed frames and then twice a second, and sets it
+against the motion the attitude predicts for each latency on a grid (-50 to 500 ms in 5 ms steps): the
+rotation between the attitudes at the two stamps minus that latency, applied to points across the frame.
+The squared differences, summed over the last 120 samples (a minute, at two a second), are smallest at the
+latency the images show. The ground's parallax from the own ship's travel is in the images and not in the
+attitude, but it is the same for every latency, so it does not move the minimum.
 
 contract: :meth:`LatencyEstimator.add` takes one sample; :meth:`LatencyEstimator.estimate` the latency
 that fits best, with the figures that say whether to trust it (:class:`LatencyEstimate`).
