@@ -75,7 +75,8 @@ class ServiceConfig:
     drain_timeout_s: float = check(in_range(0.1, 600.0), 10.0)  # time for the frame in flight at shutdown
     frame_stall_s: float = check(in_range(0.1, 600.0), 5.0)  # no processed frame this long: unhealthy
     # Without attitude (a link drop) the tracker and the keyframe scan follow the background's image motion
-    # (detector.egomotion) instead of taking the image as still: tracks survive the airframe's turns.
+    # (detector.egomotion) instead of taking the image as still: tracks survive the airframe's turns. The
+    # camera's latency is measured with it too (camera.latency_auto); off, neither is done.
     image_motion: bool = True
     weights_fast: bool = True  # null detector.weights: the shipped width-16 model (false: SegNet-64, for GPUs)
     # The interpreter's GIL switch interval while the service runs: the event loop (heartbeats, answers to

@@ -63,7 +63,8 @@ service:
   state_dir: /var/lib/below-horizon-saa
   log_fsync_interval_s: 1.0
   snapshots: false
-  image_motion: true         # without attitude (a link drop) tracks follow the background's image motion
+  image_motion: true         # without attitude (a link drop) tracks follow the background's image motion;
+                             # camera.latency_auto measures with it (off: neither)
   weights_fast: true         # the width-16 model for CPU boards (SegNet-64 needs an accelerator for 15 Hz)
   switch_interval_s: 0.001   # GIL switch interval: the event loop (heartbeats, TIMESYNC and command answers)
                              # waits at most 1 ms for the detector thread's Python code (docs/mavlink.md)
