@@ -172,6 +172,12 @@ def az_el_to_direction(azimuth_deg: float, elevation_deg: float) -> np.ndarray:
     return np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), -math.sin(e)])
 
 
+def angle_between_deg(az1_deg: float, el1_deg: float, az2_deg: float, el2_deg: float) -> float:
+    """The angle (degrees) between two directions given by azimuth and elevation."""
+    d = float(az_el_to_direction(az1_deg, el1_deg) @ az_el_to_direction(az2_deg, el2_deg))
+    return math.degrees(math.acos(max(-1.0, min(1.0, d))))
+
+
 def pixel_bearing(
     u: float, v: float, k: CameraIntrinsics, mount: CameraMount, attitude: Attitude | None
 ) -> Bearing:

@@ -23,14 +23,19 @@ that fits best, with the figures that say whether to trust it (:class:`LatencyEs
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from companion.geometry import CameraIntrinsics, CameraMount, camera_rays_to_pixels, mount_matrix, pixel_to_camera_ray
 from detector.egomotion import apply_affine
+from mavlink_bridge.attitude import quaternions_to_matrices
 
-__all__ = ["CameraLatency", "LatencyEstimate", "LatencyEstimator", "LatencyUpdate", "interpolate_quaternions"]
+# attitudes at many instants on the companion's clock, (n, 4), NaN where unknown (AttitudeBuffer.at_many)
+AttitudesAt = Callable[[np.ndarray], np.ndarray]
+
+__all__ = ["CameraLatency", "LatencyEstimate", "LatencyEstimator", "LatencyUpdate"]
 
 LAGS_MS = np.arange(-50, 501, 5)
 # The service's measurement (CameraLatency): a sample every processed frame for the first FAST_SAMPLES
@@ -47,40 +52,6 @@ MAX_PAIR_GAP_US = 500_000  # two processed frames further apart than this are no
 # A sample tells latencies apart when their predictions differ by this much (squared px, summed over the
 # points): about 1 px at each point. Straight and level in still air, samples tell nothing and are not counted.
 INFORMATIVE_SPREAD_PX2 = 5.0
-
-
-def interpolate_quaternions(t_us: np.ndarray, q: np.ndarray, at_us: np.ndarray, max_gap_us: int) -> np.ndarray:
-    """Attitudes (n, 4) at the instants ``at_us`` from samples ``q`` (m, 4) at ``t_us`` (increasing):
-    normalised linear interpolation along the shorter arc (within 1e-5 rad of slerp between samples 20 ms
-    apart); NaN rows outside the samples or across a gap longer than ``max_gap_us``."""
-    n = len(t_us)
-    if n == 0:
-        return np.full((len(at_us), 4), np.nan)
-    i = np.searchsorted(t_us, at_us, side="right") - 1
-    inside = i >= 0
-    i = np.clip(i, 0, n - 1)
-    j = np.minimum(i + 1, n - 1)
-    t0, t1 = t_us[i], t_us[j]
-    on_sample = inside & (at_us == t0)
-    between = inside & (j > i) & (t1 - t0 <= max_gap_us)
-    ok = on_sample | between
-    f = np.where(between, (at_us - t0) / np.where(j > i, t1 - t0, 1), 0.0)[:, None]
-    a, b = q[i], q[j]
-    b = np.where((a * b).sum(axis=1, keepdims=True) < 0, -b, b)
-    out = a + f * (b - a)
-    out /= np.linalg.norm(out, axis=1, keepdims=True)
-    out[~ok] = np.nan
-    return out
-
-
-def _matrices(q: np.ndarray) -> np.ndarray:
-    """(n, 3, 3) body-to-NED rotation matrices of quaternions (n, 4) (w, x, y, z)."""
-    w, x, y, z = q.T
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1),
-    ], axis=-2)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -113,21 +84,20 @@ class LatencyEstimator:
         self._rows: deque[np.ndarray] = deque(maxlen=keep)
 
     @property
-    def span_us(self) -> tuple[int, int]:
-        """How far before (and after) a sample's stamps the attitudes it needs reach."""
-        return int(self.lags_us.max()), int(-self.lags_us.min())
+    def ahead_us(self) -> int:
+        """How far past a sample's newer stamp the attitudes it needs reach (the grid's negative latencies)."""
+        return int(-self.lags_us.min())
 
-    def add(self, t_a_us: int, t_b_us: int, motion: np.ndarray, t_us: np.ndarray, q: np.ndarray,
-            max_gap_us: int) -> bool:  # fmt: skip
+    def add(self, t_a_us: int, t_b_us: int, motion: np.ndarray, attitudes_at: AttitudesAt) -> bool:
         """One sample: the 2x3 image motion from the frame stamped ``t_a_us`` to the one stamped ``t_b_us``,
-        and the attitude samples (``t_us`` increasing, ``q`` (m, 4)) around them. Returns whether it was
-        kept (attitude known at every latency of the grid)."""
-        qa = interpolate_quaternions(t_us, q, t_a_us - self.lags_us, max_gap_us)
-        qb = interpolate_quaternions(t_us, q, t_b_us - self.lags_us, max_gap_us)
+        with the autopilot's attitudes. Returns whether it was kept (attitude known at every latency of the
+        grid)."""
+        qa = attitudes_at(t_a_us - self.lags_us)
+        qb = attitudes_at(t_b_us - self.lags_us)
         if np.isnan(qa).any() or np.isnan(qb).any():
             return False
         # camera (frame a) -> body a -> NED -> body b -> camera (frame b), one matrix per latency
-        m = self._c.T @ np.transpose(_matrices(qb), (0, 2, 1)) @ _matrices(qa) @ self._c
+        m = self._c.T @ np.transpose(quaternions_to_matrices(qb), (0, 2, 1)) @ quaternions_to_matrices(qa) @ self._c
         predicted = camera_rays_to_pixels(np.einsum("nij,pj->npi", m, self._rays), self.k)  # (n, 5, 2)
         measured = np.array([apply_affine(motion, u, v) for u, v in self._pts])
         row = np.nansum((predicted - measured) ** 2, axis=(1, 2))
@@ -196,19 +166,23 @@ class CameraLatency:
         """A sample: the image motion from the frame stamped ``t_a_us`` to the one stamped ``t_b_us``."""
         self._pending.append((t_a_us, t_b_us, motion))
 
-    def update(self, attitude_between, latest_us: int | None, max_gap_us: int, now_us: int) -> LatencyUpdate | None:
+    @property
+    def waiting(self) -> bool:
+        """Whether samples wait for their attitude."""
+        return bool(self._pending)
+
+    def update(self, attitudes_at: AttitudesAt, latest_us: int | None, now_us: int) -> LatencyUpdate | None:
         """Take the samples whose attitude has all come (the grid reaches past the newer stamp; one waiting
-        2 s is taken as it is), from ``attitude_between(t0, t1) -> (t_us, q)``, ``latest_us`` the newest
-        sample's time; the estimate and what it changed, or None when nothing was added."""
-        before, after = self.estimator.span_us
+        2 s is taken as it is), ``latest_us`` the newest attitude sample's time; the estimate and what it
+        changed, or None when nothing was added."""
+        after = self.estimator.ahead_us
         added = False
         while self._pending:
             t_a_us, t_b_us, motion = self._pending[0]
             if latest_us is not None and latest_us < t_b_us + after and now_us - t_b_us < 2_000_000:
                 break
             self._pending.popleft()
-            ts, qs = attitude_between(t_a_us - before - 100_000, t_b_us + after + 100_000)
-            added |= self.estimator.add(t_a_us, t_b_us, motion, ts, qs, max_gap_us)
+            added |= self.estimator.add(t_a_us, t_b_us, motion, attitudes_at)
         if not added:
             return None
         in_use = self.in_use_us / 1000

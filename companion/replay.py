@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from companion.config import CameraConfig, CompanionConfig, ServiceConfig
-from companion.geometry import az_el_to_direction
+from companion.geometry import angle_between_deg
 from companion.pipeline import TrackReport
 from companion.service import Health
 from companion.sources import Frame, IterableSource
@@ -328,11 +328,9 @@ def bearing_errors_deg(res: ReplayResult, max_px: float = 30.0) -> list[float]:
         x, y = r.track.centroid_x_px, r.track.centroid_y_px
         near = [(math.hypot(a["centroid_x_px"] - x, a["centroid_y_px"] - y), a) for a in res.truth[pos]["aircraft"]
                 if a.get("visible") and a.get("centroid_x_px") is not None]  # fmt: skip
-        if not near or min(near, key=lambda d: d[0])[0] > max_px:
-            continue
-        a = min(near, key=lambda d: d[0])[1]
-        d = az_el_to_direction(b.azimuth_deg, b.elevation_deg) @ az_el_to_direction(a["az_ned_deg"], a["el_ned_deg"])
-        out.append(math.degrees(math.acos(max(-1.0, min(1.0, float(d))))))
+        dist, a = min(near, key=lambda d: d[0], default=(math.inf, None))
+        if dist <= max_px:
+            out.append(angle_between_deg(b.azimuth_deg, b.elevation_deg, a["az_ned_deg"], a["el_ned_deg"]))
     return out
 
 

@@ -243,7 +243,7 @@ class Service:
         # image motion against the attitude (companion.latency) where both are there.
         self.latency = CameraLatency(cfg.camera.latency_ms, cfg.camera.latency_auto, self.pipeline.k,
                                      self.pipeline.mount)  # fmt: skip
-        self._measure_latency = self._egomotion is not None and hasattr(telemetry, "attitude_between")
+        self._measure_latency = self._egomotion is not None and hasattr(telemetry, "attitudes_at")
         self._prev_t_us: int | None = None  # the last processed frame's stamp
         self._in_flight: asyncio.Future | None = None
         self._announced: set[int] = set()
@@ -376,8 +376,8 @@ class Service:
             prev_t_us, self._prev_t_us = self._prev_t_us, frame.t_us
             sample = (self._measure_latency and att is not None
                       and self.latency.due(prev_t_us, frame.t_us, time.monotonic()))  # fmt: skip
-            measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or extra.get("shift", 0) is None
-                                                       or sample)  # fmt: skip
+            no_shift = self._detect_takes_shift and extra["shift"] is None
+            measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or no_shift or sample)
             self._in_flight = loop.run_in_executor(self._executor, self._detect_frame, frame.image, extra, measure)
             try:
                 cands, motion = await asyncio.shield(self._in_flight)
@@ -397,7 +397,7 @@ class Service:
                 self._handle(frame, t_us, cands, att, pos, t0, motion)
                 if sample and motion is not None:
                     self.latency.offer(prev_t_us, frame.t_us, motion)
-                if self._measure_latency:
+                if self.latency.waiting:
                     self._update_latency()
             except Exception as e:  # a bug in one frame's handling must not end the service in flight
                 self.health.detector_errors += 1
@@ -417,8 +417,8 @@ class Service:
         tracks move with the last frame's attitude looked up again (Pipeline.retime), and it is logged."""
         tel = self.telemetry
         latest = tel.buffer.latest
-        u = self.latency.update(tel.attitude_between, None if latest is None else latest.timestamp_us,
-                                tel.buffer.stale_us, time.monotonic_ns() // 1000)  # fmt: skip
+        u = self.latency.update(tel.attitudes_at, None if latest is None else latest.timestamp_us,
+                                time.monotonic_ns() // 1000)  # fmt: skip
         if u is None:
             return
         e = u.estimate

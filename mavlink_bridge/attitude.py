@@ -18,6 +18,7 @@ __all__ = [
     "euler_to_quaternion",
     "quaternion_to_euler",
     "quaternion_to_matrix",
+    "quaternions_to_matrices",
     "slerp",
     "normalize",
 ]
@@ -96,16 +97,21 @@ def quaternion_to_euler(q: Quat) -> tuple[float, float, float]:
     return math.degrees(roll), math.degrees(pitch), math.degrees(yaw)
 
 
+def _rotation_entries(w, x, y, z) -> list:
+    """R(q)'s nine entries, row by row, of a unit quaternion (floats or arrays of them)."""
+    return [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+            2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+            2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]  # fmt: skip
+
+
 def quaternion_to_matrix(q: Quat) -> np.ndarray:
     """The 3x3 rotation matrix R(q) with v_ned = R @ v_body."""
-    w, x, y, z = normalize(q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return np.array(_rotation_entries(*normalize(q))).reshape(3, 3)
+
+
+def quaternions_to_matrices(q: np.ndarray) -> np.ndarray:
+    """:func:`quaternion_to_matrix` for unit quaternions (n, 4): the matrices (n, 3, 3)."""
+    return np.stack(_rotation_entries(*q.T), axis=-1).reshape(-1, 3, 3)
 
 
 def slerp(q0: Quat, q1: Quat, f: float) -> Quat:

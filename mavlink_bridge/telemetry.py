@@ -146,14 +146,31 @@ class AttitudeBuffer:
             return None
         return Attitude(slerp(self._q[i], self._q[i + 1], (t_us - t0) / (t1 - t0)), t_us)
 
-    def between(self, t0_us: int, t1_us: int) -> tuple[np.ndarray, np.ndarray]:
-        """The samples from the last one at or before ``t0_us`` to the first at or after ``t1_us``: their
-        times (int64 us, increasing) and quaternions (n, 4), for interpolating many instants at once."""
-        ts = list(self._t)
-        i = max(bisect.bisect_right(ts, t0_us) - 1, 0)
-        j = min(bisect.bisect_left(ts, t1_us) + 1, len(ts))
-        q = list(self._q)[i:j]
-        return np.asarray(ts[i:j], dtype=np.int64), np.asarray(q, dtype=np.float64).reshape(-1, 4)
+    def at_many(self, t_us: np.ndarray) -> np.ndarray:
+        """The attitudes (n, 4) at many instants at once (the camera latency's measurement): normalised
+        linear interpolation along the shorter arc between the neighbours (within 1e-5 rad of :meth:`at`'s
+        slerp for samples 20 ms apart); NaN rows outside the samples (nothing carried on past the newest)
+        or across a gap longer than ``stale_us``."""
+        t_us = np.asarray(t_us, dtype=np.int64)
+        n = len(self._t)
+        if n == 0:
+            return np.full((len(t_us), 4), np.nan)
+        ts = np.fromiter(self._t, dtype=np.int64, count=n)
+        q = np.array(self._q, dtype=np.float64)
+        i = np.searchsorted(ts, t_us, side="right") - 1
+        inside = i >= 0
+        i = np.clip(i, 0, n - 1)
+        j = np.minimum(i + 1, n - 1)
+        t0, t1 = ts[i], ts[j]
+        between = inside & (j > i) & (t1 - t0 <= self.stale_us)
+        ok = between | (inside & (t_us == t0))
+        f = np.where(between, (t_us - t0) / np.where(j > i, t1 - t0, 1), 0.0)[:, None]
+        a, b = q[i], q[j]
+        b = np.where((a * b).sum(axis=1, keepdims=True) < 0, -b, b)
+        out = a + f * (b - a)
+        out /= np.linalg.norm(out, axis=1, keepdims=True)
+        out[~ok] = np.nan
+        return out
 
 
 @dataclass(frozen=True)
@@ -220,9 +237,9 @@ class TelemetryLink:
         """Attitude at companion time ``t_us`` (slerp), or None when unknown or stale."""
         return self.buffer.at(t_us)
 
-    def attitude_between(self, t0_us: int, t1_us: int) -> tuple[np.ndarray, np.ndarray]:
-        """The attitude samples around [t0_us, t1_us] (:meth:`AttitudeBuffer.between`)."""
-        return self.buffer.between(t0_us, t1_us)
+    def attitudes_at(self, t_us: np.ndarray) -> np.ndarray:
+        """Attitudes (n, 4) at many companion times, NaN where unknown (:meth:`AttitudeBuffer.at_many`)."""
+        return self.buffer.at_many(t_us)
 
     @property
     def position(self) -> Position | None:

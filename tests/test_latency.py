@@ -8,10 +8,10 @@ import pytest
 
 from companion.config import CameraConfig
 from companion.geometry import CameraIntrinsics, camera_ray_to_pixel, camera_rays_to_pixels
-from companion.latency import LatencyEstimator, interpolate_quaternions
+from companion.latency import LatencyEstimator
 from companion.pipeline import intrinsics_for, mount_for
 from detector.egomotion import BackgroundMotion
-from mavlink_bridge.attitude import Attitude, euler_to_quaternion, slerp
+from mavlink_bridge.attitude import Attitude, euler_to_quaternion, quaternion_to_matrix, quaternions_to_matrices, slerp
 from mavlink_bridge.telemetry import AttitudeBuffer
 
 
@@ -24,22 +24,24 @@ def flight():
     frames = list(Simulation(make_params({"encounter": {"seed": 1, "max_frames": 60}})).frames())
     bm = BackgroundMotion()
     motions = [bm.update(f.frame) for f in frames]
-    ts = np.array([f.telemetry.t_us for f in frames], np.int64)
-    qs = np.array([(f.telemetry.q_w, f.telemetry.q_x, f.telemetry.q_y, f.telemetry.q_z) for f in frames])
-    return frames, motions, ts, qs
+    attitudes = AttitudeBuffer(size=128, stale_us=1_000_000)  # the simulator's attitude, one sample a frame
+    for f in frames:
+        t = f.telemetry
+        attitudes.add(Attitude((t.q_w, t.q_x, t.q_y, t.q_z), t.t_us))
+    return frames, motions, attitudes
 
 
 @pytest.mark.parametrize("lag_ms", [0, 40, 123])
 def test_the_latency_of_frames_stamped_late_is_measured(flight, lag_ms):
     """Frames stamped ``lag_ms`` after their exposure: the estimate is within 5 ms of it, the fit's error
     there is under a pixel a point, and at no latency (for a late camera) it is several times that."""
-    frames, motions, ts, qs = flight
+    frames, motions, attitudes = flight
     est = LatencyEstimator(intrinsics_for(CameraConfig()), mount_for(CameraConfig()))
     kept = 0
     for i in range(1, len(frames)):
         assert motions[i] is not None
         t_a, t_b = frames[i - 1].truth.t_us + lag_ms * 1000, frames[i].truth.t_us + lag_ms * 1000
-        kept += est.add(t_a, t_b, motions[i], ts, qs, 1_000_000)  # not the first ones: attitude starts with them
+        kept += est.add(t_a, t_b, motions[i], attitudes.at_many)  # not the first ones: attitude starts with them
     assert kept >= 40
     e = est.estimate(0.0)
     assert e is not None and e.trusted(30, 3.0)
@@ -53,22 +55,31 @@ def test_samples_without_rotation_or_attitude_count_for_nothing():
     """A camera that does not turn tells latencies apart no better than chance: no estimate. Nor is a sample
     kept whose attitude does not cover every latency of the grid."""
     est = LatencyEstimator(intrinsics_for(CameraConfig()), mount_for(CameraConfig()))
-    ts = np.arange(0, 3_000_000, 20_000, dtype=np.int64)
-    qs = np.tile(np.array(euler_to_quaternion(0.0, 0.0, 10.0)), (len(ts), 1))
+    attitudes = AttitudeBuffer(size=256)
+    for t in range(0, 3_000_000, 20_000):
+        attitudes.add(Attitude(euler_to_quaternion(0.0, 0.0, 10.0), t))
     still = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     for t in range(1_000_000, 2_000_000, 66_667):
-        assert est.add(t, t + 66_667, still, ts, qs, 200_000)
+        assert est.add(t, t + 66_667, still, attitudes.at_many)
     assert est.estimate(0.0) is None
-    assert not est.add(100_000, 166_667, still, ts, qs, 200_000)  # 500 ms before it: no attitude yet
+    assert not est.add(100_000, 166_667, still, attitudes.at_many)  # 500 ms before it: no attitude yet
 
 
-def test_quaternion_interpolation_is_slerp_and_refuses_gaps():
+def test_attitudes_at_many_instants_are_the_slerp_and_unknown_across_gaps():
+    """AttitudeBuffer.at_many: the single-instant slerp within 1e-5 between samples 20 ms apart, the sample
+    itself on one, and NaN across a gap longer than stale_us, before the first and after the last sample."""
     q0, q1 = euler_to_quaternion(1.0, -2.0, 30.0), euler_to_quaternion(1.5, -1.0, 31.0)
-    t = np.array([0, 20_000, 500_000], np.int64)
-    q = np.array([q0, q1, q1])
-    got = interpolate_quaternions(t, q, np.array([5_000, 20_000, 30_000, -1, 600_000]), max_gap_us=100_000)
-    assert np.allclose(got[0], slerp(q0, q1, 0.25), atol=1e-5) and np.allclose(got[1], q1)
-    assert np.isnan(got[2:]).all()  # across the 480 ms gap, before the first and after the last sample
+    buf = AttitudeBuffer(size=8, stale_us=100_000)
+    for q, t in ((q0, 0), (q1, 20_000), (q1, 500_000)):
+        buf.add(Attitude(q, t))
+    got = buf.at_many(np.array([5_000, 20_000, 500_000, 30_000, -1, 600_000]))
+    assert np.allclose(got[0], slerp(q0, q1, 0.25), atol=1e-5) and np.allclose(got[1], buf.at(20_000).q)
+    assert np.allclose(got[2], q1) and np.isnan(got[3:]).all()
+
+
+def test_many_quaternions_give_the_matrices_one_at_a_time_does():
+    qs = np.array([euler_to_quaternion(r, p, y) for r, p, y in ((0, 0, 0), (10, -20, 135), (-170, 80, -45))])
+    assert np.allclose(quaternions_to_matrices(qs), [quaternion_to_matrix(tuple(q)) for q in qs])
 
 
 def test_rays_project_like_the_single_ray_function_with_distortion():
@@ -78,16 +89,6 @@ def test_rays_project_like_the_single_ray_function_with_distortion():
     for r, g in zip(rays[:2], got[:2], strict=True):
         assert np.allclose(g, camera_ray_to_pixel(r, k))
     assert np.isnan(got[2]).all()
-
-
-def test_the_attitude_buffer_hands_out_the_samples_around_a_span():
-    buf = AttitudeBuffer(size=64)
-    for i in range(10):
-        buf.add(Attitude(euler_to_quaternion(0.0, 0.0, float(i)), 1_000 * i))
-    ts, qs = buf.between(2_500, 5_000)
-    assert ts.tolist() == [2_000, 3_000, 4_000, 5_000] and qs.shape == (4, 4)
-    ts, _ = buf.between(-5_000, 100_000)
-    assert ts.tolist() == [1_000 * i for i in range(10)]
 
 
 def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path, monkeypatch):

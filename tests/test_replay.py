@@ -9,17 +9,12 @@ import re
 import numpy as np
 import pytest
 
-from companion.geometry import az_el_to_direction, ned_offset_m
+from companion.geometry import angle_between_deg, ned_offset_m
 from companion.replay import ensure_scenario, replay
 from detector.sim.params import load_suite, replace
 from detector.weights import shipped_weights
 
 pytestmark = pytest.mark.timeout(240)
-
-
-def _angle_deg(az1, el1, az2, el2) -> float:
-    a, b = az_el_to_direction(az1, el1), az_el_to_direction(az2, el2)
-    return math.degrees(math.acos(max(-1.0, min(1.0, float(a @ b)))))
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +47,8 @@ def test_detections_reach_the_autopilot_with_true_bearings(result):
     assert result.received.get("HEARTBEAT", 0) > 0
     pos, rep = next((p, r) for p, r in result.reports if r.track.newly_confirmed)
     truth = next(a for a in result.truth[pos]["aircraft"] if a["id"] == 1)
-    err = _angle_deg(rep.bearing.azimuth_deg, rep.bearing.elevation_deg, truth["az_ned_deg"], truth["el_ned_deg"])
+    b = rep.bearing
+    err = angle_between_deg(b.azimuth_deg, b.elevation_deg, truth["az_ned_deg"], truth["el_ned_deg"])
     assert err < 0.5, err
 
 
@@ -74,7 +70,7 @@ def test_adsb_position_lies_on_the_true_bearing(result, scenario):
         az = math.degrees(math.atan2(east, north)) % 360.0
         el = math.degrees(math.atan2(up, math.hypot(north, east)))
         truth = next(a for a in result.truth[pos]["aircraft"] if a["id"] == 1)
-        assert _angle_deg(az, el, truth["az_ned_deg"], truth["el_ned_deg"]) < 0.5
+        assert angle_between_deg(az, el, truth["az_ned_deg"], truth["el_ned_deg"]) < 0.5
         checked += 1
     assert checked > 0
     sent = {(round(r.traffic.lat_deg, 7), round(r.traffic.lon_deg, 7)) for _, r in result.reports if r.traffic}
