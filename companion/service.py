@@ -459,6 +459,7 @@ class Service:
             h.ground_held_tracks += 1
             log.info("tracker track %d held back by the ground-motion test: %s", tid, g.describe())
             self._log_event("track_held_ground", tracker_id=tid, frame_seq=frame.seq, capture_t_us=frame.t_us,
+                            exposure_t_us=t_us,
                             observed_px=[round(v, 2) for v in g.observed_px],
                             ground_px=[round(v, 2) for v in g.predicted_px], hits=g.hits,
                             height_source=self.pipeline.height_source)  # fmt: skip
@@ -472,13 +473,14 @@ class Service:
                 self.publisher.end_track(rid)
             self._announced.discard(rid)
         for r in reports:
-            self._publish(frame, r)
+            self._publish(frame, t_us, r)
         if reports:
             h.latency_ms.append((time.monotonic_ns() // 1000 - frame.t_us) / 1000)
         if self.on_report is not None:
             self.on_report(frame, tracks, reports)
 
-    def _publish(self, frame: Frame, r: TrackReport) -> None:
+    def _publish(self, frame: Frame, t_us: int, r: TrackReport) -> None:
+        """Log, then send, one report of the frame exposed at ``t_us`` (the companion's clock)."""
         tid = r.report_id
         first = tid not in self._announced
         if first:
@@ -490,7 +492,8 @@ class Service:
             track_id=tid,
             tracker_id=r.track.track_id,
             frame_seq=frame.seq,
-            capture_t_us=frame.t_us,
+            capture_t_us=frame.t_us,  # the frame's stamp, when the companion got it
+            exposure_t_us=t_us,  # the stamp less the camera latency in use: the instant the bearing is for
             source_t_us=frame.source_t_us,
             x_px=round(r.track.centroid_x_px, 2),
             y_px=round(r.track.centroid_y_px, 2),

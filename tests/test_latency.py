@@ -111,8 +111,15 @@ def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path,
     lat = res.health.camera_latency
     assert lat is not None and lat["trusted"] and lat["samples"] >= 20, lat
     assert abs(lat["in_use_ms"] - 120.0) < 10.0 and abs(lat["measured_ms"] - 120.0) < 10.0, lat
-    events = [r for d in tmp_path.glob("run-*/log") for r in read_log(d).records if r.get("event") == "camera_latency"]
+    records = [r for d in sorted(tmp_path.glob("run-*/log")) for r in read_log(d).records]
+    events = [r for r in records if r.get("event") == "camera_latency"]
     assert events and events[0]["was_ms"] == 0.0 and abs(events[0]["latency_ms"] - 120.0) < 10.0
+    # Detections logged once it is in use carry their exposure, the stamp less the latency in use.
+    after = records[records.index(events[-1]) + 1:]
+    dets = [r for r in after if r.get("event") in ("track_confirmed", "detection")]
+    assert dets, "no detection logged after the latency was put in use"
+    for r in dets:
+        assert abs((r["capture_t_us"] - r["exposure_t_us"]) / 1000 - lat["in_use_ms"]) < 1.0, r
 
 
 @pytest.mark.parametrize("retime", [True, False])
