@@ -42,6 +42,7 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
     det = build_detector(cfg, weights)
     t_end = time.monotonic() + minutes * 60
     rss0 = rss_mb()
+    cpu0 = cpu_times()
     passes, lat, inf = [], [], []
     frames_in = processed = dropped = detections = 0
     wall_s = 0.0
@@ -79,8 +80,13 @@ def soak(minutes: float, scenario: str | None = None, out: str = "runs/soak", we
         "latency_ms_max": max(lat, default=float("nan")),
         "inference_ms_p50": pct(inf, 50), "inference_ms_p99": pct(inf, 99),
         "rss_start_mb": rss0, "rss_end_mb": rss_mb(), "rss_after_first_pass_mb": passes[0],
+        "host_steal_pct": _pct_or_nan(steal_share(cpu0, cpu_times())),
     }  # fmt: skip
     return _report(summary, det, speed, write_docs, command)
+
+
+def _pct_or_nan(share: float | None) -> float:
+    return float("nan") if share is None else 100 * share
 
 
 def _report(summary: dict, det, speed: float, write_docs: str | None, command: str) -> dict:
@@ -271,12 +277,12 @@ async def _soak_service_async(scen: Path, scen_data: dict, cfg, det, speed: floa
         "motion_frames": health.motion_frames, "motion_unmeasured": health.motion_unmeasured, "rss_end_mb": rss_mb(),
         "rss_after_quarter_mb": tail[0][1] if tail else float("nan"), "rss_growth_mb_per_h": slope,
         "log_mb": sum(f.stat().st_size for f in (Path(cfg.service.state_dir) / "log").glob("*")) / 1e6,
-        "host_steal_pct": 100 * float(np.mean(got)) if (got := [v for v in steals if v is not None]) else float("nan"),
+        "host_steal_pct": _pct_or_nan(float(np.mean(got)) if (got := [v for v in steals if v is not None]) else None),
     }  # fmt: skip
 
 
-E2E_HEADER = ("| command | detector | load | frames in | in frames/s | processed | processed frames/s | detections | "
-              "latency p50 / p99 / max ms | network p50 ms | RSS start / end MB | measured (UTC) |")
+E2E_HEADER = ("| command | detector | load / steal % | frames in | in frames/s | processed | processed frames/s | "
+              "detections | latency p50 / p99 / max ms | network p50 ms | RSS start / end MB | measured (UTC) |")
 
 
 def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
@@ -295,7 +301,9 @@ def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
                 if ln.startswith("| `") and not ln.startswith(f"| `{command}` |")]  # fmt: skip
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     s = summary
-    rows.append(f"| `{command}` | {s['backend']} | {load:.1f} | {s['frames_in']} | {s['input_fps']:.1f} | "
+    steal = s.get("host_steal_pct", float("nan"))
+    load_steal = f"{load:.1f}" + ("" if steal != steal else f" / {steal:.0f}")  # NaN: not known
+    rows.append(f"| `{command}` | {s['backend']} | {load_steal} | {s['frames_in']} | {s['input_fps']:.1f} | "
                 f"{s['processed']} | {s['processed_fps']:.1f} | {s['detections_received']} | "
                 f"{s['latency_ms_p50']:.0f} / {s['latency_ms_p99']:.0f} / {s['latency_ms_max']:.0f} | "
                 f"{s['inference_ms_p50']:.0f} | {s['rss_start_mb']:.0f} / {s['rss_end_mb']:.0f} | "
@@ -303,7 +311,9 @@ def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
     section = f"""{E2E_MARKER}
 
 Measured by `companion soak` (each row is one run, the command in its first column; machine:
-{machine_description()}; load: the 1-minute load average at the end of the run, on {os.cpu_count()} cores).
+{machine_description()}; load: the 1-minute load average at the end of the run, on {os.cpu_count()} cores;
+steal: the share of the CPUs' time that the host of this virtual machine took for others during the run,
+where /proc/stat tells it: at 30% the service had about 70% of its cores).
 The whole service runs: the simulated camera delivers the demo flight's frames at the given speed times its
 15 frames/s, the fake autopilot streams attitude over MAVSDK, and each detection goes out as MAVLink. The
 detector takes the newest frame whenever it is free and the rest are dropped, so processed frames/s is the

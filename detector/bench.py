@@ -884,8 +884,9 @@ is processed, so the tracker's W frames stay W camera frames; on the evaluation 
 zero-false-alarm range (docs/results-service.md).
 configs/bands-8.yaml (k = 8, fixed) is for a 30 Hz camera. Whether a scheme keeps up with the camera
 depends on the CPU: the end-to-end section below says what it did on this page's machine.
-docs/performance.md was measured on a CPU with AMX (bf16 and INT8 matrix units), docs/performance-avx2.md
-on one with AVX2 only (no AVX-512, no bf16), where OpenVINO runs in fp32.
+docs/performance.md was measured on a CPU with AMX (bf16 and INT8 matrix units), docs/performance-avx512.md
+on one with AVX-512 bf16 and VNNI but no AMX, docs/performance-avx2.md on one with AVX2 only (no AVX-512, no
+bf16), where OpenVINO runs in fp32.
 
 The schemes' detection ranges on the evaluation suite are in docs/results.md (`segnet-k3`, `segnet-k6`,
 `segnet-b3`, `segnet-b6`, `segnet-b8`, scored from the cached whole-frame candidates by `detector evaluate

@@ -177,7 +177,7 @@ def test_end_to_end_section_keeps_one_row_per_command(tmp_path):
          "inference_ms_p50": 60.0, "rss_start_mb": 500.0, "rss_end_mb": 510.0}
     write_e2e_section(page, s, "companion soak --speed 2")
     write_e2e_section(page, {**s, "processed": 70}, "companion soak --speed 2 --config k3.yaml")
-    write_e2e_section(page, {**s, "processed": 60}, "companion soak --speed 2")
+    write_e2e_section(page, {**s, "processed": 60, "host_steal_pct": 12.7}, "companion soak --speed 2")
     text = page.read_text()
     assert text.startswith("# Performance\n\nbench tables\n\n## End to end")
     rows = [ln for ln in text.splitlines() if ln.startswith("| `companion soak")]
@@ -185,6 +185,9 @@ def test_end_to_end_section_keeps_one_row_per_command(tmp_path):
     header = next(ln for ln in text.splitlines() if ln.startswith("| command |"))
     assert header.endswith("| measured (UTC) |") and all(r.count("|") == header.count("|") for r in rows)
     assert re.search(r"\| \d{4}-\d\d-\d\d \d\d:\d\d \|$", rows[1])
+    # The host's steal goes beside the load where it was measured, and is left out where it was not.
+    assert re.search(r"\| openvino-bf16 \| \d+\.\d / 13 \| 100 \|", rows[1])
+    assert re.search(r"\| openvino-bf16 \| \d+\.\d \| 100 \|", rows[0])
 
 
 def test_the_replay_runs_the_service_as_configured_and_says_what_the_detector_ran(scenario, capsys):
