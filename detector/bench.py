@@ -413,7 +413,19 @@ def track_agreement(dets: dict[str, Any], frames: Sequence[Any], tracker_cfg: An
         tracks[name] = confirmed_tracks(d, frames, tracker_cfg)
         fps[name] = len(frames) / (time.perf_counter() - t0)
     ref = next(iter(tracks.values()))
-    return {"tracks": tracks, "identical": {k: v == ref for k, v in tracks.items()}, "fps": fps}
+    return {"tracks": tracks, "identical": {k: v == ref for k, v in tracks.items()}, "fps": fps,
+            "differences": {k: track_difference(ref, v) for k, v in tracks.items() if v != ref}}
+
+
+def track_difference(ref: Sequence[tuple], other: Sequence[tuple]) -> str:
+    """How ``other``'s confirmed tracks (:func:`confirmed_tracks`) differ from ``ref``'s: a count that differs,
+    else the largest difference in confirmation frame and in position at confirmation, track by track in
+    confirmation order (a difference of a pixel's tenth is INT8's or bf16's rounding, a frame or more is not)."""
+    if len(ref) != len(other):
+        return f"{len(other)} tracks against {len(ref)}"
+    frames = max(abs(a[1] - b[1]) for a, b in zip(ref, other, strict=True))
+    px = max(float(np.hypot(a[2] - b[2], a[3] - b[3])) for a, b in zip(ref, other, strict=True))
+    return f"confirmed up to {frames} frames apart, up to {px:.1f} px apart"
 
 
 # -- the run ----------------------------------------------------------------------------------------------
@@ -613,7 +625,8 @@ def run_bench(
             tcfg = TrackerConfig(window=track_window)
             res.tracks = {"width": w, "frames": track_frames, "window": track_window, "threshold": threshold,
                           **track_agreement(dets, frames[:track_frames], tcfg)}
-            log("bench: tracks " + ", ".join(f"{k}={'same' if s else 'DIFFERENT'}"
+            diff = res.tracks["differences"]
+            log("bench: tracks " + ", ".join(f"{k}={'same' if s else 'DIFFERENT (' + diff[k] + ')'}"
                                              for k, s in res.tracks["identical"].items()))
     if hasattr(os, "getloadavg"):
         res.load.append(os.getloadavg()[0])
@@ -748,7 +761,9 @@ def format_extras(res: BenchResult) -> str:
     if res.tracks:
         t = res.tracks
         ref = next(iter(t["tracks"].values()))
-        same = ", ".join(f"{k}: {'identical' if s else 'DIFFERENT'} ({len(t['tracks'][k])}; "
+        diff = t.get("differences", {})
+        same = ", ".join(f"{k}: {'identical' if s else 'DIFFERENT'} ({len(t['tracks'][k])}"
+                         f"{'' if s or k not in diff else ': ' + diff[k]}; "
                          f"detect+track {t['fps'][k]:.1f} frames/s)" for k, s in t["identical"].items())
         out.append(f"Confirmed tracks, width {t['width']}, {t['frames']} simulated frames, W={t['window']}, "
                    f"threshold {t['threshold']:.6g} "

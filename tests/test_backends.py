@@ -184,6 +184,17 @@ def test_roi_band_equals_whole_frame_away_from_its_edge(model):
     assert _boxes(below) == _boxes(in_band) != []
 
 
+def test_the_bench_says_how_confirmed_tracks_differ():
+    """A backend whose tracks differ is told apart by how: another count, or the confirmation frame and the
+    position at confirmation (a tenth of a pixel is rounding; a frame later is a later alert)."""
+    from detector.bench import track_difference
+
+    ref = [(1, 5, 100.0, 200.0), (2, 9, 50.0, 60.0)]
+    assert track_difference(ref, ref[:1]) == "1 tracks against 2"
+    moved = [(1, 5, 100.3, 200.4), (2, 11, 50.0, 60.0)]
+    assert track_difference(ref, moved) == "confirmed up to 2 frames apart, up to 0.5 px apart"
+
+
 @needs_ov
 @needs_ort
 def test_confirmed_tracks_identical_on_a_simulated_encounter(model):
