@@ -10,6 +10,8 @@ import os
 import resource
 from pathlib import Path
 
+from detector.hoststat import cpu_times, steal_share  # the host's share, for the soak beside the bench
+
 __all__ = ["rss_mb", "os_threads", "open_files", "cpu_times", "steal_share"]
 
 
@@ -39,20 +41,3 @@ def os_threads() -> int | None:
         return len(os.listdir("/proc/self/task"))
     except OSError:
         return None
-
-
-def cpu_times() -> tuple[int, int] | None:
-    """(steal, total) jiffies of all CPUs since boot, from /proc/stat; None where it is missing. Steal is
-    the time a virtual machine's CPUs waited for the host: a rate that falls while it rises is the host's."""
-    try:
-        fields = [int(v) for v in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]]
-    except (OSError, ValueError):
-        return None
-    return (fields[7] if len(fields) > 7 else 0), sum(fields[:8])
-
-
-def steal_share(before: tuple[int, int] | None, after: tuple[int, int] | None) -> float | None:
-    """The share of CPU time stolen by the host between two :func:`cpu_times` readings (0-1)."""
-    if before is None or after is None or after[1] <= before[1]:
-        return None
-    return (after[0] - before[0]) / (after[1] - before[1])

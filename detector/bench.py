@@ -41,6 +41,8 @@ from typing import Any
 
 import numpy as np
 
+from detector.hoststat import cpu_times, steal_share
+
 __all__ = [
     "register",
     "BenchRow",
@@ -139,6 +141,7 @@ class BenchResult:
     bands: dict[str, Any] | None = None  # the band scan's margins: context against a quarter window
     weights: str = "untrained (He init, seed 0)"
     load: list[float] = field(default_factory=list)  # 1-minute load average at start and end
+    steal_pct: float | None = None  # the host's CPU steal over the run (detector.hoststat; None: not known)
     gpu: list[dict[str, Any]] = field(default_factory=list)  # CUDA variants: the network alone, batch 1
     matmul: dict[str, float] = field(default_factory=dict)  # dtype -> GFLOP/s of a dense matrix product here
     matmul_n: int = 0
@@ -420,12 +423,17 @@ def track_agreement(dets: dict[str, Any], frames: Sequence[Any], tracker_cfg: An
 def track_difference(ref: Sequence[tuple], other: Sequence[tuple]) -> str:
     """How ``other``'s confirmed tracks (:func:`confirmed_tracks`) differ from ``ref``'s: a count that differs,
     else the largest difference in confirmation frame and in position at confirmation, track by track in
-    confirmation order (a difference of a pixel's tenth is INT8's or bf16's rounding, a frame or more is not)."""
+    confirmation order (a difference of a pixel's tenth is INT8's or bf16's rounding, a frame or more is not),
+    and how many have another tracker id (which counts tentative tracks too)."""
     if len(ref) != len(other):
         return f"{len(other)} tracks against {len(ref)}"
-    frames = max(abs(a[1] - b[1]) for a, b in zip(ref, other, strict=True))
-    px = max(float(np.hypot(a[2] - b[2], a[3] - b[3])) for a, b in zip(ref, other, strict=True))
-    return f"confirmed up to {frames} frames apart, up to {px:.1f} px apart"
+    pairs = list(zip(ref, other, strict=True))
+    frames = max(abs(a[1] - b[1]) for a, b in pairs)
+    px = max(float(np.hypot(a[2] - b[2], a[3] - b[3])) for a, b in pairs)
+    ids = sum(a[0] != b[0] for a, b in pairs)
+    said = f"confirmed up to {frames} frames apart, up to {px:.1f} px apart"
+    # The tracker numbers tentative tracks too: another count of short-lived false ones changes the ids.
+    return said + (f", {ids} under another tracker id" if ids else "")
 
 
 # -- the run ----------------------------------------------------------------------------------------------
@@ -462,6 +470,7 @@ def run_bench(
     res = BenchResult(height=height, width_px=width_px)
     if hasattr(os, "getloadavg"):
         res.load.append(os.getloadavg()[0])
+    cpu0 = cpu_times()
     todo = []
     for v in variants:
         why = _available(v)
@@ -630,6 +639,8 @@ def run_bench(
                                              for k, s in res.tracks["identical"].items()))
     if hasattr(os, "getloadavg"):
         res.load.append(os.getloadavg()[0])
+    steal = steal_share(cpu0, cpu_times())
+    res.steal_pct = None if steal is None else 100 * steal
     return res
 
 
@@ -803,6 +814,10 @@ def write_docs(res: BenchResult, path: Path, command: str) -> Path:
         f"{os.cpu_count()} cores, the end including the benchmark's own threads); the ratios against torch eager\n"
         f"fp32 were measured in the same run."
     )
+    if res.steal_pct is not None:
+        conditions += (f"\nThe host of this virtual machine took {res.steal_pct:.0f}% of its CPUs' time for others "
+                       f"during the run (steal, /proc/stat):\non a shared host the same command's times differ from "
+                       f"one sitting to another, so compare rows of one run.")
     tail = ""
     if path.is_file():  # the end-to-end section comes from another command (companion soak): keep it
         old = path.read_text()

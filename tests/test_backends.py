@@ -193,6 +193,9 @@ def test_the_bench_says_how_confirmed_tracks_differ():
     assert track_difference(ref, ref[:1]) == "1 tracks against 2"
     moved = [(1, 5, 100.3, 200.4), (2, 11, 50.0, 60.0)]
     assert track_difference(ref, moved) == "confirmed up to 2 frames apart, up to 0.5 px apart"
+    renumbered = [(1, 5, 100.0, 200.0), (3, 9, 50.0, 60.0)]
+    assert track_difference(ref, renumbered) == ("confirmed up to 0 frames apart, up to 0.0 px apart, "
+                                                 "1 under another tracker id")
 
 
 @needs_ov
@@ -290,6 +293,10 @@ def test_performance_page_says_whether_the_machine_was_shared(tmp_path):
     quiet_doc = write_docs(quiet, tmp_path / "quiet.md", "detector bench").read_text()
     assert "shared machine" in busy_doc and "3.2 -> 2.9" in busy_doc
     assert "shared machine" not in quiet_doc and "Nothing else ran" in quiet_doc and "0.2 -> 0.4" in quiet_doc
+    # The host's steal over the run, where it was measured (a virtual machine's host busy with others).
+    assert "steal" not in quiet_doc
+    quiet.steal_pct = 12.4
+    assert "took 12% of its CPUs' time" in write_docs(quiet, tmp_path / "steal.md", "detector bench").read_text()
 
 
 class _BrightnessNet(torch.nn.Module):
