@@ -115,16 +115,12 @@ def pixel_to_camera_ray(u: float, v: float, k: CameraIntrinsics) -> np.ndarray:
 
 def camera_ray_to_pixel(ray: np.ndarray, k: CameraIntrinsics) -> tuple[float, float] | None:
     """The pixel (u, v) a camera-frame ray lands on, or None when it points behind the camera."""
-    if ray[2] <= 1e-12:
-        return None
-    x, y = ray[0] / ray[2], ray[1] / ray[2]
-    if k.distorted:
-        x, y = _distort(x, y, k)
-    return k.fx_px * x + k.cx_px, k.fy_px * y + k.cy_px
+    u, v = camera_rays_to_pixels(np.asarray(ray, dtype=float), k)
+    return None if math.isnan(u) else (float(u), float(v))
 
 
 def camera_rays_to_pixels(rays: np.ndarray, k: CameraIntrinsics) -> np.ndarray:
-    """:func:`camera_ray_to_pixel` for an array of rays (..., 3): pixels (..., 2), NaN behind the camera."""
+    """The pixels (..., 2) that camera-frame rays (..., 3) land on, NaN for a ray behind the camera."""
     z = rays[..., 2]
     front = z > 1e-12
     z = np.where(front, z, 1.0)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import math
 import threading
 import time
 from pathlib import Path
@@ -302,7 +303,7 @@ def write_e2e_section(path: str | Path, summary: dict, command: str) -> Path:
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     s = summary
     steal = s.get("host_steal_pct", float("nan"))
-    load_steal = f"{load:.1f}" + ("" if steal != steal else f" / {steal:.0f}")  # NaN: not known
+    load_steal = f"{load:.1f}" + ("" if math.isnan(steal) else f" / {steal:.0f}")  # NaN: not measured
     rows.append(f"| `{command}` | {s['backend']} | {load_steal} | {s['frames_in']} | {s['input_fps']:.1f} | "
                 f"{s['processed']} | {s['processed_fps']:.1f} | {s['detections_received']} | "
                 f"{s['latency_ms_p50']:.0f} / {s['latency_ms_p99']:.0f} / {s['latency_ms_max']:.0f} | "

@@ -20,9 +20,7 @@ def test_steal_share_is_the_stolen_part_of_the_time_between_two_readings():
 def test_readings_from_proc_stat_advance_and_give_a_share_between_0_and_1():
     before = cpu_times()
     assert before is not None and 0 <= before[0] <= before[1]
-    t_end = time.monotonic() + 0.3
-    while time.monotonic() < t_end:  # busy: the CPUs' jiffies advance
-        pass
+    time.sleep(0.05)  # five ticks of the kernel's 100 Hz clock: the total (idle included) advances
     after = cpu_times()
     assert after[1] > before[1] and after[0] >= before[0]
     assert 0.0 <= steal_share(before, after) <= 1.0
