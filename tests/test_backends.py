@@ -137,6 +137,54 @@ def test_int8_export_runs_and_stays_close(model, frame, reference, tmp_path):
         assert rest_bf16.backend_name == "openvino-int8-bf16"
 
 
+def _int8_mask_windows_without_one_maximum(path, config: dict, shape: tuple[int, int]) -> list[float]:
+    """Per pooling stage, the share of 2x2 windows whose unpooling mask is not one-hot when the model file
+    runs under the OpenVINO ``config``: each mask (the Convert of ``score == up(max_pool(score))``) is made
+    an output of the compiled model."""
+    import openvino as ov
+
+    core = ov.Core()
+    om = core.read_model(str(path))
+    masks = []
+    for op in om.get_ops():
+        src = op.input(0).get_source_output().get_node() if op.get_type_name() == "Convert" else None
+        scores = src is not None and src.get_type_name() == "Equal"  # of the scores: a Multiply on its left
+        if scores and src.input(0).get_source_output().get_node().get_type_name() == "Multiply":
+            masks.append(op)
+    assert len(masks) == 3, "one mask per pooling stage"
+    om.add_outputs([m.output(0) for m in masks])
+    om.reshape({om.inputs[0]: [1, 1, *shape]})
+    req = core.compile_model(om, "CPU", config).create_infer_request()
+    x = np.random.default_rng(3).random((1, 1, *shape)).astype(np.float32)
+    req.infer({0: x})
+    out = []
+    for i in range(len(masks)):
+        m = req.get_output_tensor(i + 1).data
+        n, c, h, w = m.shape
+        out.append(float((m.reshape(n, c, h // 2, 2, w // 2, 2).sum(axis=(3, 5)) != 1).mean()))
+    return out
+
+
+@needs_ov
+def test_int8_masks_stay_exact_under_auto():
+    """The shipped INT8 model under ``auto`` (the config the backend compiles it with) has a one-hot
+    unpooling mask in every window of every stage. With bf16 for its unquantized layers it has not, on
+    CPUs that run bf16: the plugin applies each convolution's dequantization scale on the two sides of the
+    mask's comparison in different kernels and rounds only one (detector/backends/openvino_backend.py), which
+    is why ``auto`` keeps them in f32."""
+    from detector.backends.openvino_backend import OpenVINOBackend
+
+    path = "detector/weights/segnet16-int8.xml"
+    auto = OpenVINOBackend(path, precision="auto")
+    assert auto.name == "openvino-int8"
+    assert _int8_mask_windows_without_one_maximum(path, auto._config, (96, 128)) == [0.0, 0.0, 0.0]
+    if "BF16" in __import__("openvino").Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES"):
+        bf16 = OpenVINOBackend(path, precision="bf16")
+        assert bf16.name == "openvino-int8-bf16"
+        broken = _int8_mask_windows_without_one_maximum(path, bf16._config, (96, 128))
+        assert max(broken) > 0.1, broken
+
+
 def test_missing_package_names_backend_and_extra(monkeypatch, model):
     """Choosing a backend whose package is missing fails at start-up with a DetectorError subclass that
     names the backend and the pip extra, not with an ImportError deep in a worker thread."""
