@@ -836,8 +836,8 @@ pre-processing, the network, float32 softmax, 0.999 threshold, connected compone
 post-training quantization calibrated on simulator frames with aircraft from 4.5 km to 400 m
 (`detector.export.calibration_frames`, as `detector export --int8`); its unquantized layers (the unpooling masks) run
 in f32. `openvino-int8-bf16` is the same model with them in bf16 (`detector.precision: bf16`): faster, but
-in bf16 many of the masks' comparisons fail (the shipped model's too; `detector/backends/openvino_backend.py`
-says why), so its agreement is the network's with broken masks, and `auto` keeps f32.
+in bf16 the two sides of the masks' exact comparisons need not round alike
+(`detector/backends/openvino_backend.py` says why), so `auto` keeps f32.
 Peak RSS is the whole process's resident memory while that backend was built and ran (models built earlier
 in the run are included).
 

@@ -137,7 +137,7 @@ def test_int8_export_runs_and_stays_close(model, frame, reference, tmp_path):
         assert rest_bf16.backend_name == "openvino-int8-bf16"
 
 
-def _int8_mask_windows_without_one_maximum(path, config: dict, shape: tuple[int, int]) -> list[float]:
+def _mask_windows_without_one_maximum(path, config: dict, shape: tuple[int, int]) -> list[float]:
     """Per pooling stage, the share of 2x2 windows whose unpooling mask is not one-hot when the model file
     runs under the OpenVINO ``config``: each mask (the Convert of ``score == up(max_pool(score))``) is made
     an output of the compiled model."""
@@ -167,22 +167,18 @@ def _int8_mask_windows_without_one_maximum(path, config: dict, shape: tuple[int,
 
 @needs_ov
 def test_int8_masks_stay_exact_under_auto():
-    """The shipped INT8 model under ``auto`` (the config the backend compiles it with) has a one-hot
-    unpooling mask in every window of every stage. With bf16 for its unquantized layers it has not, on
-    CPUs that run bf16: the plugin applies each convolution's dequantization scale on the two sides of the
-    mask's comparison in different kernels and rounds only one (detector/backends/openvino_backend.py), which
-    is why ``auto`` keeps them in f32."""
+    """The shipped INT8 model, compiled with the config the backend gives it under ``auto`` (its
+    unquantized layers in f32), has a one-hot unpooling mask in every window of every stage: the
+    convolutions' dequantization scale, which the plugin applies to the two sides of the mask's comparison
+    in different kernels, rounds alike there (detector/backends/openvino_backend.py). The masks are read by
+    making them outputs of the compiled model, which changes how a bf16 graph is fused: this check holds
+    for f32 graphs only, so the bf16 hint is not checked this way."""
     from detector.backends.openvino_backend import OpenVINOBackend
 
     path = "detector/weights/segnet16-int8.xml"
     auto = OpenVINOBackend(path, precision="auto")
-    assert auto.name == "openvino-int8"
-    assert _int8_mask_windows_without_one_maximum(path, auto._config, (96, 128)) == [0.0, 0.0, 0.0]
-    if "BF16" in __import__("openvino").Core().get_property("CPU", "OPTIMIZATION_CAPABILITIES"):
-        bf16 = OpenVINOBackend(path, precision="bf16")
-        assert bf16.name == "openvino-int8-bf16"
-        broken = _int8_mask_windows_without_one_maximum(path, bf16._config, (96, 128))
-        assert max(broken) > 0.1, broken
+    assert auto.name == "openvino-int8" and auto._config["INFERENCE_PRECISION_HINT"] == "f32"
+    assert _mask_windows_without_one_maximum(path, auto._config, (96, 128)) == [0.0, 0.0, 0.0]
 
 
 def test_missing_package_names_backend_and_extra(monkeypatch, model):

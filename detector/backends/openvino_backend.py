@@ -93,10 +93,10 @@ class OpenVINOBackend(ArrayBackend):
             )
         # An INT8 model's non-quantized layers (the unpooling masks: exact comparisons of a tensor with its
         # own pooled maxima) run in f32 under ``auto``. The plugin moves each convolution's dequantization
-        # scale past the ReLU and the max pool, so the two sides of ``x == up(max_pool(x))`` are each
-        # multiplied by it in a different kernel; in bf16 one product is rounded and the other is not, and
-        # then many windows have no maximum (most, on the test model and on the shipped width-16 one). Marking
-        # the nodes precise in the IR does not stop it; comparing their difference with 0 breaks fewer, not none.
+        # scale past the ReLU and the max pool and applies it to the two sides of ``x == up(max_pool(x))``
+        # in different kernels (its compiled graph shows it); in bf16 the two products need not round alike,
+        # so maxima can go unfound. On the small test model the output then strays far further from f32's
+        # than the float model's does in bf16; on the shipped width-16 model less so, but still further.
         hint = "f32" if self.int8 and precision in ("auto", "int8") else resolve_ov_precision(precision, core)
         config: dict[str, Any] = {"INFERENCE_PRECISION_HINT": hint, "PERFORMANCE_HINT": "LATENCY"}
         if threads > 0:
