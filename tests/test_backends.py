@@ -174,8 +174,10 @@ def test_int8_masks_stay_exact_under_auto():
     making them outputs of the compiled model, which changes how a bf16 graph is fused: this check holds
     for f32 graphs only, so the bf16 hint is not checked this way."""
     from detector.backends.openvino_backend import OpenVINOBackend
+    from detector.weights import int8_model_name, shipped_weights
 
-    path = "detector/weights/segnet16-int8.xml"
+    weights = shipped_weights("fast")
+    path = weights.with_name(int8_model_name(weights))
     auto = OpenVINOBackend(path, precision="auto")
     assert auto.name == "openvino-int8" and auto._config["INFERENCE_PRECISION_HINT"] == "f32"
     assert _mask_windows_without_one_maximum(path, auto._config, (96, 128)) == [0.0, 0.0, 0.0]
