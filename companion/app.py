@@ -43,6 +43,9 @@ def build_detector(cfg: CompanionConfig, weights: str | None = None):
         path = str(found)
     det = Detector.from_config(Config(cfg.model, cfg.detector, cfg.tracker), path)
     d = cfg.detector
+    if d.ignore_regions:
+        log.info("detector: no candidates and no image-motion corners in %d fixed region(s) of the view: %s",
+                 len(d.ignore_regions), [list(r) for r in d.ignore_regions])  # fmt: skip
     if d.keyframe_every > 1:
         from detector.keyframe import KeyframeDetector
 

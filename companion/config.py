@@ -10,6 +10,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
+import numpy as np
+
 from detector.config import DetectorConfig, GroundConfig, ModelConfig, TrackerConfig, check, in_range, load_config
 from mavlink_bridge.config import BridgeConfig
 from mavlink_bridge.errors import BridgeConfigError
@@ -120,10 +122,31 @@ class CompanionConfig:
     service: ServiceConfig = field(default_factory=ServiceConfig)
 
     def __post_init__(self) -> None:
+        check_ignore_regions(self.detector.ignore_regions, self.camera.width_px, self.camera.height_px)
         # Hysteresis: weak candidates (detector.hold_threshold) continue tracks; only the threshold's start one.
         start = self.detector.start_threshold
         if start is not None and self.tracker.start_threshold is None:
             object.__setattr__(self, "tracker", replace(self.tracker, start_threshold=start))
+
+
+MAX_IGNORED_SHARE = 0.5  # of the frame that detector.ignore_regions may cover
+
+
+def check_ignore_regions(regions: tuple[tuple[int, ...], ...], width: int, height: int) -> None:
+    """``detector.ignore_regions`` against the camera's frame: each region inside it, and together at most
+    :data:`MAX_IGNORED_SHARE` of it (a detector blind in most of its view is a mount to change, not to fly)."""
+    from detector.errors import ConfigError
+
+    covered = np.zeros((height, width), bool)
+    for i, (x, y, w, h) in enumerate(regions):
+        if x + w > width or y + h > height:
+            raise ConfigError(f"detector.ignore_regions[{i}]: {[x, y, w, h]} reaches outside the camera's "
+                              f"{width}x{height} frame (camera.width_px, camera.height_px)")  # fmt: skip
+        covered[y : y + h, x : x + w] = True
+    share = float(covered.mean()) if regions else 0.0
+    if share > MAX_IGNORED_SHARE:
+        raise ConfigError(f"detector.ignore_regions: together {share:.0%} of the camera's {width}x{height} frame, "
+                          f"at most {MAX_IGNORED_SHARE:.0%} allowed: the detector would be blind in most of its view")
 
 
 def load_companion_config(path: str | Path | None, overrides: dict | None = None) -> CompanionConfig:

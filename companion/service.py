@@ -238,7 +238,9 @@ class Service:
         self._set_camera_fps = getattr(owner, "set_camera_fps", None)
         self._motion_attitude = None  # the attitude of the last frame given to the detector
         self._motion_t_us: int | None = None  # and its capture time
-        self._egomotion = BackgroundMotion() if cfg.service.image_motion else None
+        self._egomotion = None
+        if cfg.service.image_motion:  # no corners on the view's fixed parts (detector.ignore_regions)
+            self._egomotion = BackgroundMotion(ignore_regions=cfg.detector.ignore_regions)
         # The camera's latency in use (a frame's stamp less it is its exposure), measured in flight from the
         # image motion against the attitude (companion.latency) where both are there.
         self.latency = CameraLatency(cfg.camera.latency_ms, cfg.camera.latency_auto, self.pipeline.k,

@@ -21,6 +21,9 @@ detector:
                              # one); on the suite 17 of 18 aircraft instead of 15, but weak ground clutter
                              # carries tracks too: false reports and false alarms (docs/results-hold.md)
   precision: auto            # bf16 where the CPU has it, else fp32; int8: the INT8 network (docs/int8.md)
+  ignore_regions: []         # fixed parts of the view, [x, y, width, height] px: a wheel, a wing or propeller
+                             # edge, burnt-in overlay text. No candidates there and no image-motion corners:
+                             # e.g. [[0, 900, 1280, 60]] for an OSD line along the bottom (at most half the frame)
   keyframe_every: 6          # one of 6 horizontal bands per processed frame in turn, plus windows around the
   keyframe_scan: bands       # last candidates: every frame costs about the same (docs/performance.md, end to
                              # end; docs/results.md and docs/results-bands.md: segnet-b6 ranges). whole: the

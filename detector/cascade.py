@@ -17,7 +17,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from detector.candidates import Candidate, candidates_from_probability
+from detector.candidates import Candidate, blank_regions, candidates_from_probability
 from detector.inference import Detector, align_roi
 
 __all__ = ["Cascade", "window_core", "windows_for", "candidates_in_windows"]
@@ -91,6 +91,8 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
             cy0, cy1, cx0, cx1 = window_core((y0, y0 + p.shape[0], x0, x0 + p.shape[1]), h, w, margin)
             canvas[cy0 - by0:cy1 - by0, cx0 - bx0:cx1 - bx0] = p[cy0 - y0:cy1 - y0, cx0 - x0:cx1 - x0]
     cfg = detector.cfg
+    if cfg.ignore_regions:
+        canvas = blank_regions(canvas, cfg.ignore_regions, by0, bx0)
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
                                         max_candidates=cfg.max_candidates, hold=cfg.hold_threshold)  # fmt: skip
     if not (by0 or bx0):
@@ -132,7 +134,7 @@ class Cascade:
         if roi is not None:
             y0, y1 = align_roi(roi, h, self.fast.stride)
             band = frame[y0:y1]
-        p_fast = self.fast.probability(band)
+        p_fast = blank_regions(self.fast.probability(band), self.full.cfg.ignore_regions, y0)
         proposals = candidates_from_probability(p_fast, self.first_threshold, max_candidates=self.max_windows)
         stride = self.full.stride
         wins = windows_for(proposals, band.shape[0], w, self.window_px, stride)

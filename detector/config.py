@@ -125,6 +125,13 @@ class DetectorConfig:
     hold_threshold: float | None = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), None)
     min_pixels: int = check(at_least(1), 1)
     max_candidates: int = check(at_least(1), 64)
+    # Fixed parts of the camera's view, as [x, y, width, height] in the frame's pixels: a wheel, a wing or
+    # propeller edge, burnt-in overlay text. No candidate comes from their pixels (they are taken as
+    # background before the components are found, so they use none of max_candidates), and the image motion
+    # (detector.egomotion) takes no corner in or near them. Something that never moves in the image holds
+    # still against a W-frame persistence rule as a collision-course aircraft does; drawn there, it is not
+    # flown into the tracker. Too small a region leaves the part's edge: draw it with room.
+    ignore_regions: tuple[tuple[int, ...], ...] = check(lambda v: _regions(v), ())
     device: str = "cpu"
     # int8: the NNCF-quantized network (openvino only): detector.model_file, or the INT8 model exported beside
     # the weights (`detector export --format openvino --int8 --out <the weights' folder>`; the shipped width-16
@@ -268,6 +275,13 @@ class Config:
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
     ground: GroundConfig = field(default_factory=GroundConfig)
+
+
+def _regions(regions: tuple[tuple[int, ...], ...]) -> None:
+    for i, r in enumerate(regions):
+        if len(r) != 4 or r[0] < 0 or r[1] < 0 or r[2] < 1 or r[3] < 1:
+            raise ValueError(f"must be [x, y, width, height] with x, y >= 0 and width, height >= 1 (entry {i}: "
+                             f"{list(r)})")
 
 
 def _odd(v: int) -> None:

@@ -16,6 +16,7 @@ a lens cap), or whose best fit explains too few corners, gives no measurement ra
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import cv2
 import numpy as np
@@ -31,6 +32,8 @@ MIN_INLIER_SHARE = 0.5  # of the corners followed both ways: fewer means the fit
 # these is a wrong one (repeated texture, a flash).
 MAX_ROTATION_DEG = 5.0
 MAX_SCALE_CHANGE = 0.03
+# Reduced pixels kept clear of an ignored region: the flow's 15 px window's half and the corner's 5 px block's.
+IGNORE_MARGIN = 10
 
 
 def apply_affine(m: np.ndarray, x: float, y: float) -> tuple[float, float]:
@@ -57,12 +60,19 @@ class BackgroundMotion:
     previous frame (full-resolution pixels, (0, 0) the centre of the top-left pixel) to where it is in this
     one, or None: no previous frame, a frame of another size, or no reliable measurement.
     ``last_inliers`` is the number of corners the last fit explained (0 without one).
+    ``ignore_regions``: (x, y, width, height) of the frame's pixels that hold fixed parts of the view
+    (``detector.ignore_regions``: a wheel, burnt-in overlay text): no corner is taken in them or within
+    :data:`IGNORE_MARGIN` reduced pixels of them (a corner there is followed with the part's pixels in its
+    window). Fixed parts move with the camera, so where they hold most of the corners the fit explains them
+    with no motion at all, a wrong measurement that passes every check.
     """
 
-    def __init__(self, scale: int = 4) -> None:
+    def __init__(self, scale: int = 4, ignore_regions: Sequence[Sequence[int]] = ()) -> None:
         if scale < 1:
             raise ValueError(f"scale must be >= 1, got {scale}")
         self.scale = scale
+        self.ignore_regions = tuple(tuple(int(v) for v in r) for r in ignore_regions)
+        self._corner_mask: tuple[tuple[int, int], np.ndarray | None] | None = None  # (shape, mask) last built
         self._prev: np.ndarray | None = None  # the previous frame, reduced
         self._prev_full: np.ndarray | None = None  # or as it came, when it was not measured
         self.last_inliers = 0
@@ -109,8 +119,21 @@ class BackgroundMotion:
         t = s * m[:, 2] + c - a @ np.array([c, c])
         return np.hstack([a, t[:, None]])
 
+    def corner_mask(self, shape: tuple[int, int]) -> np.ndarray | None:
+        """Where corners may be taken in a reduced frame of ``shape`` (uint8, 255 = allowed), None: anywhere."""
+        if not self.ignore_regions:
+            return None
+        if self._corner_mask is None or self._corner_mask[0] != shape:
+            mask = np.full(shape, 255, np.uint8)
+            s, g = self.scale, IGNORE_MARGIN
+            for x, y, w, h in self.ignore_regions:
+                x0, y0 = max(x // s - g, 0), max(y // s - g, 0)
+                mask[y0 : (y + h + s - 1) // s + g, x0 : (x + w + s - 1) // s + g] = 0
+            self._corner_mask = (shape, mask)
+        return self._corner_mask[1]
+
     def _fit(self, prev: np.ndarray, cur: np.ndarray) -> np.ndarray | None:
-        pts = cv2.goodFeaturesToTrack(prev, MAX_CORNERS, 0.01, 6, blockSize=5)
+        pts = cv2.goodFeaturesToTrack(prev, MAX_CORNERS, 0.01, 6, mask=self.corner_mask(prev.shape), blockSize=5)
         if pts is None or len(pts) < MIN_INLIERS:
             return None
         lk = {"winSize": (15, 15), "maxLevel": 3,

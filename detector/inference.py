@@ -10,7 +10,7 @@ import numpy as np
 import torch
 
 from detector.backends.base import Backend
-from detector.candidates import Candidate, candidates_from_probability
+from detector.candidates import Candidate, blank_regions, candidates_from_probability
 from detector.config import Config, DetectorConfig, ModelConfig
 from detector.errors import ConfigError, InputError, WeightsError
 from detector.segnet import AIRCRAFT, SegNet, build_segnet, context_px, fuse_batchnorm
@@ -194,6 +194,8 @@ class Detector:
             self._check(frame)
             y0, y1 = align_roi(roi, frame.shape[0], self.stride)
             p = self.probability(frame[y0:y1])
+        if self.cfg.ignore_regions:
+            p = blank_regions(p, self.cfg.ignore_regions, y0)
         cands = candidates_from_probability(
             p, self.cfg.threshold, min_pixels=self.cfg.min_pixels, max_candidates=self.cfg.max_candidates,
             hold=self.cfg.hold_threshold,

@@ -61,6 +61,16 @@ def test_a_hold_threshold_makes_the_tracker_start_only_at_the_detectors_threshol
         ("detector:\n  hold_threshold: 1.5\n", r"detector\.hold_threshold: 1\.5 is not allowed"),
         ("detector:\n  keyframe_scan: rows\n", r"detector\.keyframe_scan: 'rows' is not allowed \(must be one of "
          r"'whole', 'bands'\)"),
+        ("detector:\n  ignore_regions: [[0, 0, 5]]\n", r"detector\.ignore_regions: \[\[0, 0, 5\]\] is not allowed "
+         r"\(must be \[x, y, width, height\] with x, y >= 0 and width, height >= 1 \(entry 0: \[0, 0, 5\]\)\)"),
+        ("detector:\n  ignore_regions: [[0, 900, 1280, 0]]\n", r"detector\.ignore_regions: .* \(entry 0: "),
+        ("detector:\n  ignore_regions: [[0, 900, 1280, 61]]\n", r"detector\.ignore_regions\[0\]: \[0, 900, 1280, 61\] "
+         r"reaches outside the camera's 1280x960 frame"),
+        ("camera:\n  width_px: 640\n  height_px: 480\n"
+         "detector:\n  ignore_regions: [[0, 0, 640, 200], [0, 100, 640, 200]]\n",
+         r"detector\.ignore_regions: together 62% of the camera's 640x480 frame, at most 50% allowed"),
+        ("detector:\n  ignore_regions: [0, 0, 5, 5]\n",
+         r"detector\.ignore_regions\[0\]: 0 is not allowed \(must be a list of an integer\)"),
     ],
 )
 def test_bad_values_in_every_section(tmp_path, text, match):
@@ -69,3 +79,10 @@ def test_bad_values_in_every_section(tmp_path, text, match):
     p.write_text(text)
     with pytest.raises(ConfigError, match=match):
         load_companion_config(p)
+
+
+def test_ignore_regions_load_and_overlaps_count_once(tmp_path):
+    """Regions inside the frame load as tuples; overlapping ones are counted once against the 50% limit."""
+    p = tmp_path / "c.yaml"
+    p.write_text("detector:\n  ignore_regions: [[0, 0, 1280, 400], [0, 0, 1280, 400], [0, 900, 1280, 60]]\n")
+    assert load_companion_config(p).detector.ignore_regions == ((0, 0, 1280, 400),) * 2 + ((0, 900, 1280, 60),)

@@ -84,6 +84,51 @@ def test_a_rotation_and_shift_are_recovered_past_a_moving_object():
         assert np.hypot(a[0] - b[0], a[1] - b[1]) < 0.25, (x, y, a, b)
 
 
+def test_burnt_in_overlay_text_is_measured_as_no_motion_unless_its_region_is_ignored():
+    """Overlay text burnt into the frames (an OSD) stays where it is while the view turns. Over hazy ground
+    (100-148 DN) its corners are the strongest, and the fit explains them with no motion at all: a wrong
+    measurement, off by the whole turn, that passes every check. With the text's rows as an ignored region
+    (``detector.ignore_regions``) the turn is measured to a quarter of a pixel."""
+    h, w = 480, 640
+    scene = texture(h + 200, w + 200, seed=1)
+    prev = (100 + (scene[100 : 100 + h, 100 : 100 + w].astype(np.float32) - 40) * 0.25).astype(np.uint8)
+    true = cv2.getRotationMatrix2D((w / 2, h / 2), 0.4, 1.0)
+    true[:, 2] += (23.6, -11.3)
+    cur = cv2.warpAffine(prev, true, (w, h), flags=cv2.INTER_CUBIC, borderMode=cv2.BORDER_REFLECT)
+
+    def osd(img: np.ndarray) -> np.ndarray:
+        out = img.copy()
+        lines = ["ALT 0123.4 M  SPD 27.3 M/S", "BAT 15.8V  GPS 14  12:04:31", "HDG 273  RSSI 98%  REC"]
+        for i, text in enumerate(lines):
+            for colour, thickness in ((0, 5), (255, 2)):
+                cv2.putText(out, text, (10, h - 90 + 32 * i), cv2.FONT_HERSHEY_SIMPLEX, 0.8, colour, thickness,
+                            cv2.LINE_AA)  # fmt: skip
+        return out
+
+    def worst_error(m: np.ndarray) -> float:
+        pts = [(0, 0), (w, 0), (0, h), (w, h), (w / 2, h / 2)]
+        return max(float(np.hypot(*np.subtract(apply_affine(m, x, y), apply_affine(true, x, y)))) for x, y in pts)
+
+    plain = BackgroundMotion()
+    plain.update(osd(prev))
+    m = plain.update(osd(cur))
+    assert m is not None and worst_error(m) > 20.0  # the overlay's "no motion", not the turn
+    ignoring = BackgroundMotion(ignore_regions=[(0, h - 120, w, 120)])
+    ignoring.update(osd(prev))
+    m = ignoring.update(osd(cur))
+    assert m is not None and worst_error(m) < 0.25 and ignoring.last_inliers >= 50
+    mask = ignoring.corner_mask((h // 4, w // 4))
+    assert not mask[(h - 120) // 4 - 10 :].any() and mask[: (h - 120) // 4 - 10].all()
+    # The service's image motion takes the config's regions.
+    from companion.config import load_companion_config
+    from companion.service import Service
+    from companion.sources import IterableSource
+
+    over = {"camera": {"width_px": w, "height_px": h}, "detector": {"ignore_regions": [[0, h - 120, w, 120]]}}
+    svc = Service(load_companion_config(None, overrides=over), lambda frame: [], IterableSource(iter(()), float))
+    assert svc._egomotion is not None and svc._egomotion.ignore_regions == ((0, h - 120, w, 120),)
+
+
 def test_no_measurement_without_texture_or_across_a_size_change():
     """A blank sky (or a lens cap) has no corners to follow: no measurement, not a made-up one of zero; nor
     between frames of different sizes, nor for the first frame."""

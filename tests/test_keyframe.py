@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace as dc_replace
+
 import numpy as np
 import pytest
 
@@ -140,6 +142,48 @@ def test_band_scan_gives_the_whole_frame_candidates_in_band_and_window_cores(cli
                [(round(c.centroid_x_px, 3), round(c.centroid_y_px, 3), c.pixel_count) for c in w]
     assert all(got)  # the aircraft is seen on every frame: in its band or its window
     assert kf.scheme == "one of 3 bands per frame"
+
+
+def test_an_ignored_region_gives_no_candidates_and_takes_none_of_the_count(clip):
+    """A fixed part of the view that the network takes for an aircraft (here the aircraft's own patch, pasted
+    at one place in every frame, as a wheel or an overlay symbol would sit) is a candidate in every frame,
+    held still as a collision course is, and can push the real aircraft out of ``max_candidates``. Drawn as
+    a ``detector.ignore_regions`` region it gives no candidate, in whole frames, in the band scan and in
+    windows, and the one candidate allowed is the aircraft."""
+    path = shipped_weights("fast")
+    base = DetectorConfig(backend="torch", precision="fp32")
+    det = Detector.from_config(Config(detector=base), path)
+    air = det.detect(clip[0])[0]
+    x0, y0 = air.bbox_x_px - 8, air.bbox_y_px - 8
+    w, h = air.bbox_w_px + 16, air.bbox_h_px + 16
+    fx = 40 if air.centroid_x_px > 256 else 400
+    fy = 40 if air.centroid_y_px > 192 else 300
+    patch = clip[0][y0 : y0 + h, x0 : x0 + w].copy()
+    frames = []
+    for f in clip:
+        f = f.copy()
+        f[fy : fy + h, fx : fx + w] = patch
+        frames.append(f)
+    region = (fx, fy, w, h)
+
+    def inside(c: Candidate) -> bool:
+        return fx <= c.centroid_x_px < fx + w and fy <= c.centroid_y_px < fy + h
+
+    plain = [det.detect(f) for f in frames]
+    assert all(any(inside(c) for c in cands) for cands in plain)  # the fake, in every frame
+    one = Detector.from_config(Config(detector=dc_replace(base, max_candidates=1)), path)
+    assert any(inside(one.detect(f)[0]) for f in frames)  # and on some frame it is the one candidate kept
+    cfg = Config(detector=dc_replace(base, max_candidates=1, ignore_regions=(region,)))
+    masked = Detector.from_config(cfg, path)
+    truth = [min(c, key=lambda c: abs(c.centroid_x_px - air.centroid_x_px)) for c in plain]
+    for f, want in zip(frames, truth, strict=True):
+        got = masked.detect(f)
+        assert len(got) == 1 and abs(got[0].centroid_x_px - want.centroid_x_px) < 1.0
+    for scan in ("bands", "whole"):
+        kf = KeyframeDetector(Detector.from_config(cfg, path), every=3, max_windows=8, scan=scan)
+        got = [kf.detect(f) for f in frames]
+        assert all(got) and not any(inside(c) for cands in got for c in cands), scan
+        assert kf.whole_frames < len(frames)  # bands or windows ran too
 
 
 def test_the_service_builds_a_keyframe_detector_from_config(caplog):
