@@ -572,6 +572,32 @@ def test_the_next_encounter_starts_rendering_while_this_one_is_detected_and_none
         assert not [c for c in mp.active_children() if c.name == "render"]
 
 
+def test_jpeg_frames_are_the_codecs_round_trip_cached_apart_and_a_bad_quality_is_refused(tmp_path):
+    """``--jpeg-quality``: the methods see each frame as the codec decodes it at that quality (not the rendered
+    frame), with the same truth; the records cache apart from the uncompressed frames'; the source still
+    renders in a process of its own; a quality outside 1-100 is refused with exit status 2."""
+    import pickle
+
+    from detector.cli import main
+    from detector.evaluation.runner import jpeg_source, sim_sources
+    from detector.sim.params import load_suite
+
+    (tmp_path / "suite.yaml").write_text(TINY_SUITE)
+    src = sim_sources(load_suite(tmp_path / "suite.yaml"), 2)[0]
+    jpg = jpeg_source(src, 60)
+    for (raw, truth), (got, got_truth) in zip(src.frames(), jpg.frames(), strict=True):
+        want = cv2.imdecode(cv2.imencode(".jpg", raw, [cv2.IMWRITE_JPEG_QUALITY, 60])[1], cv2.IMREAD_UNCHANGED)
+        assert got.shape == raw.shape and np.array_equal(got, want) and not np.array_equal(got, raw)
+        assert got_truth == truth
+    assert jpg.key != src.key and jpg.poses is src.poses and jpg.own_process
+    pickle.dumps(jpg.frames)
+    with pytest.raises(ValueError, match=r"\[1, 100\]"):
+        jpeg_source(src, 0)
+    args = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "2", "--methods", "framediff",
+            "--out", str(tmp_path / "rep")]  # fmt: skip
+    assert main([*args, "--jpeg-quality", "101"]) == 2
+
+
 def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulation(tmp_path, capsys):
     """A detector config with keyframe_every: 3 runs SegNet as the service does (method segnet-k3, its own
     cache; segnet-b3 with keyframe_scan: bands); its scores equal those emulated from whole-frame candidates

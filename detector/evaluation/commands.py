@@ -34,6 +34,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-window", type=int, default=40, help="sweep W = 1..this")
     p.add_argument("--only", default=None, help="comma list of encounter names to run")
     p.add_argument("--max-frames", type=int, default=None, help="truncate each encounter (quick looks)")
+    p.add_argument("--jpeg-quality", type=int, default=None, metavar="Q",
+                   help="pass every frame through JPEG at quality Q (1-100) first, as an MJPEG camera or a "
+                        "compressed stream delivers it")  # fmt: skip
     p.add_argument("--edr-range-m", type=float, default=300.0, help="range for the encounter detection rate")
     p.add_argument("--untrained", action="store_true", help="use He-initialised SegNet weights (smoke tests)")
     p.add_argument("--keyframes", default="", help="comma list of k: also score SegNet run on whole frames every "
@@ -70,7 +73,7 @@ def _command(args: argparse.Namespace) -> str:
     defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo", "rules": "consecutive,m_of_n",
                 "max_window": 40, "edr_range_m": 300.0, "keyframes": "", "bands": ""}  # fmt: skip
     for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m",
-                "keyframes", "bands", "tracker_from", "coast"):
+                "keyframes", "bands", "tracker_from", "coast", "jpeg_quality"):
         v = getattr(args, opt)
         if v is not None and v != defaults.get(opt):
             parts += [f"--{opt.replace('_', '-')}", str(v)]
@@ -91,7 +94,7 @@ def _command(args: argparse.Namespace) -> str:
 def write_results_page(path: str | Path, out: Path, command: str, *, encounters: list[str], frames: int,
                        methods: list[str], weights: str, backend: str, t_run_s: float, computed: int,
                        load: list[float], t_sweep_s: float | None = None,
-                       hold: tuple[float, float] | None = None) -> Path:  # fmt: skip
+                       hold: tuple[float, float] | None = None, jpeg: int | None = None) -> Path:  # fmt: skip
     """``docs/results.md``: how the figures were made, then the report's summary.md, then the plots."""
     path = Path(path)
     body = (out / "summary.md").read_text().split("\n", 1)[1].strip()
@@ -143,6 +146,12 @@ alerts) a weak candidate continues a live track and starts none (`tracker.start_
 the companion sets it); the per-range rows count only the threshold's candidates, the network's own detection
 rate. In the band rows a weak candidate places no window (in the service one does where it is nearest a live
 track; the evaluation has no tracker to say where those are), so they hold tracks less than the service can."""
+    if jpeg is not None:
+        held += f"""
+
+Every frame went through JPEG at quality {jpeg} (OpenCV's encoder) before any
+method saw it (`--jpeg-quality {jpeg}`), as an MJPEG camera or a compressed stream delivers frames: the codec's
+8x8 block edges and ringing are in the clutter, and a small far aircraft is smoothed."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
@@ -208,7 +217,14 @@ def _evaluate(args: argparse.Namespace) -> int:
     from detector.evaluation.baselines import CloseMinusOpen, FrameDifferencing
     from detector.evaluation.metrics import RULES
     from detector.evaluation.report import sweep, write_report
-    from detector.evaluation.runner import SegNetMethod, keyframe_records, recorded_source, run_suite, sim_sources
+    from detector.evaluation.runner import (
+        SegNetMethod,
+        jpeg_source,
+        keyframe_records,
+        recorded_source,
+        run_suite,
+        sim_sources,
+    )
     from detector.weights import file_sha256
 
     methods_wanted = [m.strip() for m in args.methods.split(",") if m.strip()]
@@ -247,6 +263,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         sources.append(recorded_source(d))
     if not sources:
         raise ConfigError("nothing to evaluate: give --suite and/or --recorded")
+    if args.jpeg_quality is not None:
+        if not 1 <= args.jpeg_quality <= 100:
+            raise ConfigError(f"--jpeg-quality: {args.jpeg_quality} is not allowed (must be in [1, 100])")
+        sources = [jpeg_source(s, args.jpeg_quality) for s in sources]
     no_poses = [s.name for s in sources if s.poses is None] if args.stabilised else []
     if no_poses:
         raise ConfigError(f"--stabilised: {no_poses[0]!r} has no camera poses (a recorded flight needs its "
@@ -337,6 +357,7 @@ def _evaluate(args: argparse.Namespace) -> int:
                                  frames=frames, methods=list(records), weights=str(weights),
                                  backend=det.backend_name if det else "-", t_run_s=t_run,
                                  computed=computed, load=load, t_sweep_s=t_sweep,
-                                 hold=(det.cfg.threshold, det.cfg.hold_threshold) if starts else None)  # fmt: skip
+                                 hold=(det.cfg.threshold, det.cfg.hold_threshold) if starts else None,
+                                 jpeg=args.jpeg_quality)  # fmt: skip
         print(f"evaluate: wrote {doc}")
     return 0

@@ -9,7 +9,7 @@ import queue
 import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -105,6 +105,29 @@ def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[En
                                    (p.camera.height_px, p.camera.width_px), own_process=True,
                                    poses=functools.partial(sim_poses, p, n)))  # fmt: skip
     return out
+
+
+def _jpeg_frames(frames: Callable[[], Iterator[tuple[np.ndarray, dict[str, Any]]]], quality: int,
+                 ) -> Iterator[tuple[np.ndarray, dict[str, Any]]]:  # fmt: skip
+    import cv2
+
+    params = [cv2.IMWRITE_JPEG_QUALITY, int(quality)]
+    for frame, truth in frames():
+        ok, buf = cv2.imencode(".jpg", frame, params)
+        if not ok:
+            raise ValueError(f"JPEG encoding of a {frame.shape} {frame.dtype} frame failed")
+        yield cv2.imdecode(buf, cv2.IMREAD_UNCHANGED), truth
+
+
+def jpeg_source(src: EncounterSource, quality: int) -> EncounterSource:
+    """``src`` as a camera that sends each frame as JPEG at ``quality`` (1-100) gives it (an MJPEG USB
+    camera, a still-image stream): the methods see the decoded frames, with the codec's 8x8 block edges and
+    ringing in the clutter. Cached apart from the uncompressed frames."""
+    import functools
+
+    if not 1 <= quality <= 100:
+        raise ValueError(f"JPEG quality must be in [1, 100], got {quality}")
+    return replace(src, frames=functools.partial(_jpeg_frames, src.frames, quality), key=f"{src.key}-jpeg{quality}")
 
 
 def recorded_source(directory: str | Path, category: str | None = None) -> EncounterSource:
