@@ -72,7 +72,7 @@ class BackgroundMotion:
             raise ValueError(f"scale must be >= 1, got {scale}")
         self.scale = scale
         self.ignore_regions = tuple(tuple(int(v) for v in r) for r in ignore_regions)
-        self._corner_mask: tuple[tuple[int, int], np.ndarray | None] | None = None  # (shape, mask) last built
+        self._corner_mask: tuple[tuple[int, int], np.ndarray] | None = None  # (shape, mask) last built
         self._prev: np.ndarray | None = None  # the previous frame, reduced
         self._prev_full: np.ndarray | None = None  # or as it came, when it was not measured
         self.last_inliers = 0

@@ -146,8 +146,9 @@ alerts) a weak candidate continues a live track and starts none (`tracker.start_
 the companion sets it); the per-range rows count only the threshold's candidates, the network's own detection
 rate. In the band rows a weak candidate places no window (in the service one does where it is nearest a live
 track; the evaluation has no tracker to say where those are), so they hold tracks less than the service can."""
+    coded = ""
     if jpeg is not None:
-        held += f"""
+        coded = f"""
 
 Every frame went through JPEG at quality {jpeg} (OpenCV's encoder) before any
 method saw it (`--jpeg-quality {jpeg}`), as an MJPEG camera or a compressed stream delivers frames: the codec's
@@ -165,7 +166,7 @@ run computes only what is missing):
 weights `{weights}` on {backend}. {timing}. The per-frame times below are the mean over each encounter's run.
 All figures are on simulated encounters (docs/simulator.md): the simulated targets are probably more
 conspicuous than real ones, so the ranges are not comparable one-to-one with the paper's flight data (its
-head-on ZFA mean was 1560 m +- 109 m at W=31).{stab}{held}
+head-on ZFA mean was 1560 m +- 109 m at W=31).{stab}{held}{coded}
 
 {body}
 
