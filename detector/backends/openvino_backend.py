@@ -96,7 +96,10 @@ class OpenVINOBackend(ArrayBackend):
         # scale past the ReLU and the max pool and applies it to the two sides of ``x == up(max_pool(x))``
         # in different kernels (its compiled graph shows it); in bf16 the two products need not round alike,
         # so maxima can go unfound. On the small test model the output then strays far further from f32's
-        # than the float model's does in bf16; on the shipped width-16 model less so, but still further.
+        # than the float model's does in bf16. On the shipped width-16 model the masks held on the frames
+        # checked: its bf16 output equalled, to the bit, that of an export unpooling by MaxPool's own indices,
+        # which no rounding splits (that form runs about 50x slower on the CPU plugin). Whether the scale is
+        # split depends on how the plugin fuses each model, so ``auto`` does not rely on it.
         hint = "f32" if self.int8 and precision in ("auto", "int8") else resolve_ov_precision(precision, core)
         config: dict[str, Any] = {"INFERENCE_PRECISION_HINT": hint, "PERFORMANCE_HINT": "LATENCY"}
         if threads > 0:
