@@ -31,17 +31,14 @@ class Candidate:
 
 def blank_regions(p: np.ndarray, regions, y0: int = 0, x0: int = 0) -> np.ndarray:
     """``p`` with 0 in each of the frame's ``regions`` (x, y, width, height: ``detector.ignore_regions``), for a
-    map ``p`` whose top-left pixel is the frame's pixel (x0, y0) (a band or a window). A copy where any region
-    overlaps ``p``; ``p`` itself where none does."""
+    map ``p`` whose top-left pixel is the frame's pixel (x0, y0) (a band or a window). In place: ``p`` is the
+    caller's own (each ``probability`` call returns a new map); returned for chaining."""
     h, w = p.shape
-    out = p
     for rx, ry, rw, rh in regions:
         a, b, c, d = max(ry - y0, 0), min(ry + rh - y0, h), max(rx - x0, 0), min(rx + rw - x0, w)
         if a < b and c < d:
-            if out is p:
-                out = p.copy()
-            out[a:b, c:d] = 0.0
-    return out
+            p[a:b, c:d] = 0.0
+    return p
 
 
 def candidates_from_mask(

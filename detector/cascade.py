@@ -91,8 +91,7 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
             cy0, cy1, cx0, cx1 = window_core((y0, y0 + p.shape[0], x0, x0 + p.shape[1]), h, w, margin)
             canvas[cy0 - by0:cy1 - by0, cx0 - bx0:cx1 - bx0] = p[cy0 - y0:cy1 - y0, cx0 - x0:cx1 - x0]
     cfg = detector.cfg
-    if cfg.ignore_regions:
-        canvas = blank_regions(canvas, cfg.ignore_regions, by0, bx0)
+    blank_regions(canvas, cfg.ignore_regions, by0, bx0)
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
                                         max_candidates=cfg.max_candidates, hold=cfg.hold_threshold)  # fmt: skip
     if not (by0 or bx0):

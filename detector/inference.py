@@ -194,8 +194,7 @@ class Detector:
             self._check(frame)
             y0, y1 = align_roi(roi, frame.shape[0], self.stride)
             p = self.probability(frame[y0:y1])
-        if self.cfg.ignore_regions:
-            p = blank_regions(p, self.cfg.ignore_regions, y0)
+        blank_regions(p, self.cfg.ignore_regions, y0)
         cands = candidates_from_probability(
             p, self.cfg.threshold, min_pixels=self.cfg.min_pixels, max_candidates=self.cfg.max_candidates,
             hold=self.cfg.hold_threshold,

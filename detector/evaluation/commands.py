@@ -265,9 +265,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     if not sources:
         raise ConfigError("nothing to evaluate: give --suite and/or --recorded")
     if args.jpeg_quality is not None:
-        if not 1 <= args.jpeg_quality <= 100:
-            raise ConfigError(f"--jpeg-quality: {args.jpeg_quality} is not allowed (must be in [1, 100])")
-        sources = [jpeg_source(s, args.jpeg_quality) for s in sources]
+        try:
+            sources = [jpeg_source(s, args.jpeg_quality) for s in sources]
+        except ValueError as e:
+            raise ConfigError(f"--jpeg-quality: {args.jpeg_quality} is not allowed ({e})") from None
     no_poses = [s.name for s in sources if s.poses is None] if args.stabilised else []
     if no_poses:
         raise ConfigError(f"--stabilised: {no_poses[0]!r} has no camera poses (a recorded flight needs its "

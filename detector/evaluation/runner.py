@@ -126,7 +126,7 @@ def jpeg_source(src: EncounterSource, quality: int) -> EncounterSource:
     import functools
 
     if not 1 <= quality <= 100:
-        raise ValueError(f"JPEG quality must be in [1, 100], got {quality}")
+        raise ValueError(f"JPEG quality must be in [1, 100], not {quality}")
     return replace(src, frames=functools.partial(_jpeg_frames, src.frames, quality), key=f"{src.key}-jpeg{quality}")
 
 
