@@ -119,6 +119,45 @@ def test_augmentation_keeps_image_and_mask_aligned():
     assert torch.equal((x[:, 0] * 255).round().to(torch.uint8), torch.from_numpy(cs.images[:, 4:36, 4:36]))
 
 
+def test_jpeg_augmentation_compresses_the_share_asked_and_keeps_the_true_mask():
+    """augment.jpeg_fraction: that share of training crops is the codec's round trip of the crop, at a
+    quality from augment.jpeg_quality, with the mask untouched; validation crops are never compressed, and
+    without the option the crops are the stored pixels."""
+    cs = crops()
+    # 40+ textured 32 px crops stored without a translation margin, so every window is the whole crop
+    imgs = np.ascontiguousarray(np.repeat(cs.images, 20, axis=0)[:, 4:36, 4:36])
+    masks = np.ascontiguousarray(np.repeat(cs.masks, 20, axis=0)[:, 4:36, 4:36])
+    raw = torch.from_numpy(imgs)
+    q = 30
+    ref = torch.from_numpy(np.stack([cv2.imdecode(cv2.imencode(".jpg", im, [cv2.IMWRITE_JPEG_QUALITY, q])[1], 0)
+                                     for im in imgs]))  # fmt: skip
+    assert not torch.equal(ref, raw)  # the codec changes these crops
+
+    def pixels(fraction, gen):
+        x, y = augment_batch(imgs, masks, 32, 0, False, gen, fraction, (q, q))
+        assert torch.equal(y, torch.from_numpy(masks.astype(np.int64)))  # the true mask, always
+        return (x[:, 0] * 255).round().to(torch.uint8)
+
+    assert torch.equal(pixels(1.0, None), raw)  # validation: never compressed
+    assert torch.equal(pixels(0.0, np.random.default_rng(1)), raw)  # the option off: the stored pixels
+    assert torch.equal(pixels(1.0, np.random.default_rng(1)), ref)
+    got = pixels(0.5, np.random.default_rng(1))
+    compressed = np.array([torch.equal(got[i], ref[i]) for i in range(len(got))])
+    untouched = np.array([torch.equal(got[i], raw[i]) for i in range(len(got))])
+    assert np.all(compressed ^ untouched)
+    assert 0.25 < compressed.mean() < 0.75
+
+
+def test_jpeg_quality_range_is_checked(tmp_path):
+    from detector.config import load_config
+
+    load_config(REPO / "configs" / "train" / "fast-jpeg.yaml", TrainConfig)
+    p = tmp_path / "t.yaml"
+    p.write_text("augment: {jpeg_fraction: 0.5, jpeg_quality: [90, 40]}\n")
+    with pytest.raises(ConfigError, match=r"augment\.jpeg_quality.*1 <= lo <= hi <= 100"):
+        load_config(p, TrainConfig)
+
+
 def test_class_weights_follow_the_data():
     """Median-frequency weights: rarer aircraft pixels get a proportionally larger weight."""
     m = np.zeros((4, 10, 10), np.uint8)

@@ -75,6 +75,9 @@ def model_card(runs: list[Path]) -> str:
         m = cfg.model
         last = rows[-1]
         role = _role(digest, run, runs)
+        a = cfg.augment
+        jpeg = f"{a.jpeg_fraction:.0%} of crops through JPEG at quality {a.jpeg_quality[0]}-{a.jpeg_quality[1]}; "
+        jpeg = jpeg if a.jpeg_fraction else ""
         lines += [f"## SegNet width {m.width} ({run.name}; {role})", "",
                   f"- Architecture: {m.depth} encoder + {m.depth} decoder stages, {m.convs_per_stage} x (3x3 conv, "
                   f"{m.width} filters, batch norm, ReLU) per stage, max-pool-index unpooling, softmax over 2 classes; "
@@ -83,7 +86,7 @@ def model_card(runs: list[Path]) -> str:
                   f"L2 {cfg.optim.weight_decay}, batch {cfg.optim.batch_size}, "
                   f"{cfg.optim.class_weighting} class weights, "
                   f"He init; flips {cfg.augment.hflip}, +-{cfg.augment.translate_px} px translation; "
-                  f"{cfg.data.crop_px} px crops, every {cfg.data.frame_stride}th frame.",
+                  + jpeg + f"{cfg.data.crop_px} px crops, every {cfg.data.frame_stride}th frame.",
                   f"- Data: simulator suite `{cfg.data.suite}` (seeds {min(seeds) if seeds else '-'}-"
                   f"{max(seeds) if seeds else '-'}; the last {cfg.data.val_fraction:.0%} of encounters held out for "
                   f"validation)" + (f", real clutter negatives from `{Path(cfg.data.negatives_dir).name}`"

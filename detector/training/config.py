@@ -60,6 +60,16 @@ class AugmentConfig:
 
     hflip: bool = True
     translate_px: int = check(in_range(0, 100), 10)
+    # Not the paper's: the share of training crops passed through JPEG at a quality drawn uniformly from
+    # jpeg_quality [lo, hi] (a camera that sends MJPEG, or a stream's compression), so the network learns the
+    # codec's 8x8 block edges and ringing in the clutter as background. 0: uncompressed crops only.
+    jpeg_fraction: float = check(in_range(0.0, 1.0), 0.0)
+    jpeg_quality: tuple[int, ...] = check(lambda v: _quality_range(v), (40, 95))
+
+
+def _quality_range(v: tuple[int, ...]) -> None:
+    if len(v) != 2 or not 1 <= v[0] <= v[1] <= 100:
+        raise ValueError(f"must be [lo, hi] with 1 <= lo <= hi <= 100, not {list(v)}")
 
 
 @dataclass(frozen=True)

@@ -85,12 +85,22 @@ def _device(cfg: TrainConfig, local_rank: int) -> torch.device:
 
 
 def augment_batch(
-    images: np.ndarray, masks: np.ndarray, crop_px: int, translate_px: int, hflip: bool, gen: np.random.Generator | None
+    images: np.ndarray,
+    masks: np.ndarray,
+    crop_px: int,
+    translate_px: int,
+    hflip: bool,
+    gen: np.random.Generator | None,
+    jpeg_fraction: float = 0.0,
+    jpeg_quality: tuple[int, ...] = (40, 95),
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    """Random +-translate_px window and left/right flip, the same for image and mask.
+    """Random +-translate_px window and left/right flip, the same for image and mask; then, for a share
+    ``jpeg_fraction`` of the crops, the image through JPEG at a quality drawn from ``jpeg_quality`` [lo, hi]
+    (the label stays the true mask: compression moves no aircraft).
 
     contract: images, masks (B, S, S) uint8 with S = crop_px + 2 * translate_px -> x float (B, 1, crop,
-    crop) in [0, 1], y long (B, crop, crop). With ``gen`` None: the centre window, no flip (validation).
+    crop) in [0, 1], y long (B, crop, crop). With ``gen`` None: the centre window, no flip, no JPEG
+    (validation). With ``jpeg_fraction`` 0 the random draws are those of the recipes without JPEG.
     """
     b, s, _ = images.shape
     if s != crop_px + 2 * translate_px:
@@ -108,10 +118,22 @@ def augment_batch(
         mk = masks[i, oy : oy + crop_px, ox : ox + crop_px]
         if flip:
             im, mk = im[:, ::-1], mk[:, ::-1]
+        if gen is not None and jpeg_fraction > 0 and gen.random() < jpeg_fraction:
+            im = _jpeg(im, int(gen.integers(jpeg_quality[0], jpeg_quality[1] + 1)))
         xs[i], ys[i] = im, mk
     x = torch.from_numpy(xs).float().div_(255.0).unsqueeze(1)
     y = torch.from_numpy(ys.astype(np.int64))
     return x, y
+
+
+def _jpeg(image: np.ndarray, quality: int) -> np.ndarray:
+    """``image`` (uint8 grey) after a JPEG round trip at ``quality``."""
+    import cv2
+
+    ok, buf = cv2.imencode(".jpg", np.ascontiguousarray(image), [cv2.IMWRITE_JPEG_QUALITY, quality])
+    if not ok:
+        raise TrainError(f"JPEG encoding of a {image.shape} crop failed")
+    return cv2.imdecode(buf, cv2.IMREAD_GRAYSCALE)
 
 
 # -- one epoch ------------------------------------------------------------------------------------------
@@ -144,7 +166,8 @@ def train_one_epoch(
     for start in range(0, len(indices), bs):
         idx = indices[start : start + bs]
         x, y = augment_batch(
-            data.images[idx], data.masks[idx], cfg.data.crop_px, cfg.augment.translate_px, cfg.augment.hflip, gen
+            data.images[idx], data.masks[idx], cfg.data.crop_px, cfg.augment.translate_px, cfg.augment.hflip, gen,
+            cfg.augment.jpeg_fraction, cfg.augment.jpeg_quality,
         )
         x, y = x.to(device), y.to(device)
         if cfg.runtime.channels_last:
