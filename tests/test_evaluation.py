@@ -410,6 +410,35 @@ def test_clutter_counts_false_candidates_off_the_object_box_and_splits_held_out_
         clutter_stats(_DarkBlobs(), tmp_path)
 
 
+def test_clutter_with_jpeg_quality_runs_the_detector_on_the_decoded_frames(tmp_path):
+    """`detector clutter --jpeg-quality Q`: the detector gets each real frame after the codec's round trip
+    (block edges included), not the stored pixels; a quality outside 1-100 exits with 2 naming the option."""
+    import json
+
+    from detector.evaluation.clutter import clutter_stats
+    from detector.sim.sensor import jpeg_round_trip
+
+    rng = np.random.default_rng(0)
+    f = cv2.GaussianBlur(rng.normal(128, 40, (96, 128)).astype(np.float32), (0, 0), 1.5).clip(0, 255)
+    cv2.imwrite(str(tmp_path / "f0.png"), f.astype(np.uint8))
+    (tmp_path / "index.json").write_text(json.dumps([{"file": "f0.png", "box": None}]))
+
+    class Seen(_DarkBlobs):
+        frames: list = []
+
+        def detect(self, frame):
+            self.frames.append(frame.copy())
+            return super().detect(frame)
+
+    clutter_stats(Seen(), tmp_path)
+    clutter_stats(Seen(), tmp_path, jpeg_quality=50)
+    raw, seen = Seen.frames
+    assert not np.array_equal(raw, seen) and np.array_equal(seen, jpeg_round_trip(raw, 50))
+    r = subprocess.run([sys.executable, "-m", "detector.cli", "clutter", "--negatives", str(tmp_path),
+                        "--jpeg-quality", "0"], capture_output=True, text=True)
+    assert r.returncode == 2 and "--jpeg-quality: 0" in r.stderr, r.stderr
+
+
 def test_evaluate_command_writes_the_results_page_and_keeps_the_clutter_section(tmp_path):
     """`detector evaluate --write-docs PATH` writes the page with the command that regenerates it, what ran and
     the summary tables; a second run from the cache says nothing ran, and a hand-written '## Real clutter'

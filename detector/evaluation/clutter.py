@@ -69,12 +69,14 @@ def _on_box(c: Any, box: list[float] | None, tol_px: float) -> bool:
     return bx - tol_px <= c.centroid_x_px <= bx + bw + tol_px and by - tol_px <= c.centroid_y_px <= by + bh + tol_px
 
 
-def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_px: float = 5.0
-                  ) -> dict[str, ClutterStats]:  # fmt: skip
+def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_px: float = 5.0,
+                  jpeg_quality: int | None = None) -> dict[str, ClutterStats]:  # fmt: skip
     """Run ``detector`` on every frame of ``root/index.json``: stats for ``all`` frames and, with
-    ``holdout_every`` K > 0, for the ``held-out`` and ``trained-on`` ones."""
+    ``holdout_every`` K > 0, for the ``held-out`` and ``trained-on`` ones. With ``jpeg_quality``, each frame
+    goes through JPEG at that quality first (a camera that sends MJPEG)."""
     import cv2
 
+    from detector.sim.sensor import jpeg_round_trip
     from detector.training.data import LabelError, is_held_out, read_negatives_index
 
     root = Path(root)
@@ -89,6 +91,8 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
         frame = cv2.imread(str(root / e["file"]), cv2.IMREAD_GRAYSCALE)
         if frame is None:
             raise LabelError(f"{root / e['file']}: not an image OpenCV can read")
+        if jpeg_quality is not None:
+            frame = jpeg_round_trip(frame, jpeg_quality)
         box = e.get("flying_object_box_xywh", e.get("box"))
         cands, weak = [], []
         for c in detector.detect(frame):
@@ -128,6 +132,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--config", default=None, help="detector config (threshold, backend, precision)")
     p.add_argument("--holdout-every", type=int, default=0,
                    help="also report the frames data.negatives_holdout_every kept out of training")  # fmt: skip
+    p.add_argument("--jpeg-quality", type=int, default=None, metavar="Q",
+                   help="pass every frame through JPEG at quality Q (1-100) first, as an MJPEG camera sends it")
     p.set_defaults(func=_clutter)
 
 
@@ -137,9 +143,13 @@ def _clutter(args: argparse.Namespace) -> int:
 
     if args.holdout_every < 0:
         raise ConfigError(f"--holdout-every: {args.holdout_every} is not allowed (must be >= 0)")
+    if args.jpeg_quality is not None and not 1 <= args.jpeg_quality <= 100:
+        raise ConfigError(f"--jpeg-quality: {args.jpeg_quality} is not allowed (must be in [1, 100])")
     cfg = load_config(args.config, Config) if args.config else Config()
     det = Detector.from_config(cfg, args.weights)
-    stats = clutter_stats(det, args.negatives, args.holdout_every)
-    print(f"clutter: {det.weights_path} on {det.backend_name}, threshold {det.cfg.threshold:g}, {args.negatives}")
+    stats = clutter_stats(det, args.negatives, args.holdout_every, jpeg_quality=args.jpeg_quality)
+    jpeg = "" if args.jpeg_quality is None else f", frames through JPEG at quality {args.jpeg_quality}"
+    print(f"clutter: {det.weights_path} on {det.backend_name}, threshold {det.cfg.threshold:g}, {args.negatives}"
+          f"{jpeg}")
     print(format_table(stats))
     return 0

@@ -109,14 +109,10 @@ def sim_sources(params_list: Iterable, max_frames: int | None = None) -> list[En
 
 def _jpeg_frames(frames: Callable[[], Iterator[tuple[np.ndarray, dict[str, Any]]]], quality: int,
                  ) -> Iterator[tuple[np.ndarray, dict[str, Any]]]:  # fmt: skip
-    import cv2
+    from detector.sim.sensor import jpeg_round_trip
 
-    params = [cv2.IMWRITE_JPEG_QUALITY, int(quality)]
     for frame, truth in frames():
-        ok, buf = cv2.imencode(".jpg", frame, params)
-        if not ok:
-            raise ValueError(f"JPEG encoding of a {frame.shape} {frame.dtype} frame failed")
-        yield cv2.imdecode(buf, cv2.IMREAD_UNCHANGED), truth
+        yield jpeg_round_trip(frame, quality), truth
 
 
 def jpeg_source(src: EncounterSource, quality: int) -> EncounterSource:

@@ -17,7 +17,7 @@ import numpy as np
 
 from detector.sim.params import CameraParams
 
-__all__ = ["Sensor"]
+__all__ = ["Sensor", "jpeg_round_trip"]
 
 # Relative response of the red, green and blue photosites to the grey scene (a typical CMOS behind an
 # IR-cut filter in daylight); the demosaic's grey conversion weights them 0.299 / 0.587 / 0.114.
@@ -91,3 +91,14 @@ class Sensor:
         if cam.bayer:
             return cv2.cvtColor(raw, cv2.COLOR_BayerBG2GRAY)
         return raw
+
+
+def jpeg_round_trip(image: np.ndarray, quality: int) -> np.ndarray:
+    """``image`` (uint8 grey) as a camera that sends it as JPEG at ``quality`` (1-100) delivers it: the
+    codec's 8x8 block edges and ringing, decoded. Raises ValueError for a quality outside 1-100."""
+    if not 1 <= quality <= 100:
+        raise ValueError(f"JPEG quality must be in [1, 100], not {quality}")
+    ok, buf = cv2.imencode(".jpg", np.ascontiguousarray(image), [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
+    if not ok:
+        raise ValueError(f"JPEG encoding of a {image.shape} {image.dtype} image failed")
+    return cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)

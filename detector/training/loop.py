@@ -31,6 +31,7 @@ from detector.inference import resolve_precision
 from detector.plot import line_plot
 from detector.progress import Progress
 from detector.segnet import AIRCRAFT, SegNet
+from detector.sim.sensor import jpeg_round_trip
 from detector.training.config import TrainConfig
 from detector.training.data import CropSet, class_weights
 from detector.weights import file_sha256, load_model, save_weights
@@ -119,21 +120,11 @@ def augment_batch(
         if flip:
             im, mk = im[:, ::-1], mk[:, ::-1]
         if gen is not None and jpeg_fraction > 0 and gen.random() < jpeg_fraction:
-            im = _jpeg(im, int(gen.integers(jpeg_quality[0], jpeg_quality[1] + 1)))
+            im = jpeg_round_trip(im, int(gen.integers(jpeg_quality[0], jpeg_quality[1] + 1)))
         xs[i], ys[i] = im, mk
     x = torch.from_numpy(xs).float().div_(255.0).unsqueeze(1)
     y = torch.from_numpy(ys.astype(np.int64))
     return x, y
-
-
-def _jpeg(image: np.ndarray, quality: int) -> np.ndarray:
-    """``image`` (uint8 grey) after a JPEG round trip at ``quality``."""
-    import cv2
-
-    ok, buf = cv2.imencode(".jpg", np.ascontiguousarray(image), [cv2.IMWRITE_JPEG_QUALITY, quality])
-    if not ok:
-        raise TrainError(f"JPEG encoding of a {image.shape} crop failed")
-    return cv2.imdecode(buf, cv2.IMREAD_GRAYSCALE)
 
 
 # -- one epoch ------------------------------------------------------------------------------------------
