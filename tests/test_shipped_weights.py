@@ -12,18 +12,23 @@ from detector.weights import load_model, shipped_weights
 
 # Measured on this clip (T1 of configs/suites/paper.yaml from 2 km, every 8th of 40 frames): width 16
 # (fine-tuned on real clutter, then with crossing aircraft) IoU 0.76, precision 0.81, recall 0.92; SegNet-64 IoU 0.68,
-# precision 0.86, recall 0.76.
-IOU_FLOOR = {"fast": 0.40, "segnet64": 0.40}
+# precision 0.86, recall 0.76. The JPEG-trained width 16 (segnet16-jpeg.pt) on the clip through JPEG at quality 75:
+# IoU 0.70, precision 0.76, recall 0.90 (the other width 16 there: IoU 0.73).
+IOU_FLOOR = {"fast": 0.40, "segnet64": 0.40, "segnet16-jpeg.pt": 0.40}
 
 
-@pytest.mark.parametrize("name", ["fast", "segnet64"])
-def test_shipped_weights_segment_the_aircraft(name):
+@pytest.mark.parametrize("name,width,jpeg", [("fast", 16, None), ("segnet64", 64, None),
+                                             ("segnet16-jpeg.pt", 16, 75)])  # fmt: skip
+def test_shipped_weights_segment_the_aircraft(name, width, jpeg):
     """Pixels above 0.999 overlap the true aircraft mask with IoU above the floor on a head-on clip
-    the training never saw (evaluation-suite seed): a fresh install detects aircraft out of the box."""
+    the training never saw (evaluation-suite seed): a fresh install detects aircraft out of the box. The
+    JPEG-trained weights are scored on the clip as a camera sending JPEG at quality 75 delivers it."""
+    from detector.sim.sensor import jpeg_round_trip
+
     path = shipped_weights(name)
     assert path is not None, f"shipped weights {name!r} missing from detector/weights/"
     model, meta = load_model(path)
-    assert model.cfg.width == (16 if name == "fast" else 64)
+    assert model.cfg.width == width
     det = Detector.from_config(Config(), path)
     t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
     params = replace(t1, encounter={"start_range_m": 2000.0, "max_frames": 40})
@@ -31,7 +36,7 @@ def test_shipped_weights_segment_the_aircraft(name):
     for i, f in enumerate(simulate(params)):
         if i % 8:
             continue
-        pred = det.probability(f.frame) > 0.999
+        pred = det.probability(f.frame if jpeg is None else jpeg_round_trip(f.frame, jpeg)) > 0.999
         gt = f.mask > 0
         tp += int((pred & gt).sum())
         fp += int((pred & ~gt).sum())
