@@ -293,7 +293,8 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
     assert mm > 0
     cap = float(re.search(r"at the float32 product's rate at least \d+ ms a frame, at most ([\d.]+) frames/s",
                           doc).group(1))
-    assert cap == pytest.approx(mm / gflop, rel=0.02, abs=0.01)
+    # the page prints the product's rate to the unit: up to 0.5 GFLOP/s of rounding on a loaded host's low rate
+    assert cap == pytest.approx(mm / gflop, rel=0.02, abs=0.5 / gflop + 0.01)
     # The band scan's margins: the network's context (32 rows) against a quarter window (48), same core
     line = re.search(r"Band scan margins \(.*\.", doc).group(0)
     assert "32 rows above and below" in line and "quarter of a 192 px window's 48" in line
