@@ -423,16 +423,16 @@ def test_clutter_with_jpeg_quality_runs_the_detector_on_the_decoded_frames(tmp_p
     cv2.imwrite(str(tmp_path / "f0.png"), f.astype(np.uint8))
     (tmp_path / "index.json").write_text(json.dumps([{"file": "f0.png", "box": None}]))
 
-    class Seen(_DarkBlobs):
-        frames: list = []
+    frames = []
 
+    class Seen(_DarkBlobs):
         def detect(self, frame):
-            self.frames.append(frame.copy())
+            frames.append(frame.copy())
             return super().detect(frame)
 
     clutter_stats(Seen(), tmp_path)
     clutter_stats(Seen(), tmp_path, jpeg_quality=50)
-    raw, seen = Seen.frames
+    raw, seen = frames
     assert not np.array_equal(raw, seen) and np.array_equal(seen, jpeg_round_trip(raw, 50))
     r = subprocess.run([sys.executable, "-m", "detector.cli", "clutter", "--negatives", str(tmp_path),
                         "--jpeg-quality", "0"], capture_output=True, text=True)

@@ -143,8 +143,13 @@ def _clutter(args: argparse.Namespace) -> int:
 
     if args.holdout_every < 0:
         raise ConfigError(f"--holdout-every: {args.holdout_every} is not allowed (must be >= 0)")
-    if args.jpeg_quality is not None and not 1 <= args.jpeg_quality <= 100:
-        raise ConfigError(f"--jpeg-quality: {args.jpeg_quality} is not allowed (must be in [1, 100])")
+    if args.jpeg_quality is not None:
+        from detector.sim.sensor import check_jpeg_quality
+
+        try:
+            check_jpeg_quality(args.jpeg_quality)
+        except ValueError as e:
+            raise ConfigError(f"--jpeg-quality: {args.jpeg_quality} is not allowed ({e})") from None
     cfg = load_config(args.config, Config) if args.config else Config()
     det = Detector.from_config(cfg, args.weights)
     stats = clutter_stats(det, args.negatives, args.holdout_every, jpeg_quality=args.jpeg_quality)

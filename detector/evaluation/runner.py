@@ -121,8 +121,9 @@ def jpeg_source(src: EncounterSource, quality: int) -> EncounterSource:
     ringing in the clutter. Cached apart from the uncompressed frames."""
     import functools
 
-    if not 1 <= quality <= 100:
-        raise ValueError(f"JPEG quality must be in [1, 100], not {quality}")
+    from detector.sim.sensor import check_jpeg_quality
+
+    check_jpeg_quality(quality)  # here, not at the first frame
     return replace(src, frames=functools.partial(_jpeg_frames, src.frames, quality), key=f"{src.key}-jpeg{quality}")
 
 

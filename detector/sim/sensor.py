@@ -17,7 +17,7 @@ import numpy as np
 
 from detector.sim.params import CameraParams
 
-__all__ = ["Sensor", "jpeg_round_trip"]
+__all__ = ["Sensor", "check_jpeg_quality", "jpeg_round_trip"]
 
 # Relative response of the red, green and blue photosites to the grey scene (a typical CMOS behind an
 # IR-cut filter in daylight); the demosaic's grey conversion weights them 0.299 / 0.587 / 0.114.
@@ -93,11 +93,16 @@ class Sensor:
         return raw
 
 
+def check_jpeg_quality(quality: int) -> None:
+    """Raise ValueError unless ``quality`` is a JPEG quality (1-100)."""
+    if not 1 <= quality <= 100:
+        raise ValueError(f"JPEG quality must be in [1, 100], not {quality}")
+
+
 def jpeg_round_trip(image: np.ndarray, quality: int) -> np.ndarray:
     """``image`` (uint8 grey) as a camera that sends it as JPEG at ``quality`` (1-100) delivers it: the
     codec's 8x8 block edges and ringing, decoded. Raises ValueError for a quality outside 1-100."""
-    if not 1 <= quality <= 100:
-        raise ValueError(f"JPEG quality must be in [1, 100], not {quality}")
+    check_jpeg_quality(quality)
     ok, buf = cv2.imencode(".jpg", np.ascontiguousarray(image), [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
     if not ok:
         raise ValueError(f"JPEG encoding of a {image.shape} {image.dtype} image failed")
