@@ -12,7 +12,7 @@ MAVPROXY_STAMP := $(MAVPROXY_VENV)/.installed
 
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,openvino,onnx,int8]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,openvino,onnx,int8,video]'
 	touch $(STAMP)
 
 # MAVProxy, a real ground station for tests/test_bridge_mavproxy.py, in its own venv: it pulls in

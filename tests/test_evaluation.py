@@ -627,6 +627,39 @@ def test_jpeg_frames_are_the_codecs_round_trip_cached_apart_and_a_bad_quality_is
     assert main([*args, "--jpeg-quality", "101"]) == 2
 
 
+def test_h264_frames_are_one_streams_decoded_frames_cached_apart_and_bad_options_are_refused(tmp_path, capsys):
+    """``--h264-kbps``: the methods see the encounter as one H.264 stream decodes it (the frames in order, each
+    with its own truth), not the rendered frames; the records cache apart; the source still renders in a
+    process of its own; a bit rate out of range, or both codecs at once, is refused with exit status 2."""
+    import pickle
+
+    pytest.importorskip("av", reason="PyAV (extra 'video') is not installed")
+    from detector.cli import main
+    from detector.evaluation.runner import h264_source, sim_sources
+    from detector.sim.params import load_suite
+    from detector.sim.video_link import h264_frames
+
+    (tmp_path / "suite.yaml").write_text(TINY_SUITE)
+    src = sim_sources(load_suite(tmp_path / "suite.yaml"), 3)[0]
+    raw = list(src.frames())
+    want = list(h264_frames(raw, src.fps, 400))
+    got = list(h264_source(src, 400).frames())
+    assert len(got) == len(raw) == 3
+    for (r, truth), (w, _), (g, got_truth) in zip(raw, want, got, strict=True):
+        assert np.array_equal(g, w) and not np.array_equal(g, r) and got_truth == truth
+    vid = h264_source(src, 400)
+    assert vid.key not in (src.key, h264_source(src, 800).key) and vid.poses is src.poses and vid.own_process
+    pickle.dumps(vid.frames)
+    with pytest.raises(ValueError, match=r"bit rate"):
+        h264_source(src, 0)
+    args = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "2", "--methods", "framediff",
+            "--out", str(tmp_path / "rep")]  # fmt: skip
+    assert main([*args, "--h264-kbps", "0"]) == 2
+    assert "--h264-kbps: 0 is not allowed" in capsys.readouterr().err
+    assert main([*args, "--h264-kbps", "400", "--jpeg-quality", "75"]) == 2
+    assert "give one codec, not both" in capsys.readouterr().err
+
+
 def test_evaluate_runs_keyframes_as_the_service_does_and_they_equal_the_emulation(tmp_path, capsys):
     """A detector config with keyframe_every: 3 runs SegNet as the service does (method segnet-k3, its own
     cache; segnet-b3 with keyframe_scan: bands); its scores equal those emulated from whole-frame candidates

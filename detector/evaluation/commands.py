@@ -37,6 +37,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--jpeg-quality", type=int, default=None, metavar="Q",
                    help="pass every frame through JPEG at quality Q (1-100) first, as an MJPEG camera or a "
                         "compressed stream delivers it")  # fmt: skip
+    p.add_argument("--h264-kbps", type=int, default=None, metavar="K",
+                   help="pass each encounter through one H.264 stream at K kbit/s first (libx264, live settings, "
+                        "keyframe every 2 s), as an IP camera or a video downlink delivers it; needs PyAV "
+                        "(extra 'video')")  # fmt: skip
     p.add_argument("--edr-range-m", type=float, default=300.0, help="range for the encounter detection rate")
     p.add_argument("--untrained", action="store_true", help="use He-initialised SegNet weights (smoke tests)")
     p.add_argument("--keyframes", default="", help="comma list of k: also score SegNet run on whole frames every "
@@ -73,7 +77,7 @@ def _command(args: argparse.Namespace) -> str:
     defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo", "rules": "consecutive,m_of_n",
                 "max_window": 40, "edr_range_m": 300.0, "keyframes": "", "bands": ""}  # fmt: skip
     for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m",
-                "keyframes", "bands", "tracker_from", "coast", "jpeg_quality"):
+                "keyframes", "bands", "tracker_from", "coast", "jpeg_quality", "h264_kbps"):
         v = getattr(args, opt)
         if v is not None and v != defaults.get(opt):
             parts += [f"--{opt.replace('_', '-')}", str(v)]
@@ -94,7 +98,8 @@ def _command(args: argparse.Namespace) -> str:
 def write_results_page(path: str | Path, out: Path, command: str, *, encounters: list[str], frames: int,
                        methods: list[str], weights: str, backend: str, t_run_s: float, computed: int,
                        load: list[float], t_sweep_s: float | None = None,
-                       hold: tuple[float, float] | None = None, jpeg: int | None = None) -> Path:  # fmt: skip
+                       hold: tuple[float, float] | None = None, jpeg: int | None = None,
+                       h264_kbps: int | None = None) -> Path:  # fmt: skip
     """``docs/results.md``: how the figures were made, then the report's summary.md, then the plots."""
     path = Path(path)
     body = (out / "summary.md").read_text().split("\n", 1)[1].strip()
@@ -153,6 +158,13 @@ track; the evaluation has no tracker to say where those are), so they hold track
 Every frame went through JPEG at quality {jpeg} (OpenCV's encoder) before any
 method saw it (`--jpeg-quality {jpeg}`), as an MJPEG camera or a compressed stream delivers frames: the codec's
 8x8 block edges and ringing are in the clutter, and a small far aircraft is smoothed."""
+    if h264_kbps is not None:
+        coded = f"""
+
+Every encounter went through one H.264 stream at {h264_kbps} kbit/s (libx264 through PyAV, `tune zerolatency`:
+no B-frames, a VBV buffer of half a second, a keyframe every 2 s; `--h264-kbps {h264_kbps}`) before any method
+saw it, as an IP camera or a video downlink delivers frames: the encoder spends few bits on clutter and on a
+few-pixel aircraft, predicts each frame from the last, and the quality pulses at each keyframe."""
     text = f"""# Evaluation results
 
 Regenerate with (each method's candidates are cached per encounter under the report directory, so a later
@@ -220,6 +232,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     from detector.evaluation.report import sweep, write_report
     from detector.evaluation.runner import (
         SegNetMethod,
+        h264_source,
         jpeg_source,
         keyframe_records,
         recorded_source,
@@ -264,11 +277,18 @@ def _evaluate(args: argparse.Namespace) -> int:
         sources.append(recorded_source(d))
     if not sources:
         raise ConfigError("nothing to evaluate: give --suite and/or --recorded")
+    if args.jpeg_quality is not None and args.h264_kbps is not None:
+        raise ConfigError("--jpeg-quality and --h264-kbps: give one codec, not both")
     if args.jpeg_quality is not None:
         try:
             sources = [jpeg_source(s, args.jpeg_quality) for s in sources]
         except ValueError as e:
             raise ConfigError(f"--jpeg-quality: {args.jpeg_quality} is not allowed ({e})") from None
+    if args.h264_kbps is not None:
+        try:
+            sources = [h264_source(s, args.h264_kbps) for s in sources]
+        except (ValueError, ImportError) as e:
+            raise ConfigError(f"--h264-kbps: {args.h264_kbps} is not allowed ({e})") from None
     no_poses = [s.name for s in sources if s.poses is None] if args.stabilised else []
     if no_poses:
         raise ConfigError(f"--stabilised: {no_poses[0]!r} has no camera poses (a recorded flight needs its "
@@ -360,6 +380,6 @@ def _evaluate(args: argparse.Namespace) -> int:
                                  backend=det.backend_name if det else "-", t_run_s=t_run,
                                  computed=computed, load=load, t_sweep_s=t_sweep,
                                  hold=(det.cfg.threshold, det.cfg.hold_threshold) if starts else None,
-                                 jpeg=args.jpeg_quality)  # fmt: skip
+                                 jpeg=args.jpeg_quality, h264_kbps=args.h264_kbps)  # fmt: skip
         print(f"evaluate: wrote {doc}")
     return 0

@@ -127,6 +127,28 @@ def jpeg_source(src: EncounterSource, quality: int) -> EncounterSource:
     return replace(src, frames=functools.partial(_jpeg_frames, src.frames, quality), key=f"{src.key}-jpeg{quality}")
 
 
+def _h264_frames(frames: Callable[[], Iterator[tuple[np.ndarray, dict[str, Any]]]], fps: float, kbps: int,
+                 ) -> Iterator[tuple[np.ndarray, dict[str, Any]]]:  # fmt: skip
+    from detector.sim.video_link import h264_frames
+
+    yield from h264_frames(frames(), fps, kbps)
+
+
+def h264_source(src: EncounterSource, kbps: int) -> EncounterSource:
+    """``src`` as an IP camera or a video downlink streams it: one H.264 stream at ``kbps`` kbit/s for the
+    whole encounter (detector.sim.video_link: live encoder, keyframe every 2 s), the methods seeing the
+    decoded frames. Cached apart from the uncompressed frames. Raises ValueError for a bit rate outside
+    ``KBPS_RANGE`` and ImportError without PyAV, here rather than at the first frame."""
+    import functools
+
+    from detector.sim.video_link import check_h264_kbps, require_av
+
+    check_h264_kbps(kbps)
+    require_av()
+    return replace(src, frames=functools.partial(_h264_frames, src.frames, src.fps, kbps),
+                   key=f"{src.key}-h264-{kbps}k")  # fmt: skip
+
+
 def recorded_source(directory: str | Path, category: str | None = None) -> EncounterSource:
     """A recorded (or previously simulated) flight directory: frames/, truth.jsonl, scenario.json."""
     from detector.sim.io import read_scenario
