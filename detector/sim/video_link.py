@@ -6,7 +6,9 @@ clutter, and the clutter itself, which the quantiser turns into blocks and smear
 that with libx264 through PyAV (the optional ``video`` extra): a live-streaming encoder (``tune
 zerolatency``: no B-frames, no lookahead, one frame in and one out), a bit-rate target with a VBV buffer
 of half a second as a camera's rate control keeps it, and a keyframe every two seconds (the pulse in
-quality a stream has at each one). Grey frames travel as the luma plane, chroma flat.
+quality a stream has at each one). Grey frames travel as the luma plane, chroma flat. The encoder runs
+one thread: with threads, x264's rate control makes a slightly different stream on each run, and the
+evaluation caches its records by the stream's settings.
 
 `h264_frames` passes an encounter's (frame, truth) pairs through one link, in order: each frame is
 predicted from the ones before it, as on the real link, so a link is one encounter's stream.
@@ -21,9 +23,12 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-__all__ = ["H264Link", "KBPS_RANGE", "check_h264_kbps", "h264_frames", "require_av"]
+__all__ = ["H264Link", "KBPS_RANGE", "STREAM_TAG", "check_h264_kbps", "h264_frames", "require_av"]
 
 KBPS_RANGE = (50, 100_000)  # kbit/s: a thin telemetry-radio video link to a near-lossless stream
+# Part of the evaluation's cache key (detector.evaluation.runner.h264_source): give the encoder's settings
+# below a new tag whenever they change, so that records made with the old ones are not reused.
+STREAM_TAG = ""
 T = TypeVar("T")
 
 
