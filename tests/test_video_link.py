@@ -54,3 +54,20 @@ def test_odd_sizes_come_back_at_their_size_and_bad_input_is_refused():
         link.send(np.zeros((120, 160), np.uint8))
     with pytest.raises(ValueError, match=r"frame rate must be > 0"):
         H264Link((121, 161), 0, 200)
+
+
+def test_without_pyav_the_evaluation_refuses_h264_naming_the_package(tmp_path, monkeypatch, capsys):
+    import sys
+
+    from detector.cli import main
+    from detector.sim.video_link import require_av
+
+    monkeypatch.setitem(sys.modules, "av", None)  # what `import av` meets where the extra is not installed
+    with pytest.raises(ImportError, match=r"PyAV, the 'av' package: pip install 'below-horizon-saa\[video\]'"):
+        require_av()
+    suite = tmp_path / "suite.yaml"
+    suite.write_text("encounters:\n  T1:\n    encounter: {kind: head-on}\n")
+    assert main(["evaluate", "--suite", str(suite), "--max-frames", "2", "--methods", "framediff",
+                 "--h264-kbps", "500", "--out", str(tmp_path / "rep")]) == 2  # fmt: skip
+    err = capsys.readouterr().err
+    assert "--h264-kbps: 500 is not allowed" in err and "'av' package" in err, err
