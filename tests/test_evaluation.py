@@ -601,12 +601,24 @@ def test_the_next_encounter_starts_rendering_while_this_one_is_detected_and_none
         assert not [c for c in mp.active_children() if c.name == "render"]
 
 
+def _coded_source_is_cached_apart(src, coded) -> bool:
+    """A codec's source (jpeg_source, h264_source): its own cache key, the same poses, still rendered in a
+    process of its own (so its frames pickle)."""
+    import pickle
+
+    pickle.dumps(coded.frames)
+    return coded.key != src.key and coded.poses is src.poses and coded.own_process
+
+
+def _tiny_evaluate_args(tmp_path) -> list[str]:
+    return ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "2", "--methods", "framediff",
+            "--out", str(tmp_path / "rep")]  # fmt: skip
+
+
 def test_jpeg_frames_are_the_codecs_round_trip_cached_apart_and_a_bad_quality_is_refused(tmp_path):
     """``--jpeg-quality``: the methods see each frame as the codec decodes it at that quality (not the rendered
     frame), with the same truth; the records cache apart from the uncompressed frames'; the source still
     renders in a process of its own; a quality outside 1-100 is refused with exit status 2."""
-    import pickle
-
     from detector.cli import main
     from detector.evaluation.runner import jpeg_source, sim_sources
     from detector.sim.params import load_suite
@@ -618,21 +630,16 @@ def test_jpeg_frames_are_the_codecs_round_trip_cached_apart_and_a_bad_quality_is
         want = cv2.imdecode(cv2.imencode(".jpg", raw, [cv2.IMWRITE_JPEG_QUALITY, 60])[1], cv2.IMREAD_UNCHANGED)
         assert got.shape == raw.shape and np.array_equal(got, want) and not np.array_equal(got, raw)
         assert got_truth == truth
-    assert jpg.key != src.key and jpg.poses is src.poses and jpg.own_process
-    pickle.dumps(jpg.frames)
+    assert _coded_source_is_cached_apart(src, jpg)
     with pytest.raises(ValueError, match=r"\[1, 100\]"):
         jpeg_source(src, 0)
-    args = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "2", "--methods", "framediff",
-            "--out", str(tmp_path / "rep")]  # fmt: skip
-    assert main([*args, "--jpeg-quality", "101"]) == 2
+    assert main([*_tiny_evaluate_args(tmp_path), "--jpeg-quality", "101"]) == 2
 
 
 def test_h264_frames_are_one_streams_decoded_frames_cached_apart_and_bad_options_are_refused(tmp_path, capsys):
     """``--h264-kbps``: the methods see the encounter as one H.264 stream decodes it (the frames in order, each
     with its own truth), not the rendered frames; the records cache apart; the source still renders in a
     process of its own; a bit rate out of range, or both codecs at once, is refused with exit status 2."""
-    import pickle
-
     pytest.importorskip("av", reason="PyAV (extra 'video') is not installed")
     from detector.cli import main
     from detector.evaluation.runner import h264_source, sim_sources
@@ -648,12 +655,10 @@ def test_h264_frames_are_one_streams_decoded_frames_cached_apart_and_bad_options
     for (r, truth), (w, _), (g, got_truth) in zip(raw, want, got, strict=True):
         assert np.array_equal(g, w) and not np.array_equal(g, r) and got_truth == truth
     vid = h264_source(src, 400)
-    assert vid.key not in (src.key, h264_source(src, 800).key) and vid.poses is src.poses and vid.own_process
-    pickle.dumps(vid.frames)
+    assert _coded_source_is_cached_apart(src, vid) and vid.key != h264_source(src, 800).key
     with pytest.raises(ValueError, match=r"bit rate"):
         h264_source(src, 0)
-    args = ["evaluate", "--suite", str(tmp_path / "suite.yaml"), "--max-frames", "2", "--methods", "framediff",
-            "--out", str(tmp_path / "rep")]  # fmt: skip
+    args = _tiny_evaluate_args(tmp_path)
     assert main([*args, "--h264-kbps", "0"]) == 2
     assert "--h264-kbps: 0 is not allowed" in capsys.readouterr().err
     assert main([*args, "--h264-kbps", "400", "--jpeg-quality", "75"]) == 2
