@@ -2,7 +2,9 @@
 # checked; unknown keys are rejected. Install path on a board: /etc/below-horizon-saa/companion.yaml.
 camera:
   source: /dev/video0        # V4L2 index or device, video file, rtsp:// URL, image folder/glob, or a GStreamer
-                             # pipeline (needs an OpenCV built with GStreamer, e.g. the system OpenCV on Jetson)
+                             # pipeline (needs an OpenCV built with GStreamer, e.g. the system OpenCV on Jetson).
+                             # Prefer raw frames or the camera's main stream: at 1 Mbit/s H.264 the suite's
+                             # zero-false-alarm windows lengthen (docs/simulator.md, compressed frames)
   width_px: 1280
   height_px: 960
   fps: 15
