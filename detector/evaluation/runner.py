@@ -141,12 +141,11 @@ def h264_source(src: EncounterSource, kbps: int) -> EncounterSource:
     ``KBPS_RANGE`` and ImportError without PyAV, here rather than at the first frame."""
     import functools
 
-    from detector.sim.video_link import STREAM_TAG, check_h264_kbps, require_av
+    from detector.sim.video_link import check_h264_kbps, stream_tag
 
     check_h264_kbps(kbps)
-    require_av()
     return replace(src, frames=functools.partial(_h264_frames, src.frames, src.fps, kbps),
-                   key=f"{src.key}-h264-{kbps}k{STREAM_TAG}")  # fmt: skip
+                   key=f"{src.key}-{stream_tag(kbps)}")  # fmt: skip
 
 
 def recorded_source(directory: str | Path, category: str | None = None) -> EncounterSource:
