@@ -20,7 +20,7 @@ from companion.sdnotify import Notifier
 from companion.service import Health, Service
 from companion.sources import FrameSource, open_source
 
-__all__ = ["build_detector", "build_service", "run_until_signalled", "run_service", "tune_interpreter"]
+__all__ = ["build_detector", "build_service", "detection_log", "run_until_signalled", "run_service", "tune_interpreter"]
 
 log = logging.getLogger("companion")
 
@@ -90,13 +90,14 @@ def build_service(
         telemetry = TelemetryLink(cfg.mavlink.telemetry, cfg.mavlink.system_id, cfg.mavlink.component_id)
     if publisher is None:
         publisher = Publisher(cfg.mavlink).open()
-    detlog = DetectionLog(
-        state / "log",
-        fsync_interval_s=cfg.service.log_fsync_interval_s,
-        max_file_bytes=int(cfg.service.log_max_file_mb * 1024 * 1024),
-    )
-    return Service(cfg, det.detect, source, telemetry=telemetry, publisher=publisher, detlog=detlog,
+    return Service(cfg, det.detect, source, telemetry=telemetry, publisher=publisher, detlog=detection_log(cfg),
                    notifier=notifier or Notifier(), on_report=on_report, status_dir=state)  # fmt: skip
+
+
+def detection_log(cfg: CompanionConfig) -> DetectionLog:
+    """The detection log under ``service.state_dir``/log, with the config's fsync interval and file size."""
+    return DetectionLog(Path(cfg.service.state_dir) / "log", fsync_interval_s=cfg.service.log_fsync_interval_s,
+                        max_file_bytes=int(cfg.service.log_max_file_mb * 1024 * 1024))  # fmt: skip
 
 
 async def run_until_signalled(service: Service, stop: asyncio.Event | None = None) -> Health:

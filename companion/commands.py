@@ -16,6 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_check_config)
     register_service(sub)
     register_replay(sub)
+    register_footage(sub)
     register_soak(sub)
     register_flood(sub)
 
@@ -91,6 +92,40 @@ def _replay(args: argparse.Namespace) -> int:
     from companion.replay import main_replay
 
     return main_replay(args)
+
+
+def register_footage(sub: argparse._SubParsersAction) -> None:
+    """Add ``footage``: a recording through the detector and tracker, offline."""
+    p = sub.add_parser(
+        "footage",
+        help="run a recorded video or image folder through the service's detector and tracker, every frame, "
+        "offline (no autopilot); print each confirmed track and write them as JSON lines",
+        description="Every frame of the recording goes through the service as configured (detector scheme, "
+        "tracker, threat figures, detection log) on the recording's own clock, none dropped, with no autopilot "
+        "and no MAVLink link: bearings are in the body frame and tracks follow the image motion. Writes "
+        "OUT/tracks.jsonl (one line per confirmed track per frame) and the detection log under OUT/state/log.",
+    )
+    p.add_argument("source", help="a video file, an image folder, or a glob of images (in name order)")
+    p.add_argument("--config", default="configs/companion.yaml",
+                   help="companion config: detector scheme, tracker, threat, camera mount and lens (default: the "
+                        "service's; the frame size comes from the recording)")  # fmt: skip
+    p.add_argument("--weights", default=None, help="detector weights (default: the config's, else the shipped ones)")
+    p.add_argument("--fps", type=float, default=None,
+                   help="the recording's frame rate (default: a video file's own, else camera.fps)")
+    p.add_argument("--focal-px", type=float, default=None, help="the lens's focal length in pixels at this size")
+    p.add_argument("--hfov-deg", type=float, default=None, help="or the recording's horizontal field of view")
+    p.add_argument("--whole-frames", action="store_true",
+                   help="run the network on every whole frame (the paper's processing) instead of the config's "
+                        "band scan")  # fmt: skip
+    p.add_argument("--video", default=None, help="also write the frames with the tracks drawn on them (e.g. out.mp4)")
+    p.add_argument("--out", default="runs/footage", help="where tracks.jsonl and the service's state go")
+    p.set_defaults(func=_footage)
+
+
+def _footage(args: argparse.Namespace) -> int:
+    from companion.footage import main_footage
+
+    return main_footage(args)
 
 
 def register_soak(sub: argparse._SubParsersAction) -> None:

@@ -17,7 +17,7 @@ from mavlink_bridge.config import BridgeConfig
 from mavlink_bridge.errors import BridgeConfigError
 
 __all__ = ["CameraConfig", "ThreatConfig", "ServiceConfig", "ServiceGroundConfig", "CompanionConfig",
-           "load_companion_config"]  # fmt: skip
+           "load_companion_config", "timed_tracker"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -127,6 +127,15 @@ class CompanionConfig:
         start = self.detector.start_threshold
         if start is not None and self.tracker.start_threshold is None:
             object.__setattr__(self, "tracker", replace(self.tracker, start_threshold=start))
+
+
+def timed_tracker(tracker: TrackerConfig, fps: float) -> TrackerConfig:
+    """The tracker counting time as well as frames (where the config leaves it to frames): persistence over
+    W camera frames' worth of time (``window_s``) and an association region that grows with the time between
+    processed frames (``region_px_per_s``), so a CPU that cannot keep up with the camera confirms after the
+    same time and keeps a target that the own ship's motion moved between two processed frames."""
+    return replace(tracker, window_s=tracker.window_s or tracker.window / fps,
+                   region_px_per_s=tracker.region_px_per_s or tracker.region_px * fps)  # fmt: skip
 
 
 MAX_IGNORED_SHARE = 0.5  # of the frame that detector.ignore_regions may cover

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from companion.config import CameraConfig, CompanionConfig, ServiceConfig
+from companion.config import CameraConfig, CompanionConfig, ServiceConfig, timed_tracker
 from companion.geometry import angle_between_deg
 from companion.pipeline import TrackReport
 from companion.service import Health
@@ -229,14 +229,7 @@ def replay_config(scen: Path, config: CompanionConfig | None, out: Path) -> tupl
     # the flight's camera; how its latency is taken is the config's (camera.latency_ms, latency_auto)
     camera = dataclasses.replace(_camera_from_scenario(scen_data), latency_ms=base.camera.latency_ms,
                                  latency_auto=base.camera.latency_auto)  # fmt: skip
-    # Persistence in time as well as frames, and an association region that grows with the time between
-    # processed frames: a CPU that cannot keep up with the camera confirms after W camera frames' worth of
-    # time and keeps a target that the own ship's motion moved between two processed frames.
-    tracker = dataclasses.replace(
-        base.tracker,
-        window_s=base.tracker.window_s or base.tracker.window / camera.fps,
-        region_px_per_s=base.tracker.region_px_per_s or base.tracker.region_px * camera.fps,
-    )
+    tracker = timed_tracker(base.tracker, camera.fps)
     run_dir = out / f"run-{time.strftime('%Y%m%d-%H%M%S')}"
     cfg = dataclasses.replace(base, camera=camera, tracker=tracker,
                               service=dataclasses.replace(base.service if config else ServiceConfig(),
@@ -350,13 +343,7 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
     print(f"  inference: p50 {_ms(h['inference_ms_p50'])}, p99 {_ms(h['inference_ms_p99'])}; capture to message: "
           f"p50 {_ms(h['capture_to_message_ms_p50'])}, p99 {_ms(h['capture_to_message_ms_p99'])}")  # fmt: skip
     if res.scheme is not None:
-        c = res.scheme
-        capped = (f"; {c['capped']} band frames had more than {cfg.detector.keyframe_max_windows}, the rest "
-                  "waited for their band") if c["capped"] else ""  # fmt: skip
-        paced = (f"; band count {c['bands']} at the end, {c['band_changes']} changes to keep the camera's pace"
-                 if cfg.detector.keyframe_pace else "")  # fmt: skip
-        print(f"  detector: whole frames {c['whole']}, band frames {c['band']}, windows only {c['windows_only']} "
-              f"({c['windows']} windows run{capped}{paced})")  # fmt: skip
+        print(f"  detector: {scheme_summary(res.scheme, cfg)}")
     lat = h.get("camera_latency")
     if lat:
         print(f"  camera latency: {lat['in_use_ms']:.0f} ms in use, {lat['measured_ms']:.0f} ms measured over "
@@ -379,6 +366,16 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
     got = ", ".join(f"{k} {v}" for k, v in sorted(res.received.items()) if k in
                     ("SAA_DETECTION", "ADSB_VEHICLE", "STATUSTEXT", "HEARTBEAT"))  # fmt: skip
     print(f"  the autopilot received: {got}")
+
+
+def scheme_summary(c: dict[str, int], cfg: CompanionConfig) -> str:
+    """What a keyframe detector ran (:meth:`detector.keyframe.KeyframeDetector.counts`), in words."""
+    capped = (f"; {c['capped']} band frames had more than {cfg.detector.keyframe_max_windows}, the rest "
+              "waited for their band") if c["capped"] else ""  # fmt: skip
+    paced = (f"; band count {c['bands']} at the end, {c['band_changes']} changes to keep the camera's pace"
+             if cfg.detector.keyframe_pace else "")  # fmt: skip
+    return (f"whole frames {c['whole']}, band frames {c['band']}, windows only {c['windows_only']} "
+            f"({c['windows']} windows run{capped}{paced})")
 
 
 def _ms(v: float | None) -> str:

@@ -52,11 +52,13 @@ PACE_EVERY_FRAMES = 15  # how often a paced detector is told the camera's measur
 
 
 class LatestSlot:
-    """A one-frame mailbox: ``put`` replaces a waiting frame (counted as dropped), ``get`` waits."""
+    """A one-frame mailbox: ``put`` replaces a waiting frame (counted as dropped), ``get`` waits; ``taken``
+    waits until the waiting frame has been got (a reader that must not drop any)."""
 
     def __init__(self) -> None:
         self._frame: Frame | None = None
         self._event = asyncio.Event()
+        self._got = asyncio.Event()
         self.dropped = 0
         self.closed = False
 
@@ -72,12 +74,19 @@ class LatestSlot:
         self.closed = True
         self._event.set()
 
+    async def taken(self) -> None:
+        """Return once no frame is waiting."""
+        while self._frame is not None:
+            self._got.clear()
+            await self._got.wait()
+
     async def get(self) -> Frame | None:
         """The newest frame, or None once closed and empty."""
         while True:
             if self._frame is not None:
                 f, self._frame = self._frame, None
                 self._event.clear()
+                self._got.set()
                 return f
             if self.closed:
                 return None
@@ -197,7 +206,11 @@ def read_status(state_dir: str | Path) -> dict[str, Any]:
 
 
 class Service:
-    """The companion service; :meth:`run` until ``stop`` is set or the source ends."""
+    """The companion service; :meth:`run` until ``stop`` is set or the source ends.
+
+    ``lossless``: the reader waits for the processor to take each frame instead of replacing it (a recording
+    processed offline, every frame; a live camera's frames are dropped when the detector is slower).
+    """
 
     def __init__(
         self,
@@ -211,8 +224,10 @@ class Service:
         notifier: Notifier | None = None,
         on_report: Callable[[Frame, list, list[TrackReport]], None] | None = None,
         status_dir: str | Path | None = None,
+        lossless: bool = False,
     ) -> None:
         self.cfg = cfg
+        self.lossless = lossless
         self.detect = detect
         self.source = source
         self.telemetry = telemetry
@@ -326,6 +341,8 @@ class Service:
                     break
                 self._note_input(frame.t_us)
                 self.slot.put(frame)
+                if self.lossless:
+                    await self.slot.taken()
         finally:
             self.source.close()
             self.slot.close()

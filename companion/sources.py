@@ -179,6 +179,17 @@ class FrameSource:
     def _next_blocking(self) -> Frame | None:
         raise NotImplementedError
 
+    def read(self) -> Frame | None:
+        """The next frame, blocking (None at the end): for reading a recording outside the event loop."""
+        return self._next_blocking()
+
+    @property
+    def frames_read(self) -> int:
+        """Frames read so far, those skipped (unreadable, another size) included: the next frame's index in
+        a recording."""
+        s = self.stats
+        return s.frames + s.corrupt + s.wrong_size
+
     def close(self) -> None:
         """Release the device or files; safe to call twice."""
         self._closed = True
@@ -260,6 +271,15 @@ class OpenCVSource(FrameSource):
         self.stats.connected = True
         self._backoff = self.reopen_initial_s
         return True
+
+    @property
+    def file_fps(self) -> float | None:
+        """A video file's own frame rate as its container states it (None: not a file, not open yet, or
+        none stated)."""
+        if not self.is_file or self._cap is None:
+            return None
+        fps = float(self._cap.get(cv2.CAP_PROP_FPS))
+        return fps if 0.1 <= fps <= 1000.0 else None
 
     def _lost(self, why: str) -> None:
         self.stats.connected = False
@@ -356,7 +376,8 @@ class IterableSource(FrameSource):
     """Frames from a Python iterator of (image, source_t_us), e.g. the simulator or a recorded replay.
 
     ``clock(source_t_us) -> monotonic_s`` gives the companion time each frame is due (pacing and capture
-    time); None delivers frames as fast as they come, stamped on arrival.
+    time); None delivers frames as fast as they come, stamped on arrival. ``pace=False`` stamps each frame
+    with its due time but delivers it as soon as it is asked for (offline: a recording's own clock).
     """
 
     def __init__(
@@ -364,17 +385,20 @@ class IterableSource(FrameSource):
         frames: Iterator[tuple[np.ndarray, int]],
         clock: Callable[[int], float] | None = None,
         expected_size: tuple[int, int] | None = None,
+        *,
+        pace: bool = True,
     ) -> None:
         super().__init__(expected_size)
         self._it = frames
         self._clock = clock
+        self._pace = pace
 
     def _next_blocking(self) -> Frame | None:
         for img, src_t in self._it:
             if self._clock is not None:
                 due = self._clock(src_t)
                 delay = due - time.monotonic()
-                if delay > 0:
+                if delay > 0 and self._pace:
                     time.sleep(delay)
                 t_us = int(max(due, 0.0) * 1e6)
             else:

@@ -1,0 +1,331 @@
+"""Recorded footage through the service's detector and tracker, offline (``companion footage``).
+
+A video file, an image folder or a glob is read frame by frame and every frame goes through the service as
+it runs in flight (the detector's scheme, the tracker, the threat figures, the detection log), with no
+autopilot and no MAVLink link: nothing is dropped however long a frame takes, and each frame is stamped on
+the recording's own clock (frame i at i / fps), so the tracker's persistence in time, the keyframe scheme's
+gaps and the tau and bearing-rate fits see the time the camera saw, not the time this machine took. The
+band count stays at the config's (``detector.keyframe_pace`` is for keeping a live camera's pace; offline
+there is none to keep), so the result does not depend on how fast this machine is.
+
+Without attitude, bearings are in the body frame (from the camera's mount) and the tracker follows the
+background's image motion between frames (``service.image_motion``), as the service does while no attitude
+comes; the ground-motion test needs the own ship's positions and says nothing. A recorded flight with its
+telemetry goes through ``companion replay --scenario`` instead.
+
+Out: ``OUT/tracks.jsonl`` (one line per confirmed track per frame: its box, bearings, threat figures and
+alert), the service's own detection log under ``OUT/state/log``, and optionally a video with the tracks
+drawn on it.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import dataclasses
+import glob
+import json
+import logging
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+from companion.config import CompanionConfig, timed_tracker
+from companion.pipeline import TrackReport, finite_or_none
+from companion.service import Health
+from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableSource, SourceError, open_source
+
+__all__ = ["FootageResult", "TrackSummary", "footage", "main_footage", "open_footage"]
+
+log = logging.getLogger("companion")
+
+FPS_RANGE = (0.1, 1000.0)
+HFOV_RANGE_DEG = (1.0, 170.0)
+
+
+@dataclass
+class TrackSummary:
+    """One confirmed track over the footage."""
+
+    track_id: int
+    first_frame: int
+    last_frame: int
+    frames_reported: int = 0
+    peak_confidence: float = 0.0
+    alert: str = ""  # the alert text at confirmation
+    collision_frames: int = 0
+
+
+@dataclass
+class FootageResult:
+    """What ``companion footage`` found, and what it ran."""
+
+    source: str
+    width: int
+    height: int
+    fps: float
+    frames: int  # frames read from the recording
+    processed: int
+    dropped: int
+    wall_s: float
+    health: Health
+    tracks: dict[int, TrackSummary] = field(default_factory=dict)
+    scheme: dict[str, int] | None = None
+    tracks_path: Path | None = None
+    state_dir: Path | None = None
+    video_path: Path | None = None
+
+    @property
+    def footage_s(self) -> float:
+        """The recording's length on its own clock."""
+        return self.frames / self.fps
+
+
+def _is_live(spec: str) -> bool:
+    return "://" in spec or "!" in spec or spec.isdigit() or spec.startswith("/dev/")
+
+
+def open_footage(spec: str) -> FrameSource:
+    """The recording at ``spec`` (a video file, an image folder, an image file or a glob), unpaced.
+
+    A camera, a stream URL or a pipeline is refused (``companion run`` reads those); so is a path that is not
+    there. Raises :class:`SourceError` or :class:`FileNotFoundError` naming the path.
+    """
+    if _is_live(spec):
+        raise SourceError(f"footage: {spec!r} is a live camera, stream or pipeline; give a recorded video file, an "
+                          "image folder or a glob of images (companion run reads live sources)")  # fmt: skip
+    p = Path(spec)
+    globbed = any(ch in spec for ch in "*?[")
+    if not globbed and not p.exists():
+        raise FileNotFoundError(f"footage: {spec}: no such file or folder")
+    if globbed and not glob.glob(spec):
+        raise FileNotFoundError(f"footage: {spec}: no file matches")
+    return open_source(spec, fps=None)
+
+
+def _resolve_fps(src: FrameSource, fps: float | None, cfg: CompanionConfig) -> float:
+    """The recording's frame rate: ``--fps``, else a video file's own, else ``camera.fps`` of the config."""
+    if fps is not None:
+        lo, hi = FPS_RANGE
+        if not (math.isfinite(fps) and lo <= fps <= hi):
+            raise _config_error(f"--fps: {fps:g} is not allowed (must be {lo:g} to {hi:g} frames per second)")
+        return float(fps)
+    own = getattr(src, "file_fps", None)
+    return float(own) if own else cfg.camera.fps
+
+
+def _config_error(message: str) -> Exception:
+    from detector.errors import ConfigError
+
+    return ConfigError(message)
+
+
+def footage_config(base: CompanionConfig, spec: str, width: int, height: int, fps: float, *,
+                   focal_px: float | None = None, hfov_deg: float | None = None, whole_frames: bool = False,
+                   out: Path) -> CompanionConfig:  # fmt: skip
+    """The service's configuration for a recording: ``base`` with the recording's size and rate, the lens
+    (``focal_px``, or the horizontal field of view ``hfov_deg``; else the config's ``camera.focal_px``), the
+    band count fixed (no pace), the tracker counting time, and state under ``out``."""
+    if focal_px is not None and hfov_deg is not None:
+        raise _config_error("--focal-px and --hfov-deg: give one of them, not both")
+    if hfov_deg is not None:
+        lo, hi = HFOV_RANGE_DEG
+        if not (math.isfinite(hfov_deg) and lo <= hfov_deg <= hi):
+            raise _config_error(f"--hfov-deg: {hfov_deg:g} is not allowed (must be {lo:g} to {hi:g} degrees)")
+        focal_px = (width / 2.0) / math.tan(math.radians(hfov_deg) / 2.0)
+    elif focal_px is not None and not (math.isfinite(focal_px) and 1.0 <= focal_px <= 1e6):
+        raise _config_error(f"--focal-px: {focal_px:g} is not allowed (must be 1 to 1000000 px)")
+    cam = base.camera
+    same_size = (cam.width_px, cam.height_px) == (width, height)
+    camera = dataclasses.replace(
+        cam, source=spec, width_px=width, height_px=height, fps=fps,
+        focal_px=focal_px if focal_px is not None else cam.focal_px,
+        cx_px=cam.cx_px if same_size else None, cy_px=cam.cy_px if same_size else None,
+        latency_ms=0.0, latency_auto=False,  # frames and attitude: there is no attitude to line up
+    )  # fmt: skip
+    det = dataclasses.replace(base.detector, keyframe_pace=())
+    if whole_frames:
+        det = dataclasses.replace(det, keyframe_every=1, keyframe_scan="whole")
+    service = dataclasses.replace(base.service, state_dir=str(out / "state"), ready_timeout_s=0.0)
+    return dataclasses.replace(base, camera=camera, detector=det, tracker=timed_tracker(base.tracker, fps),
+                               service=service)  # fmt: skip
+
+
+def _report_line(index: int, t_s: float, name: str | None, r: TrackReport) -> dict[str, Any]:
+    c = r.track.candidate
+    b = r.bearing
+    line: dict[str, Any] = {"frame": index, "t_s": round(t_s, 4)}
+    if name is not None:
+        line["file"] = name
+    line.update(
+        track_id=r.report_id,
+        confirmed_now=r.track.newly_confirmed,
+        hits=r.track.hits,
+        x_px=round(r.track.centroid_x_px, 2),
+        y_px=round(r.track.centroid_y_px, 2),
+        box=[c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px] if c is not None else None,
+        confidence=round(float(c.peak_probability), 6) if c is not None else None,
+        azimuth_body_deg=round(b.azimuth_body_deg, 3),
+        elevation_body_deg=round(b.elevation_body_deg, 3),
+        angular_size_deg=round(r.angular_size_deg, 4),
+        range_m=_rounded(r.range_m, 1),
+        tau_s=_rounded(r.tau_s, 2),
+        collision=r.collision,
+        alert=r.alert_text,
+    )
+    return line
+
+
+def _rounded(v: float | None, digits: int) -> float | None:
+    v = finite_or_none(v)
+    return None if v is None else round(v, digits)
+
+
+def footage(
+    spec: str,
+    *,
+    config: CompanionConfig | None = None,
+    out: str | Path = "runs/footage",
+    fps: float | None = None,
+    focal_px: float | None = None,
+    hfov_deg: float | None = None,
+    weights: str | None = None,
+    video: str | None = None,
+    whole_frames: bool = False,
+    detector=None,
+    quiet: bool = False,
+    stream: TextIO | None = None,
+) -> FootageResult:
+    """Run the recording at ``spec`` through the service offline; print each confirmation and a summary
+    (unless ``quiet``) and return what was found. See the module's text for what it runs and writes."""
+    from companion.app import build_detector, detection_log, run_until_signalled
+    from companion.service import Service
+
+    stream = stream or sys.stdout
+    out = Path(out)
+    base = config or CompanionConfig()
+    src = open_footage(spec)
+    first = src.read()
+    if first is None:
+        raise SourceError(f"footage: {spec}: no frame could be read (not a video or image this OpenCV decodes)")
+    height, width = first.image.shape
+    rate = _resolve_fps(src, fps, base)
+    cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
+                         whole_frames=whole_frames, out=out)  # fmt: skip
+    det = detector or build_detector(cfg, weights)
+    if hasattr(det, "reset"):
+        det.reset()
+    names = src.files if isinstance(src, ImageSequenceSource) else None
+    period_us = 1e6 / rate
+    where: dict[int, int] = {}  # source_t_us -> the frame's index in the recording
+
+    def frames():
+        f, index = first, 0
+        while f is not None:
+            t = int(round(index * period_us))
+            where[t] = index
+            yield f.image, t
+            f = src.read()
+            index = src.frames_read - 1
+        src.close()
+
+    t0 = time.monotonic()
+    source = IterableSource(frames(), lambda t_us: t0 + t_us / 1e6, (width, height), pace=False)
+    out.mkdir(parents=True, exist_ok=True)
+    tracks_path = out / "tracks.jsonl"
+    summaries: dict[int, TrackSummary] = {}
+    writer = None
+    if video:
+        from companion.sources import VideoSink
+
+        writer = VideoSink(video, width, height, fps=rate)
+    if not quiet:
+        scheme = getattr(det, "scheme", "whole frames")
+        print(f"footage: {spec}, {width}x{height} at {rate:g} Hz, focal {cfg.camera.focal_px:.0f} px; detector: "
+              f"{scheme}; weights {getattr(det, 'weights_path', None) or weights or 'given'}", file=stream)
+        if focal_px is None and hfov_deg is None:
+            print(f"footage: bearings and ranges assume camera.focal_px {cfg.camera.focal_px:g} from the config; "
+                  "give --hfov-deg or --focal-px for this recording's lens", file=stream)  # fmt: skip
+
+    with tracks_path.open("w", buffering=1) as tf:
+
+        def on_report(frame: Frame, tracks, reps: list[TrackReport]) -> None:
+            index = where.pop(frame.source_t_us, -1)
+            t_s = frame.source_t_us / 1e6
+            name = names[index].name if names is not None and 0 <= index < len(names) else None
+            for r in reps:
+                tf.write(json.dumps(_report_line(index, t_s, name, r)) + "\n")
+                s = summaries.get(r.report_id)
+                if s is None:
+                    s = summaries[r.report_id] = TrackSummary(r.report_id, index, index, alert=r.alert_text)
+                    if not quiet:
+                        print(f"[{t_s:8.2f} s] frame {index:6d}  T{r.report_id} confirmed: {r.alert_text}",
+                              file=stream, flush=True)  # fmt: skip
+                s.last_frame = index
+                s.frames_reported += 1
+                s.collision_frames += int(r.collision)
+                if r.track.candidate is not None:
+                    s.peak_confidence = max(s.peak_confidence, float(r.track.candidate.peak_probability))
+            if writer is not None:
+                writer.write(frame.image, tracks, reps, service.pipeline.report_ids)
+
+        service = Service(cfg, det.detect, source, detlog=detection_log(cfg), on_report=on_report,
+                          status_dir=cfg.service.state_dir, lossless=True)  # fmt: skip
+        started = time.monotonic()
+        try:
+            health = asyncio.run(run_until_signalled(service))
+        finally:
+            if writer is not None:
+                writer.close()
+    res = FootageResult(spec, width, height, rate, src.frames_read, health.processed, service.slot.dropped,
+                        time.monotonic() - started, health, summaries, tracks_path=tracks_path,
+                        state_dir=Path(cfg.service.state_dir), video_path=Path(video) if video else None)  # fmt: skip
+    if hasattr(det, "counts"):
+        res.scheme = det.counts()
+    if not quiet:
+        print_footage_summary(res, cfg, stream)
+    return res
+
+
+def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: TextIO) -> None:
+    """The operator's summary of a footage run."""
+    from companion.replay import scheme_summary
+
+    def p(text: str) -> None:
+        print(text, file=stream)
+
+    h = res.health
+    rate = res.processed / res.wall_s if res.wall_s > 0 else 0.0
+    p("\nfootage summary")
+    p(f"  frames: {res.frames} read ({res.footage_s:.1f} s of footage), {res.processed} processed, "
+      f"{res.dropped} dropped; {res.wall_s:.1f} s here ({rate:.1f} frames/s, "
+      f"{res.footage_s / res.wall_s if res.wall_s > 0 else 0:.2f}x the recording's speed)")
+    skipped = res.frames - res.processed
+    if skipped > 0 or h.detector_errors:
+        p(f"  not processed: {skipped} frames ({h.detector_errors} detector errors; unreadable or other-size "
+          "frames are skipped)")
+    if res.scheme is not None:
+        p(f"  detector: {scheme_summary(res.scheme, cfg)}")
+    if cfg.service.image_motion:
+        p(f"  image motion (no attitude): {h.motion_frames} frames placed, {h.motion_unmeasured} too plain to measure")
+    p(f"  confirmed tracks: {len(res.tracks)}")
+    for s in sorted(res.tracks.values(), key=lambda s: s.track_id):
+        coll = f", collision course in {s.collision_frames}" if s.collision_frames else ""
+        p(f"  T{s.track_id}: frames {s.first_frame}-{s.last_frame} ({s.first_frame / res.fps:.2f}-"
+          f"{s.last_frame / res.fps:.2f} s), reported in {s.frames_reported}{coll}, peak confidence "
+          f"{s.peak_confidence:.4f}; at confirmation: {s.alert}")
+    p(f"  tracks: {res.tracks_path}; detection log: {res.state_dir / 'log'}"
+      + (f"; video: {res.video_path}" if res.video_path else ""))
+
+
+def main_footage(args) -> int:
+    """``companion footage`` entry."""
+    from companion.config import load_companion_config
+
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
+    cfg = load_companion_config(args.config) if args.config else None
+    footage(args.source, config=cfg, out=args.out, fps=args.fps, focal_px=args.focal_px, hfov_deg=args.hfov_deg,
+            weights=args.weights, video=args.video, whole_frames=args.whole_frames)  # fmt: skip
+    return 0

@@ -1,0 +1,177 @@
+"""``companion footage``: a recording through the service's detector and tracker offline, every frame, on the
+recording's own clock, with the shipped weights; bad recordings and options refused with exit status 2."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import math
+import time
+from dataclasses import replace
+
+import cv2
+import numpy as np
+import pytest
+
+from companion.app import run_until_signalled
+from companion.cli import main
+from companion.config import CompanionConfig, ServiceConfig, load_companion_config
+from companion.detlog import read_log
+from companion.footage import footage, footage_config
+from companion.replay import ensure_scenario
+from companion.service import Service
+from companion.sources import IterableSource
+from detector.config import TrackerConfig
+from detector.sim.params import load_suite
+from detector.sim.params import replace as sim_replace
+from detector.weights import shipped_weights
+
+pytestmark = pytest.mark.timeout(240)
+
+N_FRAMES = 44
+CONFIRM_FRAME = 30  # tracker.window_s 2.0 at 15 Hz: the 31st hit, frame 30 of the recording
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    """T1 of the evaluation suite from 1.6 km, as an image folder (the simulator's frames) and as an MP4."""
+    root = tmp_path_factory.mktemp("footage")
+    t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
+    scen = ensure_scenario(sim_replace(t1, encounter={"start_range_m": 1600.0, "max_frames": N_FRAMES}),
+                           root / "scenarios")  # fmt: skip
+    folder = scen / "frames"
+    files = sorted(folder.glob("*.png"))
+    assert len(files) == N_FRAMES
+    video = root / "clip.mp4"
+    w = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), 15.0, (1280, 960))
+    assert w.isOpened()
+    for f in files:
+        w.write(cv2.imread(str(f)))
+    w.release()
+    return root, folder, video
+
+
+@pytest.fixture(scope="module")
+def service_config():
+    return load_companion_config("configs/companion.yaml")
+
+
+def _lines(path):
+    return [json.loads(s) for s in path.read_text().splitlines()]
+
+
+def test_an_image_folder_goes_through_the_service_every_frame_on_its_own_clock(recording, service_config, tmp_path):
+    """Every frame processed, none dropped; the aircraft confirmed at the frame the tracker's 2 s make on the
+    recording's clock (however fast this machine is), reported in every frame after, each line naming its
+    frame, file and time; the service's detection log has the same confirmation."""
+    _, folder, _ = recording
+    res = footage(str(folder), config=service_config, out=tmp_path, weights=str(shipped_weights("fast")),
+                  quiet=True)  # fmt: skip
+    assert (res.frames, res.processed, res.dropped) == (N_FRAMES, N_FRAMES, 0)
+    assert res.scheme is not None and res.scheme["band"] > 0  # the service's band scan, as configured
+    assert list(res.tracks) == [1], res.tracks
+    t = res.tracks[1]
+    assert t.first_frame == CONFIRM_FRAME and t.last_frame == N_FRAMES - 1
+    lines = _lines(res.tracks_path)
+    assert [ln["frame"] for ln in lines] == list(range(CONFIRM_FRAME, N_FRAMES))
+    assert all(ln["track_id"] == 1 for ln in lines) and lines[0]["confirmed_now"] and not lines[1]["confirmed_now"]
+    for ln in lines:
+        assert ln["file"] == f"{ln['frame']:06d}.png"
+        assert ln["t_s"] == pytest.approx(ln["frame"] / 15.0, abs=1e-3)
+        x, y, w, h = ln["box"]
+        assert x <= ln["x_px"] <= x + w and y <= ln["y_px"] <= y + h
+        assert ln["confidence"] >= 0.999 and ln["alert"].endswith("T1")
+    # the aircraft lies below the camera's axis (T1: the target flies below the own ship, the camera looks
+    # 3 deg down): its body elevation is negative, and the bearing follows the pixel through the lens
+    first = lines[0]
+    fx = service_config.camera.focal_px
+    assert first["elevation_body_deg"] < 0
+    assert first["azimuth_body_deg"] == pytest.approx(math.degrees(math.atan((first["x_px"] - 639.5) / fx)), abs=0.1)
+    events = [e for e in read_log(res.state_dir / "log").records if e.get("event") == "track_confirmed"]
+    assert [e["track_id"] for e in events] == [1]
+
+
+def test_a_video_file_gives_its_own_rate_and_the_same_confirmation(recording, service_config, tmp_path):
+    """An MP4 of the same frames, its rate from the container (15 Hz) and the lens from --hfov-deg, whole
+    frames every frame: the same confirmation frame, and a video with the tracks drawn on every frame."""
+    _, _, video = recording
+    out_video = tmp_path / "tracks.mp4"
+    res = footage(str(video), config=service_config, out=tmp_path, hfov_deg=22.7, whole_frames=True,
+                  weights=str(shipped_weights("fast")), video=str(out_video), quiet=True)  # fmt: skip
+    assert res.fps == pytest.approx(15.0)
+    assert (res.frames, res.processed, res.dropped) == (N_FRAMES, N_FRAMES, 0)
+    assert res.scheme is None  # whole frames: the plain detector
+    assert list(res.tracks) == [1] and res.tracks[1].first_frame == CONFIRM_FRAME
+    cap = cv2.VideoCapture(str(out_video))
+    assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == N_FRAMES
+    cap.release()
+
+
+def test_the_tracker_counts_the_recordings_time_not_its_frames(recording, service_config, tmp_path):
+    """The same frames said to be 5 Hz: 2 s of hits are 10 frames, so the track is confirmed at frame 10."""
+    _, folder, _ = recording
+    res = footage(str(folder), config=service_config, out=tmp_path, fps=5.0, weights=str(shipped_weights("fast")),
+                  quiet=True)  # fmt: skip
+    assert list(res.tracks) == [1] and res.tracks[1].first_frame == 10
+    assert _lines(res.tracks_path)[0]["t_s"] == pytest.approx(2.0)
+
+
+def test_the_lens_and_the_frame_size_come_from_the_recording():
+    """--hfov-deg gives the focal length at the recording's width; a size other than the config's takes the
+    principal point back to the centre; the band count is fixed (no pace offline)."""
+    base = load_companion_config("configs/companion.yaml")
+    cfg = footage_config(base, "x.mp4", 1920, 1080, 30.0, hfov_deg=60.0, out=__import__("pathlib").Path("o"))
+    assert cfg.camera.focal_px == pytest.approx(960.0 / math.tan(math.radians(30.0)))
+    assert (cfg.camera.width_px, cfg.camera.height_px, cfg.camera.fps) == (1920, 1080, 30.0)
+    assert cfg.camera.cx_px is None and cfg.detector.keyframe_pace == ()
+    assert cfg.detector.keyframe_every == base.detector.keyframe_every
+    assert cfg.tracker.window_s == base.tracker.window_s
+
+
+def test_a_lossless_service_processes_every_frame_of_a_fast_source(tmp_path):
+    """The mechanism under footage: frames that come faster than the detector takes them wait for it
+    (``lossless``) instead of replacing each other, as they do for a live camera."""
+    base = CompanionConfig()
+    cfg = replace(base, camera=replace(base.camera, width_px=64, height_px=48, focal_px=100.0),
+                  tracker=TrackerConfig(window=3), service=ServiceConfig(state_dir=str(tmp_path)))  # fmt: skip
+
+    def slow(img):
+        time.sleep(0.02)
+        return []
+
+    def run(lossless: bool):
+        frames = ((np.full((48, 64), i, np.uint8), i * 1000) for i in range(25))
+        src = IterableSource(frames, None, (64, 48))
+        service = Service(cfg, slow, src, lossless=lossless)
+        return asyncio.run(run_until_signalled(service)), service.slot.dropped
+
+    health, dropped = run(True)
+    assert (health.processed, dropped) == (25, 0)
+    health, dropped = run(False)
+    assert dropped > 0 and health.processed + dropped == 25
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["/dev/video0"], "is a live camera"),
+        (["rtsp://192.0.2.1/stream"], "is a live camera"),
+        (["{tmp}/missing.mp4"], "missing.mp4: no such file or folder"),
+        (["{tmp}/none*.png"], "none*.png: no file matches"),
+        (["{tmp}/empty"], "no images found"),
+        (["{tmp}/junk.mp4"], "cannot open video file"),
+        (["{folder}", "--fps", "0"], "--fps: 0 is not allowed"),
+        (["{folder}", "--hfov-deg", "200"], "--hfov-deg: 200 is not allowed"),
+        (["{folder}", "--hfov-deg", "20", "--focal-px", "900"], "give one of them"),
+    ],
+)
+def test_bad_recordings_and_options_exit_2_naming_the_cause(args, message, tmp_path, capsys):
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "junk.mp4").write_bytes(b"not a video")
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    cv2.imwrite(str(folder / "0001.png"), np.zeros((48, 64), np.uint8))
+    argv = ["footage", *[a.format(tmp=tmp_path, folder=folder) for a in args], "--out", str(tmp_path / "out")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
