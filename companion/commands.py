@@ -17,6 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     register_service(sub)
     register_replay(sub)
     register_footage(sub)
+    register_hover(sub)
     register_soak(sub)
     register_flood(sub)
 
@@ -126,6 +127,37 @@ def _footage(args: argparse.Namespace) -> int:
     from companion.footage import main_footage
 
     return main_footage(args)
+
+
+def register_hover(sub: argparse._SubParsersAction) -> None:
+    """Add ``hover-clutter``: real clutter frames held still, through the service."""
+    p = sub.add_parser(
+        "hover-clutter",
+        help="hold each real clutter frame still for a few seconds, as a hovering camera sees it, and run the "
+        "clips through the service's detector and tracker: false tracks per hour, flying objects tracked",
+    )
+    p.add_argument("--negatives", required=True, help="folder of real frames with index.json (as for train)")
+    p.add_argument("--config", default="configs/companion.yaml", help="companion config (detector, tracker)")
+    p.add_argument("--weights", default=None, help="detector weights (default: the config's, else the shipped ones)")
+    p.add_argument("--seconds", type=float, default=6.0, help="how long each frame is held (default 6)")
+    p.add_argument("--fps", type=float, default=15.0, help="the clips' frame rate (default 15)")
+    p.add_argument("--noise-dn", type=float, default=1.5, help="fresh sensor noise per frame, sigma in DN (1.5)")
+    p.add_argument("--wobble-px", type=float, default=1.0, help="the hover's sway, about this many px (1.0)")
+    p.add_argument("--holdout-every", type=int, default=0,
+                   help="also report the frames data.negatives_holdout_every kept out of training")  # fmt: skip
+    p.add_argument("--unlabelled", default=None, metavar="JSON",
+                   help="flying objects the index does not label ({\"objects\": {file: [[x, y, w, h], ...]}}, e.g. "
+                        "configs/real-backgrounds-unlabelled.json): tracks on them are counted apart, not as false")
+    p.add_argument("--out", default="runs/hover", help="where each clip's tracks and service state go")
+    p.add_argument("--write-docs", default=None, metavar="PATH", help="write the figures as a page (e.g. "
+                   "docs/results-hover.md)")  # fmt: skip
+    p.set_defaults(func=_hover)
+
+
+def _hover(args: argparse.Namespace) -> int:
+    from companion.hover import main_hover
+
+    return main_hover(args)
 
 
 def register_soak(sub: argparse._SubParsersAction) -> None:

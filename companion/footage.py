@@ -28,16 +28,20 @@ import logging
 import math
 import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
+
+import numpy as np
 
 from companion.config import CompanionConfig, timed_tracker
 from companion.pipeline import TrackReport, finite_or_none
 from companion.service import Health
 from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableSource, SourceError, open_source
 
-__all__ = ["FootageResult", "TrackSummary", "footage", "main_footage", "open_footage"]
+__all__ = ["FootageResult", "TrackSummary", "footage", "footage_config", "main_footage", "open_footage",
+           "run_recording"]  # fmt: skip
 
 log = logging.getLogger("companion")
 
@@ -56,6 +60,7 @@ class TrackSummary:
     peak_confidence: float = 0.0
     alert: str = ""  # the alert text at confirmation
     collision_frames: int = 0
+    boxes: list[tuple[int, int, int, int, int]] = field(default_factory=list)  # (frame, x, y, w, h) per hit
 
 
 @dataclass
@@ -200,8 +205,7 @@ def footage(
 ) -> FootageResult:
     """Run the recording at ``spec`` through the service offline; print each confirmation and a summary
     (unless ``quiet``) and return what was found. See the module's text for what it runs and writes."""
-    from companion.app import build_detector, detection_log, run_until_signalled
-    from companion.service import Service
+    from companion.app import build_detector
 
     stream = stream or sys.stdout
     out = Path(out)
@@ -215,24 +219,58 @@ def footage(
     cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
                          whole_frames=whole_frames, out=out)  # fmt: skip
     det = detector or build_detector(cfg, weights)
-    if hasattr(det, "reset"):
-        det.reset()
-    names = src.files if isinstance(src, ImageSequenceSource) else None
-    period_us = 1e6 / rate
-    where: dict[int, int] = {}  # source_t_us -> the frame's index in the recording
+    names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
 
     def frames():
         f, index = first, 0
         while f is not None:
-            t = int(round(index * period_us))
-            where[t] = index
-            yield f.image, t
+            yield index, f.image
             f = src.read()
             index = src.frames_read - 1
         src.close()
 
+    if not quiet:
+        print(f"footage: {spec}, {width}x{height} at {rate:g} Hz, focal {cfg.camera.focal_px:.0f} px; detector: "
+              f"{getattr(det, 'scheme', 'whole frames')}; weights "
+              f"{getattr(det, 'weights_path', None) or weights or 'given'}", file=stream)  # fmt: skip
+        if focal_px is None and hfov_deg is None:
+            print(f"footage: bearings and ranges assume camera.focal_px {cfg.camera.focal_px:g} from the config; "
+                  "give --hfov-deg or --focal-px for this recording's lens", file=stream)  # fmt: skip
+    res = run_recording(frames(), cfg, det, out, names=names, video=video, stream=None if quiet else stream)
+    res.source = spec
+    src.close()
+    if not quiet:
+        print_footage_summary(res, cfg, stream)
+    return res
+
+
+def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig, det, out: Path, *,
+                  names: list[str] | None = None, video: str | None = None,
+                  stream: TextIO | None = None) -> FootageResult:  # fmt: skip
+    """The core of :func:`footage`: ``frames`` ((index in the recording, grey image) pairs, in order, of
+    ``cfg.camera``'s size and rate: :func:`footage_config`) through a lossless service with ``det``, no
+    autopilot and no link. Writes ``out/tracks.jsonl`` (``names``: the frames' file names, by index) and
+    the detection log under ``cfg.service.state_dir``; prints each confirmation to ``stream`` (None: quiet)."""
+    from companion.app import detection_log, run_until_signalled
+    from companion.service import Service
+
+    if hasattr(det, "reset"):
+        det.reset()  # a detector kept across recordings starts each with a whole frame
+    cam = cfg.camera
+    width, height, rate = cam.width_px, cam.height_px, cam.fps
+    period_us = 1e6 / rate
+    where: dict[int, int] = {}  # source_t_us -> the frame's index in the recording
+    read = {"n": 0}
+
+    def stamped():
+        for index, image in frames:
+            t = int(round(index * period_us))
+            where[t] = index
+            read["n"] = index + 1
+            yield image, t
+
     t0 = time.monotonic()
-    source = IterableSource(frames(), lambda t_us: t0 + t_us / 1e6, (width, height), pace=False)
+    source = IterableSource(stamped(), lambda t_us: t0 + t_us / 1e6, (width, height), pace=False)
     out.mkdir(parents=True, exist_ok=True)
     tracks_path = out / "tracks.jsonl"
     summaries: dict[int, TrackSummary] = {}
@@ -241,33 +279,28 @@ def footage(
         from companion.sources import VideoSink
 
         writer = VideoSink(video, width, height, fps=rate)
-    if not quiet:
-        scheme = getattr(det, "scheme", "whole frames")
-        print(f"footage: {spec}, {width}x{height} at {rate:g} Hz, focal {cfg.camera.focal_px:.0f} px; detector: "
-              f"{scheme}; weights {getattr(det, 'weights_path', None) or weights or 'given'}", file=stream)
-        if focal_px is None and hfov_deg is None:
-            print(f"footage: bearings and ranges assume camera.focal_px {cfg.camera.focal_px:g} from the config; "
-                  "give --hfov-deg or --focal-px for this recording's lens", file=stream)  # fmt: skip
 
     with tracks_path.open("w", buffering=1) as tf:
 
         def on_report(frame: Frame, tracks, reps: list[TrackReport]) -> None:
             index = where.pop(frame.source_t_us, -1)
             t_s = frame.source_t_us / 1e6
-            name = names[index].name if names is not None and 0 <= index < len(names) else None
+            name = names[index] if names is not None and 0 <= index < len(names) else None
             for r in reps:
                 tf.write(json.dumps(_report_line(index, t_s, name, r)) + "\n")
                 s = summaries.get(r.report_id)
                 if s is None:
                     s = summaries[r.report_id] = TrackSummary(r.report_id, index, index, alert=r.alert_text)
-                    if not quiet:
+                    if stream is not None:
                         print(f"[{t_s:8.2f} s] frame {index:6d}  T{r.report_id} confirmed: {r.alert_text}",
                               file=stream, flush=True)  # fmt: skip
                 s.last_frame = index
                 s.frames_reported += 1
                 s.collision_frames += int(r.collision)
                 if r.track.candidate is not None:
-                    s.peak_confidence = max(s.peak_confidence, float(r.track.candidate.peak_probability))
+                    c = r.track.candidate
+                    s.peak_confidence = max(s.peak_confidence, float(c.peak_probability))
+                    s.boxes.append((index, c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px))
             if writer is not None:
                 writer.write(frame.image, tracks, reps, service.pipeline.report_ids)
 
@@ -279,13 +312,11 @@ def footage(
         finally:
             if writer is not None:
                 writer.close()
-    res = FootageResult(spec, width, height, rate, src.frames_read, health.processed, service.slot.dropped,
+    res = FootageResult(cam.source, width, height, rate, read["n"], health.processed, service.slot.dropped,
                         time.monotonic() - started, health, summaries, tracks_path=tracks_path,
                         state_dir=Path(cfg.service.state_dir), video_path=Path(video) if video else None)  # fmt: skip
     if hasattr(det, "counts"):
         res.scheme = det.counts()
-    if not quiet:
-        print_footage_summary(res, cfg, stream)
     return res
 
 

@@ -14,13 +14,16 @@ from __future__ import annotations
 
 import argparse
 import statistics
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from detector.errors import ConfigError
 
-__all__ = ["ClutterStats", "clutter_stats", "register"]
+__all__ = ["ClutterStats", "clutter_stats", "real_frames", "register"]
 
 
 @dataclass
@@ -69,31 +72,39 @@ def _on_box(c: Any, box: list[float] | None, tol_px: float) -> bool:
     return bx - tol_px <= c.centroid_x_px <= bx + bw + tol_px and by - tol_px <= c.centroid_y_px <= by + bh + tol_px
 
 
-def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_px: float = 5.0,
-                  jpeg_quality: int | None = None) -> dict[str, ClutterStats]:  # fmt: skip
-    """Run ``detector`` on every frame of ``root/index.json``: stats for ``all`` frames and, with
-    ``holdout_every`` K > 0, for the ``held-out`` and ``trained-on`` ones. With ``jpeg_quality``, each frame
-    goes through JPEG at that quality first (a camera that sends MJPEG)."""
+def real_frames(root: str | Path) -> Iterator[tuple[int, str, np.ndarray, list[float] | None]]:
+    """The frames of ``root/index.json`` in its order: (entry index, file name, grey frame, the flying object's
+    box x, y, w, h or None). A bad index, entry or image raises LabelError naming it."""
     import cv2
 
-    from detector.sim.sensor import jpeg_round_trip
-    from detector.training.data import LabelError, is_held_out, read_negatives_index
+    from detector.training.data import LabelError, read_negatives_index
 
     root = Path(root)
-    start = getattr(getattr(detector, "cfg", None), "start_threshold", None)  # weak candidates: counted apart
     index, entries = read_negatives_index(root)
-    out = {"all": ClutterStats()}
-    if holdout_every:
-        out["held-out"], out["trained-on"] = ClutterStats(), ClutterStats()
     for i, e in enumerate(entries):
         if not isinstance(e, dict) or "file" not in e:
             raise LabelError(f"{index}: entry {i}: expected an object with 'file'")
         frame = cv2.imread(str(root / e["file"]), cv2.IMREAD_GRAYSCALE)
         if frame is None:
             raise LabelError(f"{root / e['file']}: not an image OpenCV can read")
+        yield i, str(e["file"]), frame, e.get("flying_object_box_xywh", e.get("box"))
+
+
+def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_px: float = 5.0,
+                  jpeg_quality: int | None = None) -> dict[str, ClutterStats]:  # fmt: skip
+    """Run ``detector`` on every frame of ``root/index.json``: stats for ``all`` frames and, with
+    ``holdout_every`` K > 0, for the ``held-out`` and ``trained-on`` ones. With ``jpeg_quality``, each frame
+    goes through JPEG at that quality first (a camera that sends MJPEG)."""
+    from detector.sim.sensor import jpeg_round_trip
+    from detector.training.data import is_held_out
+
+    start = getattr(getattr(detector, "cfg", None), "start_threshold", None)  # weak candidates: counted apart
+    out = {"all": ClutterStats()}
+    if holdout_every:
+        out["held-out"], out["trained-on"] = ClutterStats(), ClutterStats()
+    for i, _name, frame, box in real_frames(root):
         if jpeg_quality is not None:
             frame = jpeg_round_trip(frame, jpeg_quality)
-        box = e.get("flying_object_box_xywh", e.get("box"))
         cands, weak = [], []
         for c in detector.detect(frame):
             (weak if start is not None and c.peak_probability <= start else cands).append(c)
