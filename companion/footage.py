@@ -81,6 +81,7 @@ class FootageResult:
     tracks_path: Path | None = None
     state_dir: Path | None = None
     video_path: Path | None = None
+    interrupted: bool = False  # a signal stopped the service before the recording's end
 
     @property
     def footage_s(self) -> float:
@@ -260,7 +261,7 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
     width, height, rate = cam.width_px, cam.height_px, cam.fps
     period_us = 1e6 / rate
     where: dict[int, int] = {}  # source_t_us -> the frame's index in the recording
-    read = {"n": 0}
+    read = {"n": 0, "end": False}
 
     def stamped():
         for index, image in frames:
@@ -268,6 +269,7 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
             where[t] = index
             read["n"] = index + 1
             yield image, t
+        read["end"] = True
 
     t0 = time.monotonic()
     source = IterableSource(stamped(), lambda t_us: t0 + t_us / 1e6, (width, height), pace=False)
@@ -315,6 +317,7 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
     res = FootageResult(cam.source, width, height, rate, read["n"], health.processed, service.slot.dropped,
                         time.monotonic() - started, health, summaries, tracks_path=tracks_path,
                         state_dir=Path(cfg.service.state_dir), video_path=Path(video) if video else None)  # fmt: skip
+    res.interrupted = not read["end"]
     if hasattr(det, "counts"):
         res.scheme = det.counts()
     return res
@@ -329,7 +332,8 @@ def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: Text
 
     h = res.health
     rate = res.processed / res.wall_s if res.wall_s > 0 else 0.0
-    p("\nfootage summary")
+    p("\nfootage summary" + (" (interrupted: a signal stopped it before the recording's end)" if res.interrupted
+                              else ""))
     p(f"  frames: {res.frames} read ({res.footage_s:.1f} s of footage), {res.processed} processed, "
       f"{res.dropped} dropped; {res.wall_s:.1f} s here ({rate:.1f} frames/s, "
       f"{res.footage_s / res.wall_s if res.wall_s > 0 else 0:.2f}x the recording's speed)")
@@ -357,6 +361,7 @@ def main_footage(args) -> int:
 
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
     cfg = load_companion_config(args.config) if args.config else None
-    footage(args.source, config=cfg, out=args.out, fps=args.fps, focal_px=args.focal_px, hfov_deg=args.hfov_deg,
-            weights=args.weights, video=args.video, whole_frames=args.whole_frames)  # fmt: skip
-    return 0
+    res = footage(args.source, config=cfg, out=args.out, fps=args.fps, focal_px=args.focal_px,
+                  hfov_deg=args.hfov_deg, weights=args.weights, video=args.video,
+                  whole_frames=args.whole_frames)  # fmt: skip
+    return 130 if res.interrupted else 0

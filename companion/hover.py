@@ -169,6 +169,9 @@ def hover_clutter(root: str | Path, *, config: CompanionConfig, seconds: float =
         rng = np.random.default_rng([seed, i])
         res = run_recording(hover_clip_frames(frame, n, fps, noise_dn, wobble_px, rng), cfg, det,
                             out / Path(name).stem)  # fmt: skip
+        if res.interrupted:  # a signal stopped this clip's service: stop the whole run, not just the clip
+            bar.close()
+            raise KeyboardInterrupt
         clip = _clip_result(i, name, box, (unlabelled or {}).get(name, []), res, tol_px)
         stats["all"].clips.append(clip)
         if holdout_every:
