@@ -954,3 +954,40 @@ def test_a_rendering_process_ends_when_the_evaluation_that_started_it_is_killed(
     if still:
         os.kill(child, signal.SIGKILL)
     assert not still, "the rendering process outlived the evaluation that started it"
+
+
+class _EvenBlobs(_DarkBlobs):
+    """A stand-in for a network that answers some objects at one pixel phase only: dark blobs whose left edge
+    lies on an even column, and black ones (0) wherever they lie."""
+
+    def detect(self, frame):
+        return [c for c in super().detect(frame)
+                if c.bbox_x_px % 2 == 0 or frame[int(c.centroid_y_px), int(c.centroid_x_px)] == 0]
+
+
+def test_clutter_shifts_find_an_object_answered_at_one_pixel_phase_only(tmp_path, capsys):
+    """With --shifts 2 each frame with a flying object also runs moved by a pixel in x, y and both: an object
+    found at its own position but not one pixel over is found at some shifts, not at every one."""
+    import json
+
+    from detector.cli import main as detector_main
+    from detector.evaluation.clutter import clutter_stats, format_table, shifted
+
+    f = np.full((64, 96), 128, np.uint8)
+    f[20:24, 40:44] = 10  # even left edge: found unmoved, lost one pixel right
+    cv2.imwrite(str(tmp_path / "a.png"), f)
+    g = np.full((64, 96), 128, np.uint8)
+    g[30:34, 60:65] = 0  # black: found at every phase
+    cv2.imwrite(str(tmp_path / "b.png"), g)
+    (tmp_path / "index.json").write_text(json.dumps([{"file": "a.png", "flying_object_box_xywh": [40, 20, 4, 4]},
+                                                     {"file": "b.png", "flying_object_box_xywh": [60, 30, 5, 4]}]))
+    moved = shifted(f, 1, 2)
+    assert moved[22:26, 41:45].max() == 10 and moved[22:26, 41:45].min() == 10 and moved.shape == f.shape
+    stats = clutter_stats(_EvenBlobs(), tmp_path, shifts=2)
+    assert stats["all"].objects_found == 2 and stats["all"].object_shift_share == [0.5, 1.0]
+    row = stats["all"].row()
+    assert (row["objects_found_every_shift"], row["objects_found_some_shift"]) == ("1/2", "2/2")
+    assert "found at every shift / at some |" in format_table(stats) and "| 1/2 / 2/2 |" in format_table(stats)
+    assert clutter_stats(_EvenBlobs(), tmp_path)["all"].object_shift_share is None  # no shifts: no column
+    assert detector_main(["clutter", "--negatives", str(tmp_path), "--shifts", "9"]) == 2
+    assert "--shifts: 9 is not allowed" in capsys.readouterr().err
