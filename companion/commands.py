@@ -120,7 +120,14 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
                         "band scan")  # fmt: skip
     p.add_argument("--video", default=None, help="also write the frames with the tracks drawn on them (e.g. out.mp4)")
     p.add_argument("--out", default="runs/footage", help="where tracks.jsonl and the service's state go")
+    _add_set(p)
     p.set_defaults(func=_footage)
+
+
+def _add_set(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                   help="override a key of --config, e.g. --set tracker.rule=m_of_n (repeatable; checked as the "
+                        "file's keys are)")  # fmt: skip
 
 
 def _footage(args: argparse.Namespace) -> int:
@@ -149,6 +156,7 @@ def register_hover(sub: argparse._SubParsersAction) -> None:
                    help="flying objects the index does not label ({\"objects\": {file: [[x, y, w, h], ...]}}, e.g. "
                         "configs/real-backgrounds-unlabelled.json): tracks on them are counted apart, not as false")
     p.add_argument("--out", default="runs/hover", help="where each clip's tracks and service state go")
+    _add_set(p)
     p.add_argument("--write-docs", default=None, metavar="PATH", help="write the figures as a page (e.g. "
                    "docs/results-hover.md)")  # fmt: skip
     p.set_defaults(func=_hover)

@@ -360,7 +360,9 @@ def main_footage(args) -> int:
     from companion.config import load_companion_config
 
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
-    cfg = load_companion_config(args.config) if args.config else None
+    from detector.config import set_overrides
+
+    cfg = load_companion_config(args.config, set_overrides(args.set))
     res = footage(args.source, config=cfg, out=args.out, fps=args.fps, focal_px=args.focal_px,
                   hfov_deg=args.hfov_deg, weights=args.weights, video=args.video,
                   whole_frames=args.whole_frames)  # fmt: skip

@@ -223,7 +223,9 @@ def main_hover(args) -> int:
         raise ConfigError(f"--holdout-every: {args.holdout_every} is not allowed (must be >= 0)")
     unlabelled = read_unlabelled(args.unlabelled)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
-    cfg = load_companion_config(args.config)
+    from detector.config import set_overrides
+
+    cfg = load_companion_config(args.config, set_overrides(args.set))
     t0 = time.monotonic()
     stats = hover_clutter(args.negatives, config=cfg, seconds=args.seconds, fps=args.fps, noise_dn=args.noise_dn,
                           wobble_px=args.wobble_px, holdout_every=args.holdout_every, weights=args.weights,
@@ -233,7 +235,8 @@ def main_hover(args) -> int:
                f"{args.seconds:g} --fps {args.fps:g} --noise-dn {args.noise_dn:g} --wobble-px {args.wobble_px:g}"
                + (f" --holdout-every {args.holdout_every}" if args.holdout_every else "")
                + (f" --unlabelled {args.unlabelled}" if args.unlabelled else "")
-               + (f" --weights {args.weights}" if args.weights else ""))  # fmt: skip
+               + (f" --weights {args.weights}" if args.weights else "")
+               + "".join(f" --set {item}" for item in args.set))  # fmt: skip
     tables = {"table": format_hover_table(stats, args.seconds), "false": format_false_tracks(stats["all"], args.fps),
               "unlabelled": format_false_tracks(stats["all"], args.fps, unlabelled=True)}  # fmt: skip
     print(f"hover-clutter: {len(stats['all'].clips)} clips of {args.seconds:g} s at {args.fps:g} Hz in {took:.0f} s")

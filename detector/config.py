@@ -18,7 +18,7 @@ import enum
 import math
 import types
 import typing
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, TypeVar
@@ -40,6 +40,7 @@ __all__ = [
     "check_pace",
     "load_section",
     "load_yaml",
+    "set_overrides",
     "load_config",
     "to_dict",
 ]
@@ -433,6 +434,24 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ConfigError(f"{p}: the top level must be a mapping of sections, got {type(data).__name__}")
     return data
+
+
+def set_overrides(items: Sequence[str], example: str = "tracker.window=16") -> dict[str, dict[str, Any]]:
+    """``--set SECTION.KEY=VALUE`` options (VALUE read as YAML) as a nested mapping for ``overrides``; one of
+    another shape raises ConfigError naming it and the form expected (the keys are checked on loading)."""
+    import yaml
+
+    out: dict[str, dict[str, Any]] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        parts = key.strip().split(".")
+        if not sep or len(parts) != 2 or not all(parts):
+            raise ConfigError(f"--set {item!r}: expected SECTION.KEY=VALUE, e.g. {example}")
+        try:
+            out.setdefault(parts[0], {})[parts[1]] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise ConfigError(f"--set {item!r}: the value is not valid YAML") from None
+    return out
 
 
 def load_config(path: str | Path | None = None, cls: type[T] = Config, overrides: Mapping | None = None) -> T:

@@ -116,6 +116,14 @@ def test_the_tracker_counts_the_recordings_time_not_its_frames(recording, servic
     assert _lines(res.tracks_path)[0]["t_s"] == pytest.approx(2.0)
 
 
+def test_set_overrides_a_key_of_the_config(recording, tmp_path, capsys):
+    """--set tracker.window_s=1.0: the track is confirmed after 1 s of the recording (frame 15), not 2 s."""
+    _, folder, _ = recording
+    assert main(["footage", str(folder), "--set", "tracker.window_s=1.0", "--out", str(tmp_path)]) == 0
+    assert "frame     15  T1 confirmed" in capsys.readouterr().out
+    assert _lines(tmp_path / "tracks.jsonl")[0]["frame"] == 15
+
+
 def test_the_lens_and_the_frame_size_come_from_the_recording():
     """--hfov-deg gives the focal length at the recording's width; a size other than the config's takes the
     principal point back to the centre; the band count is fixed (no pace offline)."""
@@ -163,6 +171,9 @@ def test_a_lossless_service_processes_every_frame_of_a_fast_source(tmp_path):
         (["{folder}", "--fps", "0"], "--fps: 0 is not allowed"),
         (["{folder}", "--hfov-deg", "200"], "--hfov-deg: 200 is not allowed"),
         (["{folder}", "--hfov-deg", "20", "--focal-px", "900"], "give one of them"),
+        (["{folder}", "--set", "tracker.window=0"], "tracker.window: 0 is not allowed"),
+        (["{folder}", "--set", "window=3"], "expected SECTION.KEY=VALUE"),
+        (["{folder}", "--set", "tracker.nope=3"], "tracker.nope: unknown key"),
     ],
 )
 def test_bad_recordings_and_options_exit_2_naming_the_cause(args, message, tmp_path, capsys):

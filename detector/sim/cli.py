@@ -11,8 +11,6 @@ import sys
 import time
 from pathlib import Path
 
-import yaml
-
 from detector.errors import ConfigError
 from detector.sim.params import KINDS, SimParams, load_suite, make_params, params_to_dict
 
@@ -71,13 +69,9 @@ def _overrides(args: argparse.Namespace) -> dict:
         enc["start_range_m"] = args.start_range
     if enc:
         out["encounter"] = enc
-    for item in args.set:
-        key, sep, value = item.partition("=")
-        parts = key.strip().split(".")
-        if not sep or len(parts) != 2:
-            raise ConfigError(f"--set {item!r}: expected SECTION.KEY=VALUE, e.g. scene.visibility_km=20")
-        out.setdefault(parts[0], {})[parts[1]] = yaml.safe_load(value)
-    return out
+    from detector.config import set_overrides
+
+    return _merge(out, set_overrides(args.set, "scene.visibility_km=20"))
 
 
 def _merge(a: dict, b: dict) -> dict:
