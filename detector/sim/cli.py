@@ -234,6 +234,8 @@ def _compare(args: argparse.Namespace) -> int:
         ("gradient DN/px, 99th pct", "grad_p99", "{:.2f}"),
         ("power-spectrum slope, median", "psd_slope_median", "{:.2f}"),
         ("small blobs per 10^4 px", "blobs_per_1e4px", "{:.2f}"),
+        ("2-px pattern, rows: even / odd boundary differences, median", "pair_ratio_rows_median", "{:.3f}"),
+        ("2-px pattern, columns: the same, median", "pair_ratio_cols_median", "{:.3f}"),
     ]
     print(f"| statistic | real ({len(real)} frames) | simulated ({len(params)} encounters) |")
     print("|---|---|---|")

@@ -2,8 +2,11 @@
 
 The statistics are the ones a small-target detector is sensitive to, computed on 32x32 tiles of ground
 clutter: RMS contrast (std / mean), gradient magnitude (Sobel, DN per pixel), the slope of the radially
-averaged power spectrum (log-log, 2-14 cycles per tile) and the density of small blobs (connected
-components of a white or black top-hat above 6 DN with at most 25 px) per 10^4 px.
+averaged power spectrum (log-log, 2-14 cycles per tile), the density of small blobs (connected
+components of a white or black top-hat above 6 DN with at most 25 px) per 10^4 px, and the 2-px pattern:
+the mean absolute difference across the frame's even row (column) boundaries, rows 2k to 2k+1, over that
+across its odd ones, per tile (1 for a sensor that samples every row alike; below or above 1 for an
+interlaced, line-doubled or 2x-resampled source, whose pixel pairs carry less detail within than between).
 
 Real frames: the tiles lie wholly below the skyline (per column, the first row from the top where the
 smoothed gradient exceeds 12 DN/px) and away from the labelled flying object. Rendered frames: tiles whose
@@ -41,6 +44,8 @@ class ClutterStats:
     grad_p99: float
     psd_slope_median: float
     blobs_per_1e4px: float
+    pair_ratio_rows_median: float
+    pair_ratio_cols_median: float
 
 
 def _blob_map(img: np.ndarray) -> np.ndarray:
@@ -67,7 +72,8 @@ def tile_stats(img: np.ndarray, tiles: list[tuple[int, int]]) -> dict[str, list[
     fy, fx = np.meshgrid(np.fft.fftfreq(TILE) * TILE, np.fft.fftfreq(TILE) * TILE, indexing="ij")
     rad = np.sqrt(fx**2 + fy**2)
     bins = np.arange(2, 15)
-    out: dict[str, list[float]] = {"contrast": [], "grad": [], "slope": [], "blobs": []}
+    out: dict[str, list[float]] = {"contrast": [], "grad": [], "slope": [], "blobs": [], "pair_rows": [],
+                                   "pair_cols": []}  # fmt: skip
     for y, x in tiles:
         t = f[y : y + TILE, x : x + TILE]
         out["contrast"].append(float(t.std() / max(t.mean(), 1.0)))
@@ -77,6 +83,12 @@ def tile_stats(img: np.ndarray, tiles: list[tuple[int, int]]) -> dict[str, list[
         if np.all(p > 0):
             out["slope"].append(float(np.polyfit(np.log(bins), np.log(p), 1)[0]))
         out["blobs"].append(float(blobs[y : y + TILE, x : x + TILE].sum()))
+        pairs = (("pair_rows", np.abs(np.diff(t, axis=0)), y), ("pair_cols", np.abs(np.diff(t, axis=1)).T, x))
+        for key, d, first in pairs:
+            even = d[(first % 2) :: 2].mean()  # boundaries between frame rows (columns) 2k and 2k+1
+            odd = d[1 - (first % 2) :: 2].mean()
+            if odd > 0 or even > 0:  # a flat tile says nothing
+                out[key].append(float(even / odd) if odd > 0 else math.inf)
     return out
 
 
@@ -97,6 +109,8 @@ def summarise(raw: dict[str, list[float]]) -> ClutterStats:
         grad_p99=float(np.percentile(g, 99)),
         psd_slope_median=float(np.median(s)),
         blobs_per_1e4px=float(np.sum(raw["blobs"]) / (n * TILE * TILE) * 1e4),
+        pair_ratio_rows_median=float(np.median(raw["pair_rows"])) if raw.get("pair_rows") else math.nan,
+        pair_ratio_cols_median=float(np.median(raw["pair_cols"])) if raw.get("pair_cols") else math.nan,
     )
 
 
