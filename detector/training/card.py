@@ -117,6 +117,10 @@ def model_card(runs: list[Path]) -> str:
               "(docs/simulator.md), so real-world false alarms and detection ranges will differ.",
               "- The class-weighted loss makes the masks generous (a halo around the aircraft): recall is high, "
               "pixel precision lower; the tracker works on component centroids, so this costs little.",
+              "- On real frames the network answers several real drones at one pixel phase and not the next "
+              "(`detector clutter --shifts 2`): a drone that moves or sways by a pixel flickers, and the "
+              "consecutive-frames rule loses it; held still, real clutter (street lamps, roof edges, posts) "
+              "persists into false tracks (`companion hover-clutter`, docs/results.md, from a hovering camera).",
               "- crops/s depends on what else the training machine was doing; the runs above shared 2 CPU cores "
               "with other work. A run stopped early (epochs below its configured total) is stated as such; its "
               "first epochs follow the same schedule as an uninterrupted run.", ""]  # fmt: skip
