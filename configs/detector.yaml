@@ -11,6 +11,8 @@ detector:
   backend: torch       # torch | openvino | onnxruntime (pip extras: openvino, onnx); see docs/performance.md
   model_file: null     # an exported model (detector export) for openvino/onnxruntime; null: convert at start
   threads: 0           # openvino/onnxruntime threads (0: the library's default)
+  pair_filter: none    # none | rows | cols | both: low-pass the frames along these axes first, for a source
+                       # with a 2-px pattern (detector/pairs.py; docs/results.md, real clutter)
 tracker:
   rule: consecutive    # consecutive (the paper's W in a row) | m_of_n
   window: 31           # W: the paper's zero-false-alarm window for head-on encounters

@@ -133,6 +133,13 @@ class DetectorConfig:
     # still against a W-frame persistence rule as a collision-course aircraft does; drawn there, it is not
     # flown into the tracker. Too small a region leaves the part's edge: draw it with room.
     ignore_regions: tuple[tuple[int, ...], ...] = check(lambda v: _regions(v), ())
+    # A source whose pixel pairs carry less detail within than between them (an interlaced camera
+    # deinterlaced by line doubling, a half-size mode scaled up, a resampled recording: a 2-px pattern) is
+    # low-passed along that axis before the network ([1, 4, 6, 4, 1] / 16, detector.pairs), so a real object
+    # is answered at both pixel phases of the pattern instead of flickering as it moves. It costs small
+    # distant aircraft their contrast (docs/results.md, real clutter: what it gains on real frames and costs
+    # on the suite). none: frames as they come (not "off": YAML reads that as false).
+    pair_filter: Literal["none", "rows", "cols", "both"] = "none"
     device: str = "cpu"
     # int8: the NNCF-quantized network (openvino only): detector.model_file, or the INT8 model exported beside
     # the weights (`detector export --format openvino --int8 --out <the weights' folder>`; the shipped width-16

@@ -13,6 +13,7 @@ from detector.backends.base import Backend
 from detector.candidates import Candidate, blank_regions, candidates_from_probability
 from detector.config import Config, DetectorConfig, ModelConfig
 from detector.errors import ConfigError, InputError, WeightsError
+from detector.pairs import pair_filter
 from detector.segnet import AIRCRAFT, SegNet, build_segnet, context_px, fuse_batchnorm
 from detector.weights import load_model, shipped_weights
 
@@ -163,8 +164,11 @@ class Detector:
 
     @torch.inference_mode()
     def probability(self, frame: np.ndarray) -> np.ndarray:
-        """p(aircraft) per pixel, float32 (H, W)."""
+        """p(aircraft) per pixel, float32 (H, W); the frame low-passed first along ``detector.pair_filter``'s
+        axes (detector.pairs), where set."""
         self._check(frame)
+        if self.cfg.pair_filter != "none":
+            frame = pair_filter(frame, self.cfg.pair_filter)
         if self.backend is not None:
             return self.backend.probability(frame)
         x = torch.from_numpy(np.ascontiguousarray(frame)).to(self.device)
