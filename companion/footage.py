@@ -43,8 +43,6 @@ from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableS
 __all__ = ["FootageResult", "TrackSummary", "footage", "footage_config", "main_footage", "open_footage",
            "run_recording"]  # fmt: skip
 
-log = logging.getLogger("companion")
-
 FPS_RANGE = (0.1, 1000.0)
 HFOV_RANGE_DEG = (1.0, 170.0)
 
