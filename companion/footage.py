@@ -210,14 +210,18 @@ def footage(
     out = Path(out)
     base = config or CompanionConfig()
     src = open_footage(spec)
-    first = src.read()
-    if first is None:
-        raise SourceError(f"footage: {spec}: no frame could be read (not a video or image this OpenCV decodes)")
-    height, width = first.image.shape
-    rate = _resolve_fps(src, fps, base)
-    cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
-                         whole_frames=whole_frames, out=out)  # fmt: skip
-    det = detector or build_detector(cfg, weights)
+    try:
+        first = src.read()
+        if first is None:
+            raise SourceError(f"footage: {spec}: no frame could be read (not a video or image this OpenCV decodes)")
+        height, width = first.image.shape
+        rate = _resolve_fps(src, fps, base)
+        cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
+                             whole_frames=whole_frames, out=out)  # fmt: skip
+        det = detector or build_detector(cfg, weights)
+    except BaseException:  # a bad option or weights file: the recording is released before the error goes out
+        src.close()
+        raise
     names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
 
     def frames():

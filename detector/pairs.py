@@ -4,7 +4,7 @@ Some sources deliver frames whose pixel pairs carry less detail within than betw
 camera deinterlaced by line doubling, a half-size stream mode or sensor binning scaled up to the frame, a
 recording resampled on the way. Their neighbouring rows (columns) differ less across the frame's even
 boundaries (rows 2k to 2k+1) than across its odd ones, or the other way round. The simulator's frames and
-a plain sensor's have none (the ratio of the two is 1.000; the real-backgrounds frames' 0.89 in rows and 0.92
+a plain sensor's have none (the ratio of the two is 1.000; the real-backgrounds frames' 0.89 in rows and 0.94
 in columns: docs/simulator.md, realism), and the network, trained on such frames, answers several real
 drones at one pixel phase of the pattern and not the other, so they flicker as they move (docs/results.md,
 real clutter, from a hovering camera). Low-passing that axis with a [1, 2, 1] / 4 filter, twice, removes

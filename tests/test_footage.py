@@ -189,8 +189,9 @@ def test_bad_recordings_and_options_exit_2_naming_the_cause(args, message, tmp_p
 
 
 def test_a_signal_stops_the_recording_keeps_what_was_found_and_exits_130(recording, tmp_path):
-    """SIGINT part way: the service winds down as in flight (the frame in flight finished, the log closed),
-    the summary says the recording was not read to its end, and the exit status is 130, not success."""
+    """SIGINT part way, right after the aircraft's confirmation (frame 30 of 44): the service winds down as in
+    flight (the frame in flight finished, the log closed), the confirmation is kept in the log and in
+    tracks.jsonl, the summary says the recording was not read to its end, and the exit status is 130."""
     import os
     import signal
     import subprocess
@@ -201,14 +202,19 @@ def test_a_signal_stops_the_recording_keeps_what_was_found_and_exits_130(recordi
     proc = subprocess.Popen([sys.executable, "-m", "companion.cli", "footage", str(folder), "--whole-frames",
                              "--out", str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             env=env)  # fmt: skip
-    first = proc.stdout.readline()  # printed once the model is loaded: frames are flowing from here
-    assert first.startswith("footage:"), first
-    time.sleep(0.5)
+    seen = []
+    for line in proc.stdout:  # up to the confirmation, printed as it happens
+        seen.append(line)
+        if "T1 confirmed" in line:
+            break
+    assert seen and "T1 confirmed" in seen[-1], "".join(seen)
     proc.send_signal(signal.SIGINT)
-    out = first + proc.communicate(timeout=120)[0]
+    out = "".join(seen) + proc.communicate(timeout=120)[0]
     assert proc.returncode == 130, out
     assert "footage summary (interrupted" in out
     read = int(out.split("frames: ")[1].split(" read")[0])
     assert 0 < read < N_FRAMES
     events = [e["event"] for e in read_log(tmp_path / "state" / "log").records]
     assert events[0] == "service_start" and events[-1] == "service_stop"
+    assert "track_confirmed" in events
+    assert _lines(tmp_path / "tracks.jsonl")[0]["confirmed_now"]

@@ -3,10 +3,10 @@
 The statistics are the ones a small-target detector is sensitive to, computed on 32x32 tiles of ground
 clutter: RMS contrast (std / mean), gradient magnitude (Sobel, DN per pixel), the slope of the radially
 averaged power spectrum (log-log, 2-14 cycles per tile), the density of small blobs (connected
-components of a white or black top-hat above 6 DN with at most 25 px) per 10^4 px, and the 2-px pattern:
-the mean absolute difference across the frame's even row (column) boundaries, rows 2k to 2k+1, over that
-across its odd ones, per tile (1 for a sensor that samples every row alike; below or above 1 for an
-interlaced, line-doubled or 2x-resampled source, whose pixel pairs carry less detail within than between).
+components of a white or black top-hat above 6 DN with at most 25 px) per 10^4 px, and the 2-px pattern
+(:func:`detector.pairs.pair_ratios` per tile: the mean absolute difference across the frame's even row
+(column) boundaries over that across its odd ones, codec block edges left out; 1 for a sensor that samples
+every row alike, below or above 1 for an interlaced, line-doubled or 2x-resampled source).
 
 Real frames: the tiles lie wholly below the skyline (per column, the first row from the top where the
 smoothed gradient exceeds 12 DN/px) and away from the labelled flying object. Rendered frames: tiles whose
@@ -24,6 +24,7 @@ import cv2
 import numpy as np
 
 from detector.errors import DetectorError
+from detector.pairs import pair_ratios
 
 __all__ = ["ClutterStats", "tile_stats", "real_tiles", "sim_tiles", "summarise", "TILE"]
 
@@ -83,12 +84,11 @@ def tile_stats(img: np.ndarray, tiles: list[tuple[int, int]]) -> dict[str, list[
         if np.all(p > 0):
             out["slope"].append(float(np.polyfit(np.log(bins), np.log(p), 1)[0]))
         out["blobs"].append(float(blobs[y : y + TILE, x : x + TILE].sum()))
-        pairs = (("pair_rows", np.abs(np.diff(t, axis=0)), y), ("pair_cols", np.abs(np.diff(t, axis=1)).T, x))
-        for key, d, first in pairs:
-            even = d[(first % 2) :: 2].mean()  # boundaries between frame rows (columns) 2k and 2k+1
-            odd = d[1 - (first % 2) :: 2].mean()
-            if odd > 0 or even > 0:  # a flat tile says nothing
-                out[key].append(float(even / odd) if odd > 0 else math.inf)
+        ya, xa = y - y % 4, x - x % 4  # the tile on the frame's 4-row grid, as detector.pairs counts it
+        for key, r in zip(("pair_rows", "pair_cols"), pair_ratios(img[ya : ya + TILE, xa : xa + TILE], step=1),
+                          strict=True):  # fmt: skip
+            if not math.isnan(r):  # a flat tile says nothing
+                out[key].append(r)
     return out
 
 
