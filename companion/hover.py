@@ -116,32 +116,6 @@ def _clip_result(i: int, name: str, box, unlabelled, res: FootageResult, tol_px:
     return HoverClip(i, name, box is not None, bool(found), extra, false, len(frames), res.processed)
 
 
-def read_unlabelled(path: str | Path | None) -> dict[str, list[list[float]]]:
-    """``{"objects": {file: [[x, y, w, h], ...]}}``: flying objects that a frames folder's index does not label.
-    A bad file raises ConfigError naming it."""
-    import json
-
-    from detector.errors import ConfigError
-
-    if path is None:
-        return {}
-    p = Path(path)
-    try:
-        data = json.loads(p.read_text())
-    except FileNotFoundError:
-        raise FileNotFoundError(f"--unlabelled: {p}: no such file") from None
-    except json.JSONDecodeError as e:
-        raise ConfigError(f"--unlabelled: {p}:{e.lineno}: not valid JSON ({e.msg})") from None
-    objects = data.get("objects") if isinstance(data, dict) else None
-    ok = isinstance(objects, dict) and all(
-        isinstance(v, list) and all(isinstance(b, list) and len(b) == 4 and all(isinstance(x, (int, float))
-                                                                                 for x in b) for b in v)
-        for v in objects.values())  # fmt: skip
-    if not ok:
-        raise ConfigError(f"--unlabelled: {p}: expected {{\"objects\": {{file: [[x, y, w, h], ...]}}}}")
-    return objects
-
-
 def hover_clutter(root: str | Path, *, config: CompanionConfig, seconds: float = 6.0, fps: float = 15.0,
                   noise_dn: float = 1.5, wobble_px: float = 1.0, holdout_every: int = 0, weights: str | None = None,
                   out: str | Path = "runs/hover", tol_px: float = 10.0, seed: int = 0,
@@ -213,6 +187,7 @@ def main_hover(args) -> int:
 
     from companion.config import load_companion_config
     from detector.errors import ConfigError
+    from detector.training.data import read_unlabelled
 
     checks = [("--seconds", args.seconds, 0.5, 600.0), ("--fps", args.fps, 0.1, 1000.0),
               ("--noise-dn", args.noise_dn, 0.0, 50.0), ("--wobble-px", args.wobble_px, 0.0, 50.0)]  # fmt: skip

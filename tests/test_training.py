@@ -364,3 +364,80 @@ def test_a_fine_tune_records_its_start_and_the_model_card_says_how_to_reproduce_
     card = model_card([tmp_path / "base", tmp_path / "tuned"])
     assert "`detector train --config configs/train/a.yaml --out runs/base --epochs 1`" in card
     assert "--config configs/train/b.yaml --out runs/tuned --epochs 1 --init W`" in card and digest in card
+
+
+def test_real_negatives_keep_clear_of_the_unlabelled_objects_and_bad_lists_name_the_key(tmp_path):
+    """data.negatives_unlabelled: no random real crop touches a bird the index does not label, and a malformed
+    list raises naming the key and the file."""
+    from detector.training.data import read_unlabelled, real_negative_crops
+
+    f = np.full((120, 160), 100, np.uint8)
+    f[20:26, 120:130] = 255  # a bird the index missed
+    cv2.imwrite(str(tmp_path / "f0.png"), f)
+    (tmp_path / "index.json").write_text(json.dumps([{"file": "f0.png", "flying_object_box_xywh": None}]))
+    assert real_negative_crops(tmp_path, 40, 32, seed=2).images.max() == 255  # taught as background
+    avoid = {"f0.png": [[120, 20, 10, 6]]}
+    clear = real_negative_crops(tmp_path, 40, 32, seed=2, avoid=avoid)
+    assert len(clear) > 0 and clear.images.max() == 100
+    bad = tmp_path / "u.json"
+    bad.write_text(json.dumps({"objects": {"f0.png": [[1, 2, 3]]}}))
+    with pytest.raises(LabelError, match=r"data\.negatives_unlabelled: .*u\.json: expected"):
+        read_unlabelled(bad, "data.negatives_unlabelled")
+    with pytest.raises(FileNotFoundError, match="data.negatives_unlabelled: .*nope.json: no such file"):
+        read_unlabelled(tmp_path / "nope.json", "data.negatives_unlabelled")
+
+
+class _BrightBlobs:
+    """A detector stand-in for mining: p(aircraft) is 1 where a pixel is white (the network's answer on clutter
+    that looks like an aircraft, put where the test wants it)."""
+
+    def probability(self, frame: np.ndarray) -> np.ndarray:
+        return (frame == 255).astype(np.float32)
+
+
+def test_hard_negatives_are_cut_around_false_candidates_only(tmp_path):
+    """The mined points are the false candidates in frame coordinates, found at each pixel phase and merged;
+    candidates on the labelled object or an unlabelled one are not mined; every crop holds its candidate
+    inside its middle two thirds and none touches a flying object; held-out frames give none."""
+    from detector.training.data import false_candidate_points, real_hard_negative_crops
+
+    f = np.full((200, 240), 90, np.uint8)
+    f[100:103, 60:63] = 255  # a lamp the network takes for an aircraft (centre 61, 101)
+    f[40:43, 180:183] = 255  # the labelled drone
+    f[150:153, 200:203] = 255  # an unlabelled bird
+    for i in range(3):
+        cv2.imwrite(str(tmp_path / f"f{i}.png"), f)
+    entries = [{"file": f"f{i}.png", "flying_object_box_xywh": [180, 40, 3, 3]} for i in range(3)]
+    (tmp_path / "index.json").write_text(json.dumps(entries))
+    avoid = {f"f{i}.png": [[200, 150, 3, 3]] for i in range(3)}
+
+    assert false_candidate_points(_BrightBlobs(), f, [[180, 40, 3, 3], [200, 150, 3, 3]], 0.5) == [(61, 101)]
+    hard, n = real_hard_negative_crops(tmp_path, _BrightBlobs(), 10, 48, 0.5, seed=0, holdout_every=3, avoid=avoid)
+    assert n == 2 and 0 < len(hard) <= 20 and not hard.masks.any()  # f2 is held out
+    for img in hard.images:
+        ys, xs = np.nonzero(img == 255)
+        assert len(ys) == 9  # the lamp alone, never the drone or the bird
+        assert 48 // 2 - 48 // 3 - 2 <= xs.mean() <= 48 // 2 + 48 // 3 + 2
+        assert 48 // 2 - 48 // 3 - 2 <= ys.mean() <= 48 // 2 + 48 // 3 + 2
+
+
+def test_hard_negative_keys_that_only_work_together_are_checked_before_rendering(tmp_path):
+    """data.negatives_hard_* without its partner key, or without negatives_dir, or naming a missing file, is
+    refused with the key named (exit 2 from the CLI)."""
+    from detector.cli import main as cli_main
+    from detector.training.sources import _check_negatives
+
+    w = tmp_path / "w.pt"
+    w.write_bytes(b"x")
+    cases = [
+        (DataConfig(negatives_dir="r", negatives_hard_per_candidate=4), "negatives_hard_per_candidate: hard"),
+        (DataConfig(negatives_dir="r", negatives_hard_weights=str(w)), "negatives_hard_per_candidate is 0"),
+        (DataConfig(negatives_hard_weights=str(w), negatives_hard_per_candidate=4), "needs data.negatives_dir"),
+        (DataConfig(negatives_dir="r", negatives_unlabelled=str(tmp_path / "none.json")), "no such file"),
+    ]
+    for data, msg in cases:
+        with pytest.raises((ConfigError, FileNotFoundError), match=msg):
+            _check_negatives(data)
+    cfg = tmp_path / "t.yaml"
+    cfg.write_text(f"data:\n  suite: null\n  negatives_hard_weights: {w}\n")
+    assert cli_main(["train", "--config", str(cfg), "--negatives", str(tmp_path), "--out", str(tmp_path / "o")]) == 2

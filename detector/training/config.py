@@ -34,6 +34,16 @@ class DataConfig:
     # Share of the real crops that also receive a simulated aircraft (data.real_composites), so the network
     # sees aircraft in real clutter as well as real clutter without aircraft (0: negatives only).
     negatives_composite_fraction: float = check(in_range(0.0, 1.0), 0.0)
+    # Flying objects in negatives_dir's frames that its index.json does not label ({"objects": {file: [[x, y,
+    # w, h], ...]}}, e.g. configs/real-backgrounds-unlabelled.json): no real crop touches them, so a bird the
+    # index missed is never taught as background.
+    negatives_unlabelled: str | None = None
+    # Hard negatives: weights of a model (usually the --init one) whose false candidates on negatives_dir's
+    # training frames (p(aircraft) > negatives_hard_threshold off the flying objects, at every pixel phase)
+    # each give negatives_hard_per_candidate crops: the lamps, roof edges and posts it takes for aircraft.
+    negatives_hard_weights: str | None = None
+    negatives_hard_per_candidate: int = check(in_range(0, 1000), 0)
+    negatives_hard_threshold: float = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), 0.9)
     user_ratio: float = check(in_range(0.0, 1.0), 0.5)  # share of user crops in the training mix
     cache_dir: str | None = None  # default: OUT/data
     workers: int = check(at_least(0), 2)  # processes that render encounters for the cache

@@ -24,6 +24,7 @@ import json
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -40,6 +41,9 @@ __all__ = [
     "KIND_CLUTTER",
     "KIND_REAL",
     "real_negative_crops",
+    "real_hard_negative_crops",
+    "false_candidate_points",
+    "read_unlabelled",
     "real_composites",
     "is_held_out",
     "read_negatives_index",
@@ -385,19 +389,33 @@ def is_held_out(i: int, holdout_every: int) -> bool:
     return holdout_every > 0 and i % holdout_every == holdout_every - 1
 
 
-def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int = 0,
-                        holdout_every: int = 0) -> CropSet:  # fmt: skip
-    """Background-only crops from real frames (e.g. the real-backgrounds folder): trees, buildings, masts.
+def read_unlabelled(path: str | Path | None, what: str = "--unlabelled") -> dict[str, list[list[float]]]:
+    """``{"objects": {file: [[x, y, w, h], ...]}}``: flying objects that a frames folder's index does not label
+    (e.g. ``configs/real-backgrounds-unlabelled.json``); ``{}`` for None. A missing file raises
+    FileNotFoundError and a bad one LabelError, both naming ``what`` (the option or config key) and the file."""
+    if path is None:
+        return {}
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text())
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{what}: {p}: no such file") from None
+    except json.JSONDecodeError as e:
+        raise LabelError(f"{what}: {p}:{e.lineno}: not valid JSON ({e.msg})") from None
+    objects = data.get("objects") if isinstance(data, dict) else None
+    ok = isinstance(objects, dict) and all(
+        isinstance(v, list) and all(isinstance(b, list) and len(b) == 4 and all(isinstance(x, (int, float))
+                                                                                 for x in b) for b in v)
+        for v in objects.values())  # fmt: skip
+    if not ok:
+        raise LabelError(f"{what}: {p}: expected {{\"objects\": {{file: [[x, y, w, h], ...]}}}}")
+    return objects
 
-    ``index.json`` lists each frame (``file``) and the box of any flying object in it
-    (``flying_object_box_xywh`` or ``box``, or null); crops overlapping that box (grown by 10 px) are not
-    taken, so every crop is truly aircraft-free. Frames smaller than a crop are padded by reflection.
-    ``holdout_every`` K > 0 skips every K-th entry (see :func:`is_held_out`).
-    """
-    root = Path(root)
+
+def _real_entries(root: Path, holdout_every: int, avoid: dict[str, list[list[float]]] | None):
+    """The training frames of a real-frames folder: (file, grey frame, the boxes no crop may touch: the
+    index's flying object and ``avoid``'s unlabelled ones), held-out entries skipped."""
     index, entries = read_negatives_index(root)
-    rng = np.random.default_rng([seed, 4242])
-    imgs = []
     for i, e in enumerate(entries):
         if not isinstance(e, dict) or "file" not in e:
             raise LabelError(f"{index}: entry {i}: expected an object with 'file'")
@@ -407,24 +425,92 @@ def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int
         if frame is None:
             raise LabelError(f"{root / e['file']}: not an image OpenCV can read")
         box = e.get("flying_object_box_xywh", e.get("box"))
+        boxes = ([box] if box is not None else []) + list((avoid or {}).get(str(e["file"]), []))
+        yield str(e["file"]), frame, boxes
+
+
+def _touches(cx: int, cy: int, size: int, boxes: list, margin: float = 10.0) -> bool:
+    """Whether the crop centred on (cx, cy) overlaps any box (x, y, w, h) grown by ``margin`` px."""
+    x0, y0 = cx - size // 2, cy - size // 2
+    return any(x0 < bx + bw + margin and bx - margin < x0 + size and y0 < by + bh + margin and by - margin < y0 + size
+               for bx, by, bw, bh in boxes)  # fmt: skip
+
+
+def _real_set(imgs: list[np.ndarray], size: int) -> CropSet:
+    if not imgs:
+        return CropSet.concat([], size)
+    n = len(imgs)
+    return CropSet(np.stack(imgs), np.zeros((n, size, size), np.uint8), np.full(n, KIND_REAL, np.int8),
+                   np.full(n, 20_000, np.int32))  # fmt: skip
+
+
+def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int = 0, holdout_every: int = 0,
+                        avoid: dict[str, list[list[float]]] | None = None) -> CropSet:  # fmt: skip
+    """Background-only crops from real frames (e.g. the real-backgrounds folder): trees, buildings, masts.
+
+    ``index.json`` lists each frame (``file``) and the box of any flying object in it
+    (``flying_object_box_xywh`` or ``box``, or null); crops overlapping that box (grown by 10 px) are not
+    taken, nor crops overlapping ``avoid``'s boxes for that file (flying objects the index does not label,
+    :func:`read_unlabelled`), so every crop is truly free of flying objects. Frames smaller than a crop are
+    padded by reflection. ``holdout_every`` K > 0 skips every K-th entry (see :func:`is_held_out`).
+    """
+    rng = np.random.default_rng([seed, 4242])
+    imgs = []
+    for _file, frame, boxes in _real_entries(Path(root), holdout_every, avoid):
         h, w = frame.shape
         got = 0
         for _ in range(n_per_frame * 10):
             if got >= n_per_frame:
                 break
             cx, cy = int(rng.integers(0, w)), int(rng.integers(0, h))
-            if box is not None:
-                bx, by, bw, bh = box
-                x0, y0 = cx - size // 2, cy - size // 2
-                if x0 < bx + bw + 10 and bx - 10 < x0 + size and y0 < by + bh + 10 and by - 10 < y0 + size:
-                    continue
+            if _touches(cx, cy, size, boxes):
+                continue
             imgs.append(_cut(frame, cx, cy, size))
             got += 1
-    if not imgs:
-        return CropSet.concat([], size)
-    n = len(imgs)
-    return CropSet(np.stack(imgs), np.zeros((n, size, size), np.uint8), np.full(n, KIND_REAL, np.int8),
-                   np.full(n, 20_000, np.int32))  # fmt: skip
+    return _real_set(imgs, size)
+
+
+def false_candidate_points(detector: Any, frame: np.ndarray, boxes: list, threshold: float,
+                           phases: int = 2) -> list[tuple[int, int]]:  # fmt: skip
+    """Where ``detector`` (anything with ``probability(frame)``) answers p(aircraft) > ``threshold`` on a real
+    frame off ``boxes`` (grown by 10 px): the centroids of those components, found with the frame moved by
+    every whole pixel (dx, dy) in 0..phases-1 (the network may answer clutter at one pixel phase only) and
+    merged within 5 px, in frame coordinates."""
+    from detector.evaluation.clutter import shifted
+
+    pts: list[tuple[int, int]] = []
+    for dy in range(phases):
+        for dx in range(phases):
+            p = detector.probability(shifted(frame, dx, dy))
+            n, _, stats, cents = cv2.connectedComponentsWithStats((p > threshold).astype(np.uint8), connectivity=8)
+            for k in range(1, n):
+                x, y = int(round(cents[k][0])) - dx, int(round(cents[k][1])) - dy
+                if any(bx - 10 <= x <= bx + bw + 10 and by - 10 <= y <= by + bh + 10 for bx, by, bw, bh in boxes):
+                    continue
+                if all(abs(x - u) > 5 or abs(y - v) > 5 for u, v in pts):
+                    pts.append((x, y))
+    return pts
+
+
+def real_hard_negative_crops(root: str | Path, detector: Any, per_candidate: int, size: int, threshold: float,
+                             seed: int = 0, holdout_every: int = 0,
+                             avoid: dict[str, list[list[float]]] | None = None) -> tuple[CropSet, int]:  # fmt: skip
+    """Hard negatives from real frames: ``per_candidate`` crops around each false candidate of ``detector``
+    (:func:`false_candidate_points`: street lamps, roof edges, posts the network takes for aircraft), the
+    candidate placed anywhere in the middle two thirds of the crop. Crops touching a flying object's box (the
+    index's or ``avoid``'s) are not taken. Returns the crops and the number of candidates."""
+    rng = np.random.default_rng([seed, 5151])
+    imgs, n_points = [], 0
+    j = size // 3
+    for _file, frame, boxes in _real_entries(Path(root), holdout_every, avoid):
+        pts = false_candidate_points(detector, frame, boxes, threshold)
+        n_points += len(pts)
+        for x, y in pts:
+            for _ in range(per_candidate):
+                cx, cy = x + int(rng.integers(-j, j + 1)), y + int(rng.integers(-j, j + 1))
+                if not _touches(cx, cy, size, boxes):
+                    imgs.append(_cut(frame, cx, cy, size))
+    return _real_set(imgs, size), n_points
 
 
 def real_composites(real: CropSet, aircraft: CropSet, fraction: float, seed: int = 0) -> CropSet:

@@ -80,8 +80,7 @@ def _cache_key(cfg: TrainConfig, suite_text: str) -> str:
     d = to_dict(cfg.data)
     # Only what shapes the simulator crops: not the workers, the cache's place, the user's data or the real
     # negatives (those are read fresh every run).
-    for k in ("workers", "cache_dir", "user_ratio", "user_data", "negatives_dir", "negatives_per_frame",
-              "negatives_holdout_every", "negatives_composite_fraction"):  # fmt: skip
+    for k in [k for k in d if k.startswith("negatives_")] + ["workers", "cache_dir", "user_ratio", "user_data"]:
         d.pop(k, None)
     blob = json.dumps({"data": d, "translate": cfg.augment.translate_px, "seed": cfg.runtime.seed, "suite": suite_text})
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
@@ -154,6 +153,40 @@ def _mix(sim: CropSet, user: CropSet, user_ratio: float, seed: int) -> CropSet:
     return CropSet.concat([sim, u], sim.images.shape[1])
 
 
+def _check_negatives(d: DataConfig) -> None:
+    """The real-negatives keys that only work together; a bad combination or a missing file raises naming the
+    keys before any rendering."""
+    from detector.errors import ConfigError
+
+    if d.negatives_hard_per_candidate > 0 and not d.negatives_hard_weights:
+        raise ConfigError("data.negatives_hard_per_candidate: hard negatives need data.negatives_hard_weights "
+                          "(the model whose false candidates are mined)")
+    if d.negatives_hard_weights and d.negatives_hard_per_candidate == 0:
+        raise ConfigError("data.negatives_hard_weights: set, but data.negatives_hard_per_candidate is 0 "
+                          "(no hard negatives would be cut)")
+    for key in ("negatives_unlabelled", "negatives_hard_weights"):
+        if getattr(d, key) and not d.negatives_dir:
+            raise ConfigError(f"data.{key}: needs data.negatives_dir (--negatives), the real frames it refers to")
+        if getattr(d, key) and not Path(getattr(d, key)).is_file():
+            raise FileNotFoundError(f"data.{key}: {getattr(d, key)}: no such file")
+
+
+def _hard_negatives(cfg: TrainConfig, size: int, avoid: dict) -> CropSet:
+    """data.negatives_hard_*: crops around the false candidates of the mining model on the real frames."""
+    from detector.config import Config
+    from detector.inference import Detector
+    from detector.training.data import real_hard_negative_crops
+
+    d = cfg.data
+    det = Detector.from_config(Config(), weights=d.negatives_hard_weights)
+    hard, n = real_hard_negative_crops(d.negatives_dir, det, d.negatives_hard_per_candidate, size,
+                                       d.negatives_hard_threshold, cfg.runtime.seed,
+                                       holdout_every=d.negatives_holdout_every, avoid=avoid)  # fmt: skip
+    print(f"train: {n} false candidates of {d.negatives_hard_weights} (p > {d.negatives_hard_threshold:g}) on the "
+          f"real training frames: {len(hard)} hard negative crops")
+    return hard
+
+
 def build_crops(
     cfg: TrainConfig, out: Path, *, is_main: bool = True, barrier: Callable[[], None] | None = None
 ) -> tuple[CropSet, CropSet]:
@@ -162,6 +195,7 @@ def build_crops(
     Under DDP, rank 0 renders the cache while the others wait at ``barrier``; then every rank reads it.
     """
     size = cfg.data.crop_px + 2 * cfg.augment.translate_px
+    _check_negatives(cfg.data)
     cache_root = Path(cfg.data.cache_dir) if cfg.data.cache_dir else Path(out) / "data"
     sim_train = sim_val = CropSet.concat([], size)
     if cfg.data.suite:
@@ -178,11 +212,15 @@ def build_crops(
         user_train, user_val = _user_crops(cfg)
     train = _mix(sim_train, user_train, cfg.data.user_ratio, cfg.runtime.seed)
     if cfg.data.negatives_dir:
-        from detector.training.data import KIND_AIRCRAFT, real_composites, real_negative_crops
+        from detector.training.data import KIND_AIRCRAFT, read_unlabelled, real_composites, real_negative_crops
 
-        real = real_negative_crops(cfg.data.negatives_dir, cfg.data.negatives_per_frame, size, cfg.runtime.seed,
-                                   holdout_every=cfg.data.negatives_holdout_every)  # fmt: skip
+        d = cfg.data
+        avoid = read_unlabelled(d.negatives_unlabelled, "data.negatives_unlabelled")
+        real = real_negative_crops(d.negatives_dir, d.negatives_per_frame, size, cfg.runtime.seed,
+                                   holdout_every=d.negatives_holdout_every, avoid=avoid)  # fmt: skip
         parts = [train, real]
+        if d.negatives_hard_per_candidate > 0:
+            parts.append(_hard_negatives(cfg, size, avoid))
         if cfg.data.negatives_composite_fraction > 0:
             air = train.kinds == KIND_AIRCRAFT
             sim_air = CropSet(train.images[air], train.masks[air], train.kinds[air], train.groups[air])
