@@ -364,6 +364,15 @@ def test_a_fine_tune_records_its_start_and_the_model_card_says_how_to_reproduce_
     card = model_card([tmp_path / "base", tmp_path / "tuned"])
     assert "`detector train --config configs/train/a.yaml --out runs/base --epochs 1`" in card
     assert "--config configs/train/b.yaml --out runs/tuned --epochs 1 --init W`" in card and digest in card
+    assert "hard negative" not in card
+    from dataclasses import replace
+
+    mined = replace(cfg.data, negatives_dir="real", negatives_hard_weights="w.pt", negatives_hard_per_candidate=3,
+                    negatives_unlabelled="u.json")  # fmt: skip
+    main(replace(cfg, data=mined), tmp_path / "hard", data=data, show_progress=False)
+    card = model_card([tmp_path / "hard"])
+    assert "3 hard negative crops around each false candidate (p > 0.9) of `w.pt`" in card
+    assert "no real crop touching the flying objects `u.json` lists" in card
 
 
 def test_real_negatives_keep_clear_of_the_unlabelled_objects_and_bad_lists_name_the_key(tmp_path):

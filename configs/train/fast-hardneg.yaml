@@ -2,7 +2,7 @@
 # (the same simulated crops, real clutter negatives and composites, every 3rd real frame held out, the same
 # validation encounters) plus hard negatives. The shipped model is run over the real training frames at every
 # pixel phase; each place it answers p(aircraft) > 0.99 off a flying object (street lamps, roof edges, posts:
-# what companion hover-clutter confirmed as false tracks) gives 8 crops around it. The birds the index does
+# what companion hover-clutter confirmed as false tracks) gives 3 crops around it. The birds the index does
 # not label (configs/real-backgrounds-unlabelled.json) are kept out of every real crop. Run:
 #   detector train --config configs/train/fast-hardneg.yaml --init detector/weights/segnet16.pt \
 #       --negatives ../shared/real-backgrounds --out runs/fast-hardneg
@@ -23,7 +23,7 @@ data:
   negatives_composite_fraction: 0.3
   negatives_unlabelled: configs/real-backgrounds-unlabelled.json
   negatives_hard_weights: detector/weights/segnet16.pt
-  negatives_hard_per_candidate: 8
+  negatives_hard_per_candidate: 3
   negatives_hard_threshold: 0.99
 optim:
   lr: 0.003

@@ -93,7 +93,13 @@ def model_card(runs: list[Path]) -> str:
                                     if cfg.data.negatives_dir else "")
                   + (f", {cfg.data.negatives_composite_fraction:.0%} of those real crops"
                      " with a simulated aircraft set in"
-                     if cfg.data.negatives_dir and cfg.data.negatives_composite_fraction else "") + ".",
+                     if cfg.data.negatives_dir and cfg.data.negatives_composite_fraction else "")
+                  + (f", {cfg.data.negatives_hard_per_candidate} hard negative crops around each false candidate "
+                     f"(p > {cfg.data.negatives_hard_threshold:g}) of `{cfg.data.negatives_hard_weights}` on the "
+                     "real training frames" if cfg.data.negatives_dir and cfg.data.negatives_hard_per_candidate
+                     else "")
+                  + (f", no real crop touching the flying objects `{cfg.data.negatives_unlabelled}` lists"
+                     if cfg.data.negatives_dir and cfg.data.negatives_unlabelled else "") + ".",
                   f"- Epochs: {last['epoch']} of {cfg.optim.epochs}; {float(last['epoch_s']):.0f} s per epoch "
                   f"({float(last['crops_per_s']):.0f} crops/s) on the machine that trained it; git revision "
                   f"{ck.get('git_revision', 'unknown')}.",
