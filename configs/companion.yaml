@@ -16,7 +16,7 @@ camera:
   latency_auto: true         # measured in flight from the image motion against the attitude, used once
                              # trusted (status: camera_latency; an RTSP stream is often 100-300 ms)
 detector:
-  weights: null              # null: the weights shipped in the package; detector/weights/segnet16-jpeg.pt,
+  weights: null              # null: the weights shipped in the package; segnet16-jpeg.pt (a bare name: shipped),
                              # trained on JPEG crops too, for a camera that compresses (docs/simulator.md)
   backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch
   threshold: 0.999

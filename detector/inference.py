@@ -15,7 +15,7 @@ from detector.config import Config, DetectorConfig, ModelConfig
 from detector.errors import ConfigError, InputError, WeightsError
 from detector.pairs import pair_filter
 from detector.segnet import AIRCRAFT, SegNet, build_segnet, context_px, fuse_batchnorm
-from detector.weights import load_model, shipped_weights
+from detector.weights import load_model, resolve_weights, shipped_weights
 
 __all__ = ["Detector", "resolve_precision", "align_roi"]
 
@@ -146,6 +146,7 @@ class Detector:
                 raise WeightsError(
                     "no weights given (detector.weights or --weights) and no shipped weights are installed"
                 )
+        path = resolve_weights(path)
         model, _ = load_model(path)
         return cls(model, replace(cfg.detector, weights=str(path)), weights_path=str(path))
 

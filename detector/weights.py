@@ -18,8 +18,8 @@ from detector.config import ModelConfig, load_section, to_dict
 from detector.errors import ConfigError, WeightsError
 from detector.segnet import SegNet
 
-__all__ = ["FORMAT", "save_weights", "load_weights", "load_model", "shipped_weights", "SHIPPED_DIR", "file_sha256",
-           "int8_model_name"]
+__all__ = ["FORMAT", "save_weights", "load_weights", "load_model", "shipped_weights", "resolve_weights", "SHIPPED_DIR",
+           "file_sha256", "int8_model_name"]
 
 FORMAT = "below-horizon-saa/segnet"
 SHIPPED_DIR = Path(__file__).with_name("weights")
@@ -30,6 +30,21 @@ def shipped_weights(name: str = "segnet64") -> Path | None:
     """The path of a weights file shipped inside the package, or None when it is not there."""
     p = SHIPPED_DIR / SHIPPED.get(name, name)
     return p if p.is_file() else None
+
+
+def resolve_weights(path: str | Path) -> Path:
+    """``path`` itself when it is a file; else, for a bare file name (no folder), the weights of that name
+    shipped in the package (``detector.weights: segnet16-jpeg.pt`` works from any working directory, as a
+    systemd service has). Neither: WeightsError naming the path and the shipped files."""
+    p = Path(path)
+    if p.is_file():
+        return p
+    if p.parent != Path("."):
+        raise WeightsError(f"{p}: weights file not found")
+    if (SHIPPED_DIR / p.name).is_file():
+        return SHIPPED_DIR / p.name
+    have = ", ".join(sorted(q.name for q in SHIPPED_DIR.glob("*.pt"))) or "none"
+    raise WeightsError(f"{p}: weights file not found, here or among the shipped weights ({have})")
 
 
 def file_sha256(path: str | Path) -> str:
@@ -66,9 +81,7 @@ def save_weights(model: SegNet, path: str | Path, meta: dict[str, Any] | None = 
 
 def load_weights(path: str | Path) -> tuple[ModelConfig, dict[str, torch.Tensor], dict[str, Any]]:
     """Read a weights file: (model shape, state dict, meta). Raises WeightsError naming the file."""
-    p = Path(path)
-    if not p.is_file():
-        raise WeightsError(f"{p}: weights file not found")
+    p = resolve_weights(path)
     try:
         blob = torch.load(p, map_location="cpu", weights_only=True)
     except Exception as e:  # torch raises many types for a corrupt or foreign file

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from detector.config import Config
@@ -43,3 +45,23 @@ def test_shipped_weights_segment_the_aircraft(name, width, jpeg):
         fn += int((~pred & gt).sum())
     iou = tp / max(tp + fp + fn, 1)
     assert iou > IOU_FLOOR[name], f"IoU {iou:.3f}"
+
+
+def test_a_bare_name_finds_shipped_weights_from_any_working_directory(tmp_path, monkeypatch):
+    """detector.weights: segnet16-jpeg.pt works where the service's working directory is not the repository
+    (systemd); a bare name that is neither here nor shipped is refused naming the shipped files, and a path
+    with a folder is never swapped for a shipped file."""
+    from detector.errors import WeightsError
+    from detector.weights import SHIPPED_DIR, resolve_weights
+
+    monkeypatch.chdir(tmp_path)
+    assert resolve_weights("segnet16-jpeg.pt") == SHIPPED_DIR / "segnet16-jpeg.pt"
+    det = Detector.from_config(Config(), "segnet16-jpeg.pt")
+    assert det.cfg.weights == str(SHIPPED_DIR / "segnet16-jpeg.pt")
+    with pytest.raises(WeightsError, match=r"nope\.pt: weights file not found, here or among the shipped weights "
+                                           r"\(.*segnet16\.pt"):  # fmt: skip
+        resolve_weights("nope.pt")
+    with pytest.raises(WeightsError, match=r"^sub/segnet16-jpeg\.pt: weights file not found$"):
+        resolve_weights("sub/segnet16-jpeg.pt")
+    (tmp_path / "segnet16-jpeg.pt").write_bytes(b"mine")
+    assert resolve_weights("segnet16-jpeg.pt") == Path("segnet16-jpeg.pt")  # a file here is the user's own
