@@ -15,12 +15,14 @@ from detector.weights import load_model, shipped_weights
 # Measured on this clip (T1 of configs/suites/paper.yaml from 2 km, every 8th of 40 frames): width 16
 # (fine-tuned on real clutter, then with crossing aircraft) IoU 0.76, precision 0.81, recall 0.92; SegNet-64 IoU 0.68,
 # precision 0.86, recall 0.76. The JPEG-trained width 16 (segnet16-jpeg.pt) on the clip through JPEG at quality 75:
-# IoU 0.70, precision 0.76, recall 0.90 (the other width 16 there: IoU 0.73).
-IOU_FLOOR = {"fast": 0.40, "segnet64": 0.40, "segnet16-jpeg.pt": 0.40}
+# IoU 0.70, precision 0.76, recall 0.90 (the other width 16 there: IoU 0.73). The hard-negative width 16
+# (segnet16-hardneg.pt): IoU 0.70, precision 0.73, recall 0.94.
+IOU_FLOOR = {"fast": 0.40, "segnet64": 0.40, "segnet16-jpeg.pt": 0.40, "segnet16-hardneg.pt": 0.40}
 
 
 @pytest.mark.parametrize("name,width,jpeg", [("fast", 16, None), ("segnet64", 64, None),
-                                             ("segnet16-jpeg.pt", 16, 75)])  # fmt: skip
+                                             ("segnet16-jpeg.pt", 16, 75),
+                                             ("segnet16-hardneg.pt", 16, None)])  # fmt: skip
 def test_shipped_weights_segment_the_aircraft(name, width, jpeg):
     """Pixels above 0.999 overlap the true aircraft mask with IoU above the floor on a head-on clip
     the training never saw (evaluation-suite seed): a fresh install detects aircraft out of the box. The
