@@ -17,7 +17,9 @@ camera:
                              # trusted (status: camera_latency; an RTSP stream is often 100-300 ms)
 detector:
   weights: null              # null: the weights shipped in the package; segnet16-jpeg.pt (a bare name: shipped),
-                             # trained on JPEG crops too, for a camera that compresses (docs/simulator.md)
+                             # trained on JPEG crops too, for a camera that compresses (docs/simulator.md);
+                             # segnet16-hardneg.pt, fewer false tracks on fixed clutter from a hovering or
+                             # mast camera, but fewer aircraft confirmed (docs/results.md, real clutter)
   backend: auto              # auto: OpenVINO on CPUs where it is installed (pip extra "openvino"), else torch
   threshold: 0.999
   hold_threshold: null       # hysteresis, off: at 0.9 candidates under 0.999 may continue a track (never start

@@ -126,7 +126,10 @@ def model_card(runs: list[Path]) -> str:
               "- On real frames the network answers several real drones at one pixel phase and not the next "
               "(`detector clutter --shifts 2`): a drone that moves or sways by a pixel flickers, and the "
               "consecutive-frames rule loses it; held still, real clutter (street lamps, roof edges, posts) "
-              "persists into false tracks (`companion hover-clutter`, docs/results.md, from a hovering camera).",
+              "persists into false tracks (`companion hover-clutter`, docs/results.md, from a hovering camera). "
+              "The hard-negative weights (segnet16-hardneg.pt) confirm almost none there but find fewer real "
+              "drones and birds and confirm 13 of the 18 simulated aircraft at W = 31 instead of 15: an option, "
+              "not the default.",
               "- crops/s depends on what else the training machine was doing; the runs above shared 2 CPU cores "
               "with other work. A run stopped early (epochs below its configured total) is stated as such; its "
               "first epochs follow the same schedule as an uninterrupted run.", ""]  # fmt: skip
