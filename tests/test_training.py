@@ -447,6 +447,13 @@ def test_hard_negative_keys_that_only_work_together_are_checked_before_rendering
     for data, msg in cases:
         with pytest.raises((ConfigError, FileNotFoundError), match=msg):
             _check_negatives(data)
+    from detector.errors import WeightsError
+
+    _check_negatives(DataConfig(negatives_dir="r", negatives_hard_weights="segnet16.pt",
+                                negatives_hard_per_candidate=3))  # a bare name: the shipped weights
+    with pytest.raises(WeightsError, match=r"data\.negatives_hard_weights: nope\.pt: weights file not found"):
+        _check_negatives(DataConfig(negatives_dir="r", negatives_hard_weights="nope.pt",
+                                    negatives_hard_per_candidate=3))
     cfg = tmp_path / "t.yaml"
     cfg.write_text(f"data:\n  suite: null\n  negatives_hard_weights: {w}\n")
     assert cli_main(["train", "--config", str(cfg), "--negatives", str(tmp_path), "--out", str(tmp_path / "o")]) == 2

@@ -23,7 +23,7 @@ import numpy as np
 
 from detector.errors import ConfigError
 
-__all__ = ["ClutterStats", "clutter_stats", "real_frames", "register"]
+__all__ = ["ClutterStats", "clutter_stats", "on_box", "real_frames", "register", "shifted"]
 
 
 @dataclass
@@ -72,7 +72,8 @@ class ClutterStats:
         }  # fmt: skip
 
 
-def _on_box(c: Any, box: list[float] | None, tol_px: float) -> bool:
+def on_box(c: Any, box: list[float] | None, tol_px: float) -> bool:
+    """Whether candidate ``c``'s centroid lies on ``box`` (x, y, w, h) grown by ``tol_px`` (False for None)."""
     if box is None:
         return False
     bx, by, bw, bh = box
@@ -130,15 +131,15 @@ def clutter_stats(detector: Any, root: str | Path, holdout_every: int = 0, tol_p
         cands, weak = [], []
         for c in detector.detect(frame):
             (weak if start is not None and c.peak_probability <= start else cands).append(c)
-        false = [c for c in cands if not _on_box(c, box, tol_px)]
-        n_weak = None if start is None else sum(1 for c in weak if not _on_box(c, box, tol_px))
+        false = [c for c in cands if not on_box(c, box, tol_px)]
+        n_weak = None if start is None else sum(1 for c in weak if not on_box(c, box, tol_px))
         args = (len(false), sum(c.pixel_count for c in false), box is not None, len(false) < len(cands), n_weak)
         sets = [out["all"]] + ([out["held-out" if is_held_out(i, holdout_every) else "trained-on"]]
                                if holdout_every else [])  # fmt: skip
         share = None
         if shifts > 1 and box is not None:
             moves = [(dx, dy) for dy in range(shifts) for dx in range(shifts)]
-            found = sum(any(_on_box(c, [box[0] + dx, box[1] + dy, box[2], box[3]], tol_px)
+            found = sum(any(on_box(c, [box[0] + dx, box[1] + dy, box[2], box[3]], tol_px)
                             for c in detector.detect(shifted(frame, dx, dy))
                             if start is None or c.peak_probability > start)
                         for dx, dy in moves)  # fmt: skip

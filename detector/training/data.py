@@ -473,20 +473,20 @@ def real_negative_crops(root: str | Path, n_per_frame: int, size: int, seed: int
 def false_candidate_points(detector: Any, frame: np.ndarray, boxes: list, threshold: float,
                            phases: int = 2) -> list[tuple[int, int]]:  # fmt: skip
     """Where ``detector`` (anything with ``probability(frame)``) answers p(aircraft) > ``threshold`` on a real
-    frame off ``boxes`` (grown by 10 px): the centroids of those components, found with the frame moved by
-    every whole pixel (dx, dy) in 0..phases-1 (the network may answer clutter at one pixel phase only) and
-    merged within 5 px, in frame coordinates."""
-    from detector.evaluation.clutter import shifted
+    frame off ``boxes`` (grown by 10 px): the candidates' centroids, found with the frame moved by every whole
+    pixel (dx, dy) in 0..phases-1 (the network may answer clutter at one pixel phase only) and merged within
+    5 px, in frame coordinates."""
+    from detector.candidates import candidates_from_probability
+    from detector.evaluation.clutter import on_box, shifted
 
     pts: list[tuple[int, int]] = []
     for dy in range(phases):
         for dx in range(phases):
-            p = detector.probability(shifted(frame, dx, dy))
-            n, _, stats, cents = cv2.connectedComponentsWithStats((p > threshold).astype(np.uint8), connectivity=8)
-            for k in range(1, n):
-                x, y = int(round(cents[k][0])) - dx, int(round(cents[k][1])) - dy
-                if any(bx - 10 <= x <= bx + bw + 10 and by - 10 <= y <= by + bh + 10 for bx, by, bw, bh in boxes):
+            moved = [[bx + dx, by + dy, bw, bh] for bx, by, bw, bh in boxes]
+            for c in candidates_from_probability(detector.probability(shifted(frame, dx, dy)), threshold):
+                if any(on_box(c, b, 10.0) for b in moved):
                     continue
+                x, y = int(round(c.centroid_x_px)) - dx, int(round(c.centroid_y_px)) - dy
                 if all(abs(x - u) > 5 or abs(y - v) > 5 for u, v in pts):
                     pts.append((x, y))
     return pts

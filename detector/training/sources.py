@@ -167,8 +167,16 @@ def _check_negatives(d: DataConfig) -> None:
     for key in ("negatives_unlabelled", "negatives_hard_weights"):
         if getattr(d, key) and not d.negatives_dir:
             raise ConfigError(f"data.{key}: needs data.negatives_dir (--negatives), the real frames it refers to")
-        if getattr(d, key) and not Path(getattr(d, key)).is_file():
-            raise FileNotFoundError(f"data.{key}: {getattr(d, key)}: no such file")
+    if d.negatives_unlabelled and not Path(d.negatives_unlabelled).is_file():
+        raise FileNotFoundError(f"data.negatives_unlabelled: {d.negatives_unlabelled}: no such file")
+    if d.negatives_hard_weights:
+        from detector.errors import WeightsError
+        from detector.weights import resolve_weights
+
+        try:
+            resolve_weights(d.negatives_hard_weights)  # a bare name may name shipped weights
+        except WeightsError as e:
+            raise WeightsError(f"data.negatives_hard_weights: {e}") from None
 
 
 def _hard_negatives(cfg: TrainConfig, size: int, avoid: dict) -> CropSet:
