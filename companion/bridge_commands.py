@@ -20,7 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "fake-autopilot",
         help="play a telemetry.csv as a fake ArduPilot on a loopback port (for tests, demos and replay)",
     )
-    p.add_argument("--telemetry", required=True, help="telemetry.csv (t_us,q_w,...,vd_m_s)")
+    p.add_argument("--telemetry", required=True,
+                   help="telemetry.csv (t_us,q_w,...,vd_m_s), or a recorded flight: a ground station's MAVLink log "
+                        "(.tlog) or an ArduPilot DataFlash log (.bin)")  # fmt: skip
     p.add_argument("--url", default="udpin:127.0.0.1:14540", help="pymavlink URL to listen on")
     p.add_argument("--speed", type=float, default=1.0, help="playback speed (1 = real time)")
     p.add_argument("--no-loop", action="store_true", help="stop streaming at the end of the file")
@@ -65,14 +67,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _fake_autopilot(args: argparse.Namespace) -> int:
     from mavlink_bridge.config import SigningConfig
     from mavlink_bridge.fake_autopilot import FakeAutopilot
+    from mavlink_bridge.flightlog import read_flight_log
     from mavlink_bridge.signing import load_key
-    from mavlink_bridge.trajectory import read_telemetry
 
-    rows = read_telemetry(args.telemetry)
+    flight = read_flight_log(args.telemetry)
+    rows = flight.rows()
     key = load_key(SigningConfig(key_file=args.signing_key_file, key_env=args.signing_key_env))
     fake = FakeAutopilot(
         rows, args.url, speed=args.speed, loop=not args.no_loop, tlog=args.tlog, signing_key=key,
-        send_quaternion=not args.no_quaternion,
+        send_quaternion=not args.no_quaternion, home_alt_m=flight.home_alt_m,
     )  # fmt: skip
     with fake:
         print(

@@ -103,7 +103,8 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
         "offline (no autopilot); print each confirmed track and write them as JSON lines",
         description="Every frame of the recording goes through the service as configured (detector scheme, "
         "tracker, threat figures, detection log) on the recording's own clock, none dropped, with no autopilot "
-        "and no MAVLink link: bearings are in the body frame and tracks follow the image motion. Writes "
+        "and no MAVLink link: bearings are in the body frame and tracks follow the image motion, unless the flight's "
+        "log is given (--telemetry). Writes "
         "OUT/tracks.jsonl (one line per confirmed track per frame) and the detection log under OUT/state/log.",
     )
     p.add_argument("source", help="a video file, an image folder, or a glob of images (in name order)")
@@ -119,6 +120,16 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
                    help="run the network on every whole frame (the paper's processing) instead of the config's "
                         "band scan")  # fmt: skip
     p.add_argument("--video", default=None, help="also write the frames with the tracks drawn on them (e.g. out.mp4)")
+    p.add_argument("--telemetry", default=None, metavar="LOG",
+                   help="the flight's own-ship telemetry: a ground station's MAVLink log (.tlog), an ArduPilot "
+                        "DataFlash log (.bin) or a telemetry.csv; gives earth-frame bearings, the attitude-based "
+                        "tracking frame and the ground-motion test")  # fmt: skip
+    p.add_argument("--telemetry-offset-s", type=float, default=None, metavar="S",
+                   help="the log's time, in seconds after its first attitude sample, at which the recording's "
+                        "first frame was taken (default 0)")  # fmt: skip
+    p.add_argument("--footage-start", default=None, metavar="UTC",
+                   help="or the first frame's UTC time (ISO 8601, e.g. 2026-05-01T10:22:13.4Z), for a log that "
+                        "knows the time of day (.tlog; .bin with GPS)")  # fmt: skip
     p.add_argument("--out", default="runs/footage", help="where tracks.jsonl and the service's state go")
     _add_set(p)
     p.set_defaults(func=_footage)

@@ -10,8 +10,14 @@ there is none to keep), so the result does not depend on how fast this machine i
 
 Without attitude, bearings are in the body frame (from the camera's mount) and the tracker follows the
 background's image motion between frames (``service.image_motion``), as the service does while no attitude
-comes; the ground-motion test needs the own ship's positions and says nothing. A recorded flight with its
-telemetry goes through ``companion replay --scenario`` instead.
+comes; the ground-motion test needs the own ship's positions and says nothing. With the flight's log
+(``telemetry``: a ground station's .tlog, an ArduPilot .bin or a telemetry.csv, :mod:`mavlink_bridge.flightlog`)
+each frame gets the attitude and position at its time on the log's clock, as the service gets them from the
+autopilot: earth-frame bearings, the attitude-based tracking frame and the ground-motion test. The footage is
+placed on the log's clock by ``telemetry_offset_s`` (the log time of the first frame, after the log's first
+attitude sample) or ``footage_start`` (the first frame's UTC time, for a log that knows the time of day); what
+is left of the misalignment shows as the camera's latency, which the service measures from the image motion
+against the attitude (``camera.latency_auto``, -50 to 500 ms) and corrects.
 
 Out: ``OUT/tracks.jsonl`` (one line per confirmed track per frame: its box, bearings, threat figures and
 alert), the service's own detection log under ``OUT/state/log``, and optionally a video with the tracks
@@ -39,9 +45,10 @@ from companion.config import CompanionConfig, timed_tracker
 from companion.pipeline import TrackReport, finite_or_none
 from companion.service import Health
 from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableSource, SourceError, open_source
+from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry, read_flight_log
 
-__all__ = ["FootageResult", "TrackSummary", "footage", "footage_config", "main_footage", "open_footage",
-           "run_recording"]  # fmt: skip
+__all__ = ["FootageResult", "TrackSummary", "footage", "footage_config", "log_origin_us", "main_footage",
+           "open_footage", "run_recording"]  # fmt: skip
 
 FPS_RANGE = (0.1, 1000.0)
 HFOV_RANGE_DEG = (1.0, 170.0)
@@ -80,6 +87,9 @@ class FootageResult:
     state_dir: Path | None = None
     video_path: Path | None = None
     interrupted: bool = False  # a signal stopped the service before the recording's end
+    flight: FlightLog | None = None  # the flight's log, where one was given
+    log_origin_us: int | None = None  # the log time of the first frame
+    with_attitude: int = 0  # frames processed with the log's attitude at their time
 
     @property
     def footage_s(self) -> float:
@@ -126,12 +136,39 @@ def _config_error(message: str) -> Exception:
     return ConfigError(message)
 
 
+def log_origin_us(log: FlightLog, offset_s: float | None = None, footage_start: str | None = None) -> int:
+    """The log time of a recording's first frame: ``offset_s`` after the log's first attitude sample (0 when
+    neither is given), or the UTC time ``footage_start`` (ISO 8601) on a log that knows the time of day."""
+    import datetime
+
+    if offset_s is not None and footage_start is not None:
+        raise _config_error("--telemetry-offset-s and --footage-start: give one of them, not both")
+    if footage_start is None:
+        offset_s = 0.0 if offset_s is None else offset_s
+        if not math.isfinite(offset_s):
+            raise _config_error(f"--telemetry-offset-s: {offset_s:g} is not allowed (a finite number of seconds)")
+        return log.start_us + int(round(offset_s * 1e6))
+    if log.unix_offset_us is None:
+        raise _config_error(f"--footage-start: {log.path} ({log.kind}) does not know the time of day; give "
+                            "--telemetry-offset-s (the log time of the first frame) instead")  # fmt: skip
+    try:
+        when = datetime.datetime.fromisoformat(footage_start.strip().replace("Z", "+00:00"))
+    except ValueError:
+        raise _config_error(f"--footage-start: {footage_start!r} is not an ISO 8601 time (e.g. "
+                            "2026-05-01T10:22:13.4Z)") from None  # fmt: skip
+    if when.tzinfo is None:
+        raise _config_error(f"--footage-start: {footage_start!r} has no time zone (add Z for UTC, or +HH:MM)")
+    return int(round(when.timestamp() * 1e6)) - log.unix_offset_us
+
+
 def footage_config(base: CompanionConfig, spec: str, width: int, height: int, fps: float, *,
                    focal_px: float | None = None, hfov_deg: float | None = None, whole_frames: bool = False,
-                   out: Path) -> CompanionConfig:  # fmt: skip
+                   out: Path, with_log: bool = False) -> CompanionConfig:  # fmt: skip
     """The service's configuration for a recording: ``base`` with the recording's size and rate, the lens
     (``focal_px``, or the horizontal field of view ``hfov_deg``; else the config's ``camera.focal_px``), the
-    band count fixed (no pace), the tracker counting time, and state under ``out``."""
+    band count fixed (no pace), the tracker counting time, and state under ``out``. ``with_log``: the
+    flight's log gives the attitude, so the camera's latency against it is measured as ``base`` says
+    (``camera.latency_auto``), from 0: the log's clock is the frames' clock."""
     if focal_px is not None and hfov_deg is not None:
         raise _config_error("--focal-px and --hfov-deg: give one of them, not both")
     if hfov_deg is not None:
@@ -147,7 +184,7 @@ def footage_config(base: CompanionConfig, spec: str, width: int, height: int, fp
         cam, source=spec, width_px=width, height_px=height, fps=fps,
         focal_px=focal_px if focal_px is not None else cam.focal_px,
         cx_px=cam.cx_px if same_size else None, cy_px=cam.cy_px if same_size else None,
-        latency_ms=0.0, latency_auto=False,  # frames and attitude: there is no attitude to line up
+        latency_ms=0.0, latency_auto=cam.latency_auto and with_log,  # without a log no attitude to line up
     )  # fmt: skip
     det = dataclasses.replace(base.detector, keyframe_pace=())
     if whole_frames:
@@ -173,12 +210,17 @@ def _report_line(index: int, t_s: float, name: str | None, r: TrackReport) -> di
         confidence=round(float(c.peak_probability), 6) if c is not None else None,
         azimuth_body_deg=round(b.azimuth_body_deg, 3),
         elevation_body_deg=round(b.elevation_body_deg, 3),
+        azimuth_deg=_rounded(b.azimuth_deg, 3),  # true (earth frame), with the flight's log
+        elevation_deg=_rounded(b.elevation_deg, 3),
         angular_size_deg=round(r.angular_size_deg, 4),
         range_m=_rounded(r.range_m, 1),
         tau_s=_rounded(r.tau_s, 2),
         collision=r.collision,
         alert=r.alert_text,
     )
+    if r.traffic is not None:  # with the flight's positions: where the range puts it (as ADSB_VEHICLE does)
+        line["target"] = {"lat_deg": round(r.traffic.lat_deg, 7), "lon_deg": round(r.traffic.lon_deg, 7),
+                          "alt_m": round(r.traffic.alt_amsl_m, 1)}  # fmt: skip
     return line
 
 
@@ -198,6 +240,9 @@ def footage(
     weights: str | None = None,
     video: str | None = None,
     whole_frames: bool = False,
+    telemetry: str | Path | FlightLog | None = None,
+    telemetry_offset_s: float | None = None,
+    footage_start: str | None = None,
     detector=None,
     quiet: bool = False,
     stream: TextIO | None = None,
@@ -209,6 +254,13 @@ def footage(
     stream = stream or sys.stdout
     out = Path(out)
     base = config or CompanionConfig()
+    flight = telemetry
+    if telemetry is not None and not isinstance(telemetry, FlightLog):
+        flight = read_flight_log(telemetry, base.mavlink.telemetry.autopilot_system_id)
+    origin = None if flight is None else log_origin_us(flight, telemetry_offset_s, footage_start)
+    if flight is None and (telemetry_offset_s is not None or footage_start is not None):
+        raise _config_error("--telemetry-offset-s and --footage-start place the footage on a flight log's clock: "
+                            "give the log as --telemetry")  # fmt: skip
     src = open_footage(spec)
     try:
         first = src.read()
@@ -217,7 +269,7 @@ def footage(
         height, width = first.image.shape
         rate = _resolve_fps(src, fps, base)
         cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
-                             whole_frames=whole_frames, out=out)  # fmt: skip
+                             whole_frames=whole_frames, out=out, with_log=flight is not None)  # fmt: skip
         det = detector or build_detector(cfg, weights)
     except BaseException:  # a bad option or weights file: the recording is released before the error goes out
         src.close()
@@ -239,7 +291,11 @@ def footage(
         if focal_px is None and hfov_deg is None:
             print(f"footage: bearings and ranges assume camera.focal_px {cfg.camera.focal_px:g} from the config; "
                   "give --hfov-deg or --focal-px for this recording's lens", file=stream)  # fmt: skip
-    res = run_recording(frames(), cfg, det, out, names=names, video=video, stream=None if quiet else stream)
+        if flight is not None:
+            print(f"footage: telemetry {flight.describe()}; first frame at log time "
+                  f"{(origin - flight.start_us) / 1e6:+.3f} s", file=stream)  # fmt: skip
+    res = run_recording(frames(), cfg, det, out, names=names, video=video, stream=None if quiet else stream,
+                        flight=flight, log_origin_us=origin)  # fmt: skip
     res.source = spec
     src.close()
     if not quiet:
@@ -248,12 +304,13 @@ def footage(
 
 
 def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig, det, out: Path, *,
-                  names: list[str] | None = None, video: str | None = None,
-                  stream: TextIO | None = None) -> FootageResult:  # fmt: skip
+                  names: list[str] | None = None, video: str | None = None, stream: TextIO | None = None,
+                  flight: FlightLog | None = None, log_origin_us: int | None = None) -> FootageResult:  # fmt: skip
     """The core of :func:`footage`: ``frames`` ((index in the recording, grey image) pairs, in order, of
     ``cfg.camera``'s size and rate: :func:`footage_config`) through a lossless service with ``det``, no
-    autopilot and no link. Writes ``out/tracks.jsonl`` (``names``: the frames' file names, by index) and
-    the detection log under ``cfg.service.state_dir``; prints each confirmation to ``stream`` (None: quiet)."""
+    autopilot and no link, or the attitude and position of ``flight`` with the first frame at its log time
+    ``log_origin_us``. Writes ``out/tracks.jsonl`` (``names``: the frames' file names, by index) and the
+    detection log under ``cfg.service.state_dir``; prints each confirmation to ``stream`` (None: quiet)."""
     from companion.app import detection_log, run_until_signalled
     from companion.service import Service
 
@@ -275,6 +332,11 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
 
     t0 = time.monotonic()
     source = IterableSource(stamped(), lambda t_us: t0 + t_us / 1e6, (width, height), pace=False)
+    telemetry = None
+    if flight is not None:
+        stale_us = int(cfg.mavlink.telemetry.stale_attitude_s * 1e6)
+        origin = flight.start_us if log_origin_us is None else log_origin_us
+        telemetry = RecordedTelemetry(flight, int(t0 * 1e6), origin, stale_us)
     out.mkdir(parents=True, exist_ok=True)
     tracks_path = out / "tracks.jsonl"
     summaries: dict[int, TrackSummary] = {}
@@ -308,8 +370,8 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
             if writer is not None:
                 writer.write(frame.image, tracks, reps, service.pipeline.report_ids)
 
-        service = Service(cfg, det.detect, source, detlog=detection_log(cfg), on_report=on_report,
-                          status_dir=cfg.service.state_dir, lossless=True)  # fmt: skip
+        service = Service(cfg, det.detect, source, telemetry=telemetry, detlog=detection_log(cfg),
+                          on_report=on_report, status_dir=cfg.service.state_dir, lossless=True)  # fmt: skip
         started = time.monotonic()
         try:
             health = asyncio.run(run_until_signalled(service))
@@ -320,6 +382,8 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
                         time.monotonic() - started, health, summaries, tracks_path=tracks_path,
                         state_dir=Path(cfg.service.state_dir), video_path=Path(video) if video else None)  # fmt: skip
     res.interrupted = not read["end"]
+    if telemetry is not None:
+        res.flight, res.log_origin_us, res.with_attitude = flight, telemetry.log_origin_us, telemetry.answered
     if hasattr(det, "counts"):
         res.scheme = det.counts()
     return res
@@ -327,7 +391,7 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
 
 def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: TextIO) -> None:
     """The operator's summary of a footage run."""
-    from companion.replay import scheme_summary
+    from companion.replay import latency_line, scheme_summary
 
     def p(text: str) -> None:
         print(text, file=stream)
@@ -345,6 +409,13 @@ def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: Text
           "frames are skipped)")
     if res.scheme is not None:
         p(f"  detector: {scheme_summary(res.scheme, cfg)}")
+    if res.flight is not None:
+        p(f"  telemetry: {res.with_attitude} of {res.processed} processed frames had the log's attitude at their "
+          f"time (log {res.flight.path})")
+        if res.processed and res.with_attitude == 0:
+            p("  telemetry: no frame fell inside the log's attitude: check --telemetry-offset-s or --footage-start")
+        p(f"  camera latency against the log: {latency_line(h.camera_latency)}")
+        p(f"  ground-motion test: {h.ground_held_tracks} tracks held back as ground")
     if cfg.service.image_motion:
         p(f"  image motion (no attitude): {h.motion_frames} frames placed, {h.motion_unmeasured} too plain to measure")
     p(f"  confirmed tracks: {len(res.tracks)}")
@@ -367,5 +438,6 @@ def main_footage(args) -> int:
     cfg = load_companion_config(args.config, set_overrides(args.set))
     res = footage(args.source, config=cfg, out=args.out, fps=args.fps, focal_px=args.focal_px,
                   hfov_deg=args.hfov_deg, weights=args.weights, video=args.video,
-                  whole_frames=args.whole_frames)  # fmt: skip
+                  whole_frames=args.whole_frames, telemetry=args.telemetry,
+                  telemetry_offset_s=args.telemetry_offset_s, footage_start=args.footage_start)  # fmt: skip
     return 130 if res.interrupted else 0

@@ -344,12 +344,8 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
           f"p50 {_ms(h['capture_to_message_ms_p50'])}, p99 {_ms(h['capture_to_message_ms_p99'])}")  # fmt: skip
     if res.scheme is not None:
         print(f"  detector: {scheme_summary(res.scheme, cfg)}")
-    lat = h.get("camera_latency")
-    if lat:
-        print(f"  camera latency: {lat['in_use_ms']:.0f} ms in use, {lat['measured_ms']:.0f} ms measured over "
-              f"{lat['samples']} samples (rms {lat['rms_px']:.2f} px a point; {lat['rms_px_in_use']:.2f} px at the "
-              f"one in use), {'trusted' if lat['trusted'] else 'not trusted yet'}"
-              f"{'' if lat['auto'] else ', camera.latency_auto off'}")  # fmt: skip
+    if h.get("camera_latency"):
+        print(f"  camera latency: {latency_line(h['camera_latency'])}")
     print(f"  confirmed tracks: {len(res.confirmations)}; false alarms: {res.false_tracks}")
     for aid, r in sorted(res.detection_range_m.items()):
         label = "known aircraft" if aid == 1 else f"aircraft {aid}"
@@ -366,6 +362,15 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
     got = ", ".join(f"{k} {v}" for k, v in sorted(res.received.items()) if k in
                     ("SAA_DETECTION", "ADSB_VEHICLE", "STATUSTEXT", "HEARTBEAT"))  # fmt: skip
     print(f"  the autopilot received: {got}")
+
+
+def latency_line(lat: dict | None) -> str:
+    """The camera latency's health (companion.latency.CameraLatency.health) in words."""
+    if not lat:
+        return "not measured (too few frames whose image motion tells latencies apart)"
+    return (f"{lat['in_use_ms']:.0f} ms in use, {lat['measured_ms']:.0f} ms measured over {lat['samples']} samples "
+            f"(rms {lat['rms_px']:.2f} px a point; {lat['rms_px_in_use']:.2f} px at the one in use), "
+            f"{'trusted' if lat['trusted'] else 'not trusted yet'}{'' if lat['auto'] else ', camera.latency_auto off'}")
 
 
 def scheme_summary(c: dict[str, int], cfg: CompanionConfig) -> str:

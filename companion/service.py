@@ -231,6 +231,7 @@ class Service:
         self.detect = detect
         self.source = source
         self.telemetry = telemetry
+        self._position_at = getattr(telemetry, "position_at", None)
         self.publisher = publisher
         self.detlog = detlog
         self.notifier = notifier or Notifier({})
@@ -373,7 +374,9 @@ class Service:
             t_us = frame.t_us - self.latency.in_use_us  # the exposure, on the companion's clock
             att = self.telemetry.attitude_at(t_us) if self.telemetry is not None else None
             pos = None
-            if self.telemetry is not None:
+            if self._position_at is not None:  # a recorded flight (mavlink_bridge.flightlog): at the exposure
+                pos = self._position_at(t_us)
+            elif self.telemetry is not None:
                 pos = position_at(self.telemetry.position, self.telemetry.velocity, t_us)
             t0 = time.perf_counter()
             # A keyframe detector: tell it how the image moved since the last processed frame, how long ago

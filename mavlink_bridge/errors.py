@@ -8,7 +8,7 @@
      ├── FieldError          an outgoing message field is out of range (also a ValueError)
      ├── SigningError        a signing key or timestamp file is missing, unreadable or too open
      ├── LinkError           a MAVLink connection cannot be opened
-     └── TelemetryFileError  a telemetry CSV for the fake autopilot is missing columns or rows
+     └── TelemetryFileError  a telemetry CSV or flight log (.tlog, .bin) is missing, unreadable or lacks attitude
 
 Secrets never appear in a message: a signing error names the file or the variable, never the key.
 """
@@ -51,4 +51,5 @@ class LinkError(BridgeError):
 
 
 class TelemetryFileError(BridgeError):
-    """A telemetry CSV is missing, lacks a required column or holds an unparsable row."""
+    """A telemetry CSV or a flight log is missing, lacks a required column or message, or holds an unparsable
+    row; the message names the file."""

@@ -82,6 +82,25 @@ async def test_attitude_and_position_through_mavsdk():
     assert _threads() <= threads_before + 2
 
 
+async def test_a_recorded_flights_dataflash_log_played_to_mavsdk(tmp_path):
+    """``companion fake-autopilot --telemetry 00000042.BIN``: the fake plays an ArduPilot DataFlash log
+    (tests/flightlogs.py) at its ATT rate, and MAVSDK reads back the log's attitude within 0.1 deg and its
+    height above home (the log's RelHomeAlt: home 50 m AMSL, so 850 m at 900 m), so a recorded flight's telemetry
+    drives the service in SITL as the autopilot's would."""
+    from flightlogs import write_dataflash
+
+    from mavlink_bridge.flightlog import read_flight_log
+
+    rows = synth_telemetry(20, roll_amp_deg=10.0, period_s=4.0)
+    log = read_flight_log(write_dataflash(tmp_path / "00000042.BIN", rows))
+    with FakeAutopilot(log.rows(), home_alt_m=log.home_alt_m) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
+            assert await _until(lambda: len(link.buffer) > 30 and link.position is not None, 15)
+            t = monotonic_us() - 100_000
+            assert _angle_deg(link.attitude_at(t).q, fake.truth_attitude(t / 1e6)) < 0.1
+            assert link.position.height_m == pytest.approx(850.0, abs=0.01) and link.position.height_source == "home"
+
+
 async def test_height_above_terrain_from_altitude_takes_the_place_of_the_height_above_home():
     """An autopilot that sends ALTITUDE with a height above terrain (PX4 with a terrain estimate): the
     position's height is that one, named "terrain"; the ground-motion test then needs no flat-ground

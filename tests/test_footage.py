@@ -218,3 +218,96 @@ def test_a_signal_stops_the_recording_keeps_what_was_found_and_exits_130(recordi
     assert events[0] == "service_start" and events[-1] == "service_stop"
     assert "track_confirmed" in events
     assert _lines(tmp_path / "tracks.jsonl")[0]["confirmed_now"]
+
+
+def _truth(folder):
+    return [json.loads(s) for s in (folder.parent / "truth.jsonl").read_text().splitlines()]
+
+
+def test_with_the_flights_tlog_bearings_are_true_and_targets_placed(recording, tmp_path, capsys):
+    """The flight's telemetry as a ground station logged it (tests/flightlogs.py: a tlog with the radio's
+    12-52 ms delays, another vehicle beside the autopilot) and the first frame's UTC time: every frame gets the
+    attitude at its time, so each report's true azimuth and elevation are the simulator's within 0.1 deg, and
+    the own position places the target along that bearing. The same run with the simulator's telemetry.csv
+    and the log time of the first frame confirms at the same frame with the same bearings."""
+    import datetime
+
+    from flightlogs import UNIX0_S, write_tlog
+
+    from mavlink_bridge.trajectory import read_telemetry
+
+    _, folder, _ = recording
+    csv_path = folder.parent / "telemetry.csv"
+    rows = read_telemetry(csv_path)
+    tlog = write_tlog(tmp_path / "flight.tlog", rows)
+    truth = _truth(folder)
+    first_s = (truth[0]["t_us"] - rows[0].t_us) / 1e6  # the first frame, after the log's first sample
+    start = datetime.datetime.fromtimestamp(UNIX0_S + first_s, datetime.UTC).isoformat()
+    weights = str(shipped_weights("fast"))
+    out = tmp_path / "tlog"
+    assert main(["footage", str(folder), "--telemetry", str(tlog), "--footage-start", start, "--out", str(out),
+                 "--weights", weights]) == 0  # fmt: skip
+    text = capsys.readouterr().out
+    assert "MAVLink tlog (system 1)" in text and "other autopilots ignored: 2" in text
+    assert f"telemetry: {N_FRAMES} of {N_FRAMES} processed frames had the log's attitude" in text
+    lines = _lines(out / "tracks.jsonl")
+    assert lines and lines[0]["frame"] == CONFIRM_FRAME
+    for ln in lines:
+        a = truth[ln["frame"]]["aircraft"][0]
+        assert abs((ln["azimuth_deg"] - a["az_ned_deg"] + 180.0) % 360.0 - 180.0) < 0.1, ln
+        assert ln["elevation_deg"] == pytest.approx(a["el_ned_deg"], abs=0.1)
+        own = rows[int(np.searchsorted([r.t_us for r in rows], truth[ln["frame"]]["t_us"]))]
+        tgt = ln["target"]
+        bearing_to = math.degrees(math.atan2((tgt["lon_deg"] - own.lon_deg) * math.cos(math.radians(own.lat_deg)),
+                                             tgt["lat_deg"] - own.lat_deg))  # fmt: skip
+        assert abs((bearing_to - ln["azimuth_deg"] + 180.0) % 360.0 - 180.0) < 0.5
+    res = footage(str(folder), config=load_companion_config("configs/companion.yaml"), out=tmp_path / "csv",
+                  weights=weights, telemetry=csv_path, telemetry_offset_s=first_s, quiet=True)  # fmt: skip
+    assert res.with_attitude == N_FRAMES and list(res.tracks) == [1]
+    by_csv = _lines(res.tracks_path)
+    assert [ln["frame"] for ln in by_csv] == [ln["frame"] for ln in lines]
+    assert max(abs(a["azimuth_deg"] - b["azimuth_deg"]) for a, b in zip(by_csv, lines, strict=True)) < 0.05
+
+
+def test_footage_outside_the_log_is_said_and_keeps_its_body_bearings(recording, tmp_path, capsys):
+    """An offset past the log's end: no frame gets attitude, the summary says to check the offset, and the
+    aircraft is still confirmed with body bearings (the image motion places the frames)."""
+    import io
+
+    _, folder, _ = recording
+    said = io.StringIO()
+    res = footage(str(folder), config=load_companion_config("configs/companion.yaml"), out=tmp_path,
+                  weights=str(shipped_weights("fast")), telemetry=folder.parent / "telemetry.csv",
+                  telemetry_offset_s=600.0, stream=said)  # fmt: skip
+    assert res.with_attitude == 0 and list(res.tracks) == [1]
+    assert "no frame fell inside the log's attitude: check --telemetry-offset-s" in said.getvalue()
+    line = _lines(res.tracks_path)[0]
+    assert line["azimuth_deg"] is None and "target" not in line and line["azimuth_body_deg"] is not None
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--telemetry-offset-s", "2"], "give the log as --telemetry"),
+        (["--telemetry", "{csv}", "--footage-start", "2026-05-01T10:00:00Z"], "does not know the time of day"),
+        (["--telemetry", "{tlog}", "--footage-start", "yesterday"], "is not an ISO 8601 time"),
+        (["--telemetry", "{tlog}", "--footage-start", "2026-05-01T10:00:00"], "has no time zone"),
+        (["--telemetry", "{tlog}", "--footage-start", "2026-05-01T10:00:00Z", "--telemetry-offset-s", "1"],
+         "give one of them"),
+        (["--telemetry", "{tmp}/none.tlog"], "flight log not found"),
+        (["--telemetry", "{tmp}/junk.bin"], "not a flight log this reads"),
+    ],
+)
+def test_bad_telemetry_options_exit_2_naming_the_cause(args, message, recording, tmp_path, capsys):
+    from flightlogs import write_tlog
+
+    from mavlink_bridge.trajectory import synth_telemetry
+
+    _, folder, _ = recording
+    tlog = write_tlog(tmp_path / "f.tlog", synth_telemetry(duration_s=2.0))
+    (tmp_path / "junk.bin").write_bytes(b"\x01\x02junk")
+    fmt = {"tmp": tmp_path, "csv": folder.parent / "telemetry.csv", "tlog": tlog}
+    argv = ["footage", str(folder), *[a.format(**fmt) for a in args], "--out", str(tmp_path / "out")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err

@@ -1,0 +1,456 @@
+"""Own-ship telemetry from a recorded flight, for recorded footage (``companion footage --telemetry``).
+
+Three kinds of file are read, told apart by their content:
+
+- the simulator's ``telemetry.csv`` (:mod:`mavlink_bridge.trajectory`), on its own ``t_us`` clock;
+- a ground station's MAVLink telemetry log (``.tlog``: Mission Planner, QGroundControl, MAVProxy; each
+  message after an 8-byte big-endian Unix time in microseconds): ATTITUDE_QUATERNION (else ATTITUDE),
+  GLOBAL_POSITION_INT and ALTITUDE of the autopilot. A tlog holds what every system on the link sent (the
+  ground station, other vehicles, a companion); the autopilot is the system whose HEARTBEAT names an
+  autopilot (``system_id`` picks one where there are several, else the one that sent the most attitude).
+  Its samples are timed by the autopilot's own ``time_boot_ms``, mapped onto the log's Unix clock by the
+  least arrival delay within 10 s either side (the radio's delay is always positive, as the live link's
+  :class:`~mavlink_bridge.telemetry.TimeMapper` takes it), and a reboot starts a new mapping;
+- an ArduPilot DataFlash log (``.bin``, written on the autopilot's SD card): ATT, POS (else GPS) and the
+  EKF's XKF1 / NKF1 velocities (else GPS), on the log's ``TimeUS`` clock; GPS week and milliseconds give
+  the Unix time.
+
+:func:`read_flight_log` returns a :class:`FlightLog` (attitude samples, positions, velocities on the log's
+clock, and the Unix time where the log knows it); :class:`RecordedTelemetry` plays one to the service as
+the live link would, at the frames' times. Every error names the file and what is wrong with it
+(:class:`~mavlink_bridge.errors.TelemetryFileError`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import math
+import struct
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quaternion, normalize, quaternion_to_euler
+from mavlink_bridge.errors import TelemetryFileError
+from mavlink_bridge.telemetry import AttitudeBuffer, TelemetryHealth
+from mavlink_bridge.trajectory import TelemetryRow, read_telemetry
+
+__all__ = ["FlightLog", "RecordedTelemetry", "read_flight_log"]
+
+DATAFLASH_MAGIC = b"\xa3\x95"
+KINDS = "a telemetry.csv, a MAVLink telemetry log (.tlog) or an ArduPilot DataFlash log (.bin)"
+MAV_AUTOPILOT_INVALID = 8
+MAPPING_WINDOW_US = 10_000_000  # the tlog's arrival delay: least within this either side of a sample
+REBOOT_BACK_US = 1_000_000  # the autopilot's clock going back by more than this: it rebooted
+LOW_ATTITUDE_HZ = 10.0  # below this, bearings between samples are interpolated over a visible rotation
+GPS_EPOCH_UNIX_S = 315_964_800
+GPS_LEAP_S = 18  # GPS time - UTC since 2017
+TERRAIN_FRESH_US = 2_000_000  # as the live link: a height above terrain this fresh wins over home's
+
+
+@dataclass
+class FlightLog:
+    """A recorded flight's own-ship state, every time in microseconds on the log's clock.
+
+    ``q`` (n, 4): body (FRD) -> NED, w >= 0, at ``t_us`` (n,). Positions at ``pos_t_us``: ``lat_deg``,
+    ``lon_deg``, ``alt_m`` (AMSL) and ``height_m`` (above ``height_source``: "home" or "terrain"; NaN where
+    unknown); ``vel`` (m, 3) NED m/s. ``unix_offset_us``: Unix time = log time + this (None where the log
+    does not know the time of day). ``notes``: what an operator should know about the file."""
+
+    path: Path
+    kind: str
+    t_us: np.ndarray
+    q: np.ndarray
+    pos_t_us: np.ndarray
+    lat_deg: np.ndarray
+    lon_deg: np.ndarray
+    alt_m: np.ndarray
+    height_m: np.ndarray
+    vel: np.ndarray
+    height_source: str | None = None
+    unix_offset_us: int | None = None
+    system_id: int | None = None
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def start_us(self) -> int:
+        return int(self.t_us[0])
+
+    @property
+    def end_us(self) -> int:
+        return int(self.t_us[-1])
+
+    @property
+    def attitude_hz(self) -> float:
+        """The attitude's median sample rate."""
+        return 1e6 / float(np.median(np.diff(self.t_us)))
+
+    def position_at(self, t_us: float, max_gap_us: int = 5_000_000) -> Position | None:
+        """Position interpolated at log time ``t_us``, stamped ``t_us``; None outside the samples or further
+        than ``max_gap_us`` from the nearest one."""
+        pt = self.pos_t_us
+        if len(pt) == 0 or t_us < pt[0] - max_gap_us or t_us > pt[-1] + max_gap_us:
+            return None
+        i = int(np.searchsorted(pt, t_us))
+        near = min(abs(t_us - pt[j]) for j in (i - 1, i) if 0 <= j < len(pt))
+        if near > max_gap_us:
+            return None
+        lat, lon, alt, h = (float(np.interp(t_us, pt, a)) for a in (self.lat_deg, self.lon_deg, self.alt_m,
+                                                                    self.height_m))  # fmt: skip
+        known = math.isfinite(h)
+        return Position(lat, lon, alt, int(t_us), h if known else None, self.height_source if known else None)
+
+    def velocity_at(self, t_us: float) -> Velocity | None:
+        """NED velocity interpolated at log time ``t_us`` (held beyond the ends), None without samples."""
+        if len(self.pos_t_us) == 0:
+            return None
+        vn, ve, vd = (float(np.interp(t_us, self.pos_t_us, self.vel[:, k])) for k in range(3))
+        return Velocity(vn, ve, vd, int(t_us))
+
+    def rows(self) -> list[TelemetryRow]:
+        """The log as telemetry.csv rows (the fake autopilot plays them): one per attitude sample, with the
+        position and velocity interpolated there (held before the first fix and after the last)."""
+        out = []
+        for t, q in zip(self.t_us.tolist(), self.q, strict=True):
+            qt = tuple(float(c) for c in q)
+            roll, pitch, yaw = quaternion_to_euler(qt)
+            p = self.position_at(t, max_gap_us=2**62)
+            v = self.velocity_at(t)
+            lat, lon, alt = (p.lat_deg, p.lon_deg, p.alt_amsl_m) if p is not None else (0.0, 0.0, 0.0)
+            vn, ve, vd = (v.north_m_s, v.east_m_s, v.down_m_s) if v is not None else (0.0, 0.0, 0.0)
+            out.append(TelemetryRow(int(t), qt, roll, pitch, yaw, lat, lon, alt, vn, ve, vd))
+        return out
+
+    @property
+    def home_alt_m(self) -> float | None:
+        """Home's altitude AMSL, where the log gives the height above home."""
+        if self.height_source != "home":
+            return None
+        d = self.alt_m - self.height_m
+        d = d[np.isfinite(d)]
+        return float(np.median(d)) if len(d) else None
+
+    def describe(self) -> str:
+        """One line for the operator: the kind, span, rates and what the log lacks."""
+        span = (self.end_us - self.start_us) / 1e6
+        pos = f", {len(self.pos_t_us)} positions" if len(self.pos_t_us) else ", no position"
+        sysid = f" (system {self.system_id})" if self.system_id is not None else ""
+        return (f"{self.path}: {self.kind}{sysid}, {span:.1f} s of attitude at {self.attitude_hz:.0f} Hz{pos}"
+                + "".join(f"; {n}" for n in self.notes))  # fmt: skip
+
+
+def read_flight_log(path: str | Path, system_id: int | None = None) -> FlightLog:
+    """The own-ship telemetry of the recording at ``path`` (:mod:`mavlink_bridge.flightlog`)."""
+    p = Path(path)
+    try:
+        with open(p, "rb") as f:
+            head = f.read(16)
+    except FileNotFoundError:
+        raise TelemetryFileError(f"{p}: flight log not found") from None
+    except OSError as e:
+        raise TelemetryFileError(f"{p}: cannot read the flight log ({e.strerror})") from None
+    if head.startswith(DATAFLASH_MAGIC):
+        return _read_dataflash(p)
+    if p.suffix.lower() == ".csv" or _looks_like_csv(head):
+        return _read_csv(p)
+    if p.suffix.lower() == ".tlog" or _looks_like_tlog(head):
+        return _read_tlog(p, system_id)
+    raise TelemetryFileError(f"{p}: not a flight log this reads (give {KINDS})")
+
+
+def _looks_like_csv(head: bytes) -> bool:
+    """A CSV header: printable text with a comma."""
+    return b"," in head and all(32 <= c < 127 or c in (9, 10, 13) for c in head)
+
+
+def _looks_like_tlog(head: bytes) -> bool:
+    """A tlog starts with a plausible Unix time in microseconds followed by a MAVLink start byte."""
+    if len(head) < 9:
+        return False
+    t = struct.unpack(">Q", head[:8])[0]
+    return 946_684_800e6 < t < 4_102_444_800e6 and head[8] in (0xFE, 0xFD)
+
+
+def _read_csv(p: Path) -> FlightLog:
+    rows = read_telemetry(p)
+    t = np.array([r.t_us for r in rows], dtype=np.int64)
+    return _finish(FlightLog(
+        p, "telemetry.csv", t, np.array([r.q for r in rows]), t.copy(),
+        np.array([r.lat_deg for r in rows]), np.array([r.lon_deg for r in rows]), np.array([r.alt_m for r in rows]),
+        np.full(len(rows), np.nan), np.array([(r.vn_m_s, r.ve_m_s, r.vd_m_s) for r in rows]),
+    ))  # fmt: skip
+
+
+def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
+    from pymavlink import mavutil
+
+    try:
+        conn = mavutil.mavlogfile(str(p), robust_parsing=True)
+    except Exception as e:  # noqa: BLE001 - pymavlink raises anything on a bad file
+        raise TelemetryFileError(f"{p}: cannot open the MAVLink telemetry log ({e})") from None
+    autopilots: set[int] = set()
+    att: dict[int, list] = {}  # system -> [(boot_us, arrival_us, q)]
+    euler: dict[int, list] = {}
+    gpi: dict[int, list] = {}  # system -> [(boot_us, arrival_us, lat, lon, alt, rel, vn, ve, vd)]
+    terrain: dict[int, list] = {}  # system -> [(arrival_us, height above terrain)]
+    try:
+        while True:
+            m = conn.recv_msg()
+            if m is None:
+                break
+            kind = m.get_type()
+            sysid = m.get_srcSystem()
+            if kind == "HEARTBEAT":
+                if m.autopilot != MAV_AUTOPILOT_INVALID:
+                    autopilots.add(sysid)
+                continue
+            arrival = int(round(m._timestamp * 1e6))
+            if kind == "ATTITUDE_QUATERNION" and m.time_boot_ms > 0:
+                q = (m.q1, m.q2, m.q3, m.q4)
+                if all(math.isfinite(c) for c in q) and any(q):
+                    att.setdefault(sysid, []).append((m.time_boot_ms * 1000, arrival, normalize(q)))
+            elif kind == "ATTITUDE" and m.time_boot_ms > 0:
+                e = (math.degrees(m.roll), math.degrees(m.pitch), math.degrees(m.yaw))
+                if all(math.isfinite(c) for c in e):
+                    euler.setdefault(sysid, []).append((m.time_boot_ms * 1000, arrival, euler_to_quaternion(*e)))
+            elif kind == "GLOBAL_POSITION_INT" and m.time_boot_ms > 0 and (m.lat or m.lon):
+                gpi.setdefault(sysid, []).append((m.time_boot_ms * 1000, arrival, m.lat / 1e7, m.lon / 1e7,
+                                                  m.alt / 1000.0, m.relative_alt / 1000.0, m.vx / 100.0,
+                                                  m.vy / 100.0, m.vz / 100.0))  # fmt: skip
+            elif kind == "ALTITUDE" and math.isfinite(m.altitude_terrain) and m.altitude_terrain > -1000.0:
+                terrain.setdefault(sysid, []).append((arrival, float(m.altitude_terrain)))
+    except Exception as e:  # noqa: BLE001
+        raise TelemetryFileError(f"{p}: cannot read the MAVLink telemetry log ({e})") from None
+    finally:
+        conn.close()
+    counts = {s: max(len(att.get(s, [])), len(euler.get(s, []))) for s in autopilots}
+    if system_id is not None:
+        if counts.get(system_id, 0) < 2:
+            seen = ", ".join(f"{s} ({n} attitudes)" for s, n in sorted(counts.items())) or "none"
+            raise TelemetryFileError(f"{p}: no attitude from autopilot system {system_id} (autopilots in the "
+                                     f"log: {seen}; mavlink.telemetry.autopilot_system_id picks one)")  # fmt: skip
+        sysid = system_id
+    else:
+        if not counts or max(counts.values()) < 2:
+            raise TelemetryFileError(f"{p}: no autopilot's ATTITUDE or ATTITUDE_QUATERNION in the log (a "
+                                     "HEARTBEAT naming an autopilot and at least two attitude messages)")  # fmt: skip
+        sysid = max(counts, key=lambda s: counts[s])
+    notes = []
+    others = sorted(s for s in counts if s != sysid and counts[s])
+    if others:
+        notes.append(f"other autopilots ignored: {', '.join(map(str, others))}")
+    samples = att.get(sysid, [])
+    if len(samples) < max(2, len(euler.get(sysid, [])) // 2):  # quaternions missing or sparse: the Euler angles
+        samples = euler.get(sysid, [])
+    positions = gpi.get(sysid, [])
+    # Attitude and positions are each timed by the autopilot's clock, mapped onto the log's.
+    t_att, reboots = _boot_to_log(np.array([s[0] for s in samples]), np.array([s[1] for s in samples]))
+    if reboots:
+        notes.append(f"the autopilot rebooted {reboots} time(s)")
+    order = np.argsort(t_att, kind="stable")
+    t_att = t_att[order]
+    q = np.array([samples[i][2] for i in order])
+    keep = np.concatenate([[True], np.diff(t_att) > 0])
+    log = FlightLog(p, "MAVLink tlog", t_att[keep], q[keep], *_positions_tlog(positions, terrain.get(sysid, [])),
+                    unix_offset_us=0, system_id=sysid, notes=notes)  # fmt: skip
+    return _finish(log)
+
+
+def _positions_tlog(rows: list, terrain: list) -> tuple:
+    if not rows:
+        return _no_positions() + (None,)
+    t, _ = _boot_to_log(np.array([r[0] for r in rows]), np.array([r[1] for r in rows]))
+    order = np.argsort(t, kind="stable")
+    a = np.array(rows, dtype=np.float64)[order]
+    t = t[order]
+    keep = np.concatenate([[True], np.diff(t) > 0])
+    a, t = a[keep], t[keep]
+    height, source = a[:, 5].copy(), "home"
+    if terrain:
+        tt = np.array([r[0] for r in terrain], dtype=np.float64)
+        th = np.array([r[1] for r in terrain])
+        j = np.clip(np.searchsorted(tt, t), 1, len(tt)) - 1
+        fresh = np.abs(t - tt[j]) <= TERRAIN_FRESH_US
+        if fresh.mean() > 0.5:  # most positions have a height above terrain: use it, home's where missing
+            height = np.where(fresh, np.interp(t, tt, th), height)
+            source = "terrain"
+    return t, a[:, 2], a[:, 3], a[:, 4], height, a[:, 6:9], source
+
+
+def _no_positions() -> tuple:
+    e = np.zeros(0)
+    return np.zeros(0, dtype=np.int64), e, e, e, e, np.zeros((0, 3))
+
+
+def _boot_to_log(boot_us: np.ndarray, arrival_us: np.ndarray) -> tuple[np.ndarray, int]:
+    """The autopilot's boot times on the log's (arrival) clock: each sample's boot time plus the least
+    arrival - boot within MAPPING_WINDOW_US either side of it, per boot (a reboot starts a new mapping);
+    and the number of reboots."""
+    n = len(boot_us)
+    out = np.zeros(n, dtype=np.int64)
+    if n == 0:
+        return out, 0
+    back = np.flatnonzero(np.diff(boot_us) < -REBOOT_BACK_US) + 1
+    edges = [0, *back.tolist(), n]
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        b = boot_us[lo:hi].astype(np.int64)
+        d = arrival_us[lo:hi].astype(np.int64) - b
+        out[lo:hi] = b + _window_min(b, d, MAPPING_WINDOW_US)
+    return out, len(back)
+
+
+def _window_min(t: np.ndarray, v: np.ndarray, half: int) -> np.ndarray:
+    """For each i, min of v[j] over |t[j] - t[i]| <= half (t sorted ascending within a boot; a monotone
+    deque each way, so O(n))."""
+    n = len(t)
+    order = np.argsort(t, kind="stable")
+    ts, vs = t[order], v[order]
+    res = np.empty(n, dtype=np.int64)
+    dq: deque[int] = deque()
+    j = 0
+    for i in range(n):  # window [ts[i] - half, ts[i] + half]
+        while j < n and ts[j] <= ts[i] + half:
+            while dq and vs[dq[-1]] >= vs[j]:
+                dq.pop()
+            dq.append(j)
+            j += 1
+        while ts[dq[0]] < ts[i] - half:
+            dq.popleft()
+        res[i] = vs[dq[0]]
+    out = np.empty(n, dtype=np.int64)
+    out[order] = res
+    return out
+
+
+def _read_dataflash(p: Path) -> FlightLog:
+    from pymavlink import DFReader
+
+    try:
+        r = DFReader.DFReader_binary(str(p), zero_time_base=False)
+    except Exception as e:  # noqa: BLE001 - DFReader raises anything on a bad file
+        raise TelemetryFileError(f"{p}: cannot open the DataFlash log ({e})") from None
+    att, pos, gps, ekf = [], [], [], []
+    try:
+        while True:
+            m = r.recv_match(type=["ATT", "POS", "GPS", "XKF1", "NKF1"])
+            if m is None:
+                break
+            kind = m.get_type()
+            if kind == "ATT":
+                att.append((m.TimeUS, m.Roll, m.Pitch, m.Yaw))
+            elif kind == "POS":
+                pos.append((m.TimeUS, m.Lat, m.Lng, m.Alt, getattr(m, "RelHomeAlt", math.nan)))
+            elif kind == "GPS" and getattr(m, "I", 0) == 0 and m.Status >= 3:
+                gps.append((m.TimeUS, m.Lat, m.Lng, m.Alt, m.Spd, m.GCrs, m.VZ, getattr(m, "GWk", 0),
+                            getattr(m, "GMS", 0)))  # fmt: skip
+            elif getattr(m, "C", 0) == 0:  # the EKF's primary core
+                ekf.append((m.TimeUS, m.VN, m.VE, m.VD))
+    except Exception as e:  # noqa: BLE001
+        raise TelemetryFileError(f"{p}: cannot read the DataFlash log ({e})") from None
+    att = [a for a in att if all(math.isfinite(c) for c in a)]
+    if len(att) < 2:
+        raise TelemetryFileError(f"{p}: the DataFlash log has no ATT messages (attitude); LOG_BITMASK must "
+                                 "include attitude")  # fmt: skip
+    a = np.array(att, dtype=np.float64)
+    t = a[:, 0].astype(np.int64)
+    q = np.array([euler_to_quaternion(r_, p_, y_) for _, r_, p_, y_ in att])
+    notes = []
+    if pos:
+        pa = np.array(pos, dtype=np.float64)
+        pt, lat, lon, alt, height = pa[:, 0].astype(np.int64), pa[:, 1], pa[:, 2], pa[:, 3], pa[:, 4]
+    elif gps:
+        ga = np.array(gps, dtype=np.float64)
+        pt, lat, lon, alt, height = ga[:, 0].astype(np.int64), ga[:, 1], ga[:, 2], ga[:, 3], np.full(len(ga), np.nan)
+        notes.append("no POS: positions from GPS, no height above home")
+    else:
+        pt, lat, lon, alt, height, _ = _no_positions()
+    if len(pt) and ekf:
+        ea = np.array(ekf, dtype=np.float64)
+        vel = np.stack([np.interp(pt, ea[:, 0], ea[:, k]) for k in (1, 2, 3)], axis=1)
+    elif len(pt) and gps:
+        ga = np.array(gps, dtype=np.float64)
+        crs = np.radians(ga[:, 5])
+        vel = np.stack([np.interp(pt, ga[:, 0], c) for c in (ga[:, 4] * np.cos(crs), ga[:, 4] * np.sin(crs),
+                                                             ga[:, 6])], axis=1)  # fmt: skip
+    else:
+        vel = _gradient_velocity(pt, lat, lon, alt)
+    unix = None
+    weeks = [g for g in gps if g[7] > 0]
+    if weeks:
+        g = np.array(weeks, dtype=np.float64)
+        gps_unix_us = (GPS_EPOCH_UNIX_S - GPS_LEAP_S + g[:, 7] * 604_800) * 1e6 + g[:, 8] * 1e3
+        unix = int(np.median(gps_unix_us - g[:, 0]))
+    return _finish(FlightLog(p, "DataFlash log", t, q, pt, lat, lon, alt, height, vel,
+                             "home" if np.isfinite(height).any() else None, unix, notes=notes))  # fmt: skip
+
+
+def _gradient_velocity(t: np.ndarray, lat: np.ndarray, lon: np.ndarray, alt: np.ndarray) -> np.ndarray:
+    if len(t) < 2:
+        return np.zeros((len(t), 3))
+    r = 6_378_137.0
+    s = (t - t[0]) / 1e6
+    north = np.radians(lat - lat[0]) * r
+    east = np.radians(lon - lon[0]) * r * np.cos(np.radians(lat[0]))
+    return np.stack([np.gradient(north, s), np.gradient(east, s), -np.gradient(alt, s)], axis=1)
+
+
+def _finish(log: FlightLog) -> FlightLog:
+    if len(log.t_us) < 2:
+        raise TelemetryFileError(f"{log.path}: needs at least two attitude samples")
+    if log.attitude_hz < LOW_ATTITUDE_HZ:
+        log.notes.append(f"attitude at {log.attitude_hz:.1f} Hz only: bearings between samples are interpolated "
+                         "(ask the autopilot for ATTITUDE at 20 Hz or more when recording)")  # fmt: skip
+    if len(log.pos_t_us) == 0:
+        log.notes.append("no positions: no earth-frame target positions and no ground-motion test")
+    return log
+
+
+class RecordedTelemetry:
+    """A :class:`FlightLog` played to the service as the live :class:`~mavlink_bridge.telemetry.TelemetryLink`
+    would be: attitude and position at companion times, where companion time ``origin_us`` is log time
+    ``log_origin_us`` (the footage's first frame). Every sample is there from the start (``buffer``
+    holds them all), and the link is connected throughout."""
+
+    def __init__(self, log: FlightLog, origin_us: int, log_origin_us: int, stale_us: int = 200_000) -> None:
+        self.log = log
+        self.log_origin_us = int(log_origin_us)
+        self.shift_us = int(origin_us) - int(log_origin_us)  # companion time - log time
+        # A log recorded at a lower rate than the live link's is interpolated across its own sample spacing.
+        gap = int(np.median(np.diff(log.t_us)))
+        self.buffer = AttitudeBuffer(len(log.t_us), max(stale_us, 3 * gap))
+        for t, q in zip(log.t_us, log.q, strict=True):
+            self.buffer.add(Attitude(tuple(float(c) for c in q), int(t) + self.shift_us))
+        self.connected_event = asyncio.Event()
+        self.connected_event.set()
+        self.queried = 0
+        self.answered = 0
+
+    def attitude_at(self, t_us: int) -> Attitude | None:
+        a = self.buffer.at(t_us)
+        self.queried += 1
+        self.answered += a is not None
+        return a
+
+    def attitudes_at(self, t_us: np.ndarray) -> np.ndarray:
+        return self.buffer.at_many(t_us)
+
+    def position_at(self, t_us: int) -> Position | None:
+        p = self.log.position_at(t_us - self.shift_us)
+        return None if p is None else Position(p.lat_deg, p.lon_deg, p.alt_amsl_m, t_us, p.height_m, p.height_source)
+
+    @property
+    def position(self) -> Position | None:  # the live link's interface; the service asks position_at
+        return None
+
+    @property
+    def velocity(self) -> Velocity | None:
+        return None
+
+    def health(self) -> TelemetryHealth:
+        return TelemetryHealth(True, None, len(self.buffer), 0, self.shift_us, True, None, self.log.system_id,
+                               attitude_received=len(self.buffer))  # fmt: skip
+
+    async def run(self, stop: asyncio.Event) -> None:
+        await stop.wait()

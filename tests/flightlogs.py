@@ -1,0 +1,109 @@
+"""Flight logs written the way autopilots and ground stations write them, from telemetry rows, for the tests
+of mavlink_bridge.flightlog: a MAVLink telemetry log (real pymavlink encoding, each message after its 8-byte
+big-endian arrival time in Unix microseconds) and an ArduPilot DataFlash log (FMT messages, then records)."""
+
+from __future__ import annotations
+
+import math
+import struct
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from pymavlink.dialects.v20 import common as mav
+
+from mavlink_bridge.trajectory import TelemetryRow
+
+UNIX0_S = 1_777_000_000.0  # the log's first sample, as a ground station's clock stamps it
+BOOT0_S = 312.5  # the autopilot had been up this long
+
+
+def tlog_delay(i: int) -> float:
+    """A radio's arrival delay: 12 to 52 ms, never less."""
+    return 0.012 + 0.04 * ((i * 7919) % 97) / 97.0
+
+
+def write_tlog(path: Path, rows: Sequence[TelemetryRow], *, unix0_s: float = UNIX0_S, boot0_s: float = BOOT0_S,
+               delay: Callable[[int], float] = tlog_delay, euler: bool = False, other_vehicle: bool = True,
+               reboot_at: int | None = None) -> Path:  # fmt: skip
+    """``rows`` as the autopilot (system 1) sent them and a ground station logged them: HEARTBEAT at 1 Hz,
+    ATTITUDE_QUATERNION (``euler``: ATTITUDE) every row, GLOBAL_POSITION_INT every 5th, stamped with
+    ``boot0_s`` + the row's time on the autopilot's clock and arriving ``delay(i)`` later on the Unix clock.
+    Beside them the ground station's own HEARTBEAT and, with ``other_vehicle``, a second vehicle (system 2)
+    whose attitude is another. ``reboot_at``: the autopilot's clock starts again from 1 s at that row."""
+    ap = mav.MAVLink(None, srcSystem=1, srcComponent=1)
+    gcs = mav.MAVLink(None, srcSystem=255, srcComponent=190)
+    other = mav.MAVLink(None, srcSystem=2, srcComponent=1)
+    t_first = rows[0].t_us / 1e6
+    with open(path, "wb") as f:
+
+        def put(link, msg, arrival_s: float) -> None:
+            f.write(struct.pack(">Q", int(round(arrival_s * 1e6))) + msg.pack(link))
+
+        boot_shift = 0.0
+        for i, r in enumerate(rows):
+            t = r.t_us / 1e6 - t_first
+            if reboot_at is not None and i == reboot_at:
+                boot_shift = 1.0 - (boot0_s + t)
+            boot_ms = int(round((boot0_s + t + boot_shift) * 1000))
+            arrival = unix0_s + t + delay(i)
+            if i % 50 == 0:
+                put(ap, mav.MAVLink_heartbeat_message(1, 3, 0, 0, 4, 3), arrival)  # fixed wing, ArduPilot
+                put(gcs, mav.MAVLink_heartbeat_message(6, 8, 0, 0, 0, 3), arrival)  # ground station, no autopilot
+                if other_vehicle:
+                    put(other, mav.MAVLink_heartbeat_message(2, 12, 0, 0, 4, 3), arrival)
+            if euler:
+                put(ap, mav.MAVLink_attitude_message(boot_ms, math.radians(r.roll_deg), math.radians(r.pitch_deg),
+                                                     math.radians(r.yaw_deg), 0, 0, 0), arrival)  # fmt: skip
+            else:
+                put(ap, mav.MAVLink_attitude_quaternion_message(boot_ms, *r.q, 0, 0, 0), arrival)
+            if other_vehicle:
+                put(other, mav.MAVLink_attitude_message(boot_ms, 0.0, 0.0, 0.0, 0, 0, 0), arrival)
+            if i % 5 == 0:
+                put(ap, mav.MAVLink_global_position_int_message(
+                    boot_ms, int(round(r.lat_deg * 1e7)), int(round(r.lon_deg * 1e7)), int(round(r.alt_m * 1000)),
+                    int(round((r.alt_m - 50.0) * 1000)), int(round(r.vn_m_s * 100)), int(round(r.ve_m_s * 100)),
+                    int(round(r.vd_m_s * 100)), 0), arrival)  # fmt: skip
+    return path
+
+
+_DF = {  # ArduPilot's formats for the messages read (a subset of their columns is enough for DFReader)
+    "ATT": (1, "QccccCCCCB", "TimeUS,DesRoll,Roll,DesPitch,Pitch,DesYaw,Yaw,ErrRP,ErrYaw,AEKF"),
+    "POS": (2, "QLLfff", "TimeUS,Lat,Lng,Alt,RelHomeAlt,RelOriginAlt"),
+    "GPS": (3, "QBBIHBcLLeffffB", "TimeUS,I,Status,GMS,GWk,NSats,HDop,Lat,Lng,Alt,Spd,GCrs,VZ,Yaw,U"),
+    "XKF1": (4, "QBccCfffffffccce", "TimeUS,C,Roll,Pitch,Yaw,VN,VE,VD,dPD,PN,PE,PD,GX,GY,GZ,OH"),
+}
+_STRUCT = {"Q": "Q", "B": "B", "c": "h", "C": "H", "L": "i", "f": "f", "I": "I", "H": "H", "e": "i"}
+GPS_WEEK = 2400  # 2026-01-04
+GPS_MS0 = 200_000_000  # the first ATT's GPS milliseconds into the week
+
+
+def write_dataflash(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000) -> Path:
+    """``rows`` as ArduPilot logs them on its SD card: ATT every other row (25 Hz from 50), POS, GPS (week
+    GPS_WEEK, fix 3D) and XKF1 (core 0, and a core 1 that disagrees) every 5th, on its TimeUS clock from
+    ``boot0_us``."""
+    out = bytearray()
+    for name, (mid, fmt, cols) in _DF.items():
+        length = 3 + struct.calcsize("<" + "".join(_STRUCT[c] for c in fmt))
+        out += b"\xa3\x95\x80" + struct.pack("<BB4s16s64s", mid, length, name.encode(), fmt.encode(), cols.encode())
+
+    def rec(name: str, *values) -> None:
+        mid, fmt, _ = _DF[name]
+        out.extend(b"\xa3\x95" + bytes([mid]) + struct.pack("<" + "".join(_STRUCT[c] for c in fmt), *values))
+
+    t_first = rows[0].t_us
+    for i, r in enumerate(rows):
+        t = boot0_us + r.t_us - t_first
+        if i % 2 == 0:
+            rec("ATT", t, 0, int(round(r.roll_deg * 100)), 0, int(round(r.pitch_deg * 100)), 0,
+                int(round((r.yaw_deg % 360.0) * 100)), 0, 0, 1)  # fmt: skip
+        if i % 5 == 0:
+            lat, lon = int(round(r.lat_deg * 1e7)), int(round(r.lon_deg * 1e7))
+            rec("POS", t, lat, lon, r.alt_m, r.alt_m - 50.0, r.alt_m - 50.0)
+            speed = math.hypot(r.vn_m_s, r.ve_m_s)
+            course = math.degrees(math.atan2(r.ve_m_s, r.vn_m_s)) % 360.0
+            rec("GPS", t, 0, 3, GPS_MS0 + (r.t_us - t_first) // 1000, GPS_WEEK, 14, 80, lat, lon,
+                int(round(r.alt_m * 100)), speed, course, r.vd_m_s, 0.0, 1)  # fmt: skip
+            for core, bias in ((0, 0.0), (1, 9.0)):
+                rec("XKF1", t, core, 0, 0, 0, r.vn_m_s + bias, r.ve_m_s, r.vd_m_s, 0, 0, 0, 0, 0, 0, 0, 0)
+    path.write_bytes(bytes(out))
+    return path

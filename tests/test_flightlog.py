@@ -1,0 +1,151 @@
+"""Recorded flights' telemetry (mavlink_bridge.flightlog): a ground station's tlog and an ArduPilot DataFlash
+log, written the way they are written (tests/flightlogs.py), read back to the attitude, position and time of
+day they hold; the autopilot picked out of the other systems on the link; bad files named."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from flightlogs import GPS_MS0, GPS_WEEK, UNIX0_S, write_dataflash, write_tlog
+
+from companion.cli import main
+from mavlink_bridge.attitude import quaternion_to_euler
+from mavlink_bridge.errors import TelemetryFileError
+from mavlink_bridge.flightlog import RecordedTelemetry, read_flight_log
+from mavlink_bridge.trajectory import synth_telemetry, write_telemetry
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return synth_telemetry(duration_s=30.0, rate_hz=50.0, roll_amp_deg=8.0, period_s=3.0)
+
+
+def _angle_deg(a, b) -> float:
+    return math.degrees(2 * math.acos(min(1.0, abs(float(np.dot(a, b))))))
+
+
+def test_a_tlog_gives_the_autopilots_attitude_on_its_own_clock_not_the_radios(rows, tmp_path):
+    """Attitude timed by the autopilot's time_boot_ms mapped onto the log's Unix clock by the least arrival
+    delay (12 ms here): every sample within 1 ms of its true time plus that delay, though each arrived 12 to
+    52 ms late; the quaternions as sent; the ground station's and the second vehicle's messages left out."""
+    log = read_flight_log(write_tlog(tmp_path / "flight.tlog", rows))
+    assert log.kind == "MAVLink tlog" and log.system_id == 1 and log.unix_offset_us == 0
+    assert len(log.t_us) == len(rows)
+    true_us = np.array([UNIX0_S * 1e6 + r.t_us - rows[0].t_us for r in rows]) + 12_000
+    assert np.abs(log.t_us - true_us).max() <= 1_000
+    assert max(_angle_deg(q, r.q) for q, r in zip(log.q, rows, strict=True)) < 1e-3
+    assert any("other autopilots ignored: 2" in n for n in log.notes)
+    # positions every 5th row, height above home from relative_alt, velocity from vx/vy/vz
+    p = log.position_at(log.t_us[500])
+    r = rows[500]
+    assert p.lat_deg == pytest.approx(r.lat_deg, abs=2e-7) and p.lon_deg == pytest.approx(r.lon_deg, abs=2e-7)
+    assert (p.alt_amsl_m, p.height_m, p.height_source) == (pytest.approx(r.alt_m), pytest.approx(r.alt_m - 50.0),
+                                                           "home")  # fmt: skip
+    assert log.home_alt_m == pytest.approx(50.0)  # relative_alt was written as alt - 50 m
+    v = log.velocity_at(log.t_us[500])
+    assert (v.north_m_s, v.east_m_s) == (pytest.approx(r.vn_m_s, abs=0.01), pytest.approx(r.ve_m_s, abs=0.01))
+
+
+def test_a_tlog_with_attitude_only_as_euler_angles_and_a_reboot(rows, tmp_path):
+    """ATTITUDE (no quaternion) gives the same rotation; the autopilot's clock starting again mid-log is a
+    reboot: a new mapping, so the times still run on with the log and none goes back."""
+    log = read_flight_log(write_tlog(tmp_path / "euler.tlog", rows, euler=True, other_vehicle=False,
+                                     reboot_at=700))  # fmt: skip
+    assert any("rebooted 1 time" in n for n in log.notes)
+    assert np.all(np.diff(log.t_us) > 0) and len(log.t_us) == len(rows)
+    true_us = np.array([UNIX0_S * 1e6 + r.t_us - rows[0].t_us for r in rows]) + 12_000
+    assert np.abs(log.t_us - true_us).max() <= 1_000
+    assert max(_angle_deg(q, r.q) for q, r in zip(log.q, rows, strict=True)) < 1e-3
+
+
+def test_the_autopilot_system_id_picks_another_vehicle_and_a_missing_one_is_named(rows, tmp_path):
+    path = write_tlog(tmp_path / "two.tlog", rows)
+    other = read_flight_log(path, system_id=2)
+    assert other.system_id == 2 and max(_angle_deg(q, (1, 0, 0, 0)) for q in other.q) < 1e-6
+    with pytest.raises(TelemetryFileError, match=r"no attitude from autopilot system 7 .*1 \(1501 attitudes\), "
+                                                 r"2 \(1501 attitudes\).*autopilot_system_id"):  # fmt: skip
+        read_flight_log(path, system_id=7)
+
+
+def test_a_dataflash_log_gives_att_pos_the_ekfs_velocity_and_the_time_of_day(rows, tmp_path):
+    """ATT at 25 Hz in centidegrees, POS with the height above home, XKF1's primary core (core 1 is 9 m/s
+    off), and GPS week and milliseconds for the Unix time of each TimeUS."""
+    log = read_flight_log(write_dataflash(tmp_path / "00000042.BIN", rows))
+    assert log.kind == "DataFlash log" and len(log.t_us) == (len(rows) + 1) // 2
+    assert log.attitude_hz == pytest.approx(25.0)
+    for q, r in zip(log.q, rows[::2], strict=True):
+        roll, pitch, yaw = quaternion_to_euler(tuple(q))
+        assert (roll, pitch) == (pytest.approx(r.roll_deg, abs=0.006), pytest.approx(r.pitch_deg, abs=0.006))
+        assert (yaw - r.yaw_deg + 180.0) % 360.0 - 180.0 == pytest.approx(0.0, abs=0.006)
+    r = rows[500]
+    p = log.position_at(log.t_us[250])
+    assert (p.lat_deg, p.height_m) == (pytest.approx(r.lat_deg, abs=2e-7), pytest.approx(r.alt_m - 50.0))
+    assert log.velocity_at(log.t_us[250]).north_m_s == pytest.approx(r.vn_m_s, abs=1e-3)
+    unix_first = (315_964_800 - 18 + GPS_WEEK * 604_800) * 1e6 + GPS_MS0 * 1e3
+    assert log.start_us + log.unix_offset_us == pytest.approx(unix_first, abs=1)
+
+
+def test_a_telemetry_csv_is_read_as_the_simulator_writes_it(rows, tmp_path):
+    log = read_flight_log(write_telemetry(tmp_path / "telemetry.csv", rows))
+    assert log.kind == "telemetry.csv" and log.unix_offset_us is None and len(log.t_us) == len(rows)
+    back = log.rows()
+    assert [r.t_us for r in back] == [r.t_us for r in rows]
+    assert max(_angle_deg(a.q, b.q) for a, b in zip(back, rows, strict=True)) < 1e-4  # 9 digits
+    assert back[10].lat_deg == pytest.approx(rows[10].lat_deg) and back[10].ve_m_s == pytest.approx(rows[10].ve_m_s)
+
+
+def test_recorded_telemetry_answers_the_service_at_companion_times(rows, tmp_path):
+    """Companion time origin is log time log_origin: the attitude and the position there are the log's."""
+    log = read_flight_log(write_tlog(tmp_path / "flight.tlog", rows))
+    origin = log.start_us + 5_000_000
+    tel = RecordedTelemetry(log, 1_000_000_000, origin)
+    a = tel.attitude_at(1_000_000_000)
+    i = int(np.searchsorted(log.t_us, origin))
+    assert _angle_deg(a.q, log.q[i]) < 0.05
+    p = tel.position_at(1_000_000_000)
+    assert p.timestamp_us == 1_000_000_000 and p.lat_deg == pytest.approx(log.position_at(origin).lat_deg)
+    assert tel.attitude_at(1_000_000_000 - 6_000_000) is None  # before the log
+    assert tel.position_at(1_000_000_000 + 60_000_000) is None  # well after its last fix
+    got = tel.attitudes_at(np.array([1_000_000_000, 2_000_000_000]))
+    assert np.isfinite(got[0]).all() and np.isnan(got[1]).all()
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"", "not a flight log this reads"),
+        (b"\x00\x01garbage" * 20, "not a flight log this reads"),
+        (b"t_us,q_w\n1,1\n", "missing column"),
+        (b"\xa3\x95\x80", "no ATT messages"),
+    ],
+)
+def test_bad_logs_are_refused_naming_the_file(content, message, tmp_path):
+    path = tmp_path / "bad.log"
+    path.write_bytes(content)
+    with pytest.raises(TelemetryFileError, match=message) as e:
+        read_flight_log(path)
+    assert str(path) in str(e.value)
+
+
+def test_a_tlog_without_an_autopilot_is_refused(rows, tmp_path):
+    """A tlog of the ground station alone (its heartbeats, no autopilot's)."""
+    import struct
+
+    from pymavlink.dialects.v20 import common as mav
+
+    gcs = mav.MAVLink(None, srcSystem=255, srcComponent=190)
+    path = tmp_path / "gcs.tlog"
+    path.write_bytes(b"".join(struct.pack(">Q", int((UNIX0_S + k) * 1e6))
+                              + mav.MAVLink_heartbeat_message(6, 8, 0, 0, 0, 3).pack(gcs) for k in range(5)))
+    with pytest.raises(TelemetryFileError, match="no autopilot's ATTITUDE"):
+        read_flight_log(path)
+
+
+def test_the_fake_autopilot_refuses_a_bad_log_with_exit_2(tmp_path, capsys):
+    path = tmp_path / "x.tlog"
+    path.write_bytes(b"nothing here")
+    assert main(["fake-autopilot", "--telemetry", str(path), "--duration", "0.1"]) == 2
+    assert str(path) in capsys.readouterr().err
+
