@@ -130,6 +130,9 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--footage-start", default=None, metavar="UTC",
                    help="or the first frame's UTC time (ISO 8601, e.g. 2026-05-01T10:22:13.4Z), for a log that "
                         "knows the time of day (.tlog; .bin with GPS)")  # fmt: skip
+    p.add_argument("--sync-s", type=float, default=None, metavar="S",
+                   help="find the footage's placement on the log from the images, within S seconds of the one "
+                        "given (the image motion against the log's attitude); used when it is clear")  # fmt: skip
     p.add_argument("--out", default="runs/footage", help="where tracks.jsonl and the service's state go")
     _add_set(p)
     p.set_defaults(func=_footage)

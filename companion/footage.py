@@ -42,6 +42,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from companion.config import CompanionConfig, timed_tracker
+from companion.logsync import LogSync, sync_to_log
 from companion.pipeline import TrackReport, finite_or_none
 from companion.service import Health
 from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableSource, SourceError, open_source
@@ -52,6 +53,7 @@ __all__ = ["FootageResult", "TrackSummary", "footage", "footage_config", "log_or
 
 FPS_RANGE = (0.1, 1000.0)
 HFOV_RANGE_DEG = (1.0, 170.0)
+SYNC_RANGE_S = (0.1, 600.0)
 
 
 @dataclass
@@ -90,6 +92,7 @@ class FootageResult:
     flight: FlightLog | None = None  # the flight's log, where one was given
     log_origin_us: int | None = None  # the log time of the first frame
     with_attitude: int = 0  # frames processed with the log's attitude at their time
+    sync: LogSync | None = None  # the placement on the log found from the images (--sync-s)
 
     @property
     def footage_s(self) -> float:
@@ -159,6 +162,25 @@ def log_origin_us(log: FlightLog, offset_s: float | None = None, footage_start: 
     if when.tzinfo is None:
         raise _config_error(f"--footage-start: {footage_start!r} has no time zone (add Z for UTC, or +HH:MM)")
     return int(round(when.timestamp() * 1e6)) - log.unix_offset_us
+
+
+def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, search_s: float) -> LogSync:
+    """The recording's placement on ``flight``'s clock from its images (companion.logsync), read again
+    from its start."""
+    from companion.pipeline import intrinsics_for, mount_for
+
+    src = open_footage(spec)
+    try:
+
+        def frames():
+            while (f := src.read()) is not None:
+                yield src.frames_read - 1, f.image
+
+        return sync_to_log(frames(), cfg.camera.fps, flight, origin, search_s, intrinsics_for(cfg.camera),
+                           mount_for(cfg.camera), cfg.detector.ignore_regions,
+                           stale_us=int(cfg.mavlink.telemetry.stale_attitude_s * 1e6))  # fmt: skip
+    finally:
+        src.close()
 
 
 def footage_config(base: CompanionConfig, spec: str, width: int, height: int, fps: float, *,
@@ -243,6 +265,7 @@ def footage(
     telemetry: str | Path | FlightLog | None = None,
     telemetry_offset_s: float | None = None,
     footage_start: str | None = None,
+    sync_s: float | None = None,
     detector=None,
     quiet: bool = False,
     stream: TextIO | None = None,
@@ -258,9 +281,12 @@ def footage(
     if telemetry is not None and not isinstance(telemetry, FlightLog):
         flight = read_flight_log(telemetry, base.mavlink.telemetry.autopilot_system_id)
     origin = None if flight is None else log_origin_us(flight, telemetry_offset_s, footage_start)
-    if flight is None and (telemetry_offset_s is not None or footage_start is not None):
-        raise _config_error("--telemetry-offset-s and --footage-start place the footage on a flight log's clock: "
-                            "give the log as --telemetry")  # fmt: skip
+    if flight is None and (telemetry_offset_s is not None or footage_start is not None or sync_s is not None):
+        raise _config_error("--telemetry-offset-s, --footage-start and --sync-s place the footage on a flight "
+                            "log's clock: give the log as --telemetry")  # fmt: skip
+    if sync_s is not None and not (math.isfinite(sync_s) and SYNC_RANGE_S[0] <= sync_s <= SYNC_RANGE_S[1]):
+        raise _config_error(f"--sync-s: {sync_s:g} is not allowed (must be {SYNC_RANGE_S[0]:g} to "
+                            f"{SYNC_RANGE_S[1]:g} seconds)")  # fmt: skip
     src = open_footage(spec)
     try:
         first = src.read()
@@ -294,9 +320,19 @@ def footage(
         if flight is not None:
             print(f"footage: telemetry {flight.describe()}; first frame at log time "
                   f"{(origin - flight.start_us) / 1e6:+.3f} s", file=stream)  # fmt: skip
+    sync = None
+    if sync_s is not None:
+        sync = _sync(spec, cfg, flight, origin, sync_s)
+        if not quiet:
+            print(f"footage: placement on the log from the images: {sync.describe()}", file=stream)
+        if sync.trusted:
+            origin = sync.log_origin_us
+            if not quiet:
+                print(f"footage: first frame at log time {(origin - flight.start_us) / 1e6:+.3f} s", file=stream)
     res = run_recording(frames(), cfg, det, out, names=names, video=video, stream=None if quiet else stream,
                         flight=flight, log_origin_us=origin)  # fmt: skip
     res.source = spec
+    res.sync = sync
     src.close()
     if not quiet:
         print_footage_summary(res, cfg, stream)
@@ -439,5 +475,6 @@ def main_footage(args) -> int:
     res = footage(args.source, config=cfg, out=args.out, fps=args.fps, focal_px=args.focal_px,
                   hfov_deg=args.hfov_deg, weights=args.weights, video=args.video,
                   whole_frames=args.whole_frames, telemetry=args.telemetry,
-                  telemetry_offset_s=args.telemetry_offset_s, footage_start=args.footage_start)  # fmt: skip
+                  telemetry_offset_s=args.telemetry_offset_s, footage_start=args.footage_start,
+                  sync_s=args.sync_s)  # fmt: skip
     return 130 if res.interrupted else 0

@@ -73,29 +73,39 @@ class LatencyEstimate:
 class LatencyEstimator:
     """Squared differences between measured and predicted image motion, per latency, over recent samples."""
 
-    def __init__(self, k: CameraIntrinsics, mount: CameraMount, keep: int = 120) -> None:
+    def __init__(self, k: CameraIntrinsics, mount: CameraMount, keep: int | None = 120,
+                 lags_ms: np.ndarray = LAGS_MS) -> None:  # fmt: skip
         w, h = k.width_px, k.height_px
         self._pts = [(0.15 * w, 0.15 * h), (0.85 * w, 0.15 * h), (0.5 * w, 0.5 * h), (0.15 * w, 0.85 * h),
                      (0.85 * w, 0.85 * h)]  # fmt: skip
         self._rays = np.stack([pixel_to_camera_ray(u, v, k) for u, v in self._pts])  # (5, 3) camera frame
         self._c = mount_matrix(mount)  # camera -> body
         self.k = k
-        self.lags_us = (LAGS_MS * 1000).astype(np.int64)
+        self.lags_ms = np.asarray(lags_ms, dtype=np.float64)  # evenly spaced, ascending
+        self.lags_us = np.round(self.lags_ms * 1000).astype(np.int64)
         self._rows: deque[np.ndarray] = deque(maxlen=keep)
+
+    @property
+    def n_points(self) -> int:
+        """The points across the frame each sample compares (its squared differences are summed over them)."""
+        return len(self._pts)
 
     @property
     def ahead_us(self) -> int:
         """How far past a sample's newer stamp the attitudes it needs reach (the grid's negative latencies)."""
         return int(-self.lags_us.min())
 
-    def add(self, t_a_us: int, t_b_us: int, motion: np.ndarray, attitudes_at: AttitudesAt) -> bool:
+    def add(self, t_a_us: int, t_b_us: int, motion: np.ndarray, attitudes_at: AttitudesAt,
+            partial: bool = False) -> bool:  # fmt: skip
         """One sample: the 2x3 image motion from the frame stamped ``t_a_us`` to the one stamped ``t_b_us``,
-        with the autopilot's attitudes. Returns whether it was kept (attitude known at every latency of the
-        grid)."""
+        with the autopilot's attitudes. Returns whether it was kept: attitude known at every latency of the
+        grid, or with ``partial`` at any (NaN in its row where not)."""
         qa = attitudes_at(t_a_us - self.lags_us)
         qb = attitudes_at(t_b_us - self.lags_us)
-        if np.isnan(qa).any() or np.isnan(qb).any():
+        missing = np.isnan(qa).any(axis=1) | np.isnan(qb).any(axis=1)
+        if missing.all() or (missing.any() and not partial):
             return False
+        qa[missing] = qb[missing] = (1.0, 0.0, 0.0, 0.0)
         # camera (frame a) -> body a -> NED -> body b -> camera (frame b), one matrix per latency
         m = self._c.T @ np.transpose(quaternions_to_matrices(qb), (0, 2, 1)) @ quaternions_to_matrices(qa) @ self._c
         predicted = camera_rays_to_pixels(np.einsum("nij,pj->npi", m, self._rays), self.k)  # (n, 5, 2)
@@ -104,28 +114,40 @@ class LatencyEstimator:
         row[np.isnan(predicted).any(axis=(1, 2))] = np.inf
         if not np.isfinite(row).any():
             return False
+        row[missing] = np.nan
         self._rows.append(row)
         return True
+
+    def sample_rows(self) -> np.ndarray:
+        """The kept samples' squared differences, (samples, lags); NaN where a partial sample had no attitude."""
+        return np.array(self._rows).reshape(len(self._rows), len(self.lags_us))
+
+    def curve(self) -> tuple[np.ndarray, int] | None:
+        """The squared differences summed per lag over the samples that tell lags apart, and how many those
+        are (None before any)."""
+        rows = [r for r in self._rows if np.isfinite(r).all() and r.max() - r.min() >= INFORMATIVE_SPREAD_PX2]
+        return (np.sum(rows, axis=0), len(rows)) if rows else None
 
     def estimate(self, in_use_ms: float) -> LatencyEstimate | None:
         """The latency that fits the informative samples best (None before any), refined between grid
         steps by a parabola through the minimum and its neighbours."""
-        rows = [r for r in self._rows if np.isfinite(r).all() and r.max() - r.min() >= INFORMATIVE_SPREAD_PX2]
-        if not rows:
+        fit = self.curve()
+        if fit is None:
             return None
-        total = np.sum(rows, axis=0)
+        total, n = fit
+        lags = self.lags_ms
         j = int(np.argmin(total))
-        lag = float(LAGS_MS[j])
+        lag = float(lags[j])
         interior = 0 < j < len(total) - 1
         if interior:
             a, b, c = total[j - 1], total[j], total[j + 1]
             den = a - 2 * b + c
             if den > 0:
-                lag += 0.5 * (a - c) / den * float(LAGS_MS[1] - LAGS_MS[0])
-        n_pts = len(self._pts)
-        in_use = float(np.interp(in_use_ms, LAGS_MS, total))
-        return LatencyEstimate(float(lag), len(rows), float(np.sqrt(total[j] / len(rows) / n_pts)),
-                               float(np.sqrt(in_use / len(rows) / n_pts)), interior)  # fmt: skip
+                lag += 0.5 * (a - c) / den * float(lags[1] - lags[0])
+        n_pts = self.n_points
+        in_use = float(np.interp(in_use_ms, lags, total))
+        return LatencyEstimate(float(lag), n, float(np.sqrt(total[j] / n / n_pts)), float(np.sqrt(in_use / n / n_pts)),
+                               interior)  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -311,3 +311,59 @@ def test_bad_telemetry_options_exit_2_naming_the_cause(args, message, recording,
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def _padded_log(rows, path, pad_s: float = 5.0):
+    """The flight's telemetry with ``pad_s`` of straight flight at the first row's attitude before it and at
+    the last row's after it: a log that runs longer than the video, as an autopilot's does."""
+    from mavlink_bridge.trajectory import write_telemetry
+
+    dt = 20_000
+    n = int(pad_s * 1e6 / dt)
+    r0, r1 = rows[0], rows[-1]
+    pre = [replace(r0, t_us=r0.t_us - k * dt) for k in range(n, 0, -1)]
+    post = [replace(r1, t_us=r1.t_us + k * dt) for k in range(1, n + 1)]
+    return write_telemetry(path, pre + rows + post)
+
+
+def test_sync_finds_the_footage_on_the_logs_clock_from_the_images(recording, tmp_path):
+    """Placed 1.2 s late on a log that runs 5 s either side of the video, --sync-s 3 finds the first frame's
+    log time within 20 ms from the background's motion against the attitude, uses it, and the true bearings
+    are then the simulator's within 0.1 deg; 2.5 s early with a 2 s search no placement searched fits, so it
+    is refused and the placement given stays."""
+    from mavlink_bridge.flightlog import read_flight_log
+    from mavlink_bridge.trajectory import read_telemetry
+
+    _, folder, _ = recording
+    rows = read_telemetry(folder.parent / "telemetry.csv")
+    log = read_flight_log(_padded_log(rows, tmp_path / "padded.csv"))
+    truth = _truth(folder)
+    true_s = (truth[0]["t_us"] - log.start_us) / 1e6  # the first frame's log time after the log's start
+    cfg = load_companion_config("configs/companion.yaml")
+    weights = str(shipped_weights("fast"))
+    res = footage(str(folder), config=cfg, out=tmp_path / "late", weights=weights, telemetry=log,
+                  telemetry_offset_s=true_s + 1.2, sync_s=3.0, quiet=True)  # fmt: skip
+    assert res.sync.trusted and res.sync.moved_s == pytest.approx(-1.2, abs=0.02), res.sync
+    assert res.sync.rms_px < 1.0 and res.sync.rms_px_given > 5.0 and res.sync.runner_up_rms_px > 3.0
+    assert (res.log_origin_us - log.start_us) / 1e6 == pytest.approx(true_s, abs=0.02)
+    lines = _lines(res.tracks_path)
+    assert lines and all(abs(ln["azimuth_deg"] - truth[ln["frame"]]["aircraft"][0]["az_ned_deg"]) < 0.1
+                         for ln in lines)  # fmt: skip
+    res = footage(str(folder), config=cfg, out=tmp_path / "early", weights=weights, telemetry=log,
+                  telemetry_offset_s=true_s - 2.5, sync_s=2.0, quiet=True)  # fmt: skip
+    assert not res.sync.trusted and "px a point off (at most 3)" in res.sync.why_not
+    assert (res.log_origin_us - log.start_us) / 1e6 == pytest.approx(true_s - 2.5, abs=1e-6)
+
+
+def test_sync_refuses_a_log_whose_attitude_never_changes(recording, tmp_path):
+    """Straight and level in still air (the log's attitude constant): the images cannot place the footage,
+    and that is what the result says; the placement given stays."""
+    from mavlink_bridge.trajectory import read_telemetry, write_telemetry
+
+    _, folder, _ = recording
+    rows = read_telemetry(folder.parent / "telemetry.csv")
+    still = write_telemetry(tmp_path / "still.csv", [replace(r, q=rows[0].q) for r in rows])
+    res = footage(str(folder), config=load_companion_config("configs/companion.yaml"), out=tmp_path,
+                  weights=str(shipped_weights("fast")), telemetry=still, sync_s=1.0, quiet=True)  # fmt: skip
+    assert not res.sync.trusted and res.log_origin_us == read_telemetry(still)[0].t_us
+    assert res.sync.why_not

@@ -1,0 +1,125 @@
+"""Where recorded footage lies on its flight log's clock, found from the images (``companion footage --sync-s``).
+
+A video and the autopilot's log are started by different hands and clocks: a clapper, the camera's file time
+or the operator's note put them within seconds of each other, and a second of error turns every bearing by
+the rotation in that second. The images say the rest: the background's motion between consecutive frames
+(detector.egomotion, the service's own measurement) is set against the motion the log's attitude predicts
+between the two frames' log times, for every placement of the footage on a grid (``SYNC_STEP_MS`` steps,
+``search_s`` either side of the one given); the squared differences summed over the frames are smallest
+where the footage lies (:class:`~companion.latency.LatencyEstimator` with a wide grid, the same fit the
+service uses for the camera's latency). The placement is trusted when the fit there is good (within
+``MAX_RMS_PX`` a point) and clearly better than at any placement more than ``DISTINCT_S`` away (the airframe's
+motion in turbulence does not repeat; straight and level in still air says nothing, and that is said).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from companion.latency import INFORMATIVE_SPREAD_PX2, MAX_RMS_PX, LatencyEstimator
+from detector.egomotion import BackgroundMotion
+from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry
+
+__all__ = ["LogSync", "SYNC_STEP_MS", "sync_to_log"]
+
+SYNC_STEP_MS = 20.0
+DISTINCT_S = 0.5  # a runner-up placement this far from the best must fit clearly worse
+DISTINCT_RATIO = 1.5  # its rms at least this many times the best's
+MIN_SAMPLES = 20
+
+
+@dataclass(frozen=True)
+class LogSync:
+    """The placement found: the log time of the first frame, how far it moved from the one given, over how
+    many frame pairs, the fit there and at the one given, the best fit more than DISTINCT_S away, and
+    whether to use it (and if not, why)."""
+
+    log_origin_us: int
+    moved_s: float
+    samples: int
+    rms_px: float
+    rms_px_given: float
+    runner_up_rms_px: float
+    trusted: bool
+    why_not: str | None = None
+
+    def describe(self) -> str:
+        if not self.samples:
+            return f"not found: {self.why_not}"
+        fit = (f"{self.moved_s:+.3f} s from the placement given, over {self.samples} frame pairs (rms "
+               f"{self.rms_px:.2f} px a point there, {self.rms_px_given:.2f} px at the placement given, "
+               f"{self.runner_up_rms_px:.2f} px at the best more than {DISTINCT_S:g} s away)")  # fmt: skip
+        return fit if self.trusted else f"{fit}: not used, {self.why_not}"
+
+
+def sync_to_log(frames: Iterator[tuple[int, np.ndarray]], fps: float, log: FlightLog, log_origin_us: int,
+                search_s: float, k, mount, ignore_regions=(), max_frames: int = 900,
+                stale_us: int = 200_000) -> LogSync:  # fmt: skip
+    """The footage's placement on ``log``'s clock: ``frames`` ((index, grey image) in order, at ``fps``)
+    whose first frame is taken to be at log time ``log_origin_us`` give the image motion over their first
+    ``max_frames``; the placement within ``search_s`` of that one that fits the log's attitude best.
+    ``k``, ``mount``: the camera's intrinsics and mount (companion.pipeline.intrinsics_for, mount_for)."""
+    period_us = 1e6 / fps
+    motion = BackgroundMotion(ignore_regions=ignore_regions)
+    pairs: list[tuple[int, int, np.ndarray]] = []
+    prev = None
+    for index, image in frames:
+        if index >= max_frames:
+            break
+        m = motion.update(image, True)
+        if m is not None and prev == index - 1:
+            t = log_origin_us + int(round(index * period_us))
+            pairs.append((t - int(round(period_us)), t, m))
+        prev = index
+    given = LogSync(log_origin_us, 0.0, 0, float("nan"), float("nan"), float("nan"), False)
+    if len(pairs) < MIN_SAMPLES:
+        return _refused(given, f"{len(pairs)} frame pairs with a measured image motion (at least {MIN_SAMPLES})")
+    # The attitude is looked up at a frame's log time minus the lag, so a lag L puts the first frame at log
+    # time log_origin_us - L. A placement is judged on the frame pairs it puts inside the log's attitude,
+    # when they are at least half of them (a video that runs on after the log stopped is still placed).
+    lags_ms = np.arange(-np.floor(search_s * 1e3 / SYNC_STEP_MS), np.floor(search_s * 1e3 / SYNC_STEP_MS) + 1)
+    lags_ms = lags_ms * SYNC_STEP_MS
+    tel = RecordedTelemetry(log, 0, 0, stale_us)  # companion time = log time
+    est = LatencyEstimator(k, mount, keep=None, lags_ms=lags_ms)
+    for t_a, t_b, m in pairs:
+        est.add(t_a, t_b, m, tel.attitudes_at, partial=True)
+    rows = est.sample_rows()
+    if len(rows):
+        spread = np.nanmax(rows, axis=1) - np.nanmin(rows, axis=1)
+        rows = rows[spread >= INFORMATIVE_SPREAD_PX2]
+    count = np.isfinite(rows).sum(axis=0) if len(rows) else np.zeros(len(lags_ms), int)
+    judged = count >= max(MIN_SAMPLES, len(pairs) // 2)
+    if not judged.any():
+        why = ("the airframe hardly turned: the image motion tells no placement from another" if len(rows) else
+               f"no placement within {search_s:g} s puts half the footage's frame pairs inside the log")
+        return _refused(given, why)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mse = np.where(judged, np.nansum(rows, axis=0) / np.maximum(count, 1) / est.n_points, np.inf)
+    j = int(np.argmin(mse))
+    lag = float(lags_ms[j])
+    if 0 < j < len(mse) - 1 and np.isfinite(mse[j - 1]) and np.isfinite(mse[j + 1]):
+        a, b, c = mse[j - 1], mse[j], mse[j + 1]
+        if a - 2 * b + c > 0:
+            lag += 0.5 * (a - c) / (a - 2 * b + c) * SYNC_STEP_MS
+    rms = np.sqrt(mse)
+    far = np.abs(lags_ms - lag) > DISTINCT_S * 1e3
+    runner = float(rms[far].min()) if far.any() else float("inf")
+    at_given = float(rms[int(np.argmin(np.abs(lags_ms)))])
+    found = LogSync(log_origin_us - int(round(lag * 1000)), -lag / 1e3, int(count[j]), float(rms[j]), at_given,
+                    runner, True)  # fmt: skip
+    if j in (0, len(mse) - 1):
+        return _refused(found, "the best fit is at the edge of the search (widen --sync-s)")
+    if found.rms_px > MAX_RMS_PX:
+        return _refused(found, f"the best fit is {found.rms_px:.1f} px a point off (at most {MAX_RMS_PX:g})")
+    if runner < DISTINCT_RATIO * found.rms_px:
+        return _refused(found, f"a placement more than {DISTINCT_S:g} s away fits almost as well")
+    return found
+
+
+def _refused(s: LogSync, why: str) -> LogSync:
+    from dataclasses import replace
+
+    return replace(s, trusted=False, why_not=why)
