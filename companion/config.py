@@ -106,6 +106,10 @@ class ServiceGroundConfig(GroundConfig):
     # null: the autopilot's height above terrain where it sends one (MAVLink ALTITUDE), else its height above
     # home (flat ground at the home's level).
     ground_amsl_m: float | None = check(in_range(-500.0, 9000.0), None)
+    # The view-fixed test (detector.parallax.view_fixed_motion): a track that holds still in the image while
+    # the airframe turns (a part of the own aircraft in view, overlay text) is not confirmed while it does; the
+    # same min_motion_px, tolerance and min_hits. Needs attitude; a still airframe gives no verdict.
+    reject_view_fixed: bool = True
 
 
 @dataclass(frozen=True)

@@ -451,7 +451,8 @@ def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: Text
         if res.processed and res.with_attitude == 0:
             p("  telemetry: no frame fell inside the log's attitude: check --telemetry-offset-s or --footage-start")
         p(f"  camera latency against the log: {latency_line(h.camera_latency)}")
-        p(f"  ground-motion test: {h.ground_held_tracks} tracks held back as ground")
+        p(f"  ground-motion test: {h.ground_held_tracks} tracks held back as ground; view-fixed test: "
+          f"{h.view_held_tracks} held back as fixed in the view")
     if cfg.service.image_motion:
         p(f"  image motion (no attitude): {h.motion_frames} frames placed, {h.motion_unmeasured} too plain to measure")
     p(f"  confirmed tracks: {len(res.tracks)}")

@@ -15,7 +15,15 @@ from dataclasses import replace as dc_replace
 import numpy as np
 
 from companion.config import CameraConfig, ServiceGroundConfig, ThreatConfig
-from companion.geometry import Bearing, CameraIntrinsics, CameraMount, destination_point, ned_offset_m, pixel_bearing
+from companion.geometry import (
+    Bearing,
+    CameraIntrinsics,
+    CameraMount,
+    body_direction_to_pixel,
+    destination_point,
+    ned_offset_m,
+    pixel_bearing,
+)
 from companion.threat import (
     alert_severity,
     alert_text,
@@ -29,9 +37,9 @@ from companion.threat import (
 from detector.candidates import Candidate, merge_fragments
 from detector.config import TrackerConfig
 from detector.egomotion import apply_affine, compose_affine, invert_affine
-from detector.parallax import GroundMotion, ground_motion_frame
+from detector.parallax import GroundMotion, ViewFixed, ground_motion_frame, view_fixed_motion
 from detector.tracker import Track, TrackPoint, WindowTracker
-from mavlink_bridge.attitude import Attitude, Position
+from mavlink_bridge.attitude import Attitude, Position, quaternion_to_matrix
 from mavlink_bridge.messages import DetectionReport, TrafficReport
 
 __all__ = ["TrackReport", "Pipeline", "REPORT_ID_MAX", "intrinsics_for", "mount_for", "position_at"]
@@ -112,7 +120,7 @@ class Pipeline:
         self.ground = ground
         self.k = intrinsics_for(camera)
         self.mount = mount_for(camera)
-        gate = self._ground_gate if ground is not None and ground.reject else None
+        gate = self._confirm_gate if ground is not None and (ground.reject or ground.reject_view_fixed) else None
         # Fragments are merged here, in image pixels, before the tracking frame moves the centroids (the
         # bearings and the angular size are the merged object's); the tracker gets whole objects.
         self._merge_px = tracker.merge_px
@@ -121,8 +129,10 @@ class Pipeline:
         self._own: dict[int, tuple[float, float, float, float]] = {}
         self._origin: tuple[float, float] | None = None  # lat, lon of the local NED frame
         self._own_keep = 4 * tracker.history_len  # frames of own states kept (a history spans fewer hits)
-        self.held: dict[int, GroundMotion] = {}  # live tracks the ground test holds back now
-        self.newly_held: list[tuple[int, GroundMotion]] = []
+        # frame index -> (the attitude of the tracker's frame, its azimuth reference), frames with their own
+        self._views: dict[int, tuple[Attitude, float]] = {}
+        self.held: dict[int, GroundMotion | ViewFixed] = {}  # live tracks the ground or view-fixed test holds back
+        self.newly_held: list[tuple[int, GroundMotion | ViewFixed]] = []
         self.height_source: str | None = None  # of the last frame's height above ground (for logs)
         self._hist: dict[int, _Hist] = {}
         self.frame_index = -1
@@ -264,6 +274,7 @@ class Pipeline:
             candidates = merge_fragments(candidates, self._merge_px)
         stab = self._stabilise(candidates, attitude, motion)
         self._note_own(position, attitude is not None)
+        self._note_view(attitude)
         tracks = [self._unstabilise(t, stab) for t in self.tracker.update(list(stab.values()), self.frame_index, t_us)]
         self.ended = [self._unstabilise(t, stab) for t in self.tracker.ended]
         self.ended_report_ids = {}
@@ -383,19 +394,67 @@ class Pipeline:
         north, east = ned_offset_m(self._origin[0], self._origin[1], position.lat_deg, position.lon_deg)
         self._own[self.frame_index] = (north, east, -h, self._stab.az_ref)
 
+    def _confirm_gate(self, track_id: int, history: tuple[TrackPoint, ...]) -> bool:
+        """The tracker's confirmation gate: False while the track moves with the camera's view
+        (``ground.reject_view_fixed``) or as a ground point (``ground.reject``)."""
+        if self.ground.reject_view_fixed and not self._view_gate(track_id, history):
+            return False
+        return self._ground_gate(track_id, history) if self.ground.reject else True
+
+    def _hold(self, track_id: int, res: GroundMotion | ViewFixed | None, held: bool) -> bool:
+        """Whether the test's verdict ``res`` (``held``) holds the track back (noted in ``held``, once in
+        ``newly_held``)."""
+        if res is None or not held:
+            return False
+        if track_id not in self.held or self.held[track_id].kind != res.kind:
+            self.newly_held.append((track_id, res))
+        self.held[track_id] = res
+        return True
+
     def _ground_gate(self, track_id: int, history: tuple[TrackPoint, ...]) -> bool:
-        """The tracker's confirmation gate: False while the track moves as a ground point."""
+        """False while the track moves as a ground point."""
         own = [self._own.get(p.frame_index) for p in history]
         if any(o is None for o in own) or len({o[3] for o in own}) > 1:
             return True  # a hit without its own state, or across a reset of the tracking frame: no verdict
         res = ground_motion_frame([(p.x_px, p.y_px) for p in history], [o[:3] for o in own], self.k.fx_px,
                                   own[0][3], self.ground)  # fmt: skip
-        if res is None or not res.ground:
+        return not self._hold(track_id, res, res is not None and res.ground)
+
+    # -- view-fixed test -----------------------------------------------------------------------------------
+
+    def _note_view(self, attitude: Attitude | None) -> None:
+        """This frame's attitude for the view-fixed test: only a frame's own (the tracking frame is then
+        built from it); frames without give the test no verdict."""
+        if self.ground is None or not self.ground.reject_view_fixed:
+            return
+        self._views.pop(self.frame_index - self._own_keep, None)
+        if attitude is not None and self._stab.az_ref is not None:
+            self._views[self.frame_index] = (attitude, self._stab.az_ref)
+
+    def _view_gate(self, track_id: int, history: tuple[TrackPoint, ...]) -> bool:
+        """False while the track holds still in the image as the airframe turns (view_fixed_motion): the first
+        third of its hits are taken back into their frames' images, and that point is followed through every
+        hit's attitude into the tracking frame."""
+        views = [self._views.get(p.frame_index) for p in history]
+        if len(history) < self.ground.min_hits or any(v is None for v in views) or len({v[1] for v in views}) > 1:
+            return True  # a hit without its own attitude, or across a reset of the tracking frame: no verdict
+        az_ref = views[0][1]
+        k = max(2, len(history) // 3)
+        first = [self._tracker_to_pixel(p.x_px, p.y_px, v[0], az_ref)
+                 for p, v in zip(history[:k], views[:k], strict=True)]  # fmt: skip
+        if any(q is None for q in first):
             return True
-        if track_id not in self.held:
-            self.newly_held.append((track_id, res))
-        self.held[track_id] = res
-        return False
+        u, v = sum(q[0] for q in first) / k, sum(q[1] for q in first) / k
+        fixed = [self._stab.at(pixel_bearing(u, v, self.k, self.mount, att), az_ref) for att, _ in views]
+        res = view_fixed_motion([(p.x_px, p.y_px) for p in history], fixed, self.ground)
+        return not self._hold(track_id, res, res is not None and res.held)
+
+    def _tracker_to_pixel(self, x: float, y: float, attitude: Attitude, az_ref: float) -> tuple[float, float] | None:
+        """A tracking-frame point in the image taken under ``attitude`` (None: behind the camera)."""
+        az, el = self._stab.direction(x, y, az_ref)
+        a, e = math.radians(az), math.radians(el)
+        d_ned = np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), -math.sin(e)])
+        return body_direction_to_pixel(quaternion_to_matrix(attitude.q).T @ d_ned, self.k, self.mount)
 
 
 def _wrap180(a: float) -> float:
@@ -420,6 +479,15 @@ class _Stabiliser:
         if self.az_ref is None or abs(_wrap180(heading_deg - self.az_ref)) > 60.0:
             self.az_ref = heading_deg
         return (self.f * math.radians(_wrap180(az_deg - self.az_ref)), -self.f * math.radians(el_deg))
+
+    def at(self, bearing: Bearing, az_ref: float) -> tuple[float, float]:
+        """An earth-frame bearing in the tracking frame of azimuth reference ``az_ref`` (no reset)."""
+        az, el = bearing.azimuth_deg, bearing.elevation_deg
+        return self.f * math.radians(_wrap180(az - az_ref)), -self.f * math.radians(el)
+
+    def direction(self, x: float, y: float, az_ref: float) -> tuple[float, float]:
+        """A tracking-frame point's azimuth and elevation (deg)."""
+        return az_ref + math.degrees(x / self.f), -math.degrees(y / self.f)
 
 
 def position_at(position: Position | None, velocity, t_us: int) -> Position | None:

@@ -119,6 +119,7 @@ class Health:
     send_errors: int = 0  # messages a link or an encoder refused (logged each time; detection goes on)
     confirmed_tracks: int = 0
     ground_held_tracks: int = 0  # tracks the ground-motion test held back (each counted once)
+    view_held_tracks: int = 0  # tracks the view-fixed test held back (still in the image as the airframe turned)
     messages: dict[str, int] = field(default_factory=dict)
     inference_ms: deque = field(default_factory=lambda: deque(maxlen=512))
     latency_ms: deque = field(default_factory=lambda: deque(maxlen=512))
@@ -478,6 +479,13 @@ class Service:
         unix_us = int((time.time() - (time.monotonic_ns() // 1000 - t_us) / 1e6) * 1e6)
         tracks, reports = self.pipeline.step(cands, t_us, unix_us, att, pos, motion)
         for tid, g in self.pipeline.newly_held:  # tentative tracks: the tracker's id, no reported id yet
+            if g.kind == "view":
+                h.view_held_tracks += 1
+                log.info("tracker track %d held back by the view-fixed test: %s", tid, g.describe())
+                self._log_event("track_held_view_fixed", tracker_id=tid, frame_seq=frame.seq,
+                                capture_t_us=frame.t_us, exposure_t_us=t_us, spread_px=round(g.spread_px, 2),
+                                residual_px=round(g.residual_px, 2), hits=g.hits)  # fmt: skip
+                continue
             h.ground_held_tracks += 1
             log.info("tracker track %d held back by the ground-motion test: %s", tid, g.describe())
             self._log_event("track_held_ground", tracker_id=tid, frame_seq=frame.seq, capture_t_us=frame.t_us,

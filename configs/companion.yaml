@@ -65,6 +65,9 @@ ground:                      # ground-motion test (detector.parallax): a track t
   ground_amsl_m: null        # a number: height above ground = AMSL altitude minus this (flat ground of known
                              # height); null: the autopilot's height above terrain (MAVLink ALTITUDE) where
                              # it sends one, else its height above home (flat ground at home's level)
+  reject_view_fixed: true    # view-fixed test: a track that holds still in the image while the airframe rocks
+                             # or turns (a wheel, wing or propeller edge in view) is not confirmed while it
+                             # does; needs attitude and a camera fixed to the airframe (off on a gimbal)
 threat:
   assumed_span_m: 10.0       # light aircraft; range = span / angular size
 service:

@@ -46,7 +46,7 @@ import numpy as np
 
 from detector.config import GroundConfig
 
-__all__ = ["GroundMotion", "GroundGate", "ground_motion", "ground_motion_frame"]
+__all__ = ["GroundMotion", "GroundGate", "ViewFixed", "ground_motion", "ground_motion_frame", "view_fixed_motion"]
 
 
 @dataclass(frozen=True)
@@ -57,6 +57,7 @@ class GroundMotion:
     predicted_px: tuple[float, float]  # a fixed ground point on the track's first rays
     hits: int  # hits the test looked at
     ground: bool
+    kind: str = "ground"
 
     @property
     def predicted_len_px(self) -> float:
@@ -121,6 +122,51 @@ def ground_motion_frame(
     deg = 180.0 / math.pi / f_px
     return _motion(az_ref_deg + xf * deg, -yf * deg, az_ref_deg + xl * deg, -yl * deg, p_first, p_last, n, f_px,
                    cfg)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ViewFixed:
+    """The view-fixed test's figures for one track, in tracking-frame pixels: how far a point fixed in the
+    camera's view strays over the track's hits (rms about its mean), how far the track's path is from that
+    point's (rms, both about their means), and whether the track is held back."""
+
+    spread_px: float
+    residual_px: float
+    hits: int
+    held: bool
+    kind: str = "view"
+
+    def describe(self) -> str:
+        verdict = "moves as a point fixed in the camera's view" if self.held else "does not move with the view"
+        return (f"{verdict}: {self.residual_px:.1f} px rms off that point's path over {self.hits} hits, which the "
+                f"airframe's rotation spread {self.spread_px:.1f} px rms")  # fmt: skip
+
+
+def view_fixed_motion(xy: Sequence[tuple[float, float]], fixed_xy: Sequence[tuple[float, float]],
+                      cfg: GroundConfig) -> ViewFixed | None:  # fmt: skip
+    """The view-fixed test over one track's hits (oldest first), in tracking-frame pixels: ``xy`` the track's
+    positions, ``fixed_xy`` where a point fixed in the camera's view (at the track's first image position) is
+    seen at each hit, which the airframe's rotation moves. A part of the own aircraft in view (a wing or
+    propeller edge, a wheel, a pitot tube) or overlay text holds still in the image as a collision course
+    holds still in the tracking frame; while the airframe turns the two part. Held back when the rotation
+    spreads the fixed point's path by at least half ``cfg.min_motion_px`` rms (about ``min_motion_px`` end to
+    end) and the track's path, both about their means, is within ``cfg.tolerance`` times that of it. The whole
+    path is compared, not its ends: turbulence rocks the airframe back and forth, and a path that returns to
+    where it began is still told apart. None with fewer than ``cfg.min_hits`` hits or non-finite input; an
+    airframe held still (a hover, straight and level in still air) gives no verdict, since nothing tells the
+    two apart then."""
+    n = len(xy)
+    if n < cfg.min_hits or len(fixed_xy) != n:
+        return None
+    a = np.asarray(xy, dtype=float)
+    b = np.asarray(fixed_xy, dtype=float)
+    if not (np.isfinite(a).all() and np.isfinite(b).all()):
+        return None
+    a = a - a.mean(axis=0)
+    b = b - b.mean(axis=0)
+    spread = float(np.sqrt((b**2).sum(axis=1).mean()))
+    resid = float(np.sqrt(((a - b) ** 2).sum(axis=1).mean()))
+    return ViewFixed(spread, resid, n, spread >= 0.5 * cfg.min_motion_px and resid <= cfg.tolerance * spread)
 
 
 def ground_motion(

@@ -367,3 +367,44 @@ def test_sync_refuses_a_log_whose_attitude_never_changes(recording, tmp_path):
                   weights=str(shipped_weights("fast")), telemetry=still, sync_s=1.0, quiet=True)  # fmt: skip
     assert not res.sync.trusted and res.log_origin_us == read_telemetry(still)[0].t_us
     assert res.sync.why_not
+
+
+def test_with_the_log_a_blob_fixed_in_the_view_is_held_back_and_logged(recording, tmp_path):
+    """A recording whose log has the airframe rocking gently (0.2 deg at 0.5 Hz) and a detector that answers
+    a fixed pixel in every frame (a wheel or wing edge in view) besides an aircraft on a constant bearing
+    (which the rocking moves in the image): the view-fixed test holds the wheel back (logged once as
+    track_held_view_fixed, counted in the summary) and only the aircraft is confirmed. With
+    ground.reject_view_fixed off the wheel is confirmed too."""
+    from companion.geometry import body_direction_to_pixel
+    from companion.pipeline import intrinsics_for, mount_for
+    from detector.candidates import Candidate
+    from mavlink_bridge.attitude import quaternion_to_matrix
+    from mavlink_bridge.trajectory import sample_at, synth_telemetry, write_telemetry
+
+    _, folder, _ = recording  # the frames carry the clock; the stub below is the network
+    rows = synth_telemetry(duration_s=4.0, roll_amp_deg=0.2, pitch_amp_deg=0.2, yaw_amp_deg=0.0, period_s=2.0)
+    log = write_telemetry(tmp_path / "rocking.csv", rows)
+    base = load_companion_config("configs/companion.yaml")
+    cfg = replace(base, camera=replace(base.camera, latency_auto=False))  # the frames' motion is not the log's
+    k, mount = intrinsics_for(cfg.camera), mount_for(cfg.camera)
+    ahead = np.array([np.cos(np.radians(93)), np.sin(np.radians(93)), np.tan(np.radians(2))])  # NED, fixed
+
+    class Stub:
+        def __init__(self):
+            self.i = 0
+
+        def detect(self, image):
+            q, _ = sample_at(rows, rows[0].t_us + self.i * 1e6 / 15.0)
+            self.i += 1
+            a = body_direction_to_pixel(quaternion_to_matrix(q).T @ ahead, k, mount)
+            return [Candidate(x, y, int(x) - 3, int(y) - 2, 7, 5, 30, 0.99995, 1.0)
+                    for x, y in (a, (150.0, 900.0))]  # fmt: skip
+
+    res = footage(str(folder), config=cfg, out=tmp_path / "on", detector=Stub(), telemetry=log, quiet=True)
+    assert res.health.view_held_tracks == 1 and len(res.tracks) == 1
+    assert _lines(res.tracks_path)[0]["x_px"] > 300  # the aircraft, not the wheel at x 150
+    held = [r for r in read_log(res.state_dir / "log").records if r["event"] == "track_held_view_fixed"]
+    assert len(held) == 1 and held[0]["residual_px"] < 0.25 * held[0]["spread_px"]
+    off = replace(cfg, ground=replace(cfg.ground, reject_view_fixed=False))
+    res = footage(str(folder), config=off, out=tmp_path / "off", detector=Stub(), telemetry=log, quiet=True)
+    assert res.health.view_held_tracks == 0 and len(res.tracks) == 2

@@ -200,3 +200,56 @@ def test_the_pipeline_reports_a_near_aircraft_seen_as_blobs_as_one_object():
     _, tracks, reports = run(None)
     assert len(tracks) == 2 and len(reports) == 2
     assert sorted(r.track.candidate.centroid_x_px for r in reports) == [643.0, 653.0]
+
+
+def fly_turbulent(pipeline: Pipeline, n: int = 60, amp_deg: float = 0.2, fixed_px=(120.0, 880.0)):
+    """Level flight north as in ``fly``, the airframe rolling and pitching ``amp_deg`` at 0.5 Hz (light
+    turbulence): each frame one candidate at a fixed image pixel (a wing edge or wheel in view, ``fixed_px``)
+    and one on an aircraft at a constant bearing (5 deg right, 8 deg down, moving in the image as the
+    airframe turns). Returns the track ids reported per role, and the tracks newly held back."""
+    from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
+
+    cam = pipeline.camera
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    aircraft = np.array([np.cos(np.radians(5)), np.sin(np.radians(5)), np.tan(np.radians(8))])
+    reported: dict[str, set[int]] = {"fixed": set(), "aircraft": set()}
+    held = []
+    for i in range(n):
+        t = i / FPS
+        w = 2 * np.pi * 0.5 * t
+        q = euler_to_quaternion(amp_deg * np.sin(w), amp_deg * np.sin(w + 1.0), 0.0)
+        att = Attitude(q, int(t * 1e6))
+        lat, lon, _ = destination_point(LAT0, LON0, 0.0, 0.0, 0.0, 55.0 * t)
+        pos = Position(lat, lon, GROUND_AMSL + HEIGHT, int(t * 1e6), HEIGHT)
+        a = body_direction_to_pixel(quaternion_to_matrix(q).T @ aircraft, k, mount)
+        _, reports = pipeline.step([cand(*a), cand(*fixed_px)], int(t * 1e6),
+                                   1_700_000_000_000_000 + int(t * 1e6), att, pos)  # fmt: skip
+        held += pipeline.newly_held
+        for r in reports:
+            c = r.track.candidate
+            role = "aircraft" if abs(c.centroid_x_px - a[0]) < 1 and abs(c.centroid_y_px - a[1]) < 1 else "fixed"
+            reported[role].add(r.track.track_id)
+    return reported, held
+
+
+def test_a_blob_fixed_in_the_view_is_held_back_while_the_airframe_turns():
+    """A wing edge or wheel the network answers holds still in the image; in turbulence the tracking frame
+    moves it by the airframe's rotation (2 deg is about 110 px here), by less than a 10 px region between
+    frames, so the paper's filter confirms it as a steady target ahead. The view-fixed test holds it back
+    (named once, with its figures) and reports the aircraft, which holds its bearing and so moves in the
+    image instead; with ground.reject_view_fixed off both are reported."""
+    reported, held = fly_turbulent(pipeline(ServiceGroundConfig()))
+    assert len(reported["aircraft"]) == 1 and reported["fixed"] == set()
+    assert len(held) == 1 and held[0][1].kind == "view" and held[0][1].held
+    g = held[0][1]
+    assert g.spread_px > 2.0 and g.residual_px < 0.25 * g.spread_px
+    assert "moves as a point fixed in the camera's view" in g.describe()
+    reported, held = fly_turbulent(pipeline(ServiceGroundConfig(reject_view_fixed=False)))
+    assert len(reported["aircraft"]) == 1 and len(reported["fixed"]) == 1 and held == []
+
+
+def test_a_still_airframe_gives_the_view_fixed_test_no_verdict():
+    """Straight and level in still air a blob fixed in the view and one at a constant bearing look alike:
+    both are confirmed (a fixed camera lists its fixed parts in detector.ignore_regions instead)."""
+    reported, held = fly_turbulent(pipeline(ServiceGroundConfig()), amp_deg=0.0)
+    assert len(reported["aircraft"]) == 1 and len(reported["fixed"]) == 1 and held == []
