@@ -466,13 +466,14 @@ def test_precision_int8_runs_the_int8_model_exported_beside_the_weights_and_only
 
 
 @needs_ov
-def test_shipped_int8_model_is_the_shipped_fast_weights_quantized():
-    """The shipped ``segnet16-int8.xml`` records the SHA-256 of the shipped ``segnet16.pt``: retraining the
-    weights without exporting the INT8 model again fails here, not in flight. It runs as openvino-int8 and
-    finds what the fp32 network finds on a simulated aircraft."""
-    from detector.weights import file_sha256, shipped_weights
+@pytest.mark.parametrize("name", ["segnet16.pt", "segnet16-hardneg.pt"])
+def test_shipped_int8_model_is_the_shipped_fast_weights_quantized(name):
+    """The shipped ``segnet16-int8.xml`` (and ``segnet16-hardneg-int8.xml``) records the SHA-256 of the
+    shipped weights beside it: retraining the weights without exporting the INT8 model again fails here, not
+    in flight. It runs as openvino-int8 and finds what the fp32 network finds on a simulated aircraft."""
+    from detector.weights import file_sha256, resolve_weights
 
-    weights = shipped_weights("fast")
+    weights = resolve_weights(name)
     det = Detector.from_config(Config(detector=DetectorConfig(backend="openvino", precision="int8")), weights)
     assert det.backend_name == "openvino-int8" and det.backend.weights_sha256 == file_sha256(weights)
     ref = Detector.from_config(Config(detector=DetectorConfig(backend="openvino", precision="fp32")), weights)
