@@ -133,6 +133,9 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--sync-s", type=float, default=None, metavar="S",
                    help="find the footage's placement on the log from the images, within S seconds of the one "
                         "given (the image motion against the log's attitude); used when it is clear")  # fmt: skip
+    p.add_argument("--labels", default=None, metavar="CSV",
+                   help="score the confirmed tracks against box labels (frame,x,y,w,h[,object]; frame: a file "
+                        "name of the folder or a frame index) as the AOT challenge does: OUT/score.json")  # fmt: skip
     p.add_argument("--out", default="runs/footage", help="where tracks.jsonl and the service's state go")
     _add_set(p)
     p.set_defaults(func=_footage)

@@ -46,6 +46,7 @@ from companion.logsync import LogSync, sync_to_log
 from companion.pipeline import TrackReport, finite_or_none
 from companion.service import Health
 from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableSource, SourceError, open_source
+from detector.evaluation.aot import MIN_ENCOUNTER_FRAMES, FootageScore, read_box_labels, score_reports
 from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry, read_flight_log
 
 __all__ = ["FootageResult", "TrackSummary", "footage", "footage_config", "log_origin_us", "main_footage",
@@ -93,6 +94,7 @@ class FootageResult:
     log_origin_us: int | None = None  # the log time of the first frame
     with_attitude: int = 0  # frames processed with the log's attitude at their time
     sync: LogSync | None = None  # the placement on the log found from the images (--sync-s)
+    score: FootageScore | None = None  # against the labels (--labels)
 
     @property
     def footage_s(self) -> float:
@@ -162,6 +164,17 @@ def log_origin_us(log: FlightLog, offset_s: float | None = None, footage_start: 
     if when.tzinfo is None:
         raise _config_error(f"--footage-start: {footage_start!r} has no time zone (add Z for UTC, or +HH:MM)")
     return int(round(when.timestamp() * 1e6)) - log.unix_offset_us
+
+
+def _score(res: FootageResult, truth: dict, out: Path) -> FootageScore:
+    """The confirmed tracks' reports against the labels (detector.evaluation.aot), written to out/score.json."""
+    beyond = sorted(f for f in truth if f >= res.frames)
+    truth = {f: b for f, b in truth.items() if f < res.frames}
+    reports = [(f, s.track_id, (x, y, w, h)) for s in res.tracks.values() for f, x, y, w, h in s.boxes]
+    score = score_reports(reports, truth, res.frames, res.fps)
+    d = score.as_dict() | {"labels_beyond_the_recording": len(beyond)}
+    (out / "score.json").write_text(json.dumps(d, indent=1) + "\n", encoding="utf-8")
+    return score
 
 
 def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, search_s: float) -> LogSync:
@@ -266,6 +279,7 @@ def footage(
     telemetry_offset_s: float | None = None,
     footage_start: str | None = None,
     sync_s: float | None = None,
+    labels: str | Path | None = None,
     detector=None,
     quiet: bool = False,
     stream: TextIO | None = None,
@@ -301,6 +315,11 @@ def footage(
         src.close()
         raise
     names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
+    try:
+        truth = None if labels is None else read_box_labels(labels, names)
+    except BaseException:
+        src.close()
+        raise
 
     def frames():
         f, index = first, 0
@@ -334,6 +353,8 @@ def footage(
     res.source = spec
     res.sync = sync
     src.close()
+    if truth is not None:
+        res.score = _score(res, truth, out)
     if not quiet:
         print_footage_summary(res, cfg, stream)
     return res
@@ -461,8 +482,27 @@ def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: Text
         p(f"  T{s.track_id}: frames {s.first_frame}-{s.last_frame} ({s.first_frame / res.fps:.2f}-"
           f"{s.last_frame / res.fps:.2f} s), reported in {s.frames_reported}{coll}, peak confidence "
           f"{s.peak_confidence:.4f}; at confirmation: {s.alert}")
+    if res.score is not None:
+        _print_score(res.score, p)
     p(f"  tracks: {res.tracks_path}; detection log: {res.state_dir / 'log'}"
-      + (f"; video: {res.video_path}" if res.video_path else ""))
+      + (f"; video: {res.video_path}" if res.video_path else "")
+      + ("; score: " + str(res.tracks_path.parent / "score.json") if res.score is not None else ""))
+
+
+def _print_score(sc: FootageScore, p) -> None:
+    """The score against the labels, as the AOT challenge counts (detector.evaluation.aot)."""
+    found = sum(e.detected_frame is not None for e in sc.encounters)
+    p(f"  against the labels (AOT rules: extended IoU >= 0.2 a match, < 0.02 false; detected at 15 matches of "
+      f"one track in 30 frames): {found} of {len(sc.encounters)} encounters detected; "
+      f"{len(sc.false_track_ids)} false-alarm tracks ({sc.false_alarms_per_hour:.1f} an hour of footage), "
+      f"{sc.false_reports} false reports of {sc.reports}")
+    for e in sc.encounters:
+        when = ("not detected" if e.detected_frame is None else
+                f"detected at frame {e.detected_frame} ({(e.detected_frame - e.first_frame) / sc.fps:.2f} s "
+                f"after its first label) by T{e.track_id}")  # fmt: skip
+        short = "" if e.scored_as_challenge else f", under the challenge's {MIN_ENCOUNTER_FRAMES} frames"
+        p(f"    object {e.object_id}, frames {e.first_frame}-{e.last_frame} ({e.labelled_frames} labelled{short}): "
+          f"{when}; a matching report in {e.matched_frames} of its frames")
 
 
 def main_footage(args) -> int:
@@ -477,5 +517,5 @@ def main_footage(args) -> int:
                   hfov_deg=args.hfov_deg, weights=args.weights, video=args.video,
                   whole_frames=args.whole_frames, telemetry=args.telemetry,
                   telemetry_offset_s=args.telemetry_offset_s, footage_start=args.footage_start,
-                  sync_s=args.sync_s)  # fmt: skip
+                  sync_s=args.sync_s, labels=args.labels)  # fmt: skip
     return 130 if res.interrupted else 0

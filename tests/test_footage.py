@@ -408,3 +408,41 @@ def test_with_the_log_a_blob_fixed_in_the_view_is_held_back_and_logged(recording
     off = replace(cfg, ground=replace(cfg.ground, reject_view_fixed=False))
     res = footage(str(folder), config=off, out=tmp_path / "off", detector=Stub(), telemetry=log, quiet=True)
     assert res.health.view_held_tracks == 0 and len(res.tracks) == 2
+
+
+def _labels_from_truth(folder, path, dx=0):
+    """The simulator's aircraft boxes as a labels.csv by file name (moved ``dx`` px)."""
+    rows = ["frame,x,y,w,h"]
+    for r in _truth(folder):
+        b = r["aircraft"][0]["bbox"]
+        if b:
+            rows.append(f"{r['frame_index']:06d}.png,{b[0] + dx},{b[1]},{b[2]},{b[3]}")
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def test_footage_scores_its_tracks_against_the_labels(recording, tmp_path, capsys):
+    """T1 from 1.6 km with the simulator's boxes as labels, confirmed after 1 s: the one encounter is
+    detected at the 15th matching report of T1 (frame 29), with no false alarm, in the summary and in
+    score.json. The same labels moved 300 px make every report false (one false-alarm track) and the
+    encounter missed. A label file with a bad row exits 2 naming its file and line."""
+    _, folder, _ = recording
+    weights = str(shipped_weights("fast"))
+    labels = _labels_from_truth(folder, tmp_path / "labels.csv")
+    out = tmp_path / "good"
+    assert main(["footage", str(folder), "--labels", str(labels), "--set", "tracker.window_s=1.0", "--out",
+                 str(out), "--weights", weights]) == 0  # fmt: skip
+    text = capsys.readouterr().out
+    assert "1 of 1 encounters detected; 0 false-alarm tracks" in text
+    score = json.loads((out / "score.json").read_text())
+    (enc,) = score["encounters"]
+    assert (enc["detected_frame"], enc["track_id"], enc["labelled_frames"]) == (29, 1, N_FRAMES)
+    assert score["false_alarm_tracks"] == [] and score["detection_rate"] == 1.0
+    moved = _labels_from_truth(folder, tmp_path / "moved.csv", dx=300)
+    res = footage(str(folder), config=load_companion_config("configs/companion.yaml"), out=tmp_path / "moved",
+                  weights=weights, labels=moved, quiet=True)  # fmt: skip
+    assert res.score.false_track_ids == {1} and res.score.encounters[0].detected_frame is None
+    bad = tmp_path / "bad.csv"
+    bad.write_text("frame,x,y,w,h\n000001.png,1,2,3\n")
+    assert main(["footage", str(folder), "--labels", str(bad), "--out", str(tmp_path / "bad")]) == 2
+    assert f"{bad}:2: expected frame,x,y,w,h[,object], got 4 fields" in capsys.readouterr().err
