@@ -166,6 +166,23 @@ def log_origin_us(log: FlightLog, offset_s: float | None = None, footage_start: 
     return int(round(when.timestamp() * 1e6)) - log.unix_offset_us
 
 
+def _flight(base: CompanionConfig, telemetry: str | Path | FlightLog | None, offset_s: float | None,
+            footage_start: str | None, sync_s: float | None) -> tuple[FlightLog | None, int | None]:  # fmt: skip
+    """The flight's log (read, unless given read) and the log time of the first frame, the options checked."""
+    if telemetry is None:
+        if offset_s is not None or footage_start is not None or sync_s is not None:
+            raise _config_error("--telemetry-offset-s, --footage-start and --sync-s place the footage on a flight "
+                                "log's clock: give the log as --telemetry")  # fmt: skip
+        return None, None
+    if sync_s is not None and not (math.isfinite(sync_s) and SYNC_RANGE_S[0] <= sync_s <= SYNC_RANGE_S[1]):
+        raise _config_error(f"--sync-s: {sync_s:g} is not allowed (must be {SYNC_RANGE_S[0]:g} to "
+                            f"{SYNC_RANGE_S[1]:g} seconds)")  # fmt: skip
+    flight = telemetry
+    if not isinstance(flight, FlightLog):
+        flight = read_flight_log(telemetry, base.mavlink.telemetry.autopilot_system_id)
+    return flight, log_origin_us(flight, offset_s, footage_start)
+
+
 def _score(res: FootageResult, truth: dict, out: Path) -> FootageScore:
     """The confirmed tracks' reports against the labels (detector.evaluation.aot), written to out/score.json."""
     beyond = sorted(f for f in truth if f >= res.frames)
@@ -291,16 +308,7 @@ def footage(
     stream = stream or sys.stdout
     out = Path(out)
     base = config or CompanionConfig()
-    flight = telemetry
-    if telemetry is not None and not isinstance(telemetry, FlightLog):
-        flight = read_flight_log(telemetry, base.mavlink.telemetry.autopilot_system_id)
-    origin = None if flight is None else log_origin_us(flight, telemetry_offset_s, footage_start)
-    if flight is None and (telemetry_offset_s is not None or footage_start is not None or sync_s is not None):
-        raise _config_error("--telemetry-offset-s, --footage-start and --sync-s place the footage on a flight "
-                            "log's clock: give the log as --telemetry")  # fmt: skip
-    if sync_s is not None and not (math.isfinite(sync_s) and SYNC_RANGE_S[0] <= sync_s <= SYNC_RANGE_S[1]):
-        raise _config_error(f"--sync-s: {sync_s:g} is not allowed (must be {SYNC_RANGE_S[0]:g} to "
-                            f"{SYNC_RANGE_S[1]:g} seconds)")  # fmt: skip
+    flight, origin = _flight(base, telemetry, telemetry_offset_s, footage_start, sync_s)
     src = open_footage(spec)
     try:
         first = src.read()
@@ -310,14 +318,10 @@ def footage(
         rate = _resolve_fps(src, fps, base)
         cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
                              whole_frames=whole_frames, out=out, with_log=flight is not None)  # fmt: skip
+        names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
+        truth = None if labels is None else read_box_labels(labels, names)
         det = detector or build_detector(cfg, weights)
     except BaseException:  # a bad option or weights file: the recording is released before the error goes out
-        src.close()
-        raise
-    names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
-    try:
-        truth = None if labels is None else read_box_labels(labels, names)
-    except BaseException:
         src.close()
         raise
 
@@ -496,12 +500,20 @@ def _print_score(sc: FootageScore, p) -> None:
       f"one track in 30 frames): {found} of {len(sc.encounters)} encounters detected; "
       f"{len(sc.false_track_ids)} false-alarm tracks ({sc.false_alarms_per_hour:.1f} an hour of footage), "
       f"{sc.false_reports} false reports of {sc.reports}")
+    counted = [e for e in sc.encounters if e.counted]
+    if counted:
+        p(f"  encounter detection rate (ranged encounters of {MIN_ENCOUNTER_FRAMES}+ frames within 330 m, "
+          f"detected at 300 m or beyond): {sc.edr:.3f} ({sum(e.detected_for_edr for e in counted)} of {len(counted)})")
     for e in sc.encounters:
         when = ("not detected" if e.detected_frame is None else
                 f"detected at frame {e.detected_frame} ({(e.detected_frame - e.first_frame) / sc.fps:.2f} s "
                 f"after its first label) by T{e.track_id}")  # fmt: skip
-        short = "" if e.scored_as_challenge else f", under the challenge's {MIN_ENCOUNTER_FRAMES} frames"
-        p(f"    object {e.object_id}, frames {e.first_frame}-{e.last_frame} ({e.labelled_frames} labelled{short}): "
+        if e.detected_range_m is not None:
+            when += f" at {e.detected_range_m:.0f} m"
+        note = "" if e.counted or e.min_range_m is None else ", not counted in the EDR"
+        if e.min_range_m is not None:
+            note = f", nearest {e.min_range_m:.0f} m{note}"
+        p(f"    object {e.object_id}, frames {e.first_frame}-{e.last_frame} ({e.labelled_frames} labelled{note}): "
           f"{when}; a matching report in {e.matched_frames} of its frames")
 
 

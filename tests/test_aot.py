@@ -3,11 +3,13 @@
 
 from __future__ import annotations
 
+import json
+import math
 import re
 
 import pytest
 
-from detector.evaluation.aot import LabelFileError, eiou, read_box_labels, score_reports
+from detector.evaluation.aot import Label, LabelFileError, eiou, read_aot_groundtruth, read_box_labels, score_reports
 
 
 def test_extended_iou_grows_small_boxes_to_100_px2():
@@ -40,8 +42,8 @@ def test_encounters_split_at_gaps_and_are_detected_at_15_matches_in_30_frames(tm
     enc = {(e.object_id, e.first_frame): e for e in sc.encounters}
     assert sorted(enc) == [("a", 0), ("a", 50), ("b", 0)]
     assert enc[("a", 0)].detected_frame == 24 and enc[("a", 0)].track_id == 7 and enc[("a", 0)].matched_frames == 30
-    assert enc[("a", 50)].detected_frame is None and not enc[("a", 50)].scored_as_challenge
-    assert enc[("b", 0)].detected_frame is None and enc[("b", 0)].scored_as_challenge
+    assert enc[("a", 50)].detected_frame is None and enc[("b", 0)].detected_frame is None
+    assert not any(e.counted for e in enc.values()) and math.isnan(sc.edr)  # no ranges: no EDR
     assert sc.false_track_ids == {9, 11} and sc.false_reports == 2
     assert sc.false_alarms_per_hour == pytest.approx(2 / (61 / 15.0 / 3600.0))
     assert sc.detection_rate == pytest.approx(1 / 3)
@@ -49,13 +51,14 @@ def test_encounters_split_at_gaps_and_are_detected_at_15_matches_in_30_frames(tm
 
 def test_an_image_folders_labels_name_its_files(tmp_path):
     labels = read_box_labels(_rows(tmp_path, "b.png,1,2,3,4\n"), names=["a.png", "b.png"])
-    assert labels == {1: [((1.0, 2.0, 3.0, 4.0), "1")]}
+    assert labels == {1: [Label((1.0, 2.0, 3.0, 4.0), "1", None)]}
 
 
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("0,1,2,3\n", ":1: expected frame,x,y,w,h[,object], got 4 fields"),
+        ("0,1,2,3\n", ":1: expected frame,x,y,w,h[,object[,range_m]], got 4 fields"),
+        ("0,1,2,3,4,a,-5\n", ":1: range_m must be positive"),
         ("frame,x,y,w,h\n0,1,2,0,4\n", ":2: box width and height must be positive"),
         ("x.png,1,2,3,4\n", ":1: frame 'x.png' is not a frame index"),
         ("0,a,2,3,4\n", ":1: box values must be numbers"),
@@ -71,3 +74,59 @@ def test_missing_label_file_is_named(tmp_path):
     with pytest.raises(LabelFileError, match="cannot read the label file"):
         read_box_labels(tmp_path / "none.csv")
 
+
+
+def _aot(tmp_path, flights):
+    """A groundtruth.json as the AOT challenge ships it: samples -> flight -> entities."""
+    p = tmp_path / "groundtruth.json"
+    p.write_text(json.dumps({"metadata": {}, "samples": {f: {"metadata": {}, "entities": e}
+                                                         for f, e in flights.items()}}))  # fmt: skip
+    return p
+
+
+def _entity(flight, frame, oid=None, bb=None, rng=None):
+    e = {"time": 1_550_844_897_919_368_155 + frame * 100_000_000, "blob": {"frame": frame},
+         "flight_id": flight, "img_name": f"{frame:04d}{flight}.png", "labels": {"is_above_horizon": -1}}  # fmt: skip
+    if oid is not None:
+        e |= {"id": oid, "bb": bb}
+        e["blob"]["range_distance_m"] = float("nan") if rng is None else rng
+    return e
+
+
+def test_the_challenges_groundtruth_with_ranges_gives_its_encounter_detection_rate(tmp_path):
+    """A planned aircraft closing from 1000 m to 250 m over frames 0-75 (10 m a frame) and a bird (no
+    range): only the planned aircraft's frames at 700 m or nearer (30-75) make its encounter, counted (46
+    frames, within 330 m). Detected at frame 44 (a 15th match, 560 m): detected for the EDR. A report on the
+    bird is not false. Read by image name for a folder of the flight's frames, by blob.frame otherwise."""
+    ents = [_entity("f1", f, "Airplane1", [400.0, 300.0, 8.0, 6.0], 1000.0 - 10.0 * f) for f in range(76)]
+    ents += [_entity("f1", f, "Bird2", [900.0, 100.0, 5.0, 5.0]) for f in range(20)]
+    ents += [_entity("f1", f) for f in range(76, 90)]  # frames with nothing in them
+    path = _aot(tmp_path, {"f1": ents})
+    names = [f"{f:04d}f1.png" for f in range(90)]
+    labels = read_aot_groundtruth(path, names=names)
+    assert labels == read_aot_groundtruth(path) and len(labels) == 90 and labels[80] == []
+    reports = [(f, 3, (401.0, 300.0, 7.0, 6.0)) for f in range(30, 76)] + [(5, 8, (900.0, 100.0, 5.0, 5.0))]
+    sc = score_reports(reports, labels, frames=90, fps=10.0)
+    enc = {e.object_id: e for e in sc.encounters}
+    plane = enc["Airplane1"]
+    assert (plane.first_frame, plane.labelled_frames, plane.min_range_m) == (30, 46, 250.0)
+    assert plane.counted and plane.detected_frame == 44 and plane.detected_range_m == 560.0 and plane.detected_for_edr
+    assert not enc["Bird2"].counted and sc.edr == 1.0 and sc.false_track_ids == set()
+    # detected only at 290 m (frame 71), more than 30 frames after the encounter's start: not for the EDR
+    late = score_reports([(f, 3, (401.0, 300.0, 7.0, 6.0)) for f in range(57, 76)], labels, frames=90, fps=10.0)
+    (p2,) = [e for e in late.encounters if e.object_id == "Airplane1"]
+    assert p2.detected_frame == 71 and p2.detected_range_m == 290.0 and not p2.detected_for_edr and late.edr == 0.0
+
+
+def test_a_groundtruth_with_several_flights_is_read_for_the_folders_flight(tmp_path):
+    path = _aot(tmp_path, {"f1": [_entity("f1", 0, "A", [1, 2, 3, 4], 500.0)],
+                           "f2": [_entity("f2", 0, "B", [5, 6, 7, 8], 600.0)]})  # fmt: skip
+    labels = read_aot_groundtruth(path, names=["0000f2.png"])
+    assert labels == {0: [Label((5.0, 6.0, 7.0, 8.0), "B", 600.0)]}
+    with pytest.raises(LabelFileError, match="2 flights; a video's frames cannot say which"):
+        read_aot_groundtruth(path)
+    assert read_box_labels(path, names=["0000f1.png"])[0][0].object_id == "A"  # .json goes here too
+    bad = tmp_path / "bad.json"
+    bad.write_text("{}")
+    with pytest.raises(LabelFileError, match="not an AOT groundtruth.json"):
+        read_box_labels(bad)

@@ -9,15 +9,20 @@ its encounter and false-alarm rules, from its published metric code.
   of its frame is under ``FALSE_EIOU`` (0.02); in between it is neither.
 - An object's labelled frames split into encounters at gaps of more than ``GAP_FRAMES`` (3) frames. An
   encounter is detected at the first frame where one track id has matched it in ``HITS`` (15) of the last
-  ``WINDOW`` (30) frames. The challenge also counts only encounters of at least 30 labelled frames that
-  come within 330 m, first detected beyond 300 m; without ranges every encounter is scored, and the short
-  ones are marked.
+  ``WINDOW`` (30) frames.
+- With ranges (the challenge's planned aircraft): only frames at ``MAX_RANGE_M`` (700 m) or nearer make
+  encounters; an encounter counts for the encounter detection rate (EDR) when it has ``MIN_ENCOUNTER_FRAMES``
+  (30) such frames and comes within ``VALID_RANGE_M`` (330 m), and is detected for it when the detection comes
+  at ``EDR_RANGE_M`` (300 m) or beyond, or within ``WINDOW`` frames of the encounter's start. An object
+  without ranges (the challenge's unplanned ones: birds, other aircraft) is matched like any label, so a
+  report on it is not false, and its encounters are scored but not counted in the EDR.
 - False alarms: distinct track ids with at least one false report, per hour of footage.
 
-contract: :func:`read_box_labels` reads ``frame,x,y,w,h[,object]`` rows (frame: a file name of an image
-folder or a frame index; an empty box: a frame with no aircraft); :func:`score_reports` scores
-``(frame, track id, (x, y, w, h))`` reports against them (:class:`FootageScore`). As in the challenge the
-labels are taken as complete: a frame they do not list has no aircraft, so a report there is false.
+contract: :func:`read_box_labels` reads ``frame,x,y,w,h[,object[,range_m]]`` rows (frame: a file name of an
+image folder or a frame index; an empty box: a frame with no aircraft), :func:`read_aot_groundtruth` one flight
+of the challenge's ``groundtruth.json``; :func:`score_reports` scores ``(frame, track id, (x, y, w, h))``
+reports against them (:class:`FootageScore`). As in the challenge the labels are taken as complete: a frame
+they do not list has no aircraft, so a report there is false.
 """
 
 from __future__ import annotations
@@ -31,7 +36,8 @@ from pathlib import Path
 
 from detector.errors import DetectorError
 
-__all__ = ["EncounterResult", "FootageScore", "LabelFileError", "eiou", "read_box_labels", "score_reports"]
+__all__ = ["EncounterResult", "FootageScore", "Label", "LabelFileError", "eiou", "read_aot_groundtruth",
+           "read_box_labels", "score_reports"]  # fmt: skip
 
 Box = tuple[float, float, float, float]
 
@@ -42,10 +48,23 @@ GAP_FRAMES = 3
 WINDOW = 30
 HITS = 15
 MIN_ENCOUNTER_FRAMES = 30
+MAX_RANGE_M = 700.0
+VALID_RANGE_M = 330.0
+EDR_RANGE_M = 300.0
 
 
 class LabelFileError(DetectorError):
-    """A label file is missing or holds a row that is not ``frame,x,y,w,h[,object]``; names file and line."""
+    """A label file is missing or holds a row that is not ``frame,x,y,w,h[,object[,range_m]]``; names file and
+    line."""
+
+
+@dataclass(frozen=True)
+class Label:
+    """One labelled object in one frame: its box, its object id and, where known, its range."""
+
+    box: Box
+    object_id: str = "1"
+    range_m: float | None = None
 
 
 def _extended(b: Box) -> Box:
@@ -70,14 +89,17 @@ def eiou(a: Box, b: Box) -> float:
     return inter / (aw * ah + bw * bh - inter)
 
 
-def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> dict[int, list[tuple[Box, str]]]:
-    """Labels by frame index: ``frame,x,y,w,h[,object]`` rows of the CSV at ``path`` (a header row and
-    ``#`` comments allowed). ``frame`` is a frame index, or where ``names`` (an image folder's files, in
-    order) is given, one of those names. Without an object column every box is object "1". A frame listed
-    with an empty box, like one not listed, has no aircraft."""
+def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> dict[int, list[Label]]:
+    """Labels by frame index: ``frame,x,y,w,h[,object[,range_m]]`` rows of the CSV at ``path`` (a header row
+    and ``#`` comments allowed), or the challenge's ``groundtruth.json`` (:func:`read_aot_groundtruth`, its one
+    flight or the one named as the folder is). ``frame`` is a frame index, or where ``names`` (an image
+    folder's files, in order) is given, one of those names. Without an object column every box is object
+    "1". A frame listed with an empty box, like one not listed, has no aircraft."""
     p = Path(path)
+    if p.suffix.lower() == ".json":
+        return read_aot_groundtruth(p, names=names)
     index = {n: i for i, n in enumerate(names)} if names is not None else None
-    out: dict[int, list[tuple[Box, str]]] = {}
+    out: dict[int, list[Label]] = {}
     try:
         f = p.open(newline="", encoding="utf-8")
     except OSError as e:
@@ -89,8 +111,8 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> dic
             if lineno == 1 and row[0].strip().lower() == "frame":
                 continue
             where = f"{p}:{lineno}"
-            if len(row) not in (5, 6):
-                raise LabelFileError(f"{where}: expected frame,x,y,w,h[,object], got {len(row)} fields")
+            if len(row) not in (5, 6, 7):
+                raise LabelFileError(f"{where}: expected frame,x,y,w,h[,object[,range_m]], got {len(row)} fields")
             key = row[0].strip()
             if index is not None and key in index:
                 frame = index[key]
@@ -113,15 +135,81 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> dic
             if not (w > 0 and h > 0) or not all(math.isfinite(v) for v in (x, y, w, h)):
                 raise LabelFileError(f"{where}: box width and height must be positive and finite, got w={w:g}, "
                                      f"h={h:g}")  # fmt: skip
-            boxes.append(((x, y, w, h), row[5].strip() if len(row) == 6 and row[5].strip() else "1"))
+            rng = None
+            if len(row) == 7 and row[6].strip():
+                try:
+                    rng = float(row[6])
+                except ValueError:
+                    raise LabelFileError(f"{where}: range_m must be a number, got {row[6]!r}") from None
+                if not (rng > 0 and math.isfinite(rng)):
+                    raise LabelFileError(f"{where}: range_m must be positive, got {rng:g}")
+            oid = row[5].strip() if len(row) >= 6 and row[5].strip() else "1"
+            boxes.append(Label((x, y, w, h), oid, rng))
     if not out:
-        raise LabelFileError(f"{p}: no label rows (frame,x,y,w,h[,object])")
+        raise LabelFileError(f"{p}: no label rows (frame,x,y,w,h[,object[,range_m]])")
+    return out
+
+
+def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
+                         names: Sequence[str] | None = None) -> dict[int, list[Label]]:  # fmt: skip
+    """One flight of the AOT challenge's ``groundtruth.json`` (``samples`` -> flight id -> ``entities``, each
+    with ``blob.frame``, ``img_name`` and, for an object, ``id``, ``bb`` [left, top, width, height] and
+    ``blob.range_distance_m``, NaN for an unplanned one): ``flight_id``, else the flight whose frames
+    ``names`` lists (an image folder ``Images/<flight id>/``), else the file's only flight. Frames are found
+    by image name where ``names`` is given, else by ``blob.frame``."""
+    import json
+
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except OSError as e:
+        raise LabelFileError(f"{p}: cannot read the label file ({e.strerror})") from None
+    except ValueError as e:
+        raise LabelFileError(f"{p}: not JSON ({e})") from None
+    samples = data.get("samples") if isinstance(data, dict) else None
+    if not isinstance(samples, dict) or not samples:
+        raise LabelFileError(f"{p}: not an AOT groundtruth.json (no \"samples\" object of flights)")
+    index = {n: i for i, n in enumerate(names)} if names is not None else None
+    if flight_id is None:
+        if len(samples) == 1:
+            flight_id = next(iter(samples))
+        elif index is not None:
+            hits = [f for f, s in samples.items() if any(e.get("img_name") in index for e in s.get("entities", ()))]
+            if len(hits) != 1:
+                raise LabelFileError(f"{p}: {len(samples)} flights, {len(hits)} of them name this folder's images")
+            flight_id = hits[0]
+        else:
+            raise LabelFileError(f"{p}: {len(samples)} flights; a video's frames cannot say which (give the "
+                                 "flight's image folder)")  # fmt: skip
+    if flight_id not in samples:
+        raise LabelFileError(f"{p}: no flight {flight_id!r}")
+    out: dict[int, list[Label]] = {}
+    for i, e in enumerate(samples[flight_id].get("entities", ())):
+        where = f"{p}: flight {flight_id} entity {i}"
+        try:
+            frame = index[e["img_name"]] if index is not None else int(e["blob"]["frame"])
+        except (KeyError, TypeError, ValueError):
+            if index is not None and isinstance(e, dict) and "img_name" in e:
+                continue  # a frame of the flight that is not in this folder
+            raise LabelFileError(f"{where}: no img_name / blob.frame") from None
+        boxes = out.setdefault(frame, [])
+        if "bb" not in e:
+            continue
+        try:
+            x, y, w, h = (float(v) for v in e["bb"])
+        except (TypeError, ValueError):
+            raise LabelFileError(f"{where}: bb must be [left, top, width, height], got {e['bb']!r}") from None
+        rng = e.get("blob", {}).get("range_distance_m")
+        rng = float(rng) if isinstance(rng, int | float) and math.isfinite(rng) and rng > 0 else None
+        if w > 0 and h > 0:
+            boxes.append(Label((x, y, w, h), str(e.get("id", "1")), rng))
     return out
 
 
 @dataclass(frozen=True)
 class EncounterResult:
-    """One object's run of labelled frames: its span, whether and when it was detected and by which track."""
+    """One object's run of labelled frames: its span, whether and when it was detected and by which track,
+    and with ranges the range at detection, the nearest range and whether the challenge counts it."""
 
     object_id: str
     first_frame: int
@@ -130,11 +218,22 @@ class EncounterResult:
     detected_frame: int | None
     track_id: int | None
     matched_frames: int  # labelled frames with a matching report (any track)
+    detected_range_m: float | None = None
+    min_range_m: float | None = None
 
     @property
-    def scored_as_challenge(self) -> bool:
-        """Long enough for the challenge's rule (at least MIN_ENCOUNTER_FRAMES labelled frames)."""
-        return self.labelled_frames >= MIN_ENCOUNTER_FRAMES
+    def counted(self) -> bool:
+        """Counted in the encounter detection rate: ranged, MIN_ENCOUNTER_FRAMES frames, within VALID_RANGE_M."""
+        return (self.min_range_m is not None and self.labelled_frames >= MIN_ENCOUNTER_FRAMES
+                and self.min_range_m <= VALID_RANGE_M)  # fmt: skip
+
+    @property
+    def detected_for_edr(self) -> bool:
+        """Detected at EDR_RANGE_M or beyond, or within WINDOW frames of the encounter's start."""
+        if self.detected_frame is None:
+            return False
+        far = self.detected_range_m is not None and self.detected_range_m >= EDR_RANGE_M
+        return far or self.detected_frame - self.first_frame < WINDOW
 
 
 @dataclass
@@ -155,9 +254,16 @@ class FootageScore:
 
     @property
     def detection_rate(self) -> float:
+        """Share of all encounters detected at all."""
         if not self.encounters:
             return math.nan
         return sum(e.detected_frame is not None for e in self.encounters) / len(self.encounters)
+
+    @property
+    def edr(self) -> float:
+        """The challenge's encounter detection rate over the encounters it counts (NaN: none, no ranges)."""
+        counted = [e for e in self.encounters if e.counted]
+        return sum(e.detected_for_edr for e in counted) / len(counted) if counted else math.nan
 
     @property
     def false_alarms_per_hour(self) -> float:
@@ -166,17 +272,24 @@ class FootageScore:
     def as_dict(self) -> dict:
         return {
             "frames": self.frames, "fps": self.fps, "hours": self.hours,
-            "encounters": [e.__dict__ | {"scored_as_challenge": e.scored_as_challenge} for e in self.encounters],
-            "detection_rate": self.detection_rate, "false_alarm_tracks": sorted(self.false_track_ids),
-            "false_alarms_per_hour": self.false_alarms_per_hour, "false_reports": self.false_reports,
-            "reports": self.reports, "unjudged_reports": self.unjudged_reports,
+            "encounters": [e.__dict__ | {"counted": e.counted, "detected_for_edr": e.detected_for_edr}
+                           for e in self.encounters],
+            "detection_rate": self.detection_rate, "edr": self.edr,
+            "false_alarm_tracks": sorted(self.false_track_ids), "false_alarms_per_hour": self.false_alarms_per_hour,
+            "false_reports": self.false_reports, "reports": self.reports, "unjudged_reports": self.unjudged_reports,
         }  # fmt: skip
 
 
-def _encounters(labels: dict[int, list[tuple[Box, str]]]) -> list[tuple[str, list[int]]]:
+def _encounters(labels: dict[int, list[Label]]) -> list[tuple[str, list[int]]]:
+    """Each object's runs of frames (split at gaps over GAP_FRAMES); a ranged object's frames only at
+    MAX_RANGE_M or nearer."""
     by_object: dict[str, list[int]] = defaultdict(list)
+    ranged = {lb.object_id for ls in labels.values() for lb in ls if lb.range_m is not None}
+    def near(lb: Label) -> bool:
+        return lb.object_id not in ranged or (lb.range_m is not None and lb.range_m <= MAX_RANGE_M)
+
     for frame in sorted(labels):
-        for oid in {oid for _, oid in labels[frame]}:
+        for oid in {lb.object_id for lb in labels[frame] if near(lb)}:
             by_object[oid].append(frame)
     out = []
     for oid, frames in sorted(by_object.items()):
@@ -190,17 +303,17 @@ def _encounters(labels: dict[int, list[tuple[Box, str]]]) -> list[tuple[str, lis
     return out
 
 
-def score_reports(reports: Iterable[tuple[int, int, Box]], labels: dict[int, list[tuple[Box, str]]],
+def score_reports(reports: Iterable[tuple[int, int, Box]], labels: dict[int, list[Label]],
                   frames: int, fps: float) -> FootageScore:  # fmt: skip
     """Score ``(frame, track id, box)`` reports against ``labels`` (:func:`read_box_labels`)."""
     res = FootageScore(frames, fps)
-    hits: dict[tuple[str, int], dict[int, list[int]]] = defaultdict(lambda: defaultdict(list))  # (obj, frame)
+    hits: dict[tuple[str, int], set[int]] = defaultdict(set)  # (object, frame) -> tracks matching it there
     for frame, tid, box in reports:
         res.reports += 1
-        best = [(eiou(box, lb), oid) for lb, oid in labels.get(frame, ())]
-        matched = [oid for v, oid in best if v >= MATCH_EIOU]
-        for oid in set(matched):
-            hits[(oid, frame)][tid].append(frame)
+        best = [(eiou(box, lb.box), lb.object_id) for lb in labels.get(frame, ())]
+        matched = {oid for v, oid in best if v >= MATCH_EIOU}
+        for oid in matched:
+            hits[(oid, frame)].add(tid)
         if not matched:
             if all(v < FALSE_EIOU for v, _ in best):
                 res.false_reports += 1
@@ -209,11 +322,8 @@ def score_reports(reports: Iterable[tuple[int, int, Box]], labels: dict[int, lis
                 res.unjudged_reports += 1
     for oid, run in _encounters(labels):
         per_track: dict[int, list[int]] = defaultdict(list)
-        matched_frames = 0
         for f in run:
-            tracks = hits.get((oid, f), {})
-            matched_frames += bool(tracks)
-            for tid in tracks:
+            for tid in hits.get((oid, f), ()):
                 per_track[tid].append(f)
         detected, by = None, None
         for tid, fs in per_track.items():
@@ -221,5 +331,9 @@ def score_reports(reports: Iterable[tuple[int, int, Box]], labels: dict[int, lis
                 if i + 1 >= HITS and f - fs[i + 1 - HITS] < WINDOW and (detected is None or f < detected):
                     detected, by = f, tid
                     break
-        res.encounters.append(EncounterResult(oid, run[0], run[-1], len(run), detected, by, matched_frames))
+        ranges = {f: lb.range_m for f in run for lb in labels[f] if lb.object_id == oid and lb.range_m is not None}
+        res.encounters.append(EncounterResult(
+            oid, run[0], run[-1], len(run), detected, by, sum(bool(hits.get((oid, f))) for f in run),
+            ranges.get(detected) if detected is not None else None, min(ranges.values()) if ranges else None,
+        ))  # fmt: skip
     return res
