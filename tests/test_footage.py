@@ -445,4 +445,4 @@ def test_footage_scores_its_tracks_against_the_labels(recording, tmp_path, capsy
     bad = tmp_path / "bad.csv"
     bad.write_text("frame,x,y,w,h\n000001.png,1,2,3\n")
     assert main(["footage", str(folder), "--labels", str(bad), "--out", str(tmp_path / "bad")]) == 2
-    assert f"{bad}:2: expected frame,x,y,w,h[,object], got 4 fields" in capsys.readouterr().err
+    assert f"{bad}:2: expected frame,x,y,w,h[,object[,range_m]], got 4 fields" in capsys.readouterr().err
