@@ -124,15 +124,19 @@ def open_footage(spec: str) -> FrameSource:
     return open_source(spec, fps=None)
 
 
-def _resolve_fps(src: FrameSource, fps: float | None, cfg: CompanionConfig) -> float:
-    """The recording's frame rate: ``--fps``, else a video file's own, else ``camera.fps`` of the config."""
+def _resolve_fps(src: FrameSource, fps: float | None, cfg: CompanionConfig, labels_fps: float | None = None) -> float:
+    """The recording's frame rate: ``--fps``, else a video file's own, else the labels' capture times' (the AOT
+    challenge's groundtruth), else ``camera.fps`` of the config."""
     if fps is not None:
         lo, hi = FPS_RANGE
         if not (math.isfinite(fps) and lo <= fps <= hi):
             raise _config_error(f"--fps: {fps:g} is not allowed (must be {lo:g} to {hi:g} frames per second)")
         return float(fps)
     own = getattr(src, "file_fps", None)
-    return float(own) if own else cfg.camera.fps
+    if own:
+        return float(own)
+    lo, hi = FPS_RANGE
+    return float(labels_fps) if labels_fps is not None and lo <= labels_fps <= hi else cfg.camera.fps
 
 
 def _config_error(message: str) -> Exception:
@@ -315,11 +319,11 @@ def footage(
         if first is None:
             raise SourceError(f"footage: {spec}: no frame could be read (not a video or image this OpenCV decodes)")
         height, width = first.image.shape
-        rate = _resolve_fps(src, fps, base)
-        cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
-                             whole_frames=whole_frames, out=out, with_log=flight is not None)  # fmt: skip
         names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
         truth = None if labels is None else read_box_labels(labels, names)
+        rate = _resolve_fps(src, fps, base, None if truth is None else truth.fps)
+        cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
+                             whole_frames=whole_frames, out=out, with_log=flight is not None)  # fmt: skip
         det = detector or build_detector(cfg, weights)
     except BaseException:  # a bad option or weights file: the recording is released before the error goes out
         src.close()
@@ -502,8 +506,10 @@ def _print_score(sc: FootageScore, p) -> None:
       f"{sc.false_reports} false reports of {sc.reports}")
     counted = [e for e in sc.encounters if e.counted]
     if counted:
+        by = ", ".join(f"{k} {d} of {n}" for k, (d, n) in sorted(sc.edr_by_horizon().items()))
         p(f"  encounter detection rate (ranged encounters of {MIN_ENCOUNTER_FRAMES}+ frames within 330 m, "
-          f"detected at 300 m or beyond): {sc.edr:.3f} ({sum(e.detected_for_edr for e in counted)} of {len(counted)})")
+          f"detected at 300 m or beyond): {sc.edr:.3f} ({sum(e.detected_for_edr for e in counted)} of "
+          f"{len(counted)}; by the horizon: {by})")
     for e in sc.encounters:
         when = ("not detected" if e.detected_frame is None else
                 f"detected at frame {e.detected_frame} ({(e.detected_frame - e.first_frame) / sc.fps:.2f} s "
@@ -511,6 +517,8 @@ def _print_score(sc: FootageScore, p) -> None:
         if e.detected_range_m is not None:
             when += f" at {e.detected_range_m:.0f} m"
         note = "" if e.counted or e.min_range_m is None else ", not counted in the EDR"
+        if e.horizon is not None:
+            note += f", {e.horizon} horizon"
         if e.min_range_m is not None:
             note = f", nearest {e.min_range_m:.0f} m{note}"
         p(f"    object {e.object_id}, frames {e.first_frame}-{e.last_frame} ({e.labelled_frames} labelled{note}): "

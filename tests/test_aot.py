@@ -112,6 +112,8 @@ def test_the_challenges_groundtruth_with_ranges_gives_its_encounter_detection_ra
     assert (plane.first_frame, plane.labelled_frames, plane.min_range_m) == (30, 46, 250.0)
     assert plane.counted and plane.detected_frame == 44 and plane.detected_range_m == 560.0 and plane.detected_for_edr
     assert not enc["Bird2"].counted and sc.edr == 1.0 and sc.false_track_ids == set()
+    assert plane.horizon == "below" and sc.edr_by_horizon() == {"below": (1, 1)}
+    assert labels.fps == pytest.approx(10.0)  # the entities' capture times, 100 ms apart
     # detected only at 290 m (frame 71), more than 30 frames after the encounter's start: not for the EDR
     late = score_reports([(f, 3, (401.0, 300.0, 7.0, 6.0)) for f in range(57, 76)], labels, frames=90, fps=10.0)
     (p2,) = [e for e in late.encounters if e.object_id == "Airplane1"]
@@ -122,7 +124,7 @@ def test_a_groundtruth_with_several_flights_is_read_for_the_folders_flight(tmp_p
     path = _aot(tmp_path, {"f1": [_entity("f1", 0, "A", [1, 2, 3, 4], 500.0)],
                            "f2": [_entity("f2", 0, "B", [5, 6, 7, 8], 600.0)]})  # fmt: skip
     labels = read_aot_groundtruth(path, names=["0000f2.png"])
-    assert labels == {0: [Label((5.0, 6.0, 7.0, 8.0), "B", 600.0)]}
+    assert labels == {0: [Label((5.0, 6.0, 7.0, 8.0), "B", 600.0, -1)]}
     with pytest.raises(LabelFileError, match="2 flights; a video's frames cannot say which"):
         read_aot_groundtruth(path)
     assert read_box_labels(path, names=["0000f1.png"])[0][0].object_id == "A"  # .json goes here too

@@ -446,3 +446,28 @@ def test_footage_scores_its_tracks_against_the_labels(recording, tmp_path, capsy
     bad.write_text("frame,x,y,w,h\n000001.png,1,2,3\n")
     assert main(["footage", str(folder), "--labels", str(bad), "--out", str(tmp_path / "bad")]) == 2
     assert f"{bad}:2: expected frame,x,y,w,h[,object[,range_m]], got 4 fields" in capsys.readouterr().err
+
+
+def test_the_challenges_groundtruth_gives_the_frame_rate_and_scores_the_flight(recording, tmp_path):
+    """The T1 frames with a groundtruth.json in the AOT challenge's form whose capture times are 200 ms apart
+    and whose aircraft has no range (an unplanned object): the folder has no rate of its own, so the labels'
+    5 Hz is the recording's and the tracker's 2 s are 10 frames (confirmed at frame 10); the encounter is
+    detected and, without ranges, not counted in the EDR."""
+    _, folder, _ = recording
+    ents = []
+    for r in _truth(folder):
+        e = {"time": 1_550_000_000_000_000_000 + r["frame_index"] * 200_000_000, "flight_id": "T1",
+             "blob": {"frame": r["frame_index"], "range_distance_m": float("nan")},
+             "img_name": f"{r['frame_index']:06d}.png", "labels": {"is_above_horizon": -1}}  # fmt: skip
+        b = r["aircraft"][0]["bbox"]
+        if b:
+            e |= {"id": "Airplane1", "bb": [float(v) for v in b]}
+        ents.append(e)
+    gt = tmp_path / "groundtruth.json"
+    gt.write_text(json.dumps({"metadata": {}, "samples": {"T1": {"metadata": {}, "entities": ents}}}))
+    res = footage(str(folder), config=load_companion_config("configs/companion.yaml"), out=tmp_path,
+                  weights=str(shipped_weights("fast")), labels=gt, quiet=True)  # fmt: skip
+    assert res.fps == pytest.approx(5.0) and res.tracks[1].first_frame == 10
+    (enc,) = res.score.encounters
+    assert enc.detected_frame == 24 and enc.horizon == "below" and not enc.counted
+    assert res.score.false_track_ids == set()

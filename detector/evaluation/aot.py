@@ -36,7 +36,7 @@ from pathlib import Path
 
 from detector.errors import DetectorError
 
-__all__ = ["EncounterResult", "FootageScore", "Label", "LabelFileError", "eiou", "read_aot_groundtruth",
+__all__ = ["EncounterResult", "FootageScore", "Label", "LabelFileError", "Labels", "eiou", "read_aot_groundtruth",
            "read_box_labels", "score_reports"]  # fmt: skip
 
 Box = tuple[float, float, float, float]
@@ -60,11 +60,20 @@ class LabelFileError(DetectorError):
 
 @dataclass(frozen=True)
 class Label:
-    """One labelled object in one frame: its box, its object id and, where known, its range."""
+    """One labelled object in one frame: its box, its object id and, where known, its range and whether it is
+    above the horizon (1), below it (-1) or unclear (0)."""
 
     box: Box
     object_id: str = "1"
     range_m: float | None = None
+    horizon: int | None = None
+
+
+class Labels(dict):
+    """Labels by frame index (``dict[int, list[Label]]``), with the frame rate the labels' own capture times
+    give where they have them (``fps``; the challenge's ``time`` stamps), else None."""
+
+    fps: float | None = None
 
 
 def _extended(b: Box) -> Box:
@@ -89,7 +98,7 @@ def eiou(a: Box, b: Box) -> float:
     return inter / (aw * ah + bw * bh - inter)
 
 
-def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> dict[int, list[Label]]:
+def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> Labels:
     """Labels by frame index: ``frame,x,y,w,h[,object[,range_m]]`` rows of the CSV at ``path`` (a header row
     and ``#`` comments allowed), or the challenge's ``groundtruth.json`` (:func:`read_aot_groundtruth`, its one
     flight or the one named as the folder is). ``frame`` is a frame index, or where ``names`` (an image
@@ -99,7 +108,7 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> dic
     if p.suffix.lower() == ".json":
         return read_aot_groundtruth(p, names=names)
     index = {n: i for i, n in enumerate(names)} if names is not None else None
-    out: dict[int, list[Label]] = {}
+    out = Labels()
     try:
         f = p.open(newline="", encoding="utf-8")
     except OSError as e:
@@ -151,12 +160,12 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> dic
 
 
 def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
-                         names: Sequence[str] | None = None) -> dict[int, list[Label]]:  # fmt: skip
+                         names: Sequence[str] | None = None) -> Labels:  # fmt: skip
     """One flight of the AOT challenge's ``groundtruth.json`` (``samples`` -> flight id -> ``entities``, each
     with ``blob.frame``, ``img_name`` and, for an object, ``id``, ``bb`` [left, top, width, height] and
     ``blob.range_distance_m``, NaN for an unplanned one): ``flight_id``, else the flight whose frames
     ``names`` lists (an image folder ``Images/<flight id>/``), else the file's only flight. Frames are found
-    by image name where ``names`` is given, else by ``blob.frame``."""
+    by image name where ``names`` is given, else by ``blob.frame``; ``fps`` from the entities' ``time`` (ns)."""
     import json
 
     p = Path(path)
@@ -183,7 +192,8 @@ def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
                                  "flight's image folder)")  # fmt: skip
     if flight_id not in samples:
         raise LabelFileError(f"{p}: no flight {flight_id!r}")
-    out: dict[int, list[Label]] = {}
+    out = Labels()
+    times: dict[int, int] = {}
     for i, e in enumerate(samples[flight_id].get("entities", ())):
         where = f"{p}: flight {flight_id} entity {i}"
         try:
@@ -193,6 +203,8 @@ def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
                 continue  # a frame of the flight that is not in this folder
             raise LabelFileError(f"{where}: no img_name / blob.frame") from None
         boxes = out.setdefault(frame, [])
+        if isinstance(e.get("time"), int):
+            times[frame] = e["time"]
         if "bb" not in e:
             continue
         try:
@@ -201,8 +213,14 @@ def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
             raise LabelFileError(f"{where}: bb must be [left, top, width, height], got {e['bb']!r}") from None
         rng = e.get("blob", {}).get("range_distance_m")
         rng = float(rng) if isinstance(rng, int | float) and math.isfinite(rng) and rng > 0 else None
+        horizon = (e.get("labels") or {}).get("is_above_horizon")
         if w > 0 and h > 0:
-            boxes.append(Label((x, y, w, h), str(e.get("id", "1")), rng))
+            boxes.append(Label((x, y, w, h), str(e.get("id", "1")), rng, horizon if horizon in (-1, 0, 1) else None))
+    if len(times) >= 2:  # the median time a frame, over consecutive frames
+        fs = sorted(times)
+        steps = [(times[b] - times[a]) / (b - a) for a, b in zip(fs, fs[1:], strict=False) if times[b] > times[a]]
+        if steps:
+            out.fps = 1e9 / sorted(steps)[len(steps) // 2]
     return out
 
 
@@ -220,6 +238,7 @@ class EncounterResult:
     matched_frames: int  # labelled frames with a matching report (any track)
     detected_range_m: float | None = None
     min_range_m: float | None = None
+    horizon: str | None = None  # "below", "above" or "mixed" the horizon over its frames, where labelled
 
     @property
     def counted(self) -> bool:
@@ -265,6 +284,16 @@ class FootageScore:
         counted = [e for e in self.encounters if e.counted]
         return sum(e.detected_for_edr for e in counted) / len(counted) if counted else math.nan
 
+    def edr_by_horizon(self) -> dict[str, tuple[int, int]]:
+        """(detected for the EDR, counted) per horizon class of the counted encounters ("below", "mixed",
+        "above", and "unknown" where the labels do not say)."""
+        out: dict[str, tuple[int, int]] = {}
+        for e in self.encounters:
+            if e.counted:
+                d, n = out.get(e.horizon or "unknown", (0, 0))
+                out[e.horizon or "unknown"] = (d + e.detected_for_edr, n + 1)
+        return out
+
     @property
     def false_alarms_per_hour(self) -> float:
         return len(self.false_track_ids) / self.hours if self.hours > 0 else math.nan
@@ -275,6 +304,7 @@ class FootageScore:
             "encounters": [e.__dict__ | {"counted": e.counted, "detected_for_edr": e.detected_for_edr}
                            for e in self.encounters],
             "detection_rate": self.detection_rate, "edr": self.edr,
+            "edr_by_horizon": {k: {"detected": d, "counted": n} for k, (d, n) in self.edr_by_horizon().items()},
             "false_alarm_tracks": sorted(self.false_track_ids), "false_alarms_per_hour": self.false_alarms_per_hour,
             "false_reports": self.false_reports, "reports": self.reports, "unjudged_reports": self.unjudged_reports,
         }  # fmt: skip
@@ -331,9 +361,19 @@ def score_reports(reports: Iterable[tuple[int, int, Box]], labels: dict[int, lis
                 if i + 1 >= HITS and f - fs[i + 1 - HITS] < WINDOW and (detected is None or f < detected):
                     detected, by = f, tid
                     break
-        ranges = {f: lb.range_m for f in run for lb in labels[f] if lb.object_id == oid and lb.range_m is not None}
+        own = [(f, lb) for f in run for lb in labels[f] if lb.object_id == oid]
+        ranges = {f: lb.range_m for f, lb in own if lb.range_m is not None}
         res.encounters.append(EncounterResult(
             oid, run[0], run[-1], len(run), detected, by, sum(bool(hits.get((oid, f))) for f in run),
             ranges.get(detected) if detected is not None else None, min(ranges.values()) if ranges else None,
+            _horizon({lb.horizon for _, lb in own if lb.horizon is not None}),
         ))  # fmt: skip
     return res
+
+
+def _horizon(tags: set[int]) -> str | None:
+    """An encounter's horizon class from its frames' tags (1 above, -1 below, 0 unclear), as the challenge
+    splits its EDR: below or above when every frame says so, else mixed; None without tags."""
+    if not tags:
+        return None
+    return "below" if tags == {-1} else "above" if tags == {1} else "mixed"
