@@ -34,7 +34,7 @@ import numpy as np
 
 from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quaternion, normalize, quaternion_to_euler
 from mavlink_bridge.errors import TelemetryFileError
-from mavlink_bridge.telemetry import AttitudeBuffer, TelemetryHealth
+from mavlink_bridge.telemetry import TelemetryHealth, attitude_between, attitudes_between
 from mavlink_bridge.trajectory import TelemetryRow, read_telemetry
 
 __all__ = ["FlightLog", "RecordedTelemetry", "read_flight_log"]
@@ -407,34 +407,50 @@ def _finish(log: FlightLog) -> FlightLog:
     return log
 
 
+@dataclass(frozen=True)
+class _LogAttitudes:
+    """A whole log's attitude samples on the companion's clock, as the service reads a ring's (``latest``,
+    ``len``); looked up by bisection, never copied."""
+
+    t_us: np.ndarray
+    q: np.ndarray
+    stale_us: int
+
+    def __len__(self) -> int:
+        return len(self.t_us)
+
+    @property
+    def latest(self) -> Attitude:
+        return Attitude(tuple(float(c) for c in self.q[-1]), int(self.t_us[-1]))
+
+
 class RecordedTelemetry:
     """A :class:`FlightLog` played to the service as the live :class:`~mavlink_bridge.telemetry.TelemetryLink`
     would be: attitude and position at companion times, where companion time ``origin_us`` is log time
     ``log_origin_us`` (the footage's first frame). Every sample is there from the start (``buffer``
-    holds them all), and the link is connected throughout."""
+    holds them all, looked up as the live ring is: mavlink_bridge.telemetry.attitude_between), and the link is
+    connected throughout."""
 
     def __init__(self, log: FlightLog, origin_us: int, log_origin_us: int, stale_us: int = 200_000) -> None:
         self.log = log
         self.log_origin_us = int(log_origin_us)
         self.shift_us = int(origin_us) - int(log_origin_us)  # companion time - log time
         # A log recorded at a lower rate than the live link's is interpolated across its own sample spacing.
-        gap = int(np.median(np.diff(log.t_us)))
-        self.buffer = AttitudeBuffer(len(log.t_us), max(stale_us, 3 * gap))
-        for t, q in zip(log.t_us, log.q, strict=True):
-            self.buffer.add(Attitude(tuple(float(c) for c in q), int(t) + self.shift_us))
+        self.buffer = _LogAttitudes(log.t_us + self.shift_us, log.q,
+                                    max(stale_us, 3 * int(np.median(np.diff(log.t_us)))))  # fmt: skip
         self.connected_event = asyncio.Event()
         self.connected_event.set()
         self.queried = 0
         self.answered = 0
 
     def attitude_at(self, t_us: int) -> Attitude | None:
-        a = self.buffer.at(t_us)
+        a = attitude_between(self.buffer.t_us, self.buffer.q, t_us, self.buffer.stale_us)
         self.queried += 1
         self.answered += a is not None
         return a
 
     def attitudes_at(self, t_us: np.ndarray) -> np.ndarray:
-        return self.buffer.at_many(t_us)
+        return attitudes_between(self.buffer.t_us, self.buffer.q, t_us, self.buffer.stale_us)
 
     def position_at(self, t_us: int) -> Position | None:
         p = self.log.position_at(t_us - self.shift_us)

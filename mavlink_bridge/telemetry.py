@@ -27,7 +27,7 @@ import contextlib
 import logging
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -37,7 +37,8 @@ from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quate
 from mavlink_bridge.config import TelemetryConfig
 from mavlink_bridge.errors import LinkError
 
-__all__ = ["TimeMapper", "AttitudeBuffer", "TelemetryHealth", "TelemetryLink", "monotonic_us"]
+__all__ = ["TimeMapper", "AttitudeBuffer", "TelemetryHealth", "TelemetryLink", "attitude_between", "attitudes_between",
+           "monotonic_us"]  # fmt: skip
 
 log = logging.getLogger(__name__)
 
@@ -121,56 +122,69 @@ class AttitudeBuffer:
         return Attitude(self._q[-1], self._t[-1]) if self._t else None
 
     def at(self, t_us: int) -> Attitude | None:
-        """The attitude at ``t_us``: slerp between the neighbours; past the newest sample, carried on at the
-        last two samples' rate for up to ``EXTRAPOLATE_US`` and then held, for at most ``stale_us`` past it;
-        None before the oldest sample, after a gap longer than ``stale_us`` or when the newest is too old."""
-        if not self._t:
-            return None
-        ts = list(self._t)
-        if t_us > ts[-1]:
-            if t_us - ts[-1] > self.stale_us:
-                return None
-            if len(ts) < 2 or ts[-1] - ts[-2] > self.stale_us:
-                return Attitude(self._q[-1], t_us)
-            # A frame stamped after the newest sample (a camera faster than the link): the rotation goes on
-            # at the last two samples' rate for up to EXTRAPOLATE_US, then the attitude is held there.
-            ahead = min(t_us - ts[-1], EXTRAPOLATE_US)
-            return Attitude(slerp(self._q[-2], self._q[-1], 1.0 + ahead / (ts[-1] - ts[-2])), t_us)
-        i = bisect.bisect_right(ts, t_us) - 1
-        if i < 0:
-            return None
-        if ts[i] == t_us or i == len(ts) - 1:
-            return Attitude(self._q[i], t_us)
-        t0, t1 = ts[i], ts[i + 1]
-        if t1 - t0 > self.stale_us:
-            return None
-        return Attitude(slerp(self._q[i], self._q[i + 1], (t_us - t0) / (t1 - t0)), t_us)
+        """The attitude at ``t_us`` (:func:`attitude_between`) over the ring's samples."""
+        return attitude_between(list(self._t), self._q, t_us, self.stale_us) if self._t else None
 
     def at_many(self, t_us: np.ndarray) -> np.ndarray:
-        """The attitudes (n, 4) at many instants at once (the camera latency's measurement): normalised
-        linear interpolation along the shorter arc between the neighbours (within 1e-5 rad of :meth:`at`'s
-        slerp for samples 20 ms apart); NaN rows outside the samples (nothing carried on past the newest)
-        or across a gap longer than ``stale_us``."""
-        t_us = np.asarray(t_us, dtype=np.int64)
+        """The attitudes (n, 4) at many instants at once (:func:`attitudes_between`)."""
+        if not self._t:
+            return np.full((len(np.atleast_1d(t_us)), 4), np.nan)
         n = len(self._t)
-        if n == 0:
-            return np.full((len(t_us), 4), np.nan)
-        ts = np.fromiter(self._t, dtype=np.int64, count=n)
-        q = np.array(self._q, dtype=np.float64)
-        i = np.searchsorted(ts, t_us, side="right") - 1
-        inside = i >= 0
-        i = np.clip(i, 0, n - 1)
-        j = np.minimum(i + 1, n - 1)
-        t0, t1 = ts[i], ts[j]
-        between = inside & (j > i) & (t1 - t0 <= self.stale_us)
-        ok = between | (inside & (t_us == t0))
-        f = np.where(between, (t_us - t0) / np.where(j > i, t1 - t0, 1), 0.0)[:, None]
-        a, b = q[i], q[j]
-        b = np.where((a * b).sum(axis=1, keepdims=True) < 0, -b, b)
-        out = a + f * (b - a)
-        out /= np.linalg.norm(out, axis=1, keepdims=True)
-        out[~ok] = np.nan
-        return out
+        return attitudes_between(np.fromiter(self._t, dtype=np.int64, count=n), np.array(self._q, dtype=np.float64),
+                                 t_us, self.stale_us)  # fmt: skip
+
+
+def attitude_between(ts: Sequence[int], qs: Sequence, t_us: int, stale_us: int) -> Attitude | None:
+    """The attitude at ``t_us`` from samples ``qs`` (unit, w >= 0) at ascending times ``ts``: slerp between the
+    neighbours; past the newest sample, carried on at the last two samples' rate for up to
+    ``EXTRAPOLATE_US`` and then held, for at most ``stale_us`` past it; None before the oldest sample, after
+    a gap longer than ``stale_us`` or when the newest is too old."""
+    last = len(ts) - 1
+    if t_us > ts[last]:
+        if t_us - ts[last] > stale_us:
+            return None
+        if last < 1 or ts[last] - ts[last - 1] > stale_us:
+            return Attitude(_quat(qs[last]), t_us)
+        # A frame stamped after the newest sample (a camera faster than the link): the rotation goes on
+        # at the last two samples' rate for up to EXTRAPOLATE_US, then the attitude is held there.
+        ahead = min(t_us - ts[last], EXTRAPOLATE_US)
+        return Attitude(slerp(_quat(qs[last - 1]), _quat(qs[last]), 1.0 + ahead / (ts[last] - ts[last - 1])), t_us)
+    i = bisect.bisect_right(ts, t_us) - 1
+    if i < 0:
+        return None
+    if ts[i] == t_us or i == last:
+        return Attitude(_quat(qs[i]), t_us)
+    t0, t1 = ts[i], ts[i + 1]
+    if t1 - t0 > stale_us:
+        return None
+    return Attitude(slerp(_quat(qs[i]), _quat(qs[i + 1]), (t_us - t0) / (t1 - t0)), t_us)
+
+
+def _quat(q) -> tuple[float, float, float, float]:
+    return q if isinstance(q, tuple) else (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+
+
+def attitudes_between(ts: np.ndarray, q: np.ndarray, t_us: np.ndarray, stale_us: int) -> np.ndarray:
+    """The attitudes (n, 4) at many instants ``t_us`` from samples ``q`` (m, 4) at ascending times ``ts``
+    (the camera latency's measurement): normalised linear interpolation along the shorter arc between the
+    neighbours (within 1e-5 rad of :func:`attitude_between`'s slerp for samples 20 ms apart); NaN rows outside
+    the samples (nothing carried on past the newest) or across a gap longer than ``stale_us``."""
+    t_us = np.asarray(t_us, dtype=np.int64)
+    n = len(ts)
+    i = np.searchsorted(ts, t_us, side="right") - 1
+    inside = i >= 0
+    i = np.clip(i, 0, n - 1)
+    j = np.minimum(i + 1, n - 1)
+    t0, t1 = ts[i], ts[j]
+    between = inside & (j > i) & (t1 - t0 <= stale_us)
+    ok = between | (inside & (t_us == t0))
+    f = np.where(between, (t_us - t0) / np.where(j > i, t1 - t0, 1), 0.0)[:, None]
+    a, b = q[i], q[j]
+    b = np.where((a * b).sum(axis=1, keepdims=True) < 0, -b, b)
+    out = a + f * (b - a)
+    out /= np.linalg.norm(out, axis=1, keepdims=True)
+    out[~ok] = np.nan
+    return out
 
 
 @dataclass(frozen=True)
