@@ -6,8 +6,9 @@ Three kinds of file are read, told apart by their content:
 - a ground station's MAVLink telemetry log (``.tlog``: Mission Planner, QGroundControl, MAVProxy; each
   message after an 8-byte big-endian Unix time in microseconds): ATTITUDE_QUATERNION (else ATTITUDE),
   GLOBAL_POSITION_INT and ALTITUDE of the autopilot. A tlog holds what every system on the link sent (the
-  ground station, other vehicles, a companion); the autopilot is the system whose HEARTBEAT names an
-  autopilot (``system_id`` picks one where there are several, else the one that sent the most attitude).
+  ground station, other vehicles, a companion); the autopilot is the component whose HEARTBEAT names an
+  autopilot (``system_id`` picks its system where there are several, else the one that sent the most
+  attitude), and the other components of its system (a gimbal, a companion) are left out too.
   Its samples are timed by the autopilot's own ``time_boot_ms``, mapped onto the log's Unix clock by the
   least arrival delay within 10 s either side (the radio's delay is always positive, as the live link's
   :class:`~mavlink_bridge.telemetry.TimeMapper` takes it), and a reboot starts a new mapping;
@@ -190,42 +191,48 @@ def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
         conn = mavutil.mavlogfile(str(p), robust_parsing=True)
     except Exception as e:  # noqa: BLE001 - pymavlink raises anything on a bad file
         raise TelemetryFileError(f"{p}: cannot open the MAVLink telemetry log ({e})") from None
-    autopilots: set[int] = set()
-    att: dict[int, list] = {}  # system -> [(boot_us, arrival_us, q)]
-    euler: dict[int, list] = {}
-    gpi: dict[int, list] = {}  # system -> [(boot_us, arrival_us, lat, lon, alt, rel, vn, ve, vd)]
-    terrain: dict[int, list] = {}  # system -> [(arrival_us, height above terrain)]
+    # Keyed by (system, component): a system's other components (a gimbal, a companion) are not its autopilot.
+    autopilots: set[tuple[int, int]] = set()
+    att: dict[tuple[int, int], list] = {}  # -> [(boot_us, arrival_us, q)]
+    euler: dict[tuple[int, int], list] = {}
+    gpi: dict[tuple[int, int], list] = {}  # -> [(boot_us, arrival_us, lat, lon, alt, rel, vn, ve, vd)]
+    terrain: dict[tuple[int, int], list] = {}  # -> [(arrival_us, height above terrain)]
     try:
         while True:
             m = conn.recv_msg()
             if m is None:
                 break
             kind = m.get_type()
-            sysid = m.get_srcSystem()
+            src = (m.get_srcSystem(), m.get_srcComponent())
             if kind == "HEARTBEAT":
                 if m.autopilot != MAV_AUTOPILOT_INVALID:
-                    autopilots.add(sysid)
+                    autopilots.add(src)
                 continue
             arrival = int(round(m._timestamp * 1e6))
             if kind == "ATTITUDE_QUATERNION" and m.time_boot_ms > 0:
                 q = (m.q1, m.q2, m.q3, m.q4)
                 if all(math.isfinite(c) for c in q) and any(q):
-                    att.setdefault(sysid, []).append((m.time_boot_ms * 1000, arrival, normalize(q)))
+                    att.setdefault(src, []).append((m.time_boot_ms * 1000, arrival, normalize(q)))
             elif kind == "ATTITUDE" and m.time_boot_ms > 0:
                 e = (math.degrees(m.roll), math.degrees(m.pitch), math.degrees(m.yaw))
                 if all(math.isfinite(c) for c in e):
-                    euler.setdefault(sysid, []).append((m.time_boot_ms * 1000, arrival, euler_to_quaternion(*e)))
+                    euler.setdefault(src, []).append((m.time_boot_ms * 1000, arrival, euler_to_quaternion(*e)))
             elif kind == "GLOBAL_POSITION_INT" and m.time_boot_ms > 0 and (m.lat or m.lon):
-                gpi.setdefault(sysid, []).append((m.time_boot_ms * 1000, arrival, m.lat / 1e7, m.lon / 1e7,
+                gpi.setdefault(src, []).append((m.time_boot_ms * 1000, arrival, m.lat / 1e7, m.lon / 1e7,
                                                   m.alt / 1000.0, m.relative_alt / 1000.0, m.vx / 100.0,
                                                   m.vy / 100.0, m.vz / 100.0))  # fmt: skip
             elif kind == "ALTITUDE" and math.isfinite(m.altitude_terrain) and m.altitude_terrain > -1000.0:
-                terrain.setdefault(sysid, []).append((arrival, float(m.altitude_terrain)))
+                terrain.setdefault(src, []).append((arrival, float(m.altitude_terrain)))
     except Exception as e:  # noqa: BLE001
         raise TelemetryFileError(f"{p}: cannot read the MAVLink telemetry log ({e})") from None
     finally:
         conn.close()
-    counts = {s: max(len(att.get(s, [])), len(euler.get(s, []))) for s in autopilots}
+    counts: dict[int, int] = {}  # system -> attitude messages of its autopilot component
+    comp: dict[int, tuple[int, int]] = {}
+    for key in autopilots:
+        n = max(len(att.get(key, [])), len(euler.get(key, [])))
+        if n >= counts.get(key[0], -1):
+            counts[key[0]], comp[key[0]] = n, key
     if system_id is not None:
         if counts.get(system_id, 0) < 2:
             seen = ", ".join(f"{s} ({n} attitudes)" for s, n in sorted(counts.items())) or "none"
@@ -241,10 +248,11 @@ def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
     others = sorted(s for s in counts if s != sysid and counts[s])
     if others:
         notes.append(f"other autopilots ignored: {', '.join(map(str, others))}")
-    samples = att.get(sysid, [])
-    if len(samples) < max(2, len(euler.get(sysid, [])) // 2):  # quaternions missing or sparse: the Euler angles
-        samples = euler.get(sysid, [])
-    positions = gpi.get(sysid, [])
+    key = comp[sysid]
+    samples = att.get(key, [])
+    if len(samples) < max(2, len(euler.get(key, [])) // 2):  # quaternions missing or sparse: the Euler angles
+        samples = euler.get(key, [])
+    positions = gpi.get(key, [])
     # Attitude and positions are each timed by the autopilot's clock, mapped onto the log's.
     t_att, reboots = _boot_to_log(np.array([s[0] for s in samples]), np.array([s[1] for s in samples]))
     if reboots:
@@ -253,7 +261,7 @@ def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
     t_att = t_att[order]
     q = np.array([samples[i][2] for i in order])
     keep = np.concatenate([[True], np.diff(t_att) > 0])
-    log = FlightLog(p, "MAVLink tlog", t_att[keep], q[keep], *_positions_tlog(positions, terrain.get(sysid, [])),
+    log = FlightLog(p, "MAVLink tlog", t_att[keep], q[keep], *_positions_tlog(positions, terrain.get(key, [])),
                     unix_offset_us=0, system_id=sysid, notes=notes)  # fmt: skip
     return _finish(log)
 

@@ -28,11 +28,14 @@ def write_tlog(path: Path, rows: Sequence[TelemetryRow], *, unix0_s: float = UNI
     """``rows`` as the autopilot (system 1) sent them and a ground station logged them: HEARTBEAT at 1 Hz,
     ATTITUDE_QUATERNION (``euler``: ATTITUDE) every row, GLOBAL_POSITION_INT every 5th, stamped with
     ``boot0_s`` + the row's time on the autopilot's clock and arriving ``delay(i)`` later on the Unix clock.
-    Beside them the ground station's own HEARTBEAT and, with ``other_vehicle``, a second vehicle (system 2)
-    whose attitude is another. ``reboot_at``: the autopilot's clock starts again from 1 s at that row."""
+    Beside them the ground station's own HEARTBEAT, a companion computer on the autopilot's system (1/191,
+    an onboard controller) sending an ATTITUDE of its own (level, north) and, with ``other_vehicle``, a second
+    vehicle (system 2) whose attitude is another. ``reboot_at``: the autopilot's clock starts again from 1 s
+    at that row."""
     ap = mav.MAVLink(None, srcSystem=1, srcComponent=1)
     gcs = mav.MAVLink(None, srcSystem=255, srcComponent=190)
     other = mav.MAVLink(None, srcSystem=2, srcComponent=1)
+    onboard = mav.MAVLink(None, srcSystem=1, srcComponent=191)
     t_first = rows[0].t_us / 1e6
     with open(path, "wb") as f:
 
@@ -49,6 +52,7 @@ def write_tlog(path: Path, rows: Sequence[TelemetryRow], *, unix0_s: float = UNI
             if i % 50 == 0:
                 put(ap, mav.MAVLink_heartbeat_message(1, 3, 0, 0, 4, 3), arrival)  # fixed wing, ArduPilot
                 put(gcs, mav.MAVLink_heartbeat_message(6, 8, 0, 0, 0, 3), arrival)  # ground station, no autopilot
+                put(onboard, mav.MAVLink_heartbeat_message(18, 8, 0, 0, 4, 3), arrival)  # onboard controller
                 if other_vehicle:
                     put(other, mav.MAVLink_heartbeat_message(2, 12, 0, 0, 4, 3), arrival)
             if euler:
@@ -58,6 +62,8 @@ def write_tlog(path: Path, rows: Sequence[TelemetryRow], *, unix0_s: float = UNI
                 put(ap, mav.MAVLink_attitude_quaternion_message(boot_ms, *r.q, 0, 0, 0), arrival)
             if other_vehicle:
                 put(other, mav.MAVLink_attitude_message(boot_ms, 0.0, 0.0, 0.0, 0, 0, 0), arrival)
+            if i % 10 == 0:
+                put(onboard, mav.MAVLink_attitude_message(boot_ms, 0.0, 0.0, 0.0, 0, 0, 0), arrival)
             if i % 5 == 0:
                 put(ap, mav.MAVLink_global_position_int_message(
                     boot_ms, int(round(r.lat_deg * 1e7)), int(round(r.lon_deg * 1e7)), int(round(r.alt_m * 1000)),

@@ -29,7 +29,8 @@ def _angle_deg(a, b) -> float:
 def test_a_tlog_gives_the_autopilots_attitude_on_its_own_clock_not_the_radios(rows, tmp_path):
     """Attitude timed by the autopilot's time_boot_ms mapped onto the log's Unix clock by the least arrival
     delay (12 ms here): every sample within 1 ms of its true time plus that delay, though each arrived 12 to
-    52 ms late; the quaternions as sent; the ground station's and the second vehicle's messages left out."""
+    52 ms late; the quaternions as sent; the ground station's, the onboard companion's and the second
+    vehicle's messages left out."""
     log = read_flight_log(write_tlog(tmp_path / "flight.tlog", rows))
     assert log.kind == "MAVLink tlog" and log.system_id == 1 and log.unix_offset_us == 0
     assert len(log.t_us) == len(rows)
