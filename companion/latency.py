@@ -137,17 +137,22 @@ class LatencyEstimator:
         total, n = fit
         lags = self.lags_ms
         j = int(np.argmin(total))
-        lag = float(lags[j])
         interior = 0 < j < len(total) - 1
-        if interior:
-            a, b, c = total[j - 1], total[j], total[j + 1]
-            den = a - 2 * b + c
-            if den > 0:
-                lag += 0.5 * (a - c) / den * float(lags[1] - lags[0])
+        lag = float(lags[j]) + refine_minimum(total, j) * float(lags[1] - lags[0])
         n_pts = self.n_points
         in_use = float(np.interp(in_use_ms, lags, total))
         return LatencyEstimate(float(lag), n, float(np.sqrt(total[j] / n / n_pts)), float(np.sqrt(in_use / n / n_pts)),
                                interior)  # fmt: skip
+
+
+def refine_minimum(values: np.ndarray, j: int) -> float:
+    """Where between grid steps the minimum at index ``j`` lies (in steps, -0.5 to 0.5): the vertex of the
+    parabola through it and its neighbours; 0 at the grid's ends or where a neighbour is not finite."""
+    if not 0 < j < len(values) - 1 or not (np.isfinite(values[j - 1]) and np.isfinite(values[j + 1])):
+        return 0.0
+    a, b, c = values[j - 1], values[j], values[j + 1]
+    den = a - 2 * b + c
+    return float(0.5 * (a - c) / den) if den > 0 else 0.0
 
 
 @dataclass(frozen=True)

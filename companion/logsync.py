@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from companion.latency import INFORMATIVE_SPREAD_PX2, MAX_RMS_PX, LatencyEstimator
+from companion.latency import INFORMATIVE_SPREAD_PX2, MAX_RMS_PX, LatencyEstimator, refine_minimum
 from detector.egomotion import BackgroundMotion
 from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry
 
@@ -99,11 +99,7 @@ def sync_to_log(frames: Iterator[tuple[int, np.ndarray]], fps: float, log: Fligh
     with np.errstate(invalid="ignore", divide="ignore"):
         mse = np.where(judged, np.nansum(rows, axis=0) / np.maximum(count, 1) / est.n_points, np.inf)
     j = int(np.argmin(mse))
-    lag = float(lags_ms[j])
-    if 0 < j < len(mse) - 1 and np.isfinite(mse[j - 1]) and np.isfinite(mse[j + 1]):
-        a, b, c = mse[j - 1], mse[j], mse[j + 1]
-        if a - 2 * b + c > 0:
-            lag += 0.5 * (a - c) / (a - 2 * b + c) * SYNC_STEP_MS
+    lag = float(lags_ms[j]) + refine_minimum(mse, j) * SYNC_STEP_MS
     rms = np.sqrt(mse)
     far = np.abs(lags_ms - lag) > DISTINCT_S * 1e3
     runner = float(rms[far].min()) if far.any() else float("inf")
