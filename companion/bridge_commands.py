@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--telemetry", required=True,
                    help="telemetry.csv (t_us,q_w,...,vd_m_s), or a recorded flight: a ground station's MAVLink log "
-                        "(.tlog) or an ArduPilot DataFlash log (.bin)")  # fmt: skip
+                        "(.tlog), an ArduPilot DataFlash log (.bin) or a PX4 ULog (.ulg)")  # fmt: skip
     p.add_argument("--url", default="udpin:127.0.0.1:14540", help="pymavlink URL to listen on")
     p.add_argument("--speed", type=float, default=1.0, help="playback speed (1 = real time)")
     p.add_argument("--no-loop", action="store_true", help="stop streaming at the end of the file")

@@ -122,8 +122,8 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--video", default=None, help="also write the frames with the tracks drawn on them (e.g. out.mp4)")
     p.add_argument("--telemetry", default=None, metavar="LOG",
                    help="the flight's own-ship telemetry: a ground station's MAVLink log (.tlog), an ArduPilot "
-                        "DataFlash log (.bin) or a telemetry.csv; gives earth-frame bearings, the attitude-based "
-                        "tracking frame and the ground-motion test")  # fmt: skip
+                        "DataFlash log (.bin), a PX4 ULog (.ulg) or a telemetry.csv; gives earth-frame bearings, "
+                        "the attitude-based tracking frame and the ground-motion test")  # fmt: skip
     p.add_argument("--telemetry-offset-s", type=float, default=None, metavar="S",
                    help="the log's time, in seconds after its first attitude sample, at which the recording's "
                         "first frame was taken (default 0)")  # fmt: skip

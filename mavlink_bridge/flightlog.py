@@ -1,6 +1,6 @@
 """Own-ship telemetry from a recorded flight, for recorded footage (``companion footage --telemetry``).
 
-Three kinds of file are read, told apart by their content:
+Four kinds of file are read, told apart by their content:
 
 - the simulator's ``telemetry.csv`` (:mod:`mavlink_bridge.trajectory`), on its own ``t_us`` clock;
 - a ground station's MAVLink telemetry log (``.tlog``: Mission Planner, QGroundControl, MAVProxy; each
@@ -14,7 +14,11 @@ Three kinds of file are read, told apart by their content:
   :class:`~mavlink_bridge.telemetry.TimeMapper` takes it), and a reboot starts a new mapping;
 - an ArduPilot DataFlash log (``.bin``, written on the autopilot's SD card): ATT, POS (else GPS) and the
   EKF's XKF1 / NKF1 velocities (else GPS), on the log's ``TimeUS`` clock; GPS week and milliseconds give
-  the Unix time.
+  the Unix time;
+- a PX4 ULog (``.ulg``, on its SD card; :mod:`mavlink_bridge.ulog`): vehicle_attitude, vehicle_global_position
+  and vehicle_local_position (velocity; the height above the EKF's origin, or ``dist_bottom`` where that is
+  valid most of the time), on the log's ``timestamp`` clock; the GPS's ``time_utc_usec`` gives the Unix
+  time.
 
 :func:`read_flight_log` returns a :class:`FlightLog` (attitude samples, positions, velocities on the log's
 clock, and the Unix time where the log knows it); :class:`RecordedTelemetry` plays one to the service as
@@ -37,11 +41,13 @@ from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quate
 from mavlink_bridge.errors import TelemetryFileError
 from mavlink_bridge.telemetry import TelemetryHealth, attitude_between, attitudes_between
 from mavlink_bridge.trajectory import TelemetryRow, read_telemetry
+from mavlink_bridge.ulog import ULOG_MAGIC, read_ulog_topics
 
 __all__ = ["FlightLog", "RecordedTelemetry", "read_flight_log"]
 
 DATAFLASH_MAGIC = b"\xa3\x95"
-KINDS = "a telemetry.csv, a MAVLink telemetry log (.tlog) or an ArduPilot DataFlash log (.bin)"
+KINDS = ("a telemetry.csv, a MAVLink telemetry log (.tlog), an ArduPilot DataFlash log (.bin) or a PX4 ULog "
+         "(.ulg)")  # fmt: skip
 MAV_AUTOPILOT_INVALID = 8
 MAPPING_WINDOW_US = 10_000_000  # the tlog's arrival delay: least within this either side of a sample
 REBOOT_BACK_US = 1_000_000  # the autopilot's clock going back by more than this: it rebooted
@@ -154,6 +160,8 @@ def read_flight_log(path: str | Path, system_id: int | None = None) -> FlightLog
         raise TelemetryFileError(f"{p}: cannot read the flight log ({e.strerror})") from None
     if head.startswith(DATAFLASH_MAGIC):
         return _read_dataflash(p)
+    if head.startswith(ULOG_MAGIC):
+        return _read_ulog(p)
     if p.suffix.lower() == ".csv" or _looks_like_csv(head):
         return _read_csv(p)
     if p.suffix.lower() == ".tlog" or _looks_like_tlog(head):
@@ -392,6 +400,48 @@ def _read_dataflash(p: Path) -> FlightLog:
         unix = int(np.median(gps_unix_us - g[:, 0]))
     return _finish(FlightLog(p, "DataFlash log", t, q, pt, lat, lon, alt, height, vel,
                              "home" if np.isfinite(height).any() else None, unix, notes=notes))  # fmt: skip
+
+
+def _read_ulog(p: Path) -> FlightLog:
+    topics = read_ulog_topics(p, ("vehicle_attitude", "vehicle_global_position", "vehicle_local_position",
+                                  "sensor_gps", "vehicle_gps_position"))  # fmt: skip
+    att = [(s["timestamp"], s["q"]) for s in topics["vehicle_attitude"]
+           if s["timestamp"] > 0 and all(math.isfinite(c) for c in s["q"]) and any(s["q"])]  # fmt: skip
+    if len(att) < 2:
+        raise TelemetryFileError(f"{p}: the ULog has no vehicle_attitude samples (attitude)")
+    att.sort(key=lambda a: a[0])
+    t = np.array([a[0] for a in att], dtype=np.int64)
+    q = np.array([normalize(tuple(float(c) for c in a[1])) for a in att])
+    keep = np.concatenate([[True], np.diff(t) > 0])
+    notes = []
+    glob_pos = sorted((s["timestamp"], s["lat"], s["lon"], s["alt"]) for s in topics["vehicle_global_position"]
+                      if s["timestamp"] > 0 and math.isfinite(s["lat"]) and (s["lat"] or s["lon"]))  # fmt: skip
+    local = sorted((s["timestamp"], s["z"], s["vx"], s["vy"], s["vz"], s.get("dist_bottom", math.nan),
+                    bool(s.get("dist_bottom_valid", False))) for s in topics["vehicle_local_position"]
+                   if s["timestamp"] > 0)  # fmt: skip
+    if glob_pos:
+        g = np.array(glob_pos, dtype=np.float64)
+        pt, lat, lon, alt = g[:, 0].astype(np.int64), g[:, 1], g[:, 2], g[:, 3]
+    else:
+        pt, lat, lon, alt, _, _ = _no_positions()
+    height, source = np.full(len(pt), np.nan), None
+    if len(pt) and local:
+        lo = np.array([r[:6] for r in local], dtype=np.float64)
+        valid = np.array([r[6] for r in local])
+        vel = np.stack([np.interp(pt, lo[:, 0], lo[:, k]) for k in (2, 3, 4)], axis=1)
+        height, source = np.interp(pt, lo[:, 0], -lo[:, 1]), "home"  # above the EKF's origin: where it started
+        if valid.mean() > 0.5:  # a rangefinder or terrain estimate most of the time
+            height = np.interp(pt, lo[valid, 0], lo[valid, 5])
+            source = "terrain"
+    else:
+        vel = _gradient_velocity(pt, lat, lon, alt)
+    unix = None
+    gps = [(s["timestamp"], s["time_utc_usec"]) for s in topics["sensor_gps"] + topics["vehicle_gps_position"]
+           if s.get("time_utc_usec", 0) > 0 and s["timestamp"] > 0]  # fmt: skip
+    if gps:
+        unix = int(np.median([u - ts for ts, u in gps]))
+    return _finish(FlightLog(p, "PX4 ULog", t[keep], q[keep], pt, lat, lon, alt, height, vel, source, unix,
+                             notes=notes))  # fmt: skip
 
 
 def _gradient_velocity(t: np.ndarray, lat: np.ndarray, lon: np.ndarray, alt: np.ndarray) -> np.ndarray:

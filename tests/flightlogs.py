@@ -113,3 +113,56 @@ def write_dataflash(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int =
                 rec("XKF1", t, core, 0, 0, 0, r.vn_m_s + bias, r.ve_m_s, r.vd_m_s, 0, 0, 0, 0, 0, 0, 0, 0)
     path.write_bytes(bytes(out))
     return path
+
+
+_ULOG_FORMATS = {  # PX4's message definitions for the topics read (the fields the reader needs, and padding)
+    "vehicle_attitude": "uint64_t timestamp;uint64_t timestamp_sample;float[4] q;float[4] delta_q_reset;"
+                        "uint8_t quat_reset_counter;uint8_t[7] _padding0;",
+    "vehicle_global_position": "uint64_t timestamp;uint64_t timestamp_sample;double lat;double lon;float alt;"
+                               "float alt_ellipsoid;bool lat_lon_valid;bool alt_valid;uint8_t[2] _padding0;",
+    "vehicle_local_position": "uint64_t timestamp;float x;float y;float z;float vx;float vy;float vz;"
+                              "float dist_bottom;bool dist_bottom_valid;uint8_t[3] _padding0;",
+    "sensor_gps": "uint64_t timestamp;uint64_t time_utc_usec;double latitude_deg;double longitude_deg;",
+    "esc_report": "uint32_t esc_rpm;float esc_voltage;",
+    "esc_status": "uint64_t timestamp;uint8_t esc_count;uint8_t[3] _padding0;esc_report[2] esc;",
+}  # fmt: skip
+ULOG_UTC0_US = 1_777_000_000_000_000  # the GPS's UTC at the log's first sample
+
+
+def write_ulog(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 40_000_000,
+               home_alt_m: float = 50.0) -> Path:  # fmt: skip
+    """``rows`` as PX4 logs them: a ULog header, an information and a parameter message, the formats, then
+    vehicle_attitude every row (and a second instance that is another attitude), vehicle_global_position,
+    vehicle_local_position (z below the origin at ``home_alt_m``) and sensor_gps every 5th, and an
+    esc_status (a nested type) the reader skips, on the log's clock from ``boot0_us``."""
+    out = bytearray(b"ULog\x01\x12\x35" + bytes([1]) + struct.pack("<Q", boot0_us))
+
+    def msg(kind: str, body: bytes) -> None:
+        out.extend(struct.pack("<HB", len(body), ord(kind)) + body)
+
+    key = b"char[5] ver_hw"
+    msg("I", bytes([len(key)]) + key + b"SITL1")
+    key = b"int32_t SYS_AUTOSTART"
+    msg("P", bytes([len(key)]) + key + struct.pack("<i", 4001))
+    for name, fields in _ULOG_FORMATS.items():
+        msg("F", f"{name}:{fields}".encode())
+    ids = {"vehicle_attitude": 0, "vehicle_global_position": 1, "vehicle_local_position": 2, "sensor_gps": 3,
+           "esc_status": 4}  # fmt: skip
+    for name, i in ids.items():
+        msg("A", struct.pack("<BH", 0, i) + name.encode())
+    msg("A", struct.pack("<BH", 1, 9) + b"vehicle_attitude")  # a second estimator's instance
+    t_first = rows[0].t_us
+    lat0 = rows[0].lat_deg
+    for i, r in enumerate(rows):
+        t = boot0_us + r.t_us - t_first
+        msg("D", struct.pack("<HQQ4f4fB7x", 0, t, t, *r.q, 0, 0, 0, 0, 0))
+        msg("D", struct.pack("<HQQ4f4fB7x", 9, t, t, 1.0, 0, 0, 0, 0, 0, 0, 0, 0))
+        if i % 5 == 0:
+            msg("D", struct.pack("<HQQddff??2x", 1, t, t, r.lat_deg, r.lon_deg, r.alt_m, r.alt_m + 47.0, True, True))
+            north = math.radians(r.lat_deg - lat0) * 6_378_137.0
+            msg("D", struct.pack("<HQ7f?3x", 2, t, north, 0.0, -(r.alt_m - home_alt_m), r.vn_m_s, r.ve_m_s,
+                                 r.vd_m_s, math.nan, False))  # fmt: skip
+            msg("D", struct.pack("<HQQdd", 3, t, ULOG_UTC0_US + r.t_us - t_first, r.lat_deg, r.lon_deg))
+            msg("D", struct.pack("<HQB3xIfIf", 4, t, 2, 9000, 15.9, 9100, 15.8))
+    path.write_bytes(bytes(out))
+    return path

@@ -150,3 +150,33 @@ def test_the_fake_autopilot_refuses_a_bad_log_with_exit_2(tmp_path, capsys):
     assert main(["fake-autopilot", "--telemetry", str(path), "--duration", "0.1"]) == 2
     assert str(path) in capsys.readouterr().err
 
+
+
+def test_a_px4_ulog_gives_vehicle_attitude_positions_and_the_time_of_day(rows, tmp_path):
+    """A ULog as PX4 writes it (tests/flightlogs.py: formats, subscriptions, an information and a parameter
+    message, a nested esc_status, a second attitude instance): instance 0 of vehicle_attitude as sent,
+    vehicle_global_position with the height above the EKF's origin from vehicle_local_position and its
+    velocity, sensor_gps's UTC for the time of day; a file cut off mid-message keeps what came before."""
+    from flightlogs import ULOG_UTC0_US, write_ulog
+
+    path = write_ulog(tmp_path / "log_7_2026-5-1-10-22-13.ulg", rows)
+    log = read_flight_log(path)
+    assert log.kind == "PX4 ULog" and len(log.t_us) == len(rows)
+    assert max(_angle_deg(q, r.q) for q, r in zip(log.q, rows, strict=True)) < 1e-4  # float32 quaternions
+    r = rows[500]
+    p = log.position_at(log.t_us[500])
+    assert (p.lat_deg, p.lon_deg) == (pytest.approx(r.lat_deg, abs=1e-9), pytest.approx(r.lon_deg, abs=1e-9))
+    assert (p.height_m, p.height_source) == (pytest.approx(r.alt_m - 50.0, abs=1e-3), "home")
+    assert log.velocity_at(log.t_us[500]).east_m_s == pytest.approx(r.ve_m_s, abs=1e-3)
+    assert log.start_us + log.unix_offset_us == ULOG_UTC0_US
+    cut = tmp_path / "cut.ulg"
+    cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    half = read_flight_log(cut)
+    assert 0.4 * len(rows) < len(half.t_us) < 0.6 * len(rows)
+
+
+def test_a_ulog_without_attitude_is_refused(tmp_path):
+    path = tmp_path / "empty.ulg"
+    path.write_bytes(b"ULog\x01\x12\x35\x01" + bytes(8))
+    with pytest.raises(TelemetryFileError, match="no vehicle_attitude samples"):
+        read_flight_log(path)

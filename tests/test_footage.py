@@ -229,10 +229,11 @@ def test_with_the_flights_tlog_bearings_are_true_and_targets_placed(recording, t
     12-52 ms delays, another vehicle beside the autopilot) and the first frame's UTC time: every frame gets the
     attitude at its time, so each report's true azimuth and elevation are the simulator's within 0.1 deg, and
     the own position places the target along that bearing. The same run with the simulator's telemetry.csv
-    and the log time of the first frame confirms at the same frame with the same bearings."""
+    and the log time of the first frame, or with a PX4 ULog of the flight and the first frame's UTC, confirms
+    at the same frame with the same bearings."""
     import datetime
 
-    from flightlogs import UNIX0_S, write_tlog
+    from flightlogs import ULOG_UTC0_US, UNIX0_S, write_tlog, write_ulog
 
     from mavlink_bridge.trajectory import read_telemetry
 
@@ -267,6 +268,14 @@ def test_with_the_flights_tlog_bearings_are_true_and_targets_placed(recording, t
     by_csv = _lines(res.tracks_path)
     assert [ln["frame"] for ln in by_csv] == [ln["frame"] for ln in lines]
     assert max(abs(a["azimuth_deg"] - b["azimuth_deg"]) for a, b in zip(by_csv, lines, strict=True)) < 0.05
+    # the same flight as a PX4 ULog, placed by the GPS's UTC of the first frame
+    ulg = write_ulog(tmp_path / "flight.ulg", rows)
+    start = datetime.datetime.fromtimestamp(ULOG_UTC0_US / 1e6 + first_s, datetime.UTC).isoformat()
+    res = footage(str(folder), config=load_companion_config("configs/companion.yaml"), out=tmp_path / "ulg",
+                  weights=weights, telemetry=ulg, footage_start=start, quiet=True)  # fmt: skip
+    by_ulg = _lines(res.tracks_path)
+    assert res.with_attitude == N_FRAMES and [ln["frame"] for ln in by_ulg] == [ln["frame"] for ln in lines]
+    assert max(abs(a["azimuth_deg"] - b["azimuth_deg"]) for a, b in zip(by_ulg, by_csv, strict=True)) < 0.05
 
 
 def test_footage_outside_the_log_is_said_and_keeps_its_body_bearings(recording, tmp_path, capsys):
