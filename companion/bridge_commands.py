@@ -35,6 +35,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
     p.set_defaults(func=_fake_autopilot)
 
+    p = sub.add_parser(
+        "flight-log",
+        help="describe a recorded flight's log (.tlog, .bin, .ulg, telemetry.csv) as companion footage --telemetry "
+        "reads it: its autopilot, span, rates, UTC times, positions and what it lacks",
+    )
+    p.add_argument("log", help="the flight log")
+    p.add_argument("--system-id", type=int, default=None, help="the autopilot's system id where a tlog has several")
+    p.set_defaults(func=_flight_log)
+
     p = sub.add_parser("synth-telemetry", help="write a synthetic straight-and-level telemetry.csv")
     p.add_argument("out", help="output CSV")
     p.add_argument("--duration", type=float, default=60.0, help="seconds")
@@ -62,6 +71,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--replay", action="store_true",
                    help="also against the whole service running the demo replay, GIL switch interval 1 and 5 ms")
     p.set_defaults(func=_reply_check)
+
+
+def _flight_log(args: argparse.Namespace) -> int:
+    from mavlink_bridge.flightlog import read_flight_log
+
+    print(read_flight_log(args.log, args.system_id).describe())
+    return 0
 
 
 def _fake_autopilot(args: argparse.Namespace) -> int:

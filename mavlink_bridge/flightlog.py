@@ -144,8 +144,18 @@ class FlightLog:
         span = (self.end_us - self.start_us) / 1e6
         pos = f", {len(self.pos_t_us)} positions" if len(self.pos_t_us) else ", no position"
         sysid = f" (system {self.system_id})" if self.system_id is not None else ""
-        return (f"{self.path}: {self.kind}{sysid}, {span:.1f} s of attitude at {self.attitude_hz:.0f} Hz{pos}"
+        utc = ""
+        if self.unix_offset_us is not None:
+            utc = f", UTC {self.utc(self.start_us)} to {self.utc(self.end_us)}"
+        return (f"{self.path}: {self.kind}{sysid}, {span:.1f} s of attitude at {self.attitude_hz:.0f} Hz{utc}{pos}"
                 + "".join(f"; {n}" for n in self.notes))  # fmt: skip
+
+    def utc(self, t_us: int) -> str:
+        """Log time ``t_us`` as ISO 8601 UTC (the form ``--footage-start`` takes); needs the time of day."""
+        import datetime
+
+        when = datetime.datetime.fromtimestamp((t_us + self.unix_offset_us) / 1e6, datetime.UTC)
+        return when.isoformat(timespec="milliseconds").replace("+00:00", "Z")
 
 
 def read_flight_log(path: str | Path, system_id: int | None = None) -> FlightLog:

@@ -180,3 +180,19 @@ def test_a_ulog_without_attitude_is_refused(tmp_path):
     path.write_bytes(b"ULog\x01\x12\x35\x01" + bytes(8))
     with pytest.raises(TelemetryFileError, match="no vehicle_attitude samples"):
         read_flight_log(path)
+
+
+def test_flight_log_describes_the_log_with_the_utc_times_footage_start_takes(rows, tmp_path, capsys):
+    """``companion flight-log``: the kind, span, rate and the UTC start and end (GPS week 2400 and 200,000 s
+    into it, 2026-01-06T07:33:20 GPS time, less the 18 leap seconds) that --footage-start takes back to the
+    log's first sample; a missing file exits 2 naming it."""
+    from companion.footage import log_origin_us
+
+    path = write_dataflash(tmp_path / "00000042.BIN", rows)
+    assert main(["flight-log", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "DataFlash log, 30.0 s of attitude at 25 Hz, UTC 2026-01-06T07:33:02.000Z to 2026-01-06T07:33:32.000Z" in out
+    log = read_flight_log(path)
+    assert log_origin_us(log, footage_start="2026-01-06T07:33:02.000Z") == log.start_us
+    assert main(["flight-log", str(tmp_path / "none.tlog")]) == 2
+    assert "none.tlog: flight log not found" in capsys.readouterr().err
