@@ -202,31 +202,62 @@ def _read_csv(p: Path) -> FlightLog:
     ))  # fmt: skip
 
 
+def _plausible_record(data: bytes, pos: int) -> bool:
+    """A tlog record starts at ``pos``: a Unix time in microseconds (2000-2100) and a MAVLink start byte."""
+    if pos + 9 > len(data):
+        return False
+    t = int.from_bytes(data[pos:pos + 8], "big")
+    return 946_684_800_000_000 < t < 4_102_444_800_000_000 and data[pos + 8] in (0xFE, 0xFD)
+
+
+def _tlog_records(data: bytes):
+    """(arrival Unix us, MAVLink packet) of each record of a tlog. A record whose packet does not end where
+    another record (or the file) begins is corrupt: the reader steps a byte at a time until records line up
+    again, so a torn write or garbage costs only the records it hits (pymavlink's log reader loses the
+    alignment for the rest of the file)."""
+    pos, n = 0, len(data)
+    while pos + 9 <= n:
+        if _plausible_record(data, pos) and pos + 11 <= n:
+            v2 = data[pos + 8] == 0xFD
+            length = (12 + data[pos + 9] + (13 if data[pos + 10] & 0x01 else 0)) if v2 else 8 + data[pos + 9]
+            end = pos + 8 + length
+            if end == n or (end < n and _plausible_record(data, end)):
+                yield int.from_bytes(data[pos:pos + 8], "big"), data[pos + 8:end]
+                pos = end
+                continue
+        pos += 1
+
+
 def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
-    from pymavlink import mavutil
+    from pymavlink.dialects.v20 import ardupilotmega
 
     try:
-        conn = mavutil.mavlogfile(str(p), robust_parsing=True)
-    except Exception as e:  # noqa: BLE001 - pymavlink raises anything on a bad file
-        raise TelemetryFileError(f"{p}: cannot open the MAVLink telemetry log ({e})") from None
+        data = p.read_bytes()
+    except OSError as e:
+        raise TelemetryFileError(f"{p}: cannot read the MAVLink telemetry log ({e.strerror})") from None
+    parser = ardupilotmega.MAVLink(None)
+    parser.robust_parsing = True  # a packet that does not decode (CRC, unknown id) comes back as bad data
     # Keyed by (system, component): a system's other components (a gimbal, a companion) are not its autopilot.
     autopilots: set[tuple[int, int]] = set()
     att: dict[tuple[int, int], list] = {}  # -> [(boot_us, arrival_us, q)]
     euler: dict[tuple[int, int], list] = {}
     gpi: dict[tuple[int, int], list] = {}  # -> [(boot_us, arrival_us, lat, lon, alt, rel, vn, ve, vd)]
     terrain: dict[tuple[int, int], list] = {}  # -> [(arrival_us, height above terrain)]
-    try:
-        while True:
-            m = conn.recv_msg()
-            if m is None:
-                break
+    for arrival, packet in _tlog_records(data):
+        try:
+            msgs = parser.parse_buffer(packet) or []
+        except Exception:  # noqa: BLE001 - a packet pymavlink cannot take is skipped like bad data
+            parser.buf, parser.buf_index = bytearray(), 0
+            continue
+        for m in msgs:
             kind = m.get_type()
+            if kind == "BAD_DATA":
+                continue
             src = (m.get_srcSystem(), m.get_srcComponent())
             if kind == "HEARTBEAT":
                 if m.autopilot != MAV_AUTOPILOT_INVALID:
                     autopilots.add(src)
                 continue
-            arrival = int(round(m._timestamp * 1e6))
             if kind == "ATTITUDE_QUATERNION" and m.time_boot_ms > 0:
                 q = (m.q1, m.q2, m.q3, m.q4)
                 if all(math.isfinite(c) for c in q) and any(q):
@@ -241,10 +272,6 @@ def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
                                                   m.vy / 100.0, m.vz / 100.0))  # fmt: skip
             elif kind == "ALTITUDE" and math.isfinite(m.altitude_terrain) and m.altitude_terrain > -1000.0:
                 terrain.setdefault(src, []).append((arrival, float(m.altitude_terrain)))
-    except Exception as e:  # noqa: BLE001
-        raise TelemetryFileError(f"{p}: cannot read the MAVLink telemetry log ({e})") from None
-    finally:
-        conn.close()
     counts: dict[int, int] = {}  # system -> attitude messages of its autopilot component
     comp: dict[int, tuple[int, int]] = {}
     for key in autopilots:

@@ -196,3 +196,25 @@ def test_flight_log_describes_the_log_with_the_utc_times_footage_start_takes(row
     assert log_origin_us(log, footage_start="2026-01-06T07:33:02.000Z") == log.start_us
     assert main(["flight-log", str(tmp_path / "none.tlog")]) == 2
     assert "none.tlog: flight log not found" in capsys.readouterr().err
+
+
+def test_a_torn_or_garbled_tlog_loses_only_the_records_it_hits(rows, tmp_path):
+    """Garbage before the first record, a record torn off after 13 bytes and junk in the middle (a ground
+    station that crashed mid-write, a bad disk block): every whole record is still read, so the attitude is
+    the clean log's; pymavlink's own log reader loses the records' alignment there for the rest of the file."""
+    import struct
+
+    from mavlink_bridge.flightlog import _tlog_records
+
+    clean = write_tlog(tmp_path / "clean.tlog", rows[:500]).read_bytes()
+    starts, pos = [], 0
+    for _, packet in _tlog_records(clean):
+        starts.append(pos)
+        pos += 8 + len(packet)
+    assert pos == len(clean)
+    mid = starts[len(starts) // 2]
+    junk = struct.pack(">Q", int(UNIX0_S * 1e6)) + b"\xfd\x09\x00\x00\x07\x01\xbfgarbage"
+    bad = tmp_path / "bad.tlog"
+    bad.write_bytes(b"\x00\x13junk" + clean[:mid] + clean[mid:mid + 13] + junk + clean[mid:])
+    a, b = read_flight_log(tmp_path / "clean.tlog"), read_flight_log(bad)
+    assert np.array_equal(a.t_us, b.t_us) and np.allclose(a.q, b.q) and np.array_equal(a.pos_t_us, b.pos_t_us)
