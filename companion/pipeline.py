@@ -129,8 +129,9 @@ class Pipeline:
         self._own: dict[int, tuple[float, float, float, float]] = {}
         self._origin: tuple[float, float] | None = None  # lat, lon of the local NED frame
         self._own_keep = 4 * tracker.history_len  # frames of own states kept (a history spans fewer hits)
-        # frame index -> (the attitude of the tracker's frame, its azimuth reference), frames with their own
-        self._views: dict[int, tuple[Attitude, float]] = {}
+        # frame index -> (its own attitude, the azimuth reference, the anchoring epoch), frames with their own
+        self._views: dict[int, tuple[Attitude, float, int]] = {}
+        self._epoch = 0  # counts re-anchorings (the live tracks moved), after which older hits are not compared
         self.held: dict[int, GroundMotion | ViewFixed] = {}  # live tracks the ground or view-fixed test holds back
         self.newly_held: list[tuple[int, GroundMotion | ViewFixed]] = []
         self.height_source: str | None = None  # of the last frame's height above ground (for logs)
@@ -224,6 +225,7 @@ class Pipeline:
         with it, by the error the motion built up. Each live track is moved by as much, from its last hit
         (taken into this frame by the image motion, ``to_ref`` this frame's to the reference image), so it
         goes on under its id instead of ending and being confirmed again a window later."""
+        self._epoch += 1
         forward = invert_affine(to_ref) if to_ref is not None else None
         offsets = {}
         for tid, (rx, ry) in self._last_ref.items():
@@ -423,21 +425,24 @@ class Pipeline:
     # -- view-fixed test -----------------------------------------------------------------------------------
 
     def _note_view(self, attitude: Attitude | None) -> None:
-        """This frame's attitude for the view-fixed test: only a frame's own (the tracking frame is then
-        built from it); frames without give the test no verdict."""
+        """This frame's attitude for the view-fixed test: only a frame's own (the tracking frame is then built
+        from it). Frames placed by the image motion give no verdict: a camera that follows its target (a
+        pan-tilt head or an operator's hands) holds a real aircraft still in the image as the background moves,
+        which is only telling with the camera fixed to an airframe whose rotation the attitude gives."""
         if self.ground is None or not self.ground.reject_view_fixed:
             return
         self._views.pop(self.frame_index - self._own_keep, None)
         if attitude is not None and self._stab.az_ref is not None:
-            self._views[self.frame_index] = (attitude, self._stab.az_ref)
+            self._views[self.frame_index] = (attitude, self._stab.az_ref, self._epoch)
 
     def _view_gate(self, track_id: int, history: tuple[TrackPoint, ...]) -> bool:
         """False while the track holds still in the image as the airframe turns (view_fixed_motion): the first
         third of its hits are taken back into their frames' images, and that point is followed through every
         hit's attitude into the tracking frame."""
         views = [self._views.get(p.frame_index) for p in history]
-        if len(history) < self.ground.min_hits or any(v is None for v in views) or len({v[1] for v in views}) > 1:
-            return True  # a hit without its own attitude, or across a reset of the tracking frame: no verdict
+        if (len(history) < self.ground.min_hits or any(v is None for v in views)
+                or len({(v[1], v[2]) for v in views}) > 1):  # fmt: skip
+            return True  # a hit without its own attitude, or across a reset or re-anchoring of the frame: no verdict
         az_ref = views[0][1]
         k = max(2, len(history) // 3)
         first = [self._tracker_to_pixel(p.x_px, p.y_px, v[0], az_ref)
@@ -445,7 +450,7 @@ class Pipeline:
         if any(q is None for q in first):
             return True
         u, v = sum(q[0] for q in first) / k, sum(q[1] for q in first) / k
-        fixed = [self._stab.at(pixel_bearing(u, v, self.k, self.mount, att), az_ref) for att, _ in views]
+        fixed = [self._stab.at(pixel_bearing(u, v, self.k, self.mount, att), az_ref) for att, _, _ in views]
         res = view_fixed_motion([(p.x_px, p.y_px) for p in history], fixed, self.ground)
         return not self._hold(track_id, res, res is not None and res.held)
 

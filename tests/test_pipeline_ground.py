@@ -253,3 +253,22 @@ def test_a_still_airframe_gives_the_view_fixed_test_no_verdict():
     both are confirmed (a fixed camera lists its fixed parts in detector.ignore_regions instead)."""
     reported, held = fly_turbulent(pipeline(ServiceGroundConfig()), amp_deg=0.0)
     assert len(reported["aircraft"]) == 1 and len(reported["fixed"]) == 1 and held == []
+
+
+def test_without_attitude_a_target_the_camera_follows_is_still_reported():
+    """Footage with no log, filmed by a camera that follows its target (a pan-tilt head, an operator's hands):
+    the aircraft holds still in the image while the background moves by 6 px about a point. Placed by the
+    image motion it moves as a point fixed in the view would, and that is no sign of clutter here: without
+    attitude the view-fixed test gives no verdict, and the aircraft is reported."""
+    p = pipeline(ServiceGroundConfig())
+    reported, held, prev = set(), [], np.zeros(2)
+    for i in range(60):
+        t = i / FPS
+        shift = 6.0 * np.array([np.sin(np.pi * t), np.cos(np.pi * t + 0.5)])
+        d, prev = shift - prev, shift
+        motion = np.array([[1.0, 0.0, d[0]], [0.0, 1.0, d[1]]])  # this frame's pixels from the last one's
+        _, reports = p.step([cand(640.0, 480.0)], int(t * 1e6), 1_700_000_000_000_000 + int(t * 1e6), None, None,
+                            motion)  # fmt: skip
+        held += p.newly_held
+        reported |= {r.track.track_id for r in reports}
+    assert len(reported) == 1 and held == []
