@@ -312,7 +312,9 @@ def test_the_heartbeat_says_whether_the_companion_is_detecting(tmp_path):
     changes = [s for i, s in enumerate(states) if i == 0 or s != states[i - 1]]
     assert changes == [MAV_STATE["BOOT"], MAV_STATE["ACTIVE"], MAV_STATE["CRITICAL"]], states
     assert read_status(tmp_path)["heartbeat_status"] == "CRITICAL"  # and companion status says so
-    assert max(np.diff([t for t, _ in hb])) < 0.5  # and the heartbeat never stopped
+    # and the heartbeat never stopped: at 10 Hz, no gap near the seconds after which a ground station takes a
+    # component for lost (a loaded 2-core machine has shown one of 0.55 s in the whole suite)
+    assert max(np.diff([t for t, _ in hb])) < 1.0
 
 
 def test_vanished_camera_is_reported_to_the_operator(tmp_path):
