@@ -535,12 +535,10 @@ class RecordedTelemetry:
                                     max(stale_us, 3 * int(np.median(np.diff(log.t_us)))))  # fmt: skip
         self.connected_event = asyncio.Event()
         self.connected_event.set()
-        self.queried = 0
-        self.answered = 0
+        self.answered = 0  # attitude lookups that found the log's attitude (frames inside the log)
 
     def attitude_at(self, t_us: int) -> Attitude | None:
         a = attitude_between(self.buffer.t_us, self.buffer.q, t_us, self.buffer.stale_us)
-        self.queried += 1
         self.answered += a is not None
         return a
 

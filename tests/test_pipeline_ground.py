@@ -22,6 +22,14 @@ def cand(x: float, y: float) -> Candidate:
     return Candidate(x, y, int(x) - 2, int(y) - 2, 5, 5, 20, 0.9999, 1.0)
 
 
+def _roles(reports, a, reported: dict[str, set[int]], other: str) -> None:
+    """Each report's track id under "aircraft" when its candidate is at pixel ``a``, else under ``other``."""
+    for r in reports:
+        c = r.track.candidate
+        hit = abs(c.centroid_x_px - a[0]) < 1 and abs(c.centroid_y_px - a[1]) < 1
+        reported["aircraft" if hit else other].add(r.track.track_id)
+
+
 def fly(pipeline: Pipeline, n: int = 60, height_m: float | None = HEIGHT):
     """Level flight north at 55 m/s, 870 m above flat ground, the camera 8 deg down: each frame, a candidate
     on a fixed ground point ahead and right (4 km) and one on an aircraft at a constant bearing (5 deg right,
@@ -43,10 +51,7 @@ def fly(pipeline: Pipeline, n: int = 60, height_m: float | None = HEIGHT):
         assert g is not None and a is not None and 0 <= g[0] < cam.width_px and 0 <= g[1] < cam.height_px
         _, reports = pipeline.step([cand(*a), cand(*g)], int(t * 1e6), 1_700_000_000_000_000 + int(t * 1e6), att, pos)
         held += pipeline.newly_held
-        for r in reports:
-            c = r.track.candidate
-            role = "aircraft" if abs(c.centroid_x_px - a[0]) < 1 and abs(c.centroid_y_px - a[1]) < 1 else "ground"
-            reported[role].add(r.track.track_id)
+        _roles(reports, a, reported, "ground")
     return reported, held
 
 
@@ -225,10 +230,7 @@ def fly_turbulent(pipeline: Pipeline, n: int = 60, amp_deg: float = 0.2, fixed_p
         _, reports = pipeline.step([cand(*a), cand(*fixed_px)], int(t * 1e6),
                                    1_700_000_000_000_000 + int(t * 1e6), att, pos)  # fmt: skip
         held += pipeline.newly_held
-        for r in reports:
-            c = r.track.candidate
-            role = "aircraft" if abs(c.centroid_x_px - a[0]) < 1 and abs(c.centroid_y_px - a[1]) < 1 else "fixed"
-            reported[role].add(r.track.track_id)
+        _roles(reports, a, reported, "fixed")
     return reported, held
 
 
