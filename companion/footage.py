@@ -11,13 +11,14 @@ there is none to keep), so the result does not depend on how fast this machine i
 Without attitude, bearings are in the body frame (from the camera's mount) and the tracker follows the
 background's image motion between frames (``service.image_motion``), as the service does while no attitude
 comes; the ground-motion test needs the own ship's positions and says nothing. With the flight's log
-(``telemetry``: a ground station's .tlog, an ArduPilot .bin or a telemetry.csv, :mod:`mavlink_bridge.flightlog`)
-each frame gets the attitude and position at its time on the log's clock, as the service gets them from the
-autopilot: earth-frame bearings, the attitude-based tracking frame and the ground-motion test. The footage is
-placed on the log's clock by ``telemetry_offset_s`` (the log time of the first frame, after the log's first
-attitude sample) or ``footage_start`` (the first frame's UTC time, for a log that knows the time of day); what
-is left of the misalignment shows as the camera's latency, which the service measures from the image motion
-against the attitude (``camera.latency_auto``, -50 to 500 ms) and corrects.
+(``telemetry``: a ground station's .tlog, an ArduPilot .bin or .log, a PX4 .ulg or a telemetry.csv,
+:mod:`mavlink_bridge.flightlog`) each frame gets the attitude and position at its time on the log's clock, as
+the service gets them from the autopilot: earth-frame bearings, the attitude-based tracking frame and the
+ground-motion test. The footage is placed on the log's clock by ``telemetry_offset_s`` (the log time of the
+first frame, after the log's first attitude sample) or ``footage_start`` (the first frame's UTC time, for a
+log that knows the time of day); what is left of the misalignment shows as the camera's latency, which the
+service measures from the image motion against the attitude (``camera.latency_auto``, -50 to 500 ms) and
+corrects.
 
 Out: ``OUT/tracks.jsonl`` (one line per confirmed track per frame: its box, bearings, threat figures and
 alert), the service's own detection log under ``OUT/state/log``, and optionally a video with the tracks
@@ -42,7 +43,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from companion.config import CompanionConfig, timed_tracker
-from companion.logsync import LogSync, sync_to_log
+from companion.logsync import WINDOW_FRAMES, LogSync, liveliest_window, sync_to_log
 from companion.pipeline import TrackReport, finite_or_none
 from companion.service import Health
 from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableSource, SourceError, open_source
@@ -198,21 +199,25 @@ def _score(res: FootageResult, truth: dict, out: Path) -> FootageScore:
     return score
 
 
-def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, search_s: float) -> LogSync:
-    """The recording's placement on ``flight``'s clock from its images (companion.logsync), read again
-    from its start."""
+def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, search_s: float,
+          window: int = WINDOW_FRAMES) -> LogSync:  # fmt: skip
+    """The recording's placement on ``flight``'s clock from its images (companion.logsync): read again over
+    the ``window`` frames in which the log's attitude is liveliest."""
     from companion.pipeline import intrinsics_for, mount_for
 
+    stale_us = int(cfg.mavlink.telemetry.stale_attitude_s * 1e6)
     src = open_footage(spec)
     try:
+        start = liveliest_window(flight, origin, cfg.camera.fps, src.frame_count, window, stale_us)
+        src.skip(start)
 
         def frames():
             while (f := src.read()) is not None:
                 yield src.frames_read - 1, f.image
 
         return sync_to_log(frames(), cfg.camera.fps, flight, origin, search_s, intrinsics_for(cfg.camera),
-                           mount_for(cfg.camera), cfg.detector.ignore_regions,
-                           stale_us=int(cfg.mavlink.telemetry.stale_attitude_s * 1e6))  # fmt: skip
+                           mount_for(cfg.camera), cfg.detector.ignore_regions, max_frames=window,
+                           stale_us=stale_us)  # fmt: skip
     finally:
         src.close()
 
@@ -300,6 +305,7 @@ def footage(
     telemetry_offset_s: float | None = None,
     footage_start: str | None = None,
     sync_s: float | None = None,
+    sync_frames: int = WINDOW_FRAMES,
     labels: str | Path | None = None,
     detector=None,
     quiet: bool = False,
@@ -349,7 +355,7 @@ def footage(
                   f"{(origin - flight.start_us) / 1e6:+.3f} s", file=stream)  # fmt: skip
     sync = None
     if sync_s is not None:
-        sync = _sync(spec, cfg, flight, origin, sync_s)
+        sync = _sync(spec, cfg, flight, origin, sync_s, sync_frames)
         if not quiet:
             print(f"footage: placement on the log from the images: {sync.describe()}", file=stream)
         if sync.trusted:

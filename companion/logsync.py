@@ -10,6 +10,10 @@ where the footage lies (:class:`~companion.latency.LatencyEstimator` with a wide
 service uses for the camera's latency). The placement is trusted when the fit there is good (within
 ``MAX_RMS_PX`` a point) and clearly better than at any placement more than ``DISTINCT_S`` away (the airframe's
 motion in turbulence does not repeat; straight and level in still air says nothing, and that is said).
+
+The image motion is measured over ``WINDOW_FRAMES`` consecutive frames, the ones over which the log's
+attitude (at the placement given) changes its rate most (:func:`liveliest_window`): a recording usually
+starts on the ground or in the climb, where the airframe hardly turns, and a minute of that places nothing.
 """
 
 from __future__ import annotations
@@ -21,14 +25,18 @@ import numpy as np
 
 from companion.latency import INFORMATIVE_SPREAD_PX2, MAX_RMS_PX, LatencyEstimator, refine_minimum
 from detector.egomotion import BackgroundMotion
+from mavlink_bridge.attitude import quaternions_to_matrices
 from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry
+from mavlink_bridge.telemetry import attitudes_between
 
-__all__ = ["LogSync", "SYNC_STEP_MS", "sync_to_log"]
+__all__ = ["LogSync", "SYNC_STEP_MS", "WINDOW_FRAMES", "liveliest_window", "sync_to_log"]
 
 SYNC_STEP_MS = 20.0
 DISTINCT_S = 0.5  # a runner-up placement this far from the best must fit clearly worse
 DISTINCT_RATIO = 1.5  # its rms at least this many times the best's
 MIN_SAMPLES = 20
+WINDOW_FRAMES = 900  # frames whose image motion is measured (a minute at 15 Hz)
+RATE_CHANGE_S = 0.2  # the liveliness of a stretch: how much the airframe's rotation rate changes over this
 
 
 @dataclass(frozen=True)
@@ -38,6 +46,8 @@ class LogSync:
     whether to use it (and if not, why)."""
 
     log_origin_us: int
+    first_frame: int  # the frames measured: first_frame and the frames_measured - 1 after it
+    frames_measured: int
     moved_s: float
     samples: int
     rms_px: float
@@ -49,32 +59,37 @@ class LogSync:
     def describe(self) -> str:
         if not self.samples:
             return f"not found: {self.why_not}"
-        fit = (f"{self.moved_s:+.3f} s from the placement given, over {self.samples} frame pairs (rms "
+        fit = (f"{self.moved_s:+.3f} s from the placement given, over {self.samples} frame pairs of frames "
+               f"{self.first_frame}-{self.first_frame + self.frames_measured - 1} (rms "
                f"{self.rms_px:.2f} px a point there, {self.rms_px_given:.2f} px at the placement given, "
                f"{self.runner_up_rms_px:.2f} px at the best more than {DISTINCT_S:g} s away)")  # fmt: skip
         return fit if self.trusted else f"{fit}: not used, {self.why_not}"
 
 
 def sync_to_log(frames: Iterator[tuple[int, np.ndarray]], fps: float, log: FlightLog, log_origin_us: int,
-                search_s: float, k, mount, ignore_regions=(), max_frames: int = 900,
+                search_s: float, k, mount, ignore_regions=(), max_frames: int = WINDOW_FRAMES,
                 stale_us: int = 200_000) -> LogSync:  # fmt: skip
-    """The footage's placement on ``log``'s clock: ``frames`` ((index, grey image) in order, at ``fps``)
-    whose first frame is taken to be at log time ``log_origin_us`` give the image motion over their first
-    ``max_frames``; the placement within ``search_s`` of that one that fits the log's attitude best.
-    ``k``, ``mount``: the camera's intrinsics and mount (companion.pipeline.intrinsics_for, mount_for)."""
+    """The footage's placement on ``log``'s clock: ``frames`` ((index, grey image) in order, at ``fps``, the
+    index counted from the recording's first frame, which is taken to be at log time ``log_origin_us``) give
+    the image motion over the first ``max_frames`` of them; the placement within ``search_s`` of that one that
+    fits the log's attitude best. ``k``, ``mount``: the camera's intrinsics and mount
+    (companion.pipeline.intrinsics_for, mount_for)."""
     period_us = 1e6 / fps
     motion = BackgroundMotion(ignore_regions=ignore_regions)
     pairs: list[tuple[int, int, np.ndarray]] = []
-    prev = None
+    prev = first = None
+    measured = 0
     for index, image in frames:
-        if index >= max_frames:
+        if measured >= max_frames:
             break
+        first = index if first is None else first
+        measured += 1
         m = motion.update(image, True)
         if m is not None and prev == index - 1:
             t = log_origin_us + int(round(index * period_us))
             pairs.append((t - int(round(period_us)), t, m))
         prev = index
-    given = LogSync(log_origin_us, 0.0, 0, float("nan"), float("nan"), float("nan"), False)
+    given = LogSync(log_origin_us, first or 0, measured, 0.0, 0, float("nan"), float("nan"), float("nan"), False)
     if len(pairs) < MIN_SAMPLES:
         return _refused(given, f"{len(pairs)} frame pairs with a measured image motion (at least {MIN_SAMPLES})")
     # The attitude is looked up at a frame's log time minus the lag, so a lag L puts the first frame at log
@@ -104,8 +119,8 @@ def sync_to_log(frames: Iterator[tuple[int, np.ndarray]], fps: float, log: Fligh
     far = np.abs(lags_ms - lag) > DISTINCT_S * 1e3
     runner = float(rms[far].min()) if far.any() else float("inf")
     at_given = float(rms[int(np.argmin(np.abs(lags_ms)))])
-    found = LogSync(log_origin_us - int(round(lag * 1000)), -lag / 1e3, int(count[j]), float(rms[j]), at_given,
-                    runner, True)  # fmt: skip
+    found = LogSync(log_origin_us - int(round(lag * 1000)), given.first_frame, measured, -lag / 1e3, int(count[j]),
+                    float(rms[j]), at_given, runner, True)  # fmt: skip
     if j in (0, len(mse) - 1):
         return _refused(found, "the best fit is at the edge of the search (widen --sync-s)")
     if found.rms_px > MAX_RMS_PX:
@@ -113,6 +128,36 @@ def sync_to_log(frames: Iterator[tuple[int, np.ndarray]], fps: float, log: Fligh
     if runner < DISTINCT_RATIO * found.rms_px:
         return _refused(found, f"a placement more than {DISTINCT_S:g} s away fits almost as well")
     return found
+
+
+def liveliest_window(log: FlightLog, log_origin_us: int, fps: float, frames: int | None,
+                     window: int = WINDOW_FRAMES, stale_us: int = 200_000) -> int:  # fmt: skip
+    """The first of the ``window`` consecutive frames (of a recording of ``frames``; None: not known, as many
+    as the log covers) over which the log's attitude, with the first frame at log time ``log_origin_us``,
+    changes its rotation rate most: the sum over the frames of the squared change, over ``RATE_CHANGE_S``,
+    of the rotation from one frame to the next. That change is what tells one placement from another (a
+    steady turn moves the image alike at every placement). 0 when the recording is no longer than
+    ``window``, or nothing in the log turns."""
+    period_us = 1e6 / fps
+    covered = int((log.end_us - log_origin_us) // period_us) + 1
+    n = covered if frames is None else min(frames, covered)
+    if n <= window:
+        return 0
+    t = log_origin_us + np.round(np.arange(n) * period_us).astype(np.int64)
+    q = attitudes_between(log.t_us, log.q, t, stale_us)
+    known = np.isfinite(q).all(axis=1)
+    r = quaternions_to_matrices(np.where(known[:, None], q, [1.0, 0.0, 0.0, 0.0]))
+    step = np.einsum("nji,njk->nik", r[:-1], r[1:])  # frame i's body to frame i+1's
+    w = 0.5 * np.stack([step[:, 2, 1] - step[:, 1, 2], step[:, 0, 2] - step[:, 2, 0],
+                        step[:, 1, 0] - step[:, 0, 1]], axis=1)  # rotation vector, rad a frame  # fmt: skip
+    w[~(known[:-1] & known[1:])] = np.nan
+    d = max(1, int(round(RATE_CHANGE_S * fps)))
+    change = np.nan_to_num(np.sum((w[d:] - w[:-d]) ** 2, axis=1))  # frame pair i against pair i + d
+    span = window - 1 - d  # the changes whose frames lie inside a window: window s holds changes s .. s + span - 1
+    if span <= 0 or not change.any():
+        return 0
+    csum = np.concatenate([[0.0], np.cumsum(change)])
+    return int(np.argmax(csum[span:] - csum[:-span]))
 
 
 def _refused(s: LogSync, why: str) -> LogSync:

@@ -61,6 +61,7 @@ class SourceStats:
     frames: int = 0
     corrupt: int = 0
     wrong_size: int = 0
+    passed: int = 0  # frames of a recording passed over unread (skip)
     reopens: int = 0
     last_error: str | None = None
     connected: bool = False
@@ -188,7 +189,29 @@ class FrameSource:
         """Frames read so far, those skipped (unreadable, another size) included: the next frame's index in
         a recording."""
         s = self.stats
-        return s.frames + s.corrupt + s.wrong_size
+        return s.frames + s.corrupt + s.wrong_size + s.passed
+
+    @property
+    def frame_count(self) -> int | None:
+        """How many frames the recording holds, where that is known before reading it (None: a live source,
+        or a container that does not say)."""
+        return None
+
+    def skip(self, n: int) -> int:
+        """Pass over the next ``n`` frames of a recording, decoding no more of them than the format needs;
+        returns how many there were (fewer at the end). They count in :attr:`frames_read`."""
+        done = 0
+        while done < n and self._pass_one():
+            done += 1
+        self.stats.passed += done
+        return done
+
+    def _pass_one(self) -> bool:
+        f = self._next_blocking()
+        if f is None:
+            return False
+        self.stats.frames -= 1  # counted as passed over, not as read
+        return True
 
     def close(self) -> None:
         """Release the device or files; safe to call twice."""
@@ -281,6 +304,22 @@ class OpenCVSource(FrameSource):
         fps = float(self._cap.get(cv2.CAP_PROP_FPS))
         return fps if 0.1 <= fps <= 1000.0 else None
 
+    @property
+    def frame_count(self) -> int | None:
+        if not self.is_file:
+            return None
+        if self._cap is None and not self._open():
+            raise SourceError(f"camera: cannot open video file {self.spec}")
+        n = int(self._cap.get(cv2.CAP_PROP_FRAME_COUNT))
+        return n if n > 0 else None
+
+    def _pass_one(self) -> bool:
+        if not self.is_file:
+            return super()._pass_one()
+        if self._cap is None and not self._open():
+            raise SourceError(f"camera: cannot open video file {self.spec}")
+        return bool(self._cap.grab())  # demuxed and decoded as far as later frames need, not converted
+
     def _lost(self, why: str) -> None:
         self.stats.connected = False
         self._report(f"camera {self.label}: {why}")
@@ -349,6 +388,17 @@ class ImageSequenceSource(FrameSource):
         self.fps = fps
         self._i = 0
         self._t0: float | None = None
+
+    @property
+    def frame_count(self) -> int | None:
+        return len(self.files)
+
+    def _pass_one(self) -> bool:
+        if self._i >= len(self.files):
+            return False
+        self._i += 1
+        self._first = None
+        return True
 
     def _next_blocking(self) -> Frame | None:
         while self._i < len(self.files):

@@ -364,6 +364,63 @@ def test_sync_finds_the_footage_on_the_logs_clock_from_the_images(recording, tmp
     assert (res.log_origin_us - log.start_us) / 1e6 == pytest.approx(true_s - 2.5, abs=1e-6)
 
 
+@pytest.mark.parametrize("kind", ["folder", "video"])
+def test_a_recording_says_its_length_and_passes_over_frames_without_losing_count(kind, recording):
+    """What the sync's window needs of a recording: its frame count before reading, and frames passed over
+    (a video's grabbed, not converted) that still count, so the next frame read is the one at that index,
+    the same image as reading through; passing over the end stops there."""
+    from companion.footage import open_footage
+
+    _, folder, video = recording
+    spec = str(folder if kind == "folder" else video)
+    through = open_footage(spec)
+    images = [through.read().image for _ in range(12)]
+    through.close()
+    src = open_footage(spec)
+    try:
+        assert src.frame_count == N_FRAMES
+        assert src.skip(10) == 10 and src.frames_read == 10
+        f = src.read()
+        assert src.frames_read - 1 == 10 and np.array_equal(f.image, images[10])
+        assert src.skip(100) == N_FRAMES - 11 and src.read() is None and src.frames_read == N_FRAMES
+    finally:
+        src.close()
+
+
+def test_sync_measures_where_the_airframe_turns_not_the_still_start(recording, tmp_path):
+    """A recording that starts with 10 s of a still camera on a still airframe (on the ground) before T1's
+    flight, placed 1.2 s late: the frames measured (44 here, as many as the flight holds) are taken where the
+    log's attitude changes, not from the start, where no placement fits better than another, so the first
+    frame's log time is found within 20 ms; every bearing is then the simulator's within 0.1 deg (in the still
+    start, frame 0's: its image and attitude held)."""
+    from companion.logsync import liveliest_window
+    from mavlink_bridge.flightlog import read_flight_log
+    from mavlink_bridge.trajectory import read_telemetry
+
+    _, folder, _ = recording
+    still = 150  # 10 s at 15 Hz
+    files = sorted(folder.glob("*.png"))
+    clip = tmp_path / "clip"
+    clip.mkdir()
+    for i in range(still + len(files)):
+        (clip / f"{i:06d}.png").symlink_to(files[max(0, i - still)])
+    log = read_flight_log(_padded_log(read_telemetry(folder.parent / "telemetry.csv"), tmp_path / "log.csv", 15.0))
+    truth = _truth(folder)
+    true_s = (truth[0]["t_us"] - log.start_us) / 1e6 - still / 15.0
+    late = log.start_us + int((true_s + 1.2) * 1e6)
+    assert liveliest_window(log, late, 15.0, still + len(files), 44) > 100
+    assert liveliest_window(log, late, 15.0, 40, 44) == 0  # a recording no longer than the window: from its start
+    res = footage(str(clip), config=load_companion_config("configs/companion.yaml"), out=tmp_path / "out",
+                  weights=str(shipped_weights("fast")), telemetry=log, telemetry_offset_s=true_s + 1.2, sync_s=3.0,
+                  sync_frames=44, quiet=True)  # fmt: skip
+    assert res.sync.trusted and res.sync.first_frame > 100 and res.sync.frames_measured == 44, res.sync
+    assert res.sync.moved_s == pytest.approx(-1.2, abs=0.02), res.sync
+    assert (res.log_origin_us - log.start_us) / 1e6 == pytest.approx(true_s, abs=0.02)
+    lines = _lines(res.tracks_path)  # the aircraft held still in frame 0's place is reported from frame 30 on
+    assert lines and all(abs(ln["azimuth_deg"] - truth[max(0, ln["frame"] - still)]["aircraft"][0]["az_ned_deg"]) < 0.1
+                         for ln in lines)  # fmt: skip
+
+
 def test_sync_refuses_a_log_whose_attitude_never_changes(recording, tmp_path):
     """Straight and level in still air (the log's attitude constant): the images cannot place the footage,
     and that is what the result says; the placement given stays."""
