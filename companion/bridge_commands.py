@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--telemetry", required=True,
                    help="telemetry.csv (t_us,q_w,...,vd_m_s), or a recorded flight: a ground station's MAVLink log "
-                        "(.tlog), an ArduPilot DataFlash log (.bin) or a PX4 ULog (.ulg)")  # fmt: skip
+                        "(.tlog), an ArduPilot DataFlash log (.bin, or .log as text) or a PX4 ULog (.ulg)")  # fmt: skip
     p.add_argument("--url", default="udpin:127.0.0.1:14540", help="pymavlink URL to listen on")
     p.add_argument("--speed", type=float, default=1.0, help="playback speed (1 = real time)")
     p.add_argument("--no-loop", action="store_true", help="stop streaming at the end of the file")
@@ -37,8 +37,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser(
         "flight-log",
-        help="describe a recorded flight's log (.tlog, .bin, .ulg, telemetry.csv) as companion footage --telemetry "
-        "reads it: its autopilot, span, rates, UTC times, positions and what it lacks",
+        help="describe a recorded flight's log (.tlog, .bin, .log, .ulg, telemetry.csv) as companion footage "
+        "--telemetry reads it: its autopilot, span, rates, UTC times, positions and what it lacks",
     )
     p.add_argument("log", help="the flight log")
     p.add_argument("--system-id", type=int, default=None, help="the autopilot's system id where a tlog has several")

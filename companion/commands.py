@@ -122,14 +122,15 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--video", default=None, help="also write the frames with the tracks drawn on them (e.g. out.mp4)")
     p.add_argument("--telemetry", default=None, metavar="LOG",
                    help="the flight's own-ship telemetry: a ground station's MAVLink log (.tlog), an ArduPilot "
-                        "DataFlash log (.bin), a PX4 ULog (.ulg) or a telemetry.csv; gives earth-frame bearings, "
-                        "the attitude-based tracking frame and the ground-motion test")  # fmt: skip
+                        "DataFlash log (.bin, or .log as text), a PX4 ULog (.ulg) or a telemetry.csv; gives "
+                        "earth-frame bearings, the attitude-based tracking frame and the ground-motion "
+                        "test")  # fmt: skip
     p.add_argument("--telemetry-offset-s", type=float, default=None, metavar="S",
                    help="the log's time, in seconds after its first attitude sample, at which the recording's "
                         "first frame was taken (default 0)")  # fmt: skip
     p.add_argument("--footage-start", default=None, metavar="UTC",
                    help="or the first frame's UTC time (ISO 8601, e.g. 2026-05-01T10:22:13.4Z), for a log that "
-                        "knows the time of day (.tlog; .bin with GPS)")  # fmt: skip
+                        "knows the time of day (.tlog; .bin, .log or .ulg with GPS)")  # fmt: skip
     p.add_argument("--sync-s", type=float, default=None, metavar="S",
                    help="find the footage's placement on the log from the images, within S seconds of the one "
                         "given (the image motion against the log's attitude); used when it is clear")  # fmt: skip

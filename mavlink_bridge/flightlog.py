@@ -1,6 +1,6 @@
 """Own-ship telemetry from a recorded flight, for recorded footage (``companion footage --telemetry``).
 
-Four kinds of file are read, told apart by their content:
+Five kinds of file are read, told apart by their content:
 
 - the simulator's ``telemetry.csv`` (:mod:`mavlink_bridge.trajectory`), on its own ``t_us`` clock;
 - a ground station's MAVLink telemetry log (``.tlog``: Mission Planner, QGroundControl, MAVProxy; each
@@ -14,7 +14,8 @@ Four kinds of file are read, told apart by their content:
   :class:`~mavlink_bridge.telemetry.TimeMapper` takes it), and a reboot starts a new mapping;
 - an ArduPilot DataFlash log (``.bin``, written on the autopilot's SD card): ATT, POS (else GPS) and the
   EKF's XKF1 / NKF1 velocities (else GPS), on the log's ``TimeUS`` clock; GPS week and milliseconds give
-  the Unix time;
+  the Unix time; the same log as text (``.log``: Mission Planner's conversion, ``FMT, ...`` lines with values
+  in their units) is read alike;
 - a PX4 ULog (``.ulg``, on its SD card; :mod:`mavlink_bridge.ulog`): vehicle_attitude, vehicle_global_position
   and vehicle_local_position (velocity; the height above the EKF's origin, or ``dist_bottom`` where that is
   valid most of the time), on the log's ``timestamp`` clock; the GPS's ``time_utc_usec`` gives the Unix
@@ -46,8 +47,8 @@ from mavlink_bridge.ulog import ULOG_MAGIC, read_ulog_topics
 __all__ = ["FlightLog", "RecordedTelemetry", "read_flight_log"]
 
 DATAFLASH_MAGIC = b"\xa3\x95"
-KINDS = ("a telemetry.csv, a MAVLink telemetry log (.tlog), an ArduPilot DataFlash log (.bin) or a PX4 ULog "
-         "(.ulg)")  # fmt: skip
+KINDS = ("a telemetry.csv, a MAVLink telemetry log (.tlog), an ArduPilot DataFlash log (.bin, or as text: .log) "
+         "or a PX4 ULog (.ulg)")  # fmt: skip
 MAV_AUTOPILOT_INVALID = 8
 MAPPING_WINDOW_US = 10_000_000  # the tlog's arrival delay: least within this either side of a sample
 REBOOT_BACK_US = 1_000_000  # the autopilot's clock going back by more than this: it rebooted
@@ -163,7 +164,7 @@ def read_flight_log(path: str | Path, system_id: int | None = None) -> FlightLog
     p = Path(path)
     try:
         with open(p, "rb") as f:
-            head = f.read(16)
+            head = f.read(4096)
     except FileNotFoundError:
         raise TelemetryFileError(f"{p}: flight log not found") from None
     except OSError as e:
@@ -172,6 +173,8 @@ def read_flight_log(path: str | Path, system_id: int | None = None) -> FlightLog
         return _read_dataflash(p)
     if head.startswith(ULOG_MAGIC):
         return _read_ulog(p)
+    if _looks_like_dataflash_text(head):
+        return _read_dataflash(p, text=True)
     if p.suffix.lower() == ".csv" or _looks_like_csv(head):
         return _read_csv(p)
     if p.suffix.lower() == ".tlog" or _looks_like_tlog(head):
@@ -181,7 +184,14 @@ def read_flight_log(path: str | Path, system_id: int | None = None) -> FlightLog
 
 def _looks_like_csv(head: bytes) -> bool:
     """A CSV header: printable text with a comma."""
+    head = head[:16]
     return b"," in head and all(32 <= c < 127 or c in (9, 10, 13) for c in head)
+
+
+def _looks_like_dataflash_text(head: bytes) -> bool:
+    """A DataFlash text log: text whose first line that is not blank is a format record (``FMT, 128, ...``)."""
+    text = head.removeprefix(b"\xef\xbb\xbf").lstrip(b"\r\n\t ")
+    return text.startswith(b"FMT,") and all(32 <= c < 127 or c in (9, 10, 13) for c in text[:256])
 
 
 def _looks_like_tlog(head: bytes) -> bool:
@@ -377,34 +387,35 @@ def _window_min(t: np.ndarray, v: np.ndarray, half: int) -> np.ndarray:
     return out
 
 
-def _read_dataflash(p: Path) -> FlightLog:
+def _read_dataflash(p: Path, text: bool = False) -> FlightLog:
     from pymavlink import DFReader
 
+    kind = "DataFlash text log" if text else "DataFlash log"
     try:
-        r = DFReader.DFReader_binary(str(p), zero_time_base=False)
+        r = (DFReader.DFReader_text if text else DFReader.DFReader_binary)(str(p), zero_time_base=False)
     except Exception as e:  # noqa: BLE001 - DFReader raises anything on a bad file
-        raise TelemetryFileError(f"{p}: cannot open the DataFlash log ({e})") from None
+        raise TelemetryFileError(f"{p}: cannot open the {kind} ({e})") from None
     att, pos, gps, ekf = [], [], [], []
     try:
         while True:
             m = r.recv_match(type=["ATT", "POS", "GPS", "XKF1", "NKF1"])
             if m is None:
                 break
-            kind = m.get_type()
-            if kind == "ATT":
+            name = m.get_type()
+            if name == "ATT":
                 att.append((m.TimeUS, m.Roll, m.Pitch, m.Yaw))
-            elif kind == "POS":
+            elif name == "POS":
                 pos.append((m.TimeUS, m.Lat, m.Lng, m.Alt, getattr(m, "RelHomeAlt", math.nan)))
-            elif kind == "GPS" and getattr(m, "I", 0) == 0 and m.Status >= 3:
+            elif name == "GPS" and getattr(m, "I", 0) == 0 and m.Status >= 3:
                 gps.append((m.TimeUS, m.Lat, m.Lng, m.Alt, m.Spd, m.GCrs, m.VZ, getattr(m, "GWk", 0),
                             getattr(m, "GMS", 0)))  # fmt: skip
             elif getattr(m, "C", 0) == 0:  # the EKF's primary core
                 ekf.append((m.TimeUS, m.VN, m.VE, m.VD))
     except Exception as e:  # noqa: BLE001
-        raise TelemetryFileError(f"{p}: cannot read the DataFlash log ({e})") from None
+        raise TelemetryFileError(f"{p}: cannot read the {kind} ({e})") from None
     att = [a for a in att if all(math.isfinite(c) for c in a)]
     if len(att) < 2:
-        raise TelemetryFileError(f"{p}: the DataFlash log has no ATT messages (attitude); LOG_BITMASK must "
+        raise TelemetryFileError(f"{p}: the {kind} has no ATT messages (attitude); LOG_BITMASK must "
                                  "include attitude")  # fmt: skip
     a = np.array(att, dtype=np.float64)
     t = a[:, 0].astype(np.int64)
@@ -435,7 +446,7 @@ def _read_dataflash(p: Path) -> FlightLog:
         g = np.array(weeks, dtype=np.float64)
         gps_unix_us = (GPS_EPOCH_UNIX_S - GPS_LEAP_S + g[:, 7] * 604_800) * 1e6 + g[:, 8] * 1e3
         unix = int(np.median(gps_unix_us - g[:, 0]))
-    return _finish(FlightLog(p, "DataFlash log", t, q, pt, lat, lon, alt, height, vel,
+    return _finish(FlightLog(p, kind, t, q, pt, lat, lon, alt, height, vel,
                              "home" if np.isfinite(height).any() else None, unix, notes=notes))  # fmt: skip
 
 

@@ -1,6 +1,7 @@
 """Flight logs written the way autopilots and ground stations write them, from telemetry rows, for the tests
 of mavlink_bridge.flightlog: a MAVLink telemetry log (real pymavlink encoding, each message after its 8-byte
-big-endian arrival time in Unix microseconds) and an ArduPilot DataFlash log (FMT messages, then records)."""
+big-endian arrival time in Unix microseconds), an ArduPilot DataFlash log (FMT messages, then records), the
+same as Mission Planner's text conversion, and a PX4 ULog."""
 
 from __future__ import annotations
 
@@ -83,35 +84,61 @@ GPS_WEEK = 2400  # 2026-01-04
 GPS_MS0 = 200_000_000  # the first ATT's GPS milliseconds into the week
 
 
-def write_dataflash(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000) -> Path:
-    """``rows`` as ArduPilot logs them on its SD card: ATT every other row (25 Hz from 50), POS, GPS (week
-    GPS_WEEK, fix 3D) and XKF1 (core 0, and a core 1 that disagrees) every 5th, on its TimeUS clock from
-    ``boot0_us``."""
-    out = bytearray()
-    for name, (mid, fmt, cols) in _DF.items():
-        length = 3 + struct.calcsize("<" + "".join(_STRUCT[c] for c in fmt))
-        out += b"\xa3\x95\x80" + struct.pack("<BB4s16s64s", mid, length, name.encode(), fmt.encode(), cols.encode())
-
-    def rec(name: str, *values) -> None:
-        mid, fmt, _ = _DF[name]
-        out.extend(b"\xa3\x95" + bytes([mid]) + struct.pack("<" + "".join(_STRUCT[c] for c in fmt), *values))
-
+def _dataflash_records(rows: Sequence[TelemetryRow], boot0_us: int):
+    """(name, values as stored) of ``rows`` as ArduPilot logs them: ATT every other row (25 Hz from 50), POS,
+    GPS (week GPS_WEEK, fix 3D) and XKF1 (core 0, and a core 1 that disagrees) every 5th, on its TimeUS clock
+    from ``boot0_us``."""
     t_first = rows[0].t_us
     for i, r in enumerate(rows):
         t = boot0_us + r.t_us - t_first
         if i % 2 == 0:
-            rec("ATT", t, 0, int(round(r.roll_deg * 100)), 0, int(round(r.pitch_deg * 100)), 0,
-                int(round((r.yaw_deg % 360.0) * 100)), 0, 0, 1)  # fmt: skip
+            yield "ATT", (t, 0, int(round(r.roll_deg * 100)), 0, int(round(r.pitch_deg * 100)), 0,
+                          int(round((r.yaw_deg % 360.0) * 100)), 0, 0, 1)  # fmt: skip
         if i % 5 == 0:
             lat, lon = int(round(r.lat_deg * 1e7)), int(round(r.lon_deg * 1e7))
-            rec("POS", t, lat, lon, r.alt_m, r.alt_m - 50.0, r.alt_m - 50.0)
+            yield "POS", (t, lat, lon, r.alt_m, r.alt_m - 50.0, r.alt_m - 50.0)
             speed = math.hypot(r.vn_m_s, r.ve_m_s)
             course = math.degrees(math.atan2(r.ve_m_s, r.vn_m_s)) % 360.0
-            rec("GPS", t, 0, 3, GPS_MS0 + (r.t_us - t_first) // 1000, GPS_WEEK, 14, 80, lat, lon,
-                int(round(r.alt_m * 100)), speed, course, r.vd_m_s, 0.0, 1)  # fmt: skip
+            yield "GPS", (t, 0, 3, GPS_MS0 + (r.t_us - t_first) // 1000, GPS_WEEK, 14, 80, lat, lon,
+                          int(round(r.alt_m * 100)), speed, course, r.vd_m_s, 0.0, 1)  # fmt: skip
             for core, bias in ((0, 0.0), (1, 9.0)):
-                rec("XKF1", t, core, 0, 0, 0, r.vn_m_s + bias, r.ve_m_s, r.vd_m_s, 0, 0, 0, 0, 0, 0, 0, 0)
+                yield "XKF1", (t, core, 0, 0, 0, r.vn_m_s + bias, r.ve_m_s, r.vd_m_s, 0, 0, 0, 0, 0, 0, 0, 0)
+
+
+def write_dataflash(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000) -> Path:
+    """``rows`` as ArduPilot logs them on its SD card (:func:`_dataflash_records`): FMT records, then each
+    record packed."""
+    out = bytearray()
+    for name, (mid, fmt, cols) in _DF.items():
+        length = 3 + struct.calcsize("<" + "".join(_STRUCT[c] for c in fmt))
+        out += b"\xa3\x95\x80" + struct.pack("<BB4s16s64s", mid, length, name.encode(), fmt.encode(), cols.encode())
+    for name, values in _dataflash_records(rows, boot0_us):
+        mid, fmt, _ = _DF[name]
+        out += b"\xa3\x95" + bytes([mid]) + struct.pack("<" + "".join(_STRUCT[c] for c in fmt), *values)
     path.write_bytes(bytes(out))
+    return path
+
+
+_TEXT_SCALE = {"c": 0.01, "C": 0.01, "e": 0.01, "E": 0.01, "L": 1e-7}  # stored integers -> the text's units
+
+
+def write_dataflash_text(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000) -> Path:
+    """The same log as Mission Planner writes it converted to text (.log): a line per record, ``", "``
+    between fields, FMT lines first, values in their units (degrees, metres) and Windows line ends."""
+    lines = ["FMT, 128, 89, FMT, BBnNZ, Type,Length,Name,Format,Columns"]
+    for name, (mid, fmt, cols) in _DF.items():
+        length = 3 + struct.calcsize("<" + "".join(_STRUCT[c] for c in fmt))
+        lines.append(f"FMT, {mid}, {length}, {name}, {fmt}, {cols}")
+    for name, values in _dataflash_records(rows, boot0_us):
+        fmt = _DF[name][1]
+        cells = []
+        for c, v in zip(fmt, values, strict=True):
+            if c in _TEXT_SCALE:
+                cells.append(f"{v * _TEXT_SCALE[c]:.7f}" if c == "L" else f"{v * _TEXT_SCALE[c]:.2f}")
+            else:
+                cells.append(f"{v:g}" if isinstance(v, float) else str(v))
+        lines.append(", ".join([name, *cells]))
+    path.write_bytes(("\r\n".join(lines) + "\r\n").encode())
     return path
 
 

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from flightlogs import GPS_MS0, GPS_WEEK, UNIX0_S, write_dataflash, write_tlog
+from flightlogs import GPS_MS0, GPS_WEEK, UNIX0_S, write_dataflash, write_dataflash_text, write_tlog
 
 from companion.cli import main
 from mavlink_bridge.attitude import quaternion_to_euler
@@ -70,11 +70,17 @@ def test_the_autopilot_system_id_picks_another_vehicle_and_a_missing_one_is_name
         read_flight_log(path, system_id=7)
 
 
-def test_a_dataflash_log_gives_att_pos_the_ekfs_velocity_and_the_time_of_day(rows, tmp_path):
+@pytest.mark.parametrize("kind", ["DataFlash log", "DataFlash text log"])
+def test_a_dataflash_log_gives_att_pos_the_ekfs_velocity_and_the_time_of_day(kind, rows, tmp_path):
     """ATT at 25 Hz in centidegrees, POS with the height above home, XKF1's primary core (core 1 is 9 m/s
-    off), and GPS week and milliseconds for the Unix time of each TimeUS."""
-    log = read_flight_log(write_dataflash(tmp_path / "00000042.BIN", rows))
-    assert log.kind == "DataFlash log" and len(log.t_us) == (len(rows) + 1) // 2
+    off), and GPS week and milliseconds for the Unix time of each TimeUS; the same from the log as text
+    (Mission Planner's .log: values in degrees and metres), whatever its name."""
+    if kind == "DataFlash log":
+        path = write_dataflash(tmp_path / "00000042.BIN", rows)
+    else:
+        path = write_dataflash_text(tmp_path / "2026-01-06 07-33-02.txt", rows)
+    log = read_flight_log(path)
+    assert log.kind == kind and len(log.t_us) == (len(rows) + 1) // 2
     assert log.attitude_hz == pytest.approx(25.0)
     for q, r in zip(log.q, rows[::2], strict=True):
         roll, pitch, yaw = quaternion_to_euler(tuple(q))
@@ -86,6 +92,24 @@ def test_a_dataflash_log_gives_att_pos_the_ekfs_velocity_and_the_time_of_day(row
     assert log.velocity_at(log.t_us[250]).north_m_s == pytest.approx(r.vn_m_s, abs=1e-3)
     unix_first = (315_964_800 - 18 + GPS_WEEK * 604_800) * 1e6 + GPS_MS0 * 1e3
     assert log.start_us + log.unix_offset_us == pytest.approx(unix_first, abs=1)
+
+
+def test_a_torn_or_empty_dataflash_text_log_keeps_what_it_has_or_names_what_it_lacks(rows, tmp_path):
+    """A text log whose last line was cut mid-record and with a garbled line inside reads the records that are
+    whole; one with nothing but its formats is refused naming the missing ATT and LOG_BITMASK."""
+    full = write_dataflash_text(tmp_path / "full.log", rows).read_bytes()
+    lines = full.split(b"\r\n")
+    att = [i for i, ln in enumerate(lines) if ln.startswith(b"ATT, ")]
+    lines[att[10]] = b"ATT, 12\x00#garbled"
+    torn = tmp_path / "torn.log"
+    text = b"\r\n".join(lines)
+    torn.write_bytes(text[: text.rindex(b"ATT, ") + 20])  # the last ATT cut after its time
+    log = read_flight_log(torn)
+    assert log.kind == "DataFlash text log" and len(log.t_us) == len(att) - 2
+    formats = tmp_path / "formats.log"
+    formats.write_bytes(b"\r\n".join(ln for ln in lines if ln.startswith(b"FMT")) + b"\r\n")
+    with pytest.raises(TelemetryFileError, match=r"formats.log: the DataFlash text log has no ATT .*LOG_BITMASK"):
+        read_flight_log(formats)
 
 
 def test_a_telemetry_csv_is_read_as_the_simulator_writes_it(rows, tmp_path):
