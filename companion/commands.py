@@ -130,7 +130,8 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
                         "first frame was taken (default 0)")  # fmt: skip
     p.add_argument("--footage-start", default=None, metavar="UTC",
                    help="or the first frame's UTC time (ISO 8601, e.g. 2026-05-01T10:22:13.4Z), for a log that "
-                        "knows the time of day (.tlog; .bin, .log or .ulg with GPS)")  # fmt: skip
+                        "knows the time of day (.tlog; .bin, .log or .ulg with GPS); 'video': the creation time "
+                        "an MP4 or QuickTime file states (the camera's clock, in seconds: add --sync-s)")  # fmt: skip
     p.add_argument("--sync-s", type=float, default=None, metavar="S",
                    help="find the footage's placement on the log from the images, within S seconds of the one "
                         "given (the image motion against the log's attitude); used when it is clear")  # fmt: skip

@@ -3,7 +3,8 @@
 A video file, an image folder or a glob is read frame by frame and every frame goes through the service as
 it runs in flight (the detector's scheme, the tracker, the threat figures, the detection log), with no
 autopilot and no MAVLink link: nothing is dropped however long a frame takes, and each frame is stamped on
-the recording's own clock (frame i at i / fps), so the tracker's persistence in time, the keyframe scheme's
+the recording's own clock (a video's presentation times, an image folder's frame i at i / fps:
+:class:`~companion.sources.RecordingClock`), so the tracker's persistence in time, the keyframe scheme's
 gaps and the tau and bearing-rate fits see the time the camera saw, not the time this machine took. The
 band count stays at the config's (``detector.keyframe_pace`` is for keeping a live camera's pace; offline
 there is none to keep), so the result does not depend on how fast this machine is.
@@ -46,7 +47,15 @@ from companion.config import CompanionConfig, timed_tracker
 from companion.logsync import WINDOW_FRAMES, LogSync, liveliest_window, sync_to_log
 from companion.pipeline import TrackReport, finite_or_none
 from companion.service import Health
-from companion.sources import Frame, FrameSource, ImageSequenceSource, IterableSource, SourceError, open_source
+from companion.sources import (
+    Frame,
+    FrameSource,
+    ImageSequenceSource,
+    IterableSource,
+    RecordingClock,
+    SourceError,
+    open_source,
+)
 from detector.evaluation.aot import MIN_ENCOUNTER_FRAMES, FootageScore, read_box_labels, score_reports
 from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry, read_flight_log
 
@@ -95,6 +104,7 @@ class FootageResult:
     log_origin_us: int | None = None  # the log time of the first frame
     with_attitude: int = 0  # frames processed with the log's attitude at their time
     sync: LogSync | None = None  # the placement on the log found from the images (--sync-s)
+    timing: str | None = None  # where the video's own timestamps departed from its nominal rate
     score: FootageScore | None = None  # against the labels (--labels)
 
     @property
@@ -171,6 +181,60 @@ def log_origin_us(log: FlightLog, offset_s: float | None = None, footage_start: 
     return int(round(when.timestamp() * 1e6)) - log.unix_offset_us
 
 
+MP4_EPOCH_UNIX_S = -2_082_844_800  # 1904-01-01T00:00:00Z, the ISO base media format's time origin
+VIDEO_START = "video"  # --footage-start: the video file's own creation time
+
+
+def video_creation_time(path: str | Path) -> str | None:
+    """The creation time an MP4 or QuickTime file's movie header (mvhd) states, as ISO 8601 UTC (whole
+    seconds, on the camera's clock), or None where the file is not one or states none (0)."""
+    import struct
+
+    try:
+        with open(path, "rb") as f:
+            total = f.seek(0, 2)
+            off = 0
+            while off + 8 <= total:
+                f.seek(off)
+                head = f.read(16)
+                size, kind = struct.unpack(">I4s", head[:8])
+                start = 8
+                if size == 1 and len(head) == 16:
+                    size, start = struct.unpack(">Q", head[8:16])[0], 16
+                elif size == 0:
+                    size = total - off
+                if size < start:
+                    return None
+                if kind == b"moov":  # its first megabyte: the movie header comes first
+                    f.seek(off + start)
+                    return _mvhd_time(f.read(min(size - start, 1 << 20)))
+                off += size
+    except OSError:
+        return None
+    return None
+
+
+def _mvhd_time(moov: bytes) -> str | None:
+    import datetime
+    import struct
+
+    off = 0
+    while off + 8 <= len(moov):
+        size, kind = struct.unpack(">I4s", moov[off : off + 8])
+        if size < 8:
+            return None
+        if kind == b"mvhd" and off + 20 <= len(moov):
+            version = moov[off + 8]
+            created = (struct.unpack(">Q", moov[off + 12 : off + 20])[0] if version == 1 else
+                       struct.unpack(">I", moov[off + 12 : off + 16])[0])  # fmt: skip
+            if created == 0:
+                return None
+            when = datetime.datetime.fromtimestamp(MP4_EPOCH_UNIX_S + created, datetime.UTC)
+            return when.strftime("%Y-%m-%dT%H:%M:%SZ")
+        off += size
+    return None
+
+
 def _flight(base: CompanionConfig, telemetry: str | Path | FlightLog | None, offset_s: float | None,
             footage_start: str | None, sync_s: float | None) -> tuple[FlightLog | None, int | None]:  # fmt: skip
     """The flight's log (read, unless given read) and the log time of the first frame, the options checked."""
@@ -211,11 +275,14 @@ def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, searc
         start = liveliest_window(flight, origin, cfg.camera.fps, src.frame_count, window, stale_us)
         src.skip(start)
 
+        clock = RecordingClock(cfg.camera.fps)
+
         def frames():
             while (f := src.read()) is not None:
-                yield src.frames_read - 1, f.image
+                index = src.frames_read - 1
+                yield index, f.image, clock.time_of(index, f.source_t_us)
 
-        return sync_to_log(frames(), cfg.camera.fps, flight, origin, search_s, intrinsics_for(cfg.camera),
+        return sync_to_log(frames(), flight, origin, search_s, intrinsics_for(cfg.camera),
                            mount_for(cfg.camera), cfg.detector.ignore_regions, max_frames=window,
                            stale_us=stale_us)  # fmt: skip
     finally:
@@ -318,6 +385,12 @@ def footage(
     stream = stream or sys.stdout
     out = Path(out)
     base = config or CompanionConfig()
+    created = None
+    if footage_start == VIDEO_START and telemetry is not None:
+        created = footage_start = video_creation_time(spec) if Path(spec).is_file() else None
+        if created is None:
+            raise _config_error(f"--footage-start {VIDEO_START}: {spec} states no creation time (an MP4 or QuickTime "
+                                "file's movie header does); give the first frame's UTC time")  # fmt: skip
     flight, origin = _flight(base, telemetry, telemetry_offset_s, footage_start, sync_s)
     src = open_footage(spec)
     try:
@@ -338,7 +411,7 @@ def footage(
     def frames():
         f, index = first, 0
         while f is not None:
-            yield index, f.image
+            yield index, f.image, f.source_t_us
             f = src.read()
             index = src.frames_read - 1
         src.close()
@@ -350,6 +423,10 @@ def footage(
         if focal_px is None and hfov_deg is None:
             print(f"footage: bearings and ranges assume camera.focal_px {cfg.camera.focal_px:g} from the config; "
                   "give --hfov-deg or --focal-px for this recording's lens", file=stream)  # fmt: skip
+        if created is not None:
+            print(f"footage: first frame at the video's creation time, {created} (the camera's clock, whole "
+                  f"seconds{'' if sync_s is not None else '; --sync-s 5 finds the rest from the images'})",
+                  file=stream)  # fmt: skip
         if flight is not None:
             print(f"footage: telemetry {flight.describe()}; first frame at log time "
                   f"{(origin - flight.start_us) / 1e6:+.3f} s", file=stream)  # fmt: skip
@@ -374,11 +451,12 @@ def footage(
     return res
 
 
-def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig, det, out: Path, *,
+def run_recording(frames: Iterator[tuple[int, np.ndarray, int | None]], cfg: CompanionConfig, det, out: Path, *,
                   names: list[str] | None = None, video: str | None = None, stream: TextIO | None = None,
                   flight: FlightLog | None = None, log_origin_us: int | None = None) -> FootageResult:  # fmt: skip
-    """The core of :func:`footage`: ``frames`` ((index in the recording, grey image) pairs, in order, of
-    ``cfg.camera``'s size and rate: :func:`footage_config`) through a lossless service with ``det``, no
+    """The core of :func:`footage`: ``frames`` ((index in the recording, grey image, the recording's own
+    timestamp or None: :class:`~companion.sources.RecordingClock`), in order, of ``cfg.camera``'s size and
+    rate: :func:`footage_config`) through a lossless service with ``det``, no
     autopilot and no link, or the attitude and position of ``flight`` with the first frame at its log time
     ``log_origin_us``. Writes ``out/tracks.jsonl`` (``names``: the frames' file names, by index) and the
     detection log under ``cfg.service.state_dir``; prints each confirmation to ``stream`` (None: quiet)."""
@@ -389,13 +467,13 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
         det.reset()  # a detector kept across recordings starts each with a whole frame
     cam = cfg.camera
     width, height, rate = cam.width_px, cam.height_px, cam.fps
-    period_us = 1e6 / rate
     where: dict[int, int] = {}  # source_t_us -> the frame's index in the recording
     read = {"n": 0, "end": False}
+    clock = RecordingClock(rate)
 
     def stamped():
-        for index, image in frames:
-            t = int(round(index * period_us))
+        for index, image, stamp_us in frames:
+            t = clock.time_of(index, stamp_us)
             where[t] = index
             read["n"] = index + 1
             yield image, t
@@ -453,6 +531,7 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray]], cfg: CompanionConfig
                         time.monotonic() - started, health, summaries, tracks_path=tracks_path,
                         state_dir=Path(cfg.service.state_dir), video_path=Path(video) if video else None)  # fmt: skip
     res.interrupted = not read["end"]
+    res.timing = clock.describe()
     if telemetry is not None:
         res.flight, res.log_origin_us, res.with_attitude = flight, telemetry.log_origin_us, telemetry.answered
     if hasattr(det, "counts"):
@@ -474,6 +553,8 @@ def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: Text
     p(f"  frames: {res.frames} read ({res.footage_s:.1f} s of footage), {res.processed} processed, "
       f"{res.dropped} dropped; {res.wall_s:.1f} s here ({rate:.1f} frames/s, "
       f"{res.footage_s / res.wall_s if res.wall_s > 0 else 0:.2f}x the recording's speed)")
+    if res.timing:
+        p(f"  frame times: {res.timing}")
     skipped = res.frames - res.processed
     if skipped > 0 or h.detector_errors:
         p(f"  not processed: {skipped} frames ({h.detector_errors} detector errors; unreadable or other-size "

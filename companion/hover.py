@@ -76,8 +76,9 @@ class HoverStats:
 
 
 def hover_clip_frames(frame: np.ndarray, n: int, fps: float, noise_dn: float, wobble_px: float,
-                      rng: np.random.Generator) -> Iterator[tuple[int, np.ndarray]]:  # fmt: skip
-    """``n`` frames of ``frame`` held still by a hovering camera: (index, grey image) pairs (see the module)."""
+                      rng: np.random.Generator) -> Iterator[tuple[int, np.ndarray, None]]:  # fmt: skip
+    """``n`` frames of ``frame`` held still by a hovering camera: (index, grey image, no timestamp: at the
+    rate) (see the module)."""
     import cv2
 
     base = frame.astype(np.float32)
@@ -94,7 +95,7 @@ def hover_clip_frames(frame: np.ndarray, n: int, fps: float, noise_dn: float, wo
             img = cv2.warpAffine(base, m, (w, h), flags=cv2.INTER_LANCZOS4, borderMode=cv2.BORDER_REFLECT)
         if noise_dn > 0:
             img = img + rng.normal(0.0, noise_dn, size=img.shape).astype(np.float32)
-        yield k, np.clip(np.rint(img), 0, 255).astype(np.uint8)
+        yield k, np.clip(np.rint(img), 0, 255).astype(np.uint8), None
 
 
 def _on_box(t: TrackSummary, box, tol_px: float) -> bool:

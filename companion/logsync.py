@@ -66,29 +66,28 @@ class LogSync:
         return fit if self.trusted else f"{fit}: not used, {self.why_not}"
 
 
-def sync_to_log(frames: Iterator[tuple[int, np.ndarray]], fps: float, log: FlightLog, log_origin_us: int,
+def sync_to_log(frames: Iterator[tuple[int, np.ndarray, int]], log: FlightLog, log_origin_us: int,
                 search_s: float, k, mount, ignore_regions=(), max_frames: int = WINDOW_FRAMES,
                 stale_us: int = 200_000) -> LogSync:  # fmt: skip
-    """The footage's placement on ``log``'s clock: ``frames`` ((index, grey image) in order, at ``fps``, the
-    index counted from the recording's first frame, which is taken to be at log time ``log_origin_us``) give
-    the image motion over the first ``max_frames`` of them; the placement within ``search_s`` of that one that
-    fits the log's attitude best. ``k``, ``mount``: the camera's intrinsics and mount
-    (companion.pipeline.intrinsics_for, mount_for)."""
-    period_us = 1e6 / fps
+    """The footage's placement on ``log``'s clock: ``frames`` ((index, grey image, time in microseconds after
+    the recording's first frame) in order, the index counted from that first frame, which is taken to be at
+    log time ``log_origin_us``) give the image motion over the first ``max_frames`` of them; the placement
+    within ``search_s`` of that one that fits the log's attitude best. ``k``, ``mount``: the camera's
+    intrinsics and mount (companion.pipeline.intrinsics_for, mount_for)."""
     motion = BackgroundMotion(ignore_regions=ignore_regions)
     pairs: list[tuple[int, int, np.ndarray]] = []
-    prev = first = None
+    prev: tuple[int, int] | None = None
+    first = None
     measured = 0
-    for index, image in frames:
+    for index, image, t_us in frames:
         if measured >= max_frames:
             break
         first = index if first is None else first
         measured += 1
         m = motion.update(image, True)
-        if m is not None and prev == index - 1:
-            t = log_origin_us + int(round(index * period_us))
-            pairs.append((t - int(round(period_us)), t, m))
-        prev = index
+        if m is not None and prev is not None and prev[0] == index - 1:
+            pairs.append((log_origin_us + prev[1], log_origin_us + t_us, m))
+        prev = (index, t_us)
     given = LogSync(log_origin_us, first or 0, measured, 0.0, 0, float("nan"), float("nan"), float("nan"), False)
     if len(pairs) < MIN_SAMPLES:
         return _refused(given, f"{len(pairs)} frame pairs with a measured image motion (at least {MIN_SAMPLES})")

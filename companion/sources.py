@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import glob
+import math
 import time
 from collections.abc import AsyncIterator, Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
@@ -45,7 +46,8 @@ class SourceError(Exception):
 class Frame:
     """One captured frame: image (H, W) uint8, capture time (monotonic us), sequence number.
 
-    ``source_t_us`` is the source's own timestamp when it has one (a recording's clock), else None.
+    ``source_t_us`` is the source's own timestamp when it has one (a recording's clock: a video file's
+    presentation time after its first frame), else None.
     """
 
     image: np.ndarray
@@ -257,6 +259,7 @@ class OpenCVSource(FrameSource):
         self.reopen_max_s = reopen_max_s
         self._on_error = on_error
         self._cap: cv2.VideoCapture | None = None
+        self._first_ms: float | None = None  # a video file's presentation time of its first frame
         self._backoff = reopen_initial_s
         if self.is_file and expected_size is not None:
             self._check_file_size()
@@ -318,7 +321,22 @@ class OpenCVSource(FrameSource):
             return super()._pass_one()
         if self._cap is None and not self._open():
             raise SourceError(f"camera: cannot open video file {self.spec}")
-        return bool(self._cap.grab())  # demuxed and decoded as far as later frames need, not converted
+        if not self._cap.grab():  # demuxed and decoded as far as later frames need, not converted
+            return False
+        self._file_time_us()
+        return True
+
+    def _file_time_us(self) -> int | None:
+        """The grabbed frame's presentation time in a video file after its first frame's (None: not a file,
+        or the container gives none)."""
+        if not self.is_file:
+            return None
+        ms = float(self._cap.get(cv2.CAP_PROP_POS_MSEC))
+        if not math.isfinite(ms) or ms < 0.0:
+            return None
+        if self._first_ms is None:
+            self._first_ms = ms
+        return int(round((ms - self._first_ms) * 1000.0))
 
     def _lost(self, why: str) -> None:
         self.stats.connected = False
@@ -344,6 +362,7 @@ class OpenCVSource(FrameSource):
                     return None  # end of the file
                 self._lost("stopped delivering frames; reopening")
                 continue
+            file_t_us = self._file_time_us()
             ok, img = self._cap.retrieve()
             if not ok:
                 self.stats.corrupt += 1
@@ -351,7 +370,7 @@ class OpenCVSource(FrameSource):
             grey = self._check(img)
             if grey is None:
                 continue
-            return self._make(grey, t_us)
+            return self._make(grey, t_us, file_t_us)
         return None
 
     def close(self) -> None:
@@ -420,6 +439,56 @@ class ImageSequenceSource(FrameSource):
             if grey is not None:
                 return self._make(grey, t_us)
         return None
+
+
+class RecordingClock:
+    """Each frame's time after a recording's first frame, in microseconds: a video file's own presentation
+    time where it has a usable one (:attr:`Frame.source_t_us`: a phone's variable-rate video, one that dropped
+    frames), else the frame's index at the nominal ``fps`` (an image folder). A timestamp that does not
+    advance past the frame before (none, or a broken container) gives way to the nominal rate from that frame
+    on, and is counted."""
+
+    def __init__(self, fps: float) -> None:
+        self.period_us = 1e6 / fps
+        self._last: tuple[int, int] | None = None  # (index, time) of the frame before
+        self.stamped = 0  # frames timed by their timestamp
+        self.unusable = 0  # frames with a timestamp that did not advance, timed by the rate
+        self.off_rate = 0  # intervals between stamped frames more than 10% from the nominal period
+        self.min_interval_us: int | None = None
+        self.max_interval_us: int | None = None
+
+    def time_of(self, index: int, stamp_us: int | None) -> int:
+        last = self._last
+        if last is None or (stamp_us is None and not self.stamped):
+            nominal = int(round(index * self.period_us))
+        else:
+            nominal = last[1] + int(round((index - last[0]) * self.period_us))
+        if stamp_us is not None and (last is None or stamp_us > last[1]):
+            t = stamp_us
+            self.stamped += 1
+            if last is not None and index == last[0] + 1:
+                dt = t - last[1]
+                self.min_interval_us = dt if self.min_interval_us is None else min(self.min_interval_us, dt)
+                self.max_interval_us = dt if self.max_interval_us is None else max(self.max_interval_us, dt)
+                self.off_rate += abs(dt - self.period_us) > 0.1 * self.period_us
+        else:
+            t = nominal
+            self.unusable += stamp_us is not None
+        self._last = (index, t)
+        return t
+
+    def describe(self) -> str | None:
+        """A line for the operator where the timestamps told another story than the nominal rate, else None."""
+        if not self.off_rate and not self.unusable:
+            return None
+        text = f"timed by the video's own timestamps ({self.stamped} frames"
+        if self.min_interval_us is not None:
+            text += (f"; intervals {self.min_interval_us / 1e3:.1f} to {self.max_interval_us / 1e3:.1f} ms, "
+                     f"{self.off_rate} more than 10% from the nominal {self.period_us / 1e3:.1f} ms")  # fmt: skip
+        text += ")"
+        if self.unusable:
+            text += f"; {self.unusable} frames whose timestamp did not advance were timed by the rate"
+        return text
 
 
 class IterableSource(FrameSource):

@@ -107,6 +107,97 @@ def test_a_video_file_gives_its_own_rate_and_the_same_confirmation(recording, se
     cap.release()
 
 
+_MP4_CONTAINERS = (b"moov", b"trak", b"mdia", b"minf", b"stbl")
+
+
+def _write_variable_rate_mp4(path, images, frame_s, fps: float = 15.0):
+    """An MP4 of ``images`` shown at times ``frame_s`` (seconds, ascending, from 0), as a phone writes a video
+    that dropped frames: OpenCV writes it at ``fps``, then each sample's duration in the time-to-sample table
+    (stts) is set to the gap to the next, the edit list dropped and the media duration set to match (the
+    sample table follows the frames' data, so no offset moves)."""
+    import struct
+
+    h, w = images[0].shape[:2]
+    vw = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+    for img in images:
+        vw.write(img)
+    vw.release()
+    data = path.read_bytes()
+    mdhd = data.index(b"mdhd") - 4
+    timescale = struct.unpack(">I", data[mdhd + 20 : mdhd + 24])[0]
+    ticks = [round(t * timescale) for t in frame_s]
+    deltas = [b - a for a, b in zip(ticks, ticks[1:], strict=False)] + [round(timescale / fps)]
+
+    def rebuild(off: int, end: int) -> bytes:
+        out = bytearray()
+        while off < end:
+            size, kind = struct.unpack(">I4s", data[off : off + 8])
+            box = bytearray(data[off : off + size])
+            if kind in _MP4_CONTAINERS:
+                inner = rebuild(off + 8, off + size)
+                box = bytearray(struct.pack(">I4s", len(inner) + 8, kind) + inner)
+            elif kind == b"stts":
+                body = struct.pack(">II", 0, len(deltas)) + b"".join(struct.pack(">II", 1, d) for d in deltas)
+                box = bytearray(struct.pack(">I4s", len(body) + 8, kind) + body)
+            elif kind == b"edts":
+                box = bytearray()
+            elif kind == b"mdhd":
+                box[24:28] = struct.pack(">I", ticks[-1] + deltas[-1])
+            out += box
+            off += size
+        return bytes(out)
+
+    assert data.index(b"moov") > data.index(b"mdat")  # the table after the data: offsets stay
+    path.write_bytes(rebuild(0, len(data)))
+    return path
+
+
+def test_a_video_that_dropped_frames_is_timed_by_its_own_timestamps(recording, tmp_path):
+    """T1 as a phone records it when it drops frames under load: frames 12, 13 and 25 missing, each kept frame
+    stamped with its capture time. With the flight's telemetry every frame gets the attitude at its own
+    time, not at its index times the nominal rate (two frames late after the first drop), so every true
+    bearing is the simulator's within 0.1 deg; the summary says the video was timed by its timestamps."""
+    from mavlink_bridge.trajectory import read_telemetry
+
+    _, folder, _ = recording
+    files = sorted(folder.glob("*.png"))
+    kept = [i for i in range(N_FRAMES) if i not in (12, 13, 25)]
+    video = _write_variable_rate_mp4(tmp_path / "phone.mp4", [cv2.imread(str(files[i])) for i in kept],
+                                     [i / 15.0 for i in kept])  # fmt: skip
+    rows = read_telemetry(folder.parent / "telemetry.csv")
+    truth = _truth(folder)
+    stream = __import__("io").StringIO()
+    res = footage(str(video), config=load_companion_config("configs/companion.yaml"), out=tmp_path / "out",
+                  weights=str(shipped_weights("fast")), telemetry=folder.parent / "telemetry.csv",
+                  telemetry_offset_s=(truth[0]["t_us"] - rows[0].t_us) / 1e6, fps=15.0, stream=stream)  # fmt: skip
+    assert res.frames == len(kept) and res.with_attitude == len(kept)
+    lines = _lines(res.tracks_path)
+    assert lines
+    for ln in lines:
+        a = truth[kept[ln["frame"]]]["aircraft"][0]
+        assert ln["t_s"] == pytest.approx(kept[ln["frame"]] / 15.0, abs=1e-3)
+        assert abs((ln["azimuth_deg"] - a["az_ned_deg"] + 180.0) % 360.0 - 180.0) < 0.1, ln
+        assert ln["elevation_deg"] == pytest.approx(a["el_ned_deg"], abs=0.1), ln
+    assert "timed by the video's own timestamps (41 frames; intervals 66.7 to 200.0 ms, 2 more than 10%" in (
+        stream.getvalue())
+
+
+def test_timestamps_that_do_not_advance_give_way_to_the_rate_and_are_counted():
+    """A container that stamps every frame 0 (a raw stream) or steps back: those frames are timed by the
+    nominal rate from the frame before, the next one that advances is taken again; an image folder (no
+    timestamps) is frame i at i / fps exactly, and says nothing."""
+    from companion.sources import RecordingClock
+
+    c = RecordingClock(10.0)
+    assert [c.time_of(i, s) for i, s in enumerate([0, 0, 0, 350_000, 300_000, 500_000])] == [
+        0, 100_000, 200_000, 350_000, 450_000, 500_000]  # fmt: skip
+    assert (c.stamped, c.unusable, c.off_rate) == (3, 3, 2)  # 150 and 50 ms from the frame before
+    assert "3 frames whose timestamp did not advance were timed by the rate" in c.describe()
+    folder = RecordingClock(15.0)
+    assert [folder.time_of(i, None) for i in (0, 1, 2, 5)] == [0, 66_667, 133_333, 333_333]
+    assert folder.describe() is None
+
+
 def test_the_tracker_counts_the_recordings_time_not_its_frames(recording, service_config, tmp_path):
     """The same frames said to be 5 Hz: 2 s of hits are 10 frames, so the track is confirmed at frame 10."""
     _, folder, _ = recording
@@ -419,6 +510,47 @@ def test_sync_measures_where_the_airframe_turns_not_the_still_start(recording, t
     lines = _lines(res.tracks_path)  # the aircraft held still in frame 0's place is reported from frame 30 on
     assert lines and all(abs(ln["azimuth_deg"] - truth[max(0, ln["frame"] - still)]["aircraft"][0]["az_ned_deg"]) < 0.1
                          for ln in lines)  # fmt: skip
+
+
+def _stamp_creation_time(video, dst, unix_s: int):
+    """A copy of ``video`` whose movie header (mvhd) states creation at ``unix_s``, as a camera writes it."""
+    import struct
+
+    data = bytearray(video.read_bytes())
+    mvhd = data.index(b"mvhd") + 4  # the box's body: version and flags, then the creation time (version 0)
+    assert data[mvhd] == 0
+    data[mvhd + 4 : mvhd + 8] = struct.pack(">I", unix_s + 2_082_844_800)
+    dst.write_bytes(bytes(data))
+    return dst
+
+
+def test_the_videos_own_creation_time_places_it_and_sync_finds_the_rest(recording, tmp_path, capsys):
+    """--footage-start video takes the creation time the MP4 states (a camera clock 1-2 s ahead, whole
+    seconds) as the first frame's UTC on the tlog's clock, and --sync-s finds the rest from the images: every
+    true bearing is then the simulator's within 0.1 deg. A video that states none (OpenCV writes 0) or a
+    folder of images is refused, exit status 2, naming it."""
+    from flightlogs import UNIX0_S, write_tlog
+
+    from mavlink_bridge.trajectory import read_telemetry
+
+    root, folder, video = recording
+    rows = read_telemetry(_padded_log(read_telemetry(folder.parent / "telemetry.csv"), tmp_path / "padded.csv"))
+    tlog = write_tlog(tmp_path / "flight.tlog", rows)
+    truth = _truth(folder)
+    first_unix = UNIX0_S + (truth[0]["t_us"] - rows[0].t_us) / 1e6
+    camera = _stamp_creation_time(video, tmp_path / "camera.mp4", math.floor(first_unix) + 2)
+    out = tmp_path / "out"
+    assert main(["footage", str(camera), "--telemetry", str(tlog), "--footage-start", "video", "--sync-s", "3",
+                 "--weights", str(shipped_weights("fast")), "--out", str(out)]) == 0  # fmt: skip
+    text = capsys.readouterr().out
+    assert "first frame at the video's creation time" in text and "placement on the log from the images: -" in text
+    lines = _lines(out / "tracks.jsonl")
+    assert lines and all(abs(ln["azimuth_deg"] - truth[ln["frame"]]["aircraft"][0]["az_ned_deg"]) < 0.1
+                         for ln in lines)  # fmt: skip
+    for spec in (video, folder):
+        assert main(["footage", str(spec), "--telemetry", str(tlog), "--footage-start", "video",
+                     "--out", str(tmp_path / "refused")]) == 2  # fmt: skip
+        assert f"--footage-start video: {spec} states no creation time" in capsys.readouterr().err
 
 
 def test_sync_refuses_a_log_whose_attitude_never_changes(recording, tmp_path):

@@ -47,15 +47,16 @@ def frames_folder(tmp_path_factory):
 def test_a_held_frame_sways_and_gets_fresh_noise_and_the_same_seed_gives_the_same_clip():
     frame = np.tile(np.linspace(0, 255, 200, dtype=np.float32), (120, 1)).astype(np.uint8)
     still = list(hover_clip_frames(frame, 5, 15.0, 0.0, 0.0, np.random.default_rng(0)))
-    assert [i for i, _ in still] == list(range(5)) and all(np.array_equal(f, frame) for _, f in still)
-    noisy = [f for _, f in hover_clip_frames(frame, 2, 15.0, 2.0, 0.0, np.random.default_rng(0))]
+    assert [i for i, _, _ in still] == list(range(5)) and all(np.array_equal(f, frame) for _, f, _ in still)
+    assert all(t is None for _, _, t in still)  # timed at the rate
+    noisy = [f for _, f, _ in hover_clip_frames(frame, 2, 15.0, 2.0, 0.0, np.random.default_rng(0))]
     d = noisy[0].astype(float) - noisy[1].astype(float)
     assert 2.0 < d.std() < 3.6  # two independent draws of sigma 2: sqrt(2) * 2
     texture = cv2.GaussianBlur(np.random.default_rng(5).uniform(0, 255, (120, 200)), (0, 0), 2.0).astype(np.uint8)
-    sway = [f for _, f in hover_clip_frames(texture, 20, 15.0, 0.0, 3.0, np.random.default_rng(1))]
+    sway = [f for _, f, _ in hover_clip_frames(texture, 20, 15.0, 0.0, 3.0, np.random.default_rng(1))]
     shifts = [np.hypot(*cv2.phaseCorrelate(np.float32(texture), np.float32(f))[0]) for f in sway]
     assert 1.0 < max(shifts) < 3.0 * np.sqrt(2) + 0.3  # about the amplitude on each axis, never more
-    again = [f for _, f in hover_clip_frames(texture, 20, 15.0, 0.0, 3.0, np.random.default_rng(1))]
+    again = [f for _, f, _ in hover_clip_frames(texture, 20, 15.0, 0.0, 3.0, np.random.default_rng(1))]
     assert all(np.array_equal(a, b) for a, b in zip(sway, again, strict=True))
 
 
