@@ -44,6 +44,11 @@ class CameraConfig:
     mount_yaw_deg: float = check(in_range(-180.0, 180.0), 0.0)
     mount_pitch_deg: float = check(in_range(-90.0, 90.0), 0.0)
     mount_roll_deg: float = check(in_range(-180.0, 180.0), 0.0)
+    # none: the camera is fixed to the airframe (the mount is relative to its body). level: a gimbal holds it
+    # level in roll and pitch and turns it with the airframe's heading (its follow mode); the mount is then
+    # relative to the heading's level frame (mount_pitch_deg: below the horizon), and only the heading of
+    # the autopilot's attitude turns the image.
+    gimbal: Literal["none", "level"] = "none"
     # From the exposure to the frame's stamp (after grab: readout, transfer, driver, a stream's buffering):
     # a frame's attitude and position are those this long before its stamp. With latency_auto the service
     # measures it in flight from the images against the attitude (companion.latency) and uses what it

@@ -272,7 +272,8 @@ def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, searc
     stale_us = int(cfg.mavlink.telemetry.stale_attitude_s * 1e6)
     src = open_footage(spec)
     try:
-        start = liveliest_window(flight, origin, cfg.camera.fps, src.frame_count, window, stale_us)
+        level = cfg.camera.gimbal == "level"
+        start = liveliest_window(flight, origin, cfg.camera.fps, src.frame_count, window, stale_us, level)
         src.skip(start)
 
         clock = RecordingClock(cfg.camera.fps)
@@ -284,7 +285,7 @@ def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, searc
 
         return sync_to_log(frames(), flight, origin, search_s, intrinsics_for(cfg.camera),
                            mount_for(cfg.camera), cfg.detector.ignore_regions, max_frames=window,
-                           stale_us=stale_us)  # fmt: skip
+                           stale_us=stale_us, level=level)  # fmt: skip
     finally:
         src.close()
 

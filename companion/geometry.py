@@ -31,6 +31,7 @@ __all__ = [
     "direction_to_az_el",
     "az_el_to_direction",
     "pixel_bearing",
+    "body_relative",
     "body_direction_to_pixel",
     "destination_point",
     "ned_offset_m",
@@ -184,6 +185,14 @@ def pixel_bearing(
         return Bearing(az_b, el_b, None, None)
     az, el = direction_to_az_el(quaternion_to_matrix(attitude.q) @ body)
     return Bearing(az_b, el_b, az, el)
+
+
+def body_relative(bearing: Bearing, attitude: Attitude) -> Bearing:
+    """``bearing`` with its body-frame azimuth and elevation taken from its earth-frame ones through the
+    airframe's ``attitude`` (a camera on a gimbal: the mount is not relative to the body)."""
+    d_body = quaternion_to_matrix(attitude.q).T @ az_el_to_direction(bearing.azimuth_deg, bearing.elevation_deg)
+    az_b, el_b = direction_to_az_el(d_body)
+    return Bearing(az_b, el_b, bearing.azimuth_deg, bearing.elevation_deg)
 
 
 def body_direction_to_pixel(d_body: np.ndarray, k: CameraIntrinsics, mount: CameraMount):

@@ -20,6 +20,7 @@ from companion.geometry import (
     CameraIntrinsics,
     CameraMount,
     body_direction_to_pixel,
+    body_relative,
     destination_point,
     ned_offset_m,
     pixel_bearing,
@@ -39,7 +40,7 @@ from detector.config import TrackerConfig
 from detector.egomotion import apply_affine, compose_affine, invert_affine
 from detector.parallax import GroundMotion, ViewFixed, ground_motion_frame, view_fixed_motion
 from detector.tracker import Track, TrackPoint, WindowTracker
-from mavlink_bridge.attitude import Attitude, Position, quaternion_to_matrix
+from mavlink_bridge.attitude import Attitude, Position, heading_frame, heading_frames, quaternion_to_matrix
 from mavlink_bridge.messages import DetectionReport, TrafficReport
 
 __all__ = ["TrackReport", "Pipeline", "REPORT_ID_MAX", "intrinsics_for", "mount_for", "position_at"]
@@ -120,6 +121,7 @@ class Pipeline:
         self.ground = ground
         self.k = intrinsics_for(camera)
         self.mount = mount_for(camera)
+        self._level = camera.gimbal == "level"
         gate = self._confirm_gate if ground is not None and (ground.reject or ground.reject_view_fixed) else None
         # Fragments are merged here, in image pixels, before the tracking frame moves the centroids (the
         # bearings and the angular size are the merged object's); the tracker gets whole objects.
@@ -193,6 +195,17 @@ class Pipeline:
         self._index_of = {id(c): i for i, c in out.items()}
         return out
 
+    def camera_attitude(self, attitude: Attitude | None) -> Attitude | None:
+        """The attitude the camera's image is taken under: the airframe's, or on a gimbal that holds the camera
+        level (``camera.gimbal: level``) its heading's level frame, which the mount is relative to."""
+        if attitude is None or not self._level:
+            return attitude
+        return Attitude(heading_frame(attitude.q), attitude.timestamp_us)
+
+    def camera_attitudes(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`camera_attitude` of many quaternions (n, 4), NaN rows kept."""
+        return heading_frames(q) if self._level else q
+
     def wants_motion(self, attitude: Attitude | None) -> bool:
         """Whether :meth:`step` uses the image motion for a frame with this attitude: without one, and on
         the first frame it is back (the tracks are moved into its frame from where the motion took them)."""
@@ -204,6 +217,7 @@ class Pipeline:
         returns after an outage, instead of jumping by the airframe's rotation in the difference."""
         if self._stale or self._stab_attitude is None:
             return
+        attitude = self.camera_attitude(attitude)
         self._reanchor(attitude, None)
         self._stab_attitude = attitude
 
@@ -274,6 +288,7 @@ class Pipeline:
         self.newly_held = []
         if self._merge_px is not None:
             candidates = merge_fragments(candidates, self._merge_px)
+        body_attitude, attitude = attitude, self.camera_attitude(attitude)
         stab = self._stabilise(candidates, attitude, motion)
         self._note_own(position, attitude is not None)
         self._note_view(attitude)
@@ -301,6 +316,8 @@ class Pipeline:
                 continue
             c = tr.candidate
             bearing = pixel_bearing(c.centroid_x_px, c.centroid_y_px, self.k, self.mount, attitude)
+            if self._level and body_attitude is not None:  # body-frame bearings in the airframe's own body
+                bearing = body_relative(bearing, body_attitude)
             size_px = float(max(c.bbox_w_px, c.bbox_h_px))
             size_deg = angular_size_deg(size_px, self.k.fx_px)
             h = self._hist.get(tr.track_id)

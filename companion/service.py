@@ -384,10 +384,11 @@ class Service:
             # that was (after a long gap it looks at the whole frame), and where the live tracks were.
             extra: dict = {}
             if self._detect_takes_shift:
-                before, self._motion_attitude = self._motion_attitude, att
+                cam = self.pipeline.camera_attitude(att)  # on a level gimbal only the heading turns the image
+                before, self._motion_attitude = self._motion_attitude, cam
                 extra["shift"] = None
-                if before is not None and att is not None:
-                    extra["shift"] = image_motion(before, att, self.pipeline.k, self.pipeline.mount)
+                if before is not None and cam is not None:
+                    extra["shift"] = image_motion(before, cam, self.pipeline.k, self.pipeline.mount)
             if self._detect_takes_gap:
                 last, self._motion_t_us = self._motion_t_us, frame.t_us
                 extra["gap_s"] = None if last is None else (frame.t_us - last) / 1e6
@@ -435,12 +436,16 @@ class Service:
             extra = {**extra, "shift": functools.partial(apply_affine, motion)}
         return self.detect(image, **extra), motion
 
+    def _camera_attitudes_at(self, t_us: np.ndarray) -> np.ndarray:
+        """The attitudes the camera's images were taken under at many instants (Pipeline.camera_attitudes)."""
+        return self.pipeline.camera_attitudes(self.telemetry.attitudes_at(t_us))
+
     def _update_latency(self) -> None:
         """Latency samples whose attitude has come go into the measurement; when it is put in use, the live
         tracks move with the last frame's attitude looked up again (Pipeline.retime), and it is logged."""
         tel = self.telemetry
         latest = tel.buffer.latest
-        u = self.latency.update(tel.attitudes_at, None if latest is None else latest.timestamp_us,
+        u = self.latency.update(self._camera_attitudes_at, None if latest is None else latest.timestamp_us,
                                 time.monotonic_ns() // 1000)  # fmt: skip
         if u is None:
             return
@@ -450,7 +455,7 @@ class Service:
             if att is not None:
                 self.pipeline.retime(att)
                 if self._motion_attitude is not None:
-                    self._motion_attitude = att
+                    self._motion_attitude = self.pipeline.camera_attitude(att)
             log.info("camera latency: %.0f ms measured over %d samples (rms %.2f px a point, %.2f px at the one "
                      "in use before); in use from now", e.latency_ms, e.samples, e.rms_px, e.rms_px_in_use)
             self._log_event("camera_latency", latency_ms=round(e.latency_ms, 1), was_ms=round(u.was_ms, 1),

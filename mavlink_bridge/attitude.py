@@ -17,6 +17,8 @@ __all__ = [
     "Velocity",
     "euler_to_quaternion",
     "quaternion_to_euler",
+    "heading_frame",
+    "heading_frames",
     "quaternion_to_matrix",
     "quaternions_to_matrices",
     "slerp",
@@ -112,6 +114,24 @@ def quaternion_to_matrix(q: Quat) -> np.ndarray:
 def quaternions_to_matrices(q: np.ndarray) -> np.ndarray:
     """:func:`quaternion_to_matrix` for unit quaternions (n, 4): the matrices (n, 3, 3)."""
     return np.stack(_rotation_entries(*q.T), axis=-1).reshape(-1, 3, 3)
+
+
+def heading_frame(q: Quat) -> Quat:
+    """The level frame of a body -> NED quaternion's heading: its yaw kept, roll and pitch taken out (the
+    frame a gimbal that holds the camera level and turns it with the airframe's heading carries it in)."""
+    w, x, y, z = q
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+
+
+def heading_frames(q: np.ndarray) -> np.ndarray:
+    """:func:`heading_frame` of many quaternions (n, 4); NaN rows (unknown attitude) stay NaN."""
+    w, x, y, z = np.asarray(q, dtype=float).T
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    zero = np.zeros_like(yaw)
+    out = np.stack([np.cos(yaw / 2), zero, zero, np.sin(yaw / 2)], axis=1)
+    out[~np.isfinite(yaw)] = np.nan
+    return out
 
 
 def slerp(q0: Quat, q1: Quat, f: float) -> Quat:

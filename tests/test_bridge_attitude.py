@@ -10,6 +10,8 @@ import pytest
 from mavlink_bridge.attitude import (
     Attitude,
     euler_to_quaternion,
+    heading_frame,
+    heading_frames,
     quaternion_to_euler,
     quaternion_to_matrix,
     slerp,
@@ -23,6 +25,16 @@ def test_euler_quaternion_round_trip_matches_mavlink_convention():
         assert quaternion_to_euler(euler_to_quaternion(*rpy)) == pytest.approx(rpy, abs=1e-9)
     r = quaternion_to_matrix(euler_to_quaternion(0, 0, 90))
     np.testing.assert_allclose(r @ [1, 0, 0], [0, 1, 0], atol=1e-12)
+
+
+def test_the_heading_frame_keeps_the_yaw_and_takes_out_roll_and_pitch():
+    q = euler_to_quaternion(12.0, -7.0, 215.0)
+    roll, pitch, yaw = quaternion_to_euler(heading_frame(q))
+    assert (roll, pitch) == (pytest.approx(0.0, abs=1e-9), pytest.approx(0.0, abs=1e-9))
+    assert yaw % 360.0 == pytest.approx(215.0)
+    many = heading_frames(np.array([q, [np.nan] * 4, euler_to_quaternion(0.0, 30.0, -40.0)]))
+    assert np.allclose(many[0], heading_frame(q)) and np.isnan(many[1]).all()
+    assert np.allclose(many[2], euler_to_quaternion(0.0, 0.0, -40.0))
 
 
 def test_slerp_halfway_and_short_arc():

@@ -34,6 +34,7 @@ def test_a_hold_threshold_makes_the_tracker_start_only_at_the_detectors_threshol
     "text, match",
     [
         ("camera:\n  fps: 0\n", r"camera\.fps: 0 is not allowed \(must be in \[0\.1, 1000\.0\]\)"),
+        ("camera:\n  gimbal: yaw_lock\n", r"camera\.gimbal: 'yaw_lock' is not allowed"),
         ("mavlink:\n  system_id: 300\n", r"mavlink\.system_id: 300 is not allowed"),
         (
             "mavlink:\n  outputs:\n    - {url: udpout:127.0.0.1:1, adsbb: true}\n",

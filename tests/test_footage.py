@@ -553,6 +553,60 @@ def test_the_videos_own_creation_time_places_it_and_sync_finds_the_rest(recordin
         assert f"--footage-start video: {spec} states no creation time" in capsys.readouterr().err
 
 
+def test_a_camera_held_level_by_a_gimbal_takes_only_the_heading_from_the_attitude(tmp_path_factory):
+    """T1 seen by a camera that a gimbal holds level and turns with the heading (the simulator's airframe
+    without roll and pitch, so its images are such a camera's), while the flight's log says the airframe
+    rolled 3 deg and pitched 2 deg under it. With camera.gimbal: level every true bearing is the
+    simulator's within 0.1 deg, and the body-frame bearing is that direction in the log's rocking body;
+    taken as fixed to the airframe, the same log turns the bearings by the rocking: degrees off, or no
+    track at all (the tracking frame rocks against the image)."""
+    from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
+    from mavlink_bridge.trajectory import read_telemetry, write_telemetry
+
+    root = tmp_path_factory.mktemp("gimbal")
+    t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
+    scen = ensure_scenario(sim_replace(t1, encounter={"start_range_m": 1600.0, "max_frames": N_FRAMES},
+                                       own_ship={"roll_turb_deg": 0.0, "pitch_turb_deg": 0.0, "pitch_trim_deg": 0.0}),
+                           root / "scenarios")  # fmt: skip
+    rows = read_telemetry(scen / "telemetry.csv")
+
+    def rock(t_us: int) -> tuple[float, float]:
+        t = t_us / 1e6
+        return 3.0 * math.sin(2 * math.pi * 0.7 * t), 2.0 * math.sin(2 * math.pi * 0.45 * t + 1.0)
+
+    rocking = []
+    for r in rows:
+        roll, pitch = rock(r.t_us)
+        rocking.append(replace(r, q=euler_to_quaternion(roll, pitch, r.yaw_deg), roll_deg=roll, pitch_deg=pitch))
+    log = write_telemetry(root / "rocking.csv", rocking)
+    truth = _truth(scen / "frames")
+    first_s = (truth[0]["t_us"] - rows[0].t_us) / 1e6
+    base = load_companion_config("configs/companion.yaml")
+    weights = str(shipped_weights("fast"))
+    level = replace(base, camera=replace(base.camera, gimbal="level"))
+    res = footage(str(scen / "frames"), config=level, out=root / "level", weights=weights, telemetry=log,
+                  telemetry_offset_s=first_s, quiet=True)  # fmt: skip
+    lines = _lines(res.tracks_path)
+    assert lines and lines[0]["frame"] == CONFIRM_FRAME
+    t_rows = [r.t_us for r in rocking]
+    yaws = np.unwrap(np.radians([r.yaw_deg for r in rocking]))
+    for ln in lines:
+        a = truth[ln["frame"]]["aircraft"][0]
+        assert abs((ln["azimuth_deg"] - a["az_ned_deg"] + 180.0) % 360.0 - 180.0) < 0.1, ln
+        assert ln["elevation_deg"] == pytest.approx(a["el_ned_deg"], abs=0.1), ln
+        t_us = truth[ln["frame"]]["t_us"]  # the body's attitude at the frame's time
+        body = euler_to_quaternion(*rock(t_us), math.degrees(float(np.interp(t_us, t_rows, yaws))))
+        az, el = math.radians(ln["azimuth_deg"]), math.radians(ln["elevation_deg"])
+        d = quaternion_to_matrix(body).T @ [math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), -math.sin(el)]
+        assert ln["elevation_body_deg"] == pytest.approx(math.degrees(math.asin(-d[2])), abs=0.1), ln
+        assert abs((ln["azimuth_body_deg"] - math.degrees(math.atan2(d[1], d[0])) + 180.0) % 360.0 - 180.0) < 0.1
+    res = footage(str(scen / "frames"), config=base, out=root / "fixed", weights=weights, telemetry=log,
+                  telemetry_offset_s=first_s, quiet=True)  # fmt: skip
+    fixed = _lines(res.tracks_path)
+    assert not fixed or max(abs(ln["elevation_deg"] - truth[ln["frame"]]["aircraft"][0]["el_ned_deg"])
+                            for ln in fixed) > 0.5  # fmt: skip
+
+
 def test_sync_refuses_a_log_whose_attitude_never_changes(recording, tmp_path):
     """Straight and level in still air (the log's attitude constant): the images cannot place the footage,
     and that is what the result says; the placement given stays."""
