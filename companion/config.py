@@ -45,10 +45,11 @@ class CameraConfig:
     mount_pitch_deg: float = check(in_range(-90.0, 90.0), 0.0)
     mount_roll_deg: float = check(in_range(-180.0, 180.0), 0.0)
     # none: the camera is fixed to the airframe (the mount is relative to its body). level: a gimbal holds it
-    # level in roll and pitch and turns it with the airframe's heading (its follow mode); the mount is then
-    # relative to the heading's level frame (mount_pitch_deg: below the horizon), and only the heading of
-    # the autopilot's attitude turns the image.
-    gimbal: Literal["none", "level"] = "none"
+    # level in roll and pitch and turns it with the airframe's heading; the mount is then relative to the
+    # heading's level frame (mount_pitch_deg: below the horizon), and only the heading of the autopilot's
+    # attitude turns the image. mavlink: the gimbal's own GIMBAL_DEVICE_ATTITUDE_STATUS (earth or vehicle
+    # frame) gives the camera's attitude; the mount is then relative to the gimbal's reported frame.
+    gimbal: Literal["none", "level", "mavlink"] = "none"
     # From the exposure to the frame's stamp (after grab: readout, transfer, driver, a stream's buffering):
     # a frame's attitude and position are those this long before its stamp. With latency_auto the service
     # measures it in flight from the images against the attitude (companion.latency) and uses what it

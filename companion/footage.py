@@ -392,6 +392,9 @@ def footage(
         if created is None:
             raise _config_error(f"--footage-start {VIDEO_START}: {spec} states no creation time (an MP4 or QuickTime "
                                 "file's movie header does); give the first frame's UTC time")  # fmt: skip
+    if telemetry is not None and base.camera.gimbal == "mavlink":
+        raise _config_error("camera.gimbal: mavlink: a gimbal's attitude is not read from flight logs; give none "
+                            "(a camera fixed to the airframe) or level (a gimbal holding it level)")  # fmt: skip
     flight, origin = _flight(base, telemetry, telemetry_offset_s, footage_start, sync_s)
     src = open_footage(spec)
     try:

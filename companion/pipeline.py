@@ -40,7 +40,15 @@ from detector.config import TrackerConfig
 from detector.egomotion import apply_affine, compose_affine, invert_affine
 from detector.parallax import GroundMotion, ViewFixed, ground_motion_frame, view_fixed_motion
 from detector.tracker import Track, TrackPoint, WindowTracker
-from mavlink_bridge.attitude import Attitude, Position, heading_frame, heading_frames, quaternion_to_matrix
+from mavlink_bridge.attitude import (
+    Attitude,
+    GimbalAttitude,
+    Position,
+    heading_frame,
+    heading_frames,
+    quaternion_multiply,
+    quaternion_to_matrix,
+)
 from mavlink_bridge.messages import DetectionReport, TrafficReport
 
 __all__ = ["TrackReport", "Pipeline", "REPORT_ID_MAX", "intrinsics_for", "mount_for", "position_at"]
@@ -121,7 +129,7 @@ class Pipeline:
         self.ground = ground
         self.k = intrinsics_for(camera)
         self.mount = mount_for(camera)
-        self._level = camera.gimbal == "level"
+        self._gimbal = camera.gimbal
         gate = self._confirm_gate if ground is not None and (ground.reject or ground.reject_view_fixed) else None
         # Fragments are merged here, in image pixels, before the tracking frame moves the centroids (the
         # bearings and the angular size are the merged object's); the tracker gets whole objects.
@@ -195,29 +203,49 @@ class Pipeline:
         self._index_of = {id(c): i for i, c in out.items()}
         return out
 
-    def camera_attitude(self, attitude: Attitude | None) -> Attitude | None:
-        """The attitude the camera's image is taken under: the airframe's, or on a gimbal that holds the camera
-        level (``camera.gimbal: level``) its heading's level frame, which the mount is relative to."""
-        if attitude is None or not self._level:
+    def camera_attitude(self, attitude: Attitude | None, gimbal: GimbalAttitude | None = None) -> Attitude | None:
+        """The attitude the camera's image is taken under, which the mount is relative to (``camera.gimbal``):
+        the airframe's (``none``); its heading's level frame (``level``: a gimbal that holds the camera level
+        and turns it with the heading); the gimbal's reported attitude (``mavlink``: in the earth frame as it
+        is, in the vehicle frame turned to the airframe's heading), None while no gimbal attitude is known."""
+        if self._gimbal == "none":
             return attitude
-        return Attitude(heading_frame(attitude.q), attitude.timestamp_us)
+        if self._gimbal == "level":
+            return None if attitude is None else Attitude(heading_frame(attitude.q), attitude.timestamp_us)
+        if gimbal is None:
+            return None
+        if gimbal.earth_frame:
+            return Attitude(gimbal.q, gimbal.timestamp_us if attitude is None else attitude.timestamp_us)
+        if attitude is None:
+            return None
+        return Attitude(quaternion_multiply(heading_frame(attitude.q), gimbal.q), attitude.timestamp_us)
 
-    def camera_attitudes(self, q: np.ndarray) -> np.ndarray:
-        """:meth:`camera_attitude` of many quaternions (n, 4), NaN rows kept."""
-        return heading_frames(q) if self._level else q
+    def camera_attitudes(self, q: np.ndarray, gimbal: tuple[np.ndarray, bool] | None = None) -> np.ndarray:
+        """:meth:`camera_attitude` of many quaternions (n, 4) and the gimbal's at the same instants (``mavlink``:
+        (n, 4) and whether in the earth frame); NaN rows where unknown."""
+        if self._gimbal == "none":
+            return q
+        if self._gimbal == "level":
+            return heading_frames(q)
+        if gimbal is None:
+            return np.full_like(np.asarray(q, dtype=float), np.nan)
+        g, earth = gimbal
+        return np.asarray(g, dtype=float) if earth else quaternion_multiply(heading_frames(q), g)
 
     def wants_motion(self, attitude: Attitude | None) -> bool:
         """Whether :meth:`step` uses the image motion for a frame with this attitude: without one, and on
         the first frame it is back (the tracks are moved into its frame from where the motion took them)."""
         return attitude is None or self._stale
 
-    def retime(self, attitude: Attitude) -> None:
+    def retime(self, attitude: Attitude, gimbal: GimbalAttitude | None = None) -> None:
         """The last frame's attitude looked up again at another instant (the camera's latency was measured
         anew): the tracker's frame switches to it, and the live tracks are moved with it, as when attitude
         returns after an outage, instead of jumping by the airframe's rotation in the difference."""
         if self._stale or self._stab_attitude is None:
             return
-        attitude = self.camera_attitude(attitude)
+        attitude = self.camera_attitude(attitude, gimbal)
+        if attitude is None:
+            return
         self._reanchor(attitude, None)
         self._stab_attitude = attitude
 
@@ -275,6 +303,7 @@ class Pipeline:
         attitude: Attitude | None,
         position: Position | None,
         motion: np.ndarray | None = None,
+        gimbal: GimbalAttitude | None = None,
     ) -> tuple[list[Track], list[TrackReport]]:
         """One processed frame: every live track, and a report for each confirmed track seen in it.
 
@@ -282,13 +311,14 @@ class Pipeline:
         Unix time (for the messages). Frames are counted as processed frames: dropped camera frames are
         not misses (the effective rate is reported by the service). ``motion`` (used only without attitude)
         is the 2x3 affine transform from the last processed frame's pixels to this one's that the background
-        moved by (detector.egomotion.BackgroundMotion).
+        moved by (detector.egomotion.BackgroundMotion). ``attitude`` is the airframe's at the frame; the
+        camera's is :meth:`camera_attitude` of it and of ``gimbal`` (``camera.gimbal: mavlink``).
         """
         self.frame_index += 1
         self.newly_held = []
         if self._merge_px is not None:
             candidates = merge_fragments(candidates, self._merge_px)
-        body_attitude, attitude = attitude, self.camera_attitude(attitude)
+        body_attitude, attitude = attitude, self.camera_attitude(attitude, gimbal)
         stab = self._stabilise(candidates, attitude, motion)
         self._note_own(position, attitude is not None)
         self._note_view(attitude)
@@ -316,8 +346,8 @@ class Pipeline:
                 continue
             c = tr.candidate
             bearing = pixel_bearing(c.centroid_x_px, c.centroid_y_px, self.k, self.mount, attitude)
-            if self._level and body_attitude is not None:  # body-frame bearings in the airframe's own body
-                bearing = body_relative(bearing, body_attitude)
+            if self._gimbal != "none" and body_attitude is not None and bearing.earth_frame:
+                bearing = body_relative(bearing, body_attitude)  # body-frame bearings in the airframe's own body
             size_px = float(max(c.bbox_w_px, c.bbox_h_px))
             size_deg = angular_size_deg(size_px, self.k.fx_px)
             h = self._hist.get(tr.track_id)

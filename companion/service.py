@@ -39,6 +39,7 @@ from companion.procstat import open_files, os_threads, rss_mb
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
 from detector.egomotion import BackgroundMotion, apply_affine
+from mavlink_bridge.attitude import GimbalAttitude
 from mavlink_bridge.messages import MAV_STATE, MAV_STATE_NAME
 
 __all__ = ["Service", "Health", "LatestSlot", "measured_fps", "read_status"]
@@ -374,6 +375,7 @@ class Service:
                 break
             t_us = frame.t_us - self.latency.in_use_us  # the exposure, on the companion's clock
             att = self.telemetry.attitude_at(t_us) if self.telemetry is not None else None
+            gimbal = self._gimbal_at(t_us)
             pos = None
             if self._position_at is not None:  # a recorded flight (mavlink_bridge.flightlog): at the exposure
                 pos = self._position_at(t_us)
@@ -384,7 +386,7 @@ class Service:
             # that was (after a long gap it looks at the whole frame), and where the live tracks were.
             extra: dict = {}
             if self._detect_takes_shift:
-                cam = self.pipeline.camera_attitude(att)  # on a level gimbal only the heading turns the image
+                cam = self.pipeline.camera_attitude(att, gimbal)  # the attitude the image is taken under
                 before, self._motion_attitude = self._motion_attitude, cam
                 extra["shift"] = None
                 if before is not None and cam is not None:
@@ -401,7 +403,8 @@ class Service:
             sample = (self._measure_latency and att is not None
                       and self.latency.due(prev_t_us, frame.t_us, time.monotonic()))  # fmt: skip
             no_shift = self._detect_takes_shift and extra["shift"] is None
-            measure = self._egomotion is not None and (self.pipeline.wants_motion(att) or no_shift or sample)
+            wants = self.pipeline.wants_motion(self.pipeline.camera_attitude(att, gimbal))
+            measure = self._egomotion is not None and (wants or no_shift or sample)
             self._in_flight = loop.run_in_executor(self._executor, self._detect_frame, frame.image, extra, measure)
             try:
                 cands, motion = await asyncio.shield(self._in_flight)
@@ -409,7 +412,7 @@ class Service:
                 # Shutdown: finish the frame in flight (bounded), then stop.
                 with contextlib.suppress(Exception):
                     cands, motion = await asyncio.wait_for(self._in_flight, self.cfg.service.drain_timeout_s)
-                    self._handle(frame, t_us, cands, att, pos, t0, motion)
+                    self._handle(frame, t_us, cands, att, pos, t0, motion, gimbal)
                 raise
             except Exception as e:  # a detector failure skips the frame, never the service
                 self.health.detector_errors += 1
@@ -418,7 +421,7 @@ class Service:
             finally:
                 self._in_flight = None
             try:
-                self._handle(frame, t_us, cands, att, pos, t0, motion)
+                self._handle(frame, t_us, cands, att, pos, t0, motion, gimbal)
                 if sample and motion is not None:
                     self.latency.offer(prev_t_us, frame.t_us, motion)
                 if self.latency.waiting:
@@ -436,9 +439,15 @@ class Service:
             extra = {**extra, "shift": functools.partial(apply_affine, motion)}
         return self.detect(image, **extra), motion
 
+    def _gimbal_at(self, t_us: int) -> GimbalAttitude | None:
+        """The gimbal's attitude at ``t_us`` where the camera is on one that reports it (camera.gimbal: mavlink)."""
+        at = getattr(self.telemetry, "gimbal_at", None) if self.cfg.camera.gimbal == "mavlink" else None
+        return None if at is None else at(t_us)
+
     def _camera_attitudes_at(self, t_us: np.ndarray) -> np.ndarray:
         """The attitudes the camera's images were taken under at many instants (Pipeline.camera_attitudes)."""
-        return self.pipeline.camera_attitudes(self.telemetry.attitudes_at(t_us))
+        many = getattr(self.telemetry, "gimbals_at", None) if self.cfg.camera.gimbal == "mavlink" else None
+        return self.pipeline.camera_attitudes(self.telemetry.attitudes_at(t_us), None if many is None else many(t_us))
 
     def _update_latency(self) -> None:
         """Latency samples whose attitude has come go into the measurement; when it is put in use, the live
@@ -451,11 +460,13 @@ class Service:
             return
         e = u.estimate
         if u.applied:
-            att = tel.attitude_at(self._prev_t_us - self.latency.in_use_us) if self._prev_t_us is not None else None
+            t = None if self._prev_t_us is None else self._prev_t_us - self.latency.in_use_us
+            att = None if t is None else tel.attitude_at(t)
             if att is not None:
-                self.pipeline.retime(att)
+                gimbal = self._gimbal_at(t)
+                self.pipeline.retime(att, gimbal)
                 if self._motion_attitude is not None:
-                    self._motion_attitude = self.pipeline.camera_attitude(att)
+                    self._motion_attitude = self.pipeline.camera_attitude(att, gimbal)
             log.info("camera latency: %.0f ms measured over %d samples (rms %.2f px a point, %.2f px at the one "
                      "in use before); in use from now", e.latency_ms, e.samples, e.rms_px, e.rms_px_in_use)
             self._log_event("camera_latency", latency_ms=round(e.latency_ms, 1), was_ms=round(u.was_ms, 1),
@@ -466,11 +477,11 @@ class Service:
         self.health.camera_latency = self.latency.health()
 
     def _handle(self, frame: Frame, t_us: int, cands: list, att, pos, t0: float,
-                motion: np.ndarray | None = None) -> None:  # fmt: skip
+                motion: np.ndarray | None = None, gimbal: GimbalAttitude | None = None) -> None:  # fmt: skip
         """One processed frame; ``t_us`` its exposure on the companion's clock (the stamp less the latency)."""
         inf_ms = (time.perf_counter() - t0) * 1000
         h = self.health
-        if att is None and self._egomotion is not None:
+        if self.pipeline.camera_attitude(att, gimbal) is None and self._egomotion is not None:
             if motion is not None:
                 h.motion_frames += 1
             else:
@@ -482,7 +493,7 @@ class Service:
         if h.first_processed_mono is None:
             h.first_processed_mono = now_mono
         unix_us = int((time.time() - (time.monotonic_ns() // 1000 - t_us) / 1e6) * 1e6)
-        tracks, reports = self.pipeline.step(cands, t_us, unix_us, att, pos, motion)
+        tracks, reports = self.pipeline.step(cands, t_us, unix_us, att, pos, motion, gimbal)
         for tid, g in self.pipeline.newly_held:  # tentative tracks: the tracker's id, no reported id yet
             if g.kind == "view":
                 h.view_held_tracks += 1

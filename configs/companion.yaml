@@ -13,9 +13,11 @@ camera:
   mount_pitch_deg: -3
   mount_roll_deg: 0
   gimbal: none               # none: fixed to the airframe. level: a gimbal holds it level and turns it with the
-                             # heading (the mount is then relative to the level heading; body-frame bearings
-                             # still go out in the airframe's body). A gimbal that smooths or locks the yaw,
-                             # or one the operator points, is not followed: its attitude is not read
+                             # heading (the mount is then relative to the level heading). mavlink: the gimbal's
+                             # GIMBAL_DEVICE_ATTITUDE_STATUS gives the camera's attitude (any gimbal that sends
+                             # it: one that smooths or locks the yaw, or that an operator points); the mount
+                             # is then relative to the gimbal's frame. Body-frame bearings still go out in the
+                             # airframe's body
   latency_ms: 0              # exposure to the frame's stamp: attitude is looked up this much earlier
   latency_auto: true         # measured in flight from the image motion against the attitude, used once
                              # trusted (status: camera_latency; an RTSP stream is often 100-300 ms)
@@ -71,8 +73,8 @@ ground:                      # ground-motion test (detector.parallax): a track t
                              # it sends one, else its height above home (flat ground at home's level)
   reject_view_fixed: true    # view-fixed test: a track that holds still in the image while the airframe rocks
                              # or turns (a wheel, wing or propeller edge in view) is not confirmed while it
-                             # does; needs attitude and a camera fixed to the airframe or on a level gimbal
-                             # (camera.gimbal); off for a gimbal that turns the camera otherwise
+                             # does; needs the camera's attitude: the airframe's, or the gimbal's as
+                             # camera.gimbal says (off for a gimbal that turns it in a way not given there)
 threat:
   assumed_span_m: 10.0       # light aircraft; range = span / angular size
 service:

@@ -13,9 +13,11 @@ import numpy as np
 
 __all__ = [
     "Attitude",
+    "GimbalAttitude",
     "Position",
     "Velocity",
     "euler_to_quaternion",
+    "quaternion_multiply",
     "quaternion_to_euler",
     "heading_frame",
     "heading_frames",
@@ -114,6 +116,27 @@ def quaternion_to_matrix(q: Quat) -> np.ndarray:
 def quaternions_to_matrices(q: np.ndarray) -> np.ndarray:
     """:func:`quaternion_to_matrix` for unit quaternions (n, 4): the matrices (n, 3, 3)."""
     return np.stack(_rotation_entries(*q.T), axis=-1).reshape(-1, 3, 3)
+
+
+@dataclass(frozen=True)
+class GimbalAttitude:
+    """A gimbal's report of its camera's orientation (GIMBAL_DEVICE_ATTITUDE_STATUS) at ``timestamp_us``
+    (companion monotonic clock): ``q`` = (w, x, y, z) rotates the camera's forward-right-down frame into NED
+    where ``earth_frame``, else into the vehicle frame (NED turned to the airframe's heading: roll and pitch
+    are the horizon's either way)."""
+
+    q: Quat
+    timestamp_us: int
+    earth_frame: bool
+
+
+def quaternion_multiply(a, b):
+    """The Hamilton product a * b (R(a * b) = R(a) R(b)) of quaternions, or of arrays of them (..., 4)."""
+    aw, ax, ay, az = (np.asarray(a, dtype=float)[..., i] for i in range(4))
+    bw, bx, by, bz = (np.asarray(b, dtype=float)[..., i] for i in range(4))
+    out = np.stack([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+                    aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw], axis=-1)  # fmt: skip
+    return tuple(float(c) for c in out) if out.ndim == 1 else out
 
 
 def heading_frame(q: Quat) -> Quat:

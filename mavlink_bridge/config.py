@@ -76,6 +76,9 @@ class TelemetryConfig:
     reconnect_max_s: float = _chk(_range(0.1, 600.0), 10.0)
     ring_size: int = _chk(_range(8, 100_000), 512)
     stale_attitude_s: float = _chk(_range(0.001, 60.0), 0.2)
+    # With camera.gimbal: mavlink, the gimbal's GIMBAL_DEVICE_ATTITUDE_STATUS (a gimbal streams it at 5-50 Hz) is
+    # used while a sample lies within this of the frame's time.
+    stale_gimbal_s: float = _chk(_range(0.001, 60.0), 0.5)
     offset_window_s: float = _chk(_range(0.1, 3600.0), 10.0)
     # Asked of the autopilot at each connection (MAV_CMD_SET_MESSAGE_INTERVAL, through MAVSDK): ArduPilot's
     # default ATTITUDE stream on a telemetry port is a few Hz (4 Hz: samples 250 ms apart, beyond

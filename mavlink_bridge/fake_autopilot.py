@@ -58,6 +58,8 @@ class FakeAutopilot:
         home_alt_m: float | None = None,
         terrain_amsl_m: float | None = None,
         refuse_intervals: Sequence[int] = (),
+        gimbal: Callable[[TelemetryRow], tuple[tuple[float, float, float, float], int]] | None = None,
+        gimbal_every: int = 5,
     ) -> None:
         if len(rows) < 2:
             raise ValueError("the fake autopilot needs at least two telemetry rows")
@@ -77,6 +79,11 @@ class FakeAutopilot:
         self.send_quaternion = send_quaternion
         # SET_MESSAGE_INTERVAL for these message ids is answered UNSUPPORTED (an autopilot that cannot send them)
         self.refuse_intervals = frozenset(int(i) for i in refuse_intervals)
+        # A gimbal device (component 154, MAV_COMP_ID_GIMBAL) on this system: GIMBAL_DEVICE_ATTITUDE_STATUS with
+        # gimbal(row) = (q, flags) every gimbal_every-th row, on the autopilot's boot clock
+        self.gimbal = gimbal
+        self.gimbal_every = max(1, int(gimbal_every))
+        self._row_count = 0
         self.boot_monotonic_s = time.monotonic() if boot_monotonic_s is None else boot_monotonic_s
         self.start_monotonic_s = 0.0
         self._key = signing_key
@@ -270,6 +277,17 @@ class FakeAutopilot:
                 hdg,
             )  # fmt: skip
         )
+        self._row_count += 1
+        if self.gimbal is not None and self._row_count % self.gimbal_every == 0:
+            q, flags = self.gimbal(r)
+            msg = mav.gimbal_device_attitude_status_encode(0, 0, ms, flags, [float(c) for c in q], math.nan,
+                                                           math.nan, math.nan, 0, math.nan, math.nan, 0)  # fmt: skip
+            own = mav.srcComponent
+            mav.srcComponent = 154
+            try:
+                self._send(msg)
+            finally:
+                mav.srcComponent = own
         if self.terrain_amsl_m is not None:
             self._send(mav.altitude_encode(int(ms * 1000), r.alt_m, r.alt_m, r.alt_m, r.alt_m - self.home_alt_m,
                                            r.alt_m - self.terrain_amsl_m, r.alt_m - self.terrain_amsl_m))  # fmt: skip

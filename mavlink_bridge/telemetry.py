@@ -24,6 +24,7 @@ import asyncio
 import bisect
 import collections
 import contextlib
+import json
 import logging
 import math
 import time
@@ -33,7 +34,15 @@ from typing import Any
 
 import numpy as np
 
-from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quaternion, normalize, slerp
+from mavlink_bridge.attitude import (
+    Attitude,
+    GimbalAttitude,
+    Position,
+    Velocity,
+    euler_to_quaternion,
+    normalize,
+    slerp,
+)
 from mavlink_bridge.config import TelemetryConfig
 from mavlink_bridge.errors import LinkError
 
@@ -91,6 +100,11 @@ class TimeMapper:
             raise LinkError("no attitude received yet: the autopilot clock is not mapped")
         return autopilot_us + self.offset_us
 
+
+# GIMBAL_DEVICE_FLAGS: which frame a gimbal's attitude is in
+GIMBAL_YAW_LOCK = 16
+GIMBAL_YAW_IN_VEHICLE_FRAME = 32
+GIMBAL_YAW_IN_EARTH_FRAME = 64
 
 # How far past the newest attitude sample the rotation is carried on at its rate (two samples at 50 Hz;
 # beyond that the attitude is held, until stale_us).
@@ -205,6 +219,10 @@ class TelemetryHealth:
     # What the autopilot said to the stream rates asked at the last connection ({} before the answers):
     # {"attitude": "ATTITUDE_QUATERNION at 50 Hz", "position": "GLOBAL_POSITION_INT at 10 Hz"}, or why not.
     stream_rates: dict[str, str] = field(default_factory=dict)
+    # camera.gimbal: mavlink: the gimbal's attitude samples taken, the newest one's age and its frame
+    gimbal_received: int = 0
+    last_gimbal_age_s: float | None = None
+    gimbal_frame: str | None = None  # "earth" or "vehicle" (yaw relative to the heading)
 
 
 # The height above terrain (MAVLink ALTITUDE) is used for the ground-motion test while it is this fresh;
@@ -224,6 +242,8 @@ class TelemetryLink:
         system_id: int = 1,
         component_id: int = 191,
         clock_us: Callable[[], int] = monotonic_us,
+        *,
+        gimbal: bool = False,
     ) -> None:
         self.cfg = cfg
         self.system_id = system_id
@@ -244,6 +264,13 @@ class TelemetryLink:
         self._rates: dict[str, str] = {}
         self._rates_ending = False
         self.connected_event = asyncio.Event()
+        # The gimbal's attitude (camera.gimbal: mavlink): its own clock mapped per sending component, samples
+        # in one frame (a switch between earth and vehicle frame starts the ring again).
+        self.gimbal = gimbal
+        self.gimbal_buffer = AttitudeBuffer(cfg.ring_size, int(cfg.stale_gimbal_s * 1e6))
+        self._gimbal_earth: bool | None = None
+        self._gimbal_mappers: dict[tuple[int, int], TimeMapper] = {}
+        self._gimbal_received = 0
 
     # -- what the service reads ------------------------------------------------------------------------
 
@@ -254,6 +281,16 @@ class TelemetryLink:
     def attitudes_at(self, t_us: np.ndarray) -> np.ndarray:
         """Attitudes (n, 4) at many companion times, NaN where unknown (:meth:`AttitudeBuffer.at_many`)."""
         return self.buffer.at_many(t_us)
+
+    def gimbal_at(self, t_us: int) -> GimbalAttitude | None:
+        """The gimbal's camera attitude at companion time ``t_us`` (slerp), or None when unknown or stale."""
+        a = self.gimbal_buffer.at(t_us)
+        return None if a is None else GimbalAttitude(a.q, a.timestamp_us, bool(self._gimbal_earth))
+
+    def gimbals_at(self, t_us: np.ndarray) -> tuple[np.ndarray, bool]:
+        """The gimbal's attitudes (n, 4) at many companion times (NaN where unknown) and whether they are in
+        the earth frame."""
+        return self.gimbal_buffer.at_many(t_us), bool(self._gimbal_earth)
 
     @property
     def position(self) -> Position | None:
@@ -275,8 +312,13 @@ class TelemetryLink:
         return TelemetryHealth(
             self._connected, age, len(self.buffer), max(0, self._sessions - 1), self.mapper.offset_us, quat,
             self._last_error, self._autopilot_id, self._other_systems, self.mapper.reboots, self._attitude_received,
-            dict(self._rates),
+            dict(self._rates), self._gimbal_received, self._gimbal_age_s(),
+            None if self._gimbal_earth is None else ("earth" if self._gimbal_earth else "vehicle"),
         )  # fmt: skip
+
+    def _gimbal_age_s(self) -> float | None:
+        latest = self.gimbal_buffer.latest
+        return None if latest is None else max(0.0, (self._clock() - latest.timestamp_us) / 1e6)
 
     # -- feeding (also used directly by tests) ---------------------------------------------------------
 
@@ -298,6 +340,27 @@ class TelemetryLink:
         if not all(math.isfinite(c) for c in (roll_deg, pitch_deg, yaw_deg)) or autopilot_us <= 0:
             return
         self._add(euler_to_quaternion(roll_deg, pitch_deg, yaw_deg), autopilot_us, arrival_us)
+
+    def on_gimbal(self, q: Sequence[float], flags: int, sender_us: int, arrival_us: int,
+                  sender: tuple[int, int] = (1, 154)) -> None:  # fmt: skip
+        """One GIMBAL_DEVICE_ATTITUDE_STATUS: ``q`` in the earth frame (flag YAW_IN_EARTH_FRAME, or the older
+        YAW_LOCK without either frame flag) or the vehicle frame, stamped ``sender_us`` (its ``time_boot_ms``)
+        by the ``sender`` (system, component) on its own clock (0: unknown, the arrival is used). A NaN
+        quaternion (a gimbal that does not know) is ignored."""
+        if len(q) != 4 or not all(math.isfinite(c) for c in q) or not any(q):
+            return
+        earth = bool(flags & GIMBAL_YAW_IN_EARTH_FRAME) or (
+            not flags & (GIMBAL_YAW_IN_EARTH_FRAME | GIMBAL_YAW_IN_VEHICLE_FRAME) and bool(flags & GIMBAL_YAW_LOCK))
+        if self._gimbal_earth is not None and earth != self._gimbal_earth:  # another frame: no slerp across it
+            self.gimbal_buffer = AttitudeBuffer(self.cfg.ring_size, int(self.cfg.stale_gimbal_s * 1e6))
+        self._gimbal_earth = earth
+        t = arrival_us
+        if sender_us > 0:
+            mapper = self._gimbal_mappers.setdefault(tuple(sender), TimeMapper(self.cfg.offset_window_s))
+            mapper.update(sender_us, arrival_us)
+            t = mapper.to_local(sender_us)
+        if self.gimbal_buffer.add(Attitude(normalize(tuple(float(c) for c in q)), t)):
+            self._gimbal_received += 1
 
     def _add(self, q: tuple[float, float, float, float], autopilot_us: int, arrival_us: int) -> None:
         self.mapper.update(autopilot_us, arrival_us)
@@ -367,6 +430,8 @@ class TelemetryLink:
             workers = list(tasks)
             # Optional (ArduPilot sends no ALTITUDE by default): its end or failure does not end the session.
             tasks.append(asyncio.create_task(self._consume_altitude(tel), name="mavsdk-altitude"))
+            if self.gimbal:  # camera.gimbal: mavlink; its end or failure does not end the session either
+                tasks.append(asyncio.create_task(self._consume_gimbal(system), name="mavsdk-gimbal"))
             # Not cancelled: each request is a blocking MAVSDK call on a thread, waited for before destroy().
             # The flag is cleared here, not in the task: a session ending before the task first runs sets it.
             self._rates_ending = False
@@ -507,6 +572,29 @@ class TelemetryLink:
             raise
         except Exception as e:  # the height above home stands in
             log.warning("%s: no height above terrain (ALTITUDE subscription failed: %s)", self.cfg.url, e)
+
+    async def _consume_gimbal(self, system: Any) -> None:
+        """GIMBAL_DEVICE_ATTITUDE_STATUS of the autopilot's system (from its gimbal device, or from the
+        autopilot for a gimbal it drives), through MAVSDK's raw message subscription."""
+        from mavsdk.asyncio.plugins.mavlink_direct import MavlinkDirectAsync
+
+        try:
+            direct = MavlinkDirectAsync(system)
+            async for m in direct.subscribe_message("GIMBAL_DEVICE_ATTITUDE_STATUS"):
+                if self._autopilot_id is not None and m.system_id != self._autopilot_id:
+                    continue
+                try:
+                    f = json.loads(m.fields_json)
+                    q, flags, boot_ms = [float(c) for c in f["q"]], int(f["flags"]), int(f["time_boot_ms"])
+                except (ValueError, KeyError, TypeError) as e:
+                    log.warning("%s: GIMBAL_DEVICE_ATTITUDE_STATUS not understood (%s)", self.cfg.url, e)
+                    continue
+                self.on_gimbal(q, flags, boot_ms * 1000, self._clock(), (m.system_id, m.component_id))
+        except asyncio.CancelledError:
+            raise
+        except Exception as e:  # the camera's attitude is then unknown: bearings go out in body frame
+            log.warning("%s: no gimbal attitude (GIMBAL_DEVICE_ATTITUDE_STATUS subscription failed: %s)",
+                        self.cfg.url, e)  # fmt: skip
 
     async def _consume_velocity(self, tel: Any) -> None:
         async for v in tel.subscribe_velocity_ned():

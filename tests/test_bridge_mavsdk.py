@@ -36,7 +36,9 @@ class Running:
     """A TelemetryLink task for the duration of a test; stopping it destroys the MAVSDK instance."""
 
     def __init__(self, url: str, **kw) -> None:
-        self.link = TelemetryLink(TelemetryConfig(url=url, connect_timeout_s=kw.pop("timeout", 5.0), **kw))
+        gimbal = kw.pop("gimbal", False)
+        self.link = TelemetryLink(TelemetryConfig(url=url, connect_timeout_s=kw.pop("timeout", 5.0), **kw),
+                                  gimbal=gimbal)  # fmt: skip
         self.stop = asyncio.Event()
 
     async def __aenter__(self) -> TelemetryLink:
@@ -80,6 +82,41 @@ async def test_attitude_and_position_through_mavsdk():
         assert fake.wait_for("TIMESYNC", timeout_s=3) is not None
     await asyncio.sleep(0.5)
     assert _threads() <= threads_before + 2
+
+
+async def test_the_gimbals_attitude_through_mavsdk():
+    """camera.gimbal: mavlink: the gimbal device (component 154) on the autopilot's system reports its camera
+    10 deg below the horizon and 15 deg right of the heading (vehicle frame) at 10 Hz; MAVSDK's raw message
+    subscription hands it on, on the companion's clock, as sent; health says the frame. When the gimbal
+    locks its yaw on north-east (earth frame) the ring starts again in that frame. A link that does not ask
+    for the gimbal takes none."""
+    from mavlink_bridge.attitude import euler_to_quaternion
+
+    rows = synth_telemetry(20)
+    earth = {"on": False}
+
+    def gimbal(r):
+        if earth["on"]:
+            return euler_to_quaternion(0.0, -10.0, 45.0), 16 | 64  # YAW_LOCK | YAW_IN_EARTH_FRAME
+        return euler_to_quaternion(0.0, -10.0, 15.0), 32  # YAW_IN_VEHICLE_FRAME
+
+    with FakeAutopilot(rows, gimbal=gimbal) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}", gimbal=True) as link:
+            assert await _until(lambda: len(link.gimbal_buffer) > 5, 15)
+            latest = link.gimbal_buffer.latest
+            g = link.gimbal_at(latest.timestamp_us - 50_000)
+            assert g is not None and not g.earth_frame
+            assert _angle_deg(g.q, euler_to_quaternion(0.0, -10.0, 15.0)) < 0.01
+            assert abs(latest.timestamp_us - monotonic_us()) < 300_000  # mapped onto this clock
+            h = link.health()
+            assert h.gimbal_frame == "vehicle" and h.gimbal_received > 5 and h.last_gimbal_age_s < 0.3
+            earth["on"] = True
+            assert await _until(lambda: link.health().gimbal_frame == "earth" and len(link.gimbal_buffer) > 2, 5)
+            g = link.gimbal_at(link.gimbal_buffer.latest.timestamp_us)
+            assert g.earth_frame and _angle_deg(g.q, euler_to_quaternion(0.0, -10.0, 45.0)) < 0.01
+        async with Running(f"udpout://127.0.0.1:{fake.port}") as plain:
+            assert await _until(lambda: len(plain.buffer) > 20, 15)
+            assert len(plain.gimbal_buffer) == 0 and plain.health().gimbal_frame is None
 
 
 async def test_a_recorded_flights_dataflash_log_played_to_mavsdk(tmp_path):

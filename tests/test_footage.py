@@ -396,6 +396,7 @@ def test_footage_outside_the_log_is_said_and_keeps_its_body_bearings(recording, 
          "give one of them"),
         (["--telemetry", "{tmp}/none.tlog"], "flight log not found"),
         (["--telemetry", "{tmp}/junk.bin"], "not a flight log this reads"),
+        (["--telemetry", "{csv}", "--set", "camera.gimbal=mavlink"], "attitude is not read from flight logs"),
     ],
 )
 def test_bad_telemetry_options_exit_2_naming_the_cause(args, message, recording, tmp_path, capsys):

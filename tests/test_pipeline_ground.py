@@ -176,6 +176,101 @@ async def test_the_service_logs_a_held_ground_track_once_and_confirms_the_aircra
     assert svc.health.ground_held_tracks == 1
 
 
+def test_the_camera_attitude_comes_from_the_gimbal_in_its_frame():
+    """camera.gimbal: the image's attitude is the airframe's (none), its heading's level frame (level), or the
+    gimbal's report: in the vehicle frame turned to the airframe's heading, in the earth frame as it is, and
+    unknown (the frame goes without attitude) while the gimbal says nothing or, in the vehicle frame, while
+    the airframe's attitude is missing."""
+    from mavlink_bridge.attitude import GimbalAttitude, euler_to_quaternion, quaternion_to_euler
+
+    body = Attitude(euler_to_quaternion(8.0, -4.0, 100.0), 5)
+    g_vehicle = GimbalAttitude(euler_to_quaternion(0.0, -10.0, 15.0), 3, False)
+    g_earth = GimbalAttitude(euler_to_quaternion(0.0, -10.0, 45.0), 3, True)
+
+    def euler(a):
+        return tuple(round(v, 6) % 360.0 for v in quaternion_to_euler(a.q))
+
+    def pipe(gimbal):
+        return Pipeline(CameraConfig(gimbal=gimbal), TrackerConfig(), ThreatConfig())
+
+    assert pipe("none").camera_attitude(body, g_vehicle) is body
+    assert euler(pipe("level").camera_attitude(body)) == (0.0, 0.0, 100.0)
+    m = pipe("mavlink")
+    assert euler(m.camera_attitude(body, g_vehicle)) == (0.0, 350.0, 115.0)
+    cam = m.camera_attitude(body, g_earth)
+    assert euler(cam) == (0.0, 350.0, 45.0) and cam.timestamp_us == 5
+    assert m.camera_attitude(None, g_earth).timestamp_us == 3 and m.camera_attitude(body, None) is None
+    assert m.camera_attitude(None, g_vehicle) is None
+    many = m.camera_attitudes(np.array([body.q, [np.nan] * 4]), (np.array([g_vehicle.q, g_vehicle.q]), False))
+    assert np.allclose(many[0], m.camera_attitude(body, g_vehicle).q) and np.isnan(many[1]).all()
+    assert np.isnan(m.camera_attitudes(np.array([body.q]), None)).all()
+
+
+async def test_the_service_takes_the_gimbals_attitude_for_a_rocking_airframe(tmp_path):
+    """The whole service with real MAVSDK and the fake autopilot, whose airframe rolls 15 deg and pitches 6 deg
+    (4 s period) under a gimbal (component 154) holding the camera 10 deg below the horizon and 15 deg right
+    of the heading (vehicle frame): an aircraft on a constant bearing stays at one pixel. With
+    camera.gimbal: mavlink it is confirmed, the true bearing is the aircraft's within 0.2 deg and the
+    body-frame bearing is that direction in the rocking body at the exposure; the health says the gimbal's
+    frame."""
+    import asyncio
+    import time
+    from dataclasses import replace
+
+    from companion.config import CompanionConfig, ServiceConfig
+    from companion.detlog import DetectionLog, read_log
+    from companion.flood import wait_until
+    from companion.geometry import angle_between_deg, direction_to_az_el
+    from companion.service import Service
+    from companion.sources import IterableSource
+    from mavlink_bridge.attitude import euler_to_quaternion, quaternion_multiply, quaternion_to_matrix
+    from mavlink_bridge.config import TelemetryConfig
+    from mavlink_bridge.fake_autopilot import FakeAutopilot
+    from mavlink_bridge.telemetry import TelemetryLink
+    from mavlink_bridge.trajectory import synth_telemetry
+
+    rows = synth_telemetry(60.0, roll_amp_deg=15.0, pitch_amp_deg=6.0, yaw_amp_deg=0.0)  # heading 90
+    q_gimbal = euler_to_quaternion(0.0, -10.0, 15.0)
+    base = CompanionConfig()
+    cam = replace(base.camera, width_px=640, height_px=480, focal_px=800.0, mount_pitch_deg=0.0, gimbal="mavlink")
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    r_ned_cam = quaternion_to_matrix(quaternion_multiply(euler_to_quaternion(0.0, 0.0, 90.0), q_gimbal))
+    aircraft = np.array([0.1, 1.0, 0.25])  # a constant NED direction: east, a little north, below the horizon
+    px = body_direction_to_pixel(r_ned_cam.T @ aircraft, k, mount)
+    assert px is not None and 0 <= px[0] < 640 and 0 <= px[1] < 480
+    frames_t0 = time.monotonic() + 3.0  # MAVSDK connects first
+
+    with FakeAutopilot(rows, gimbal=lambda r: (q_gimbal, 32)) as fake:
+
+        def frames():
+            for i in range(15 * 5):
+                yield np.zeros((480, 640), np.uint8), int((frames_t0 + i / FPS) * 1e6)
+
+        tel = TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=5.0)
+        cfg = replace(base, camera=cam, tracker=TrackerConfig(window=16),
+                      mavlink=replace(base.mavlink, outputs=(), telemetry=tel),
+                      service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2))  # fmt: skip
+        svc = Service(cfg, lambda img: [cand(*px)], IterableSource(frames(), lambda t: t / 1e6),
+                      telemetry=TelemetryLink(tel, gimbal=True), detlog=DetectionLog(tmp_path / "log"),
+                      status_dir=tmp_path)  # fmt: skip
+        stop = asyncio.Event()
+        task = asyncio.create_task(svc.run(stop))
+        try:
+            await wait_until(lambda: task.done(), 30)
+        finally:
+            stop.set()
+            await asyncio.wait_for(task, 15)
+        records = [r for r in read_log(tmp_path / "log").records if r["event"] in ("track_confirmed", "detection")]
+        assert records and records[0]["event"] == "track_confirmed"
+        true_az, true_el = direction_to_az_el(aircraft)
+        for r in records:
+            assert r["earth_frame"] and angle_between_deg(r["azimuth_deg"], r["elevation_deg"], true_az, true_el) < 0.2
+            body = quaternion_to_matrix(fake.truth_attitude(r["exposure_t_us"] / 1e6))
+            az_b, el_b = direction_to_az_el(body.T @ aircraft)
+            assert angle_between_deg(r["azimuth_body_deg"], r["elevation_body_deg"], az_b, el_b) < 0.3, r
+    assert svc.health.link["gimbal_frame"] == "vehicle" and svc.health.link["gimbal_received"] > 20  # status.json
+
+
 def test_the_pipeline_reports_a_near_aircraft_seen_as_blobs_as_one_object():
     """tracker.merge_px: a near aircraft the network finds as two blobs 4 px apart, 10 px between their
     centroids (merged in image pixels, before the tracking frame) is one track whose reports carry the merged
