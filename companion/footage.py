@@ -272,8 +272,7 @@ def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, searc
     stale_us = int(cfg.mavlink.telemetry.stale_attitude_s * 1e6)
     src = open_footage(spec)
     try:
-        level = cfg.camera.gimbal == "level"
-        start = liveliest_window(flight, origin, cfg.camera.fps, src.frame_count, window, stale_us, level)
+        start = liveliest_window(flight, origin, cfg.camera.fps, src.frame_count, window, stale_us, cfg.camera.gimbal)
         src.skip(start)
 
         clock = RecordingClock(cfg.camera.fps)
@@ -285,7 +284,7 @@ def _sync(spec: str, cfg: CompanionConfig, flight: FlightLog, origin: int, searc
 
         return sync_to_log(frames(), flight, origin, search_s, intrinsics_for(cfg.camera),
                            mount_for(cfg.camera), cfg.detector.ignore_regions, max_frames=window,
-                           stale_us=stale_us, level=level)  # fmt: skip
+                           stale_us=stale_us, gimbal=cfg.camera.gimbal)  # fmt: skip
     finally:
         src.close()
 
@@ -392,10 +391,11 @@ def footage(
         if created is None:
             raise _config_error(f"--footage-start {VIDEO_START}: {spec} states no creation time (an MP4 or QuickTime "
                                 "file's movie header does); give the first frame's UTC time")  # fmt: skip
-    if telemetry is not None and base.camera.gimbal == "mavlink":
-        raise _config_error("camera.gimbal: mavlink: a gimbal's attitude is not read from flight logs; give none "
-                            "(a camera fixed to the airframe) or level (a gimbal holding it level)")  # fmt: skip
     flight, origin = _flight(base, telemetry, telemetry_offset_s, footage_start, sync_s)
+    if flight is not None and base.camera.gimbal == "mavlink" and not len(flight.gimbal_t_us):
+        raise _config_error(f"camera.gimbal: mavlink: {flight.path} ({flight.kind}) holds no gimbal attitude "
+                            "(GIMBAL_DEVICE_ATTITUDE_STATUS in a tlog, gimbal_device_attitude_status in a ULog); "
+                            "give none (a camera fixed to the airframe) or level (held level)")  # fmt: skip
     src = open_footage(spec)
     try:
         first = src.read()

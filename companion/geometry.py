@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mavlink_bridge.attitude import Attitude, quaternion_to_matrix
+from mavlink_bridge.attitude import Attitude, heading_frames, quaternion_multiply, quaternion_to_matrix
 
 __all__ = [
     "CameraIntrinsics",
@@ -32,6 +32,7 @@ __all__ = [
     "az_el_to_direction",
     "pixel_bearing",
     "body_relative",
+    "camera_attitudes",
     "body_direction_to_pixel",
     "destination_point",
     "ned_offset_m",
@@ -185,6 +186,21 @@ def pixel_bearing(
         return Bearing(az_b, el_b, None, None)
     az, el = direction_to_az_el(quaternion_to_matrix(attitude.q) @ body)
     return Bearing(az_b, el_b, az, el)
+
+
+def camera_attitudes(gimbal: str, q: np.ndarray, reported: tuple[np.ndarray, bool] | None = None) -> np.ndarray:
+    """The attitudes (n, 4) a camera's images are taken under at n instants, from the airframe's ``q`` (n, 4)
+    there, as ``camera.gimbal`` says: ``none`` the airframe's; ``level`` its heading's level frame;
+    ``mavlink`` the gimbal's ``reported`` ((n, 4), in the earth frame or not), turned to the airframe's
+    heading where it is in the vehicle frame. NaN rows where unknown."""
+    if gimbal == "none":
+        return q
+    if gimbal == "level":
+        return heading_frames(q)
+    if reported is None:
+        return np.full_like(np.asarray(q, dtype=float), np.nan)
+    g, earth = reported
+    return np.asarray(g, dtype=float) if earth else quaternion_multiply(heading_frames(q), g)
 
 
 def body_relative(bearing: Bearing, attitude: Attitude) -> Bearing:

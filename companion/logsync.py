@@ -23,9 +23,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from companion.geometry import camera_attitudes
 from companion.latency import INFORMATIVE_SPREAD_PX2, MAX_RMS_PX, LatencyEstimator, refine_minimum
 from detector.egomotion import BackgroundMotion
-from mavlink_bridge.attitude import heading_frames, quaternions_to_matrices
+from mavlink_bridge.attitude import quaternions_to_matrices
 from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry
 from mavlink_bridge.telemetry import attitudes_between
 
@@ -68,13 +69,13 @@ class LogSync:
 
 def sync_to_log(frames: Iterator[tuple[int, np.ndarray, int]], log: FlightLog, log_origin_us: int,
                 search_s: float, k, mount, ignore_regions=(), max_frames: int = WINDOW_FRAMES,
-                stale_us: int = 200_000, level: bool = False) -> LogSync:  # fmt: skip
+                stale_us: int = 200_000, gimbal: str = "none") -> LogSync:  # fmt: skip
     """The footage's placement on ``log``'s clock: ``frames`` ((index, grey image, time in microseconds after
     the recording's first frame) in order, the index counted from that first frame, which is taken to be at
     log time ``log_origin_us``) give the image motion over the first ``max_frames`` of them; the placement
     within ``search_s`` of that one that fits the log's attitude best. ``k``, ``mount``: the camera's
-    intrinsics and mount (companion.pipeline.intrinsics_for, mount_for); ``level``: the camera on a gimbal
-    that holds it level (``camera.gimbal: level``), turned by the heading alone."""
+    intrinsics and mount (companion.pipeline.intrinsics_for, mount_for); ``gimbal``: ``camera.gimbal``, how
+    the camera's attitude follows from the log's (companion.geometry.camera_attitudes)."""
     motion = BackgroundMotion(ignore_regions=ignore_regions)
     pairs: list[tuple[int, int, np.ndarray]] = []
     prev: tuple[int, int] | None = None
@@ -99,13 +100,12 @@ def sync_to_log(frames: Iterator[tuple[int, np.ndarray, int]], log: FlightLog, l
     lags_ms = lags_ms * SYNC_STEP_MS
     tel = RecordedTelemetry(log, 0, 0, stale_us)  # companion time = log time
 
-    def camera_attitudes(t_us: np.ndarray) -> np.ndarray:
-        q = tel.attitudes_at(t_us)
-        return heading_frames(q) if level else q
+    def cameras_at(t_us: np.ndarray) -> np.ndarray:
+        return camera_attitudes(gimbal, tel.attitudes_at(t_us), tel.gimbals_at(t_us) if gimbal == "mavlink" else None)
 
     est = LatencyEstimator(k, mount, keep=None, lags_ms=lags_ms)
     for t_a, t_b, m in pairs:
-        est.add(t_a, t_b, m, camera_attitudes, partial=True)
+        est.add(t_a, t_b, m, cameras_at, partial=True)
     rows = est.sample_rows()
     if len(rows):
         spread = np.nanmax(rows, axis=1) - np.nanmin(rows, axis=1)
@@ -136,7 +136,7 @@ def sync_to_log(frames: Iterator[tuple[int, np.ndarray, int]], log: FlightLog, l
 
 
 def liveliest_window(log: FlightLog, log_origin_us: int, fps: float, frames: int | None,
-                     window: int = WINDOW_FRAMES, stale_us: int = 200_000, level: bool = False) -> int:  # fmt: skip
+                     window: int = WINDOW_FRAMES, stale_us: int = 200_000, gimbal: str = "none") -> int:  # fmt: skip
     """The first of the ``window`` consecutive frames (of a recording of ``frames``; None: not known, as many
     as the log covers) over which the log's attitude, with the first frame at log time ``log_origin_us``,
     changes its rotation rate most: the sum over the frames of the squared change, over ``RATE_CHANGE_S``,
@@ -150,8 +150,11 @@ def liveliest_window(log: FlightLog, log_origin_us: int, fps: float, frames: int
         return 0
     t = log_origin_us + np.round(np.arange(n) * period_us).astype(np.int64)
     q = attitudes_between(log.t_us, log.q, t, stale_us)
-    if level:  # a camera held level turns with the heading alone
-        q = heading_frames(q)
+    reported = None  # the camera's attitude, as camera.gimbal says
+    if gimbal == "mavlink":
+        reported = (attitudes_between(log.gimbal_t_us, log.gimbal_q, t, max(stale_us, 500_000)) if len(log.gimbal_t_us)
+                    else np.full((n, 4), np.nan), log.gimbal_earth)  # fmt: skip
+    q = camera_attitudes(gimbal, q, reported)
     known = np.isfinite(q).all(axis=1)
     r = quaternions_to_matrices(np.where(known[:, None], q, [1.0, 0.0, 0.0, 0.0]))
     step = np.einsum("nji,njk->nik", r[:-1], r[1:])  # frame i's body to frame i+1's

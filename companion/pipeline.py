@@ -21,6 +21,7 @@ from companion.geometry import (
     CameraMount,
     body_direction_to_pixel,
     body_relative,
+    camera_attitudes,
     destination_point,
     ned_offset_m,
     pixel_bearing,
@@ -45,7 +46,6 @@ from mavlink_bridge.attitude import (
     GimbalAttitude,
     Position,
     heading_frame,
-    heading_frames,
     quaternion_multiply,
     quaternion_to_matrix,
 )
@@ -222,15 +222,8 @@ class Pipeline:
 
     def camera_attitudes(self, q: np.ndarray, gimbal: tuple[np.ndarray, bool] | None = None) -> np.ndarray:
         """:meth:`camera_attitude` of many quaternions (n, 4) and the gimbal's at the same instants (``mavlink``:
-        (n, 4) and whether in the earth frame); NaN rows where unknown."""
-        if self._gimbal == "none":
-            return q
-        if self._gimbal == "level":
-            return heading_frames(q)
-        if gimbal is None:
-            return np.full_like(np.asarray(q, dtype=float), np.nan)
-        g, earth = gimbal
-        return np.asarray(g, dtype=float) if earth else quaternion_multiply(heading_frames(q), g)
+        (n, 4) and whether in the earth frame); NaN rows where unknown (companion.geometry.camera_attitudes)."""
+        return camera_attitudes(self._gimbal, q, gimbal)
 
     def wants_motion(self, attitude: Attitude | None) -> bool:
         """Whether :meth:`step` uses the image motion for a frame with this attitude: without one, and on

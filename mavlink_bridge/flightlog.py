@@ -38,9 +38,17 @@ from pathlib import Path
 
 import numpy as np
 
-from mavlink_bridge.attitude import Attitude, Position, Velocity, euler_to_quaternion, normalize, quaternion_to_euler
+from mavlink_bridge.attitude import (
+    Attitude,
+    GimbalAttitude,
+    Position,
+    Velocity,
+    euler_to_quaternion,
+    normalize,
+    quaternion_to_euler,
+)
 from mavlink_bridge.errors import TelemetryFileError
-from mavlink_bridge.telemetry import TelemetryHealth, attitude_between, attitudes_between
+from mavlink_bridge.telemetry import TelemetryHealth, attitude_between, attitudes_between, gimbal_earth_frame
 from mavlink_bridge.trajectory import TelemetryRow, read_telemetry
 from mavlink_bridge.ulog import ULOG_MAGIC, read_ulog_topics
 
@@ -65,7 +73,9 @@ class FlightLog:
     ``q`` (n, 4): body (FRD) -> NED, w >= 0, at ``t_us`` (n,). Positions at ``pos_t_us``: ``lat_deg``,
     ``lon_deg``, ``alt_m`` (AMSL) and ``height_m`` (above ``height_source``: "home" or "terrain"; NaN where
     unknown); ``vel`` (m, 3) NED m/s. ``unix_offset_us``: Unix time = log time + this (None where the log
-    does not know the time of day). ``notes``: what an operator should know about the file."""
+    does not know the time of day). ``notes``: what an operator should know about the file. ``gimbal_q``
+    (g, 4) at ``gimbal_t_us``: a gimbal's reports of its camera's attitude (GIMBAL_DEVICE_ATTITUDE_STATUS),
+    in the earth frame where ``gimbal_earth``, else the vehicle frame (empty: none in the log)."""
 
     path: Path
     kind: str
@@ -81,6 +91,9 @@ class FlightLog:
     unix_offset_us: int | None = None
     system_id: int | None = None
     notes: list[str] = field(default_factory=list)
+    gimbal_t_us: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    gimbal_q: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    gimbal_earth: bool = False
 
     @property
     def start_us(self) -> int:
@@ -148,8 +161,11 @@ class FlightLog:
         utc = ""
         if self.unix_offset_us is not None:
             utc = f", UTC {self.utc(self.start_us)} to {self.utc(self.end_us)}"
+        gimbal = ""
+        if len(self.gimbal_t_us):
+            gimbal = f", {len(self.gimbal_t_us)} gimbal attitudes ({'earth' if self.gimbal_earth else 'vehicle'} frame)"
         return (f"{self.path}: {self.kind}{sysid}, {span:.1f} s of attitude at {self.attitude_hz:.0f} Hz{utc}{pos}"
-                + "".join(f"; {n}" for n in self.notes))  # fmt: skip
+                + gimbal + "".join(f"; {n}" for n in self.notes))  # fmt: skip
 
     def utc(self, t_us: int) -> str:
         """Log time ``t_us`` as ISO 8601 UTC (the form ``--footage-start`` takes); needs the time of day."""
@@ -253,6 +269,7 @@ def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
     euler: dict[tuple[int, int], list] = {}
     gpi: dict[tuple[int, int], list] = {}  # -> [(boot_us, arrival_us, lat, lon, alt, rel, vn, ve, vd)]
     terrain: dict[tuple[int, int], list] = {}  # -> [(arrival_us, height above terrain)]
+    gimbal: dict[tuple[int, int], list] = {}  # -> [(boot_us, arrival_us, q, flags)]
     for arrival, packet in _tlog_records(data):
         try:
             msgs = parser.parse_buffer(packet) or []
@@ -282,6 +299,10 @@ def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
                                                   m.vy / 100.0, m.vz / 100.0))  # fmt: skip
             elif kind == "ALTITUDE" and math.isfinite(m.altitude_terrain) and m.altitude_terrain > -1000.0:
                 terrain.setdefault(src, []).append((arrival, float(m.altitude_terrain)))
+            elif kind == "GIMBAL_DEVICE_ATTITUDE_STATUS":
+                q = tuple(float(c) for c in m.q)
+                if all(math.isfinite(c) for c in q) and any(q):
+                    gimbal.setdefault(src, []).append((m.time_boot_ms * 1000, arrival, normalize(q), m.flags))
     counts: dict[int, int] = {}  # system -> attitude messages of its autopilot component
     comp: dict[int, tuple[int, int]] = {}
     for key in autopilots:
@@ -318,7 +339,29 @@ def _read_tlog(p: Path, system_id: int | None) -> FlightLog:
     keep = np.concatenate([[True], np.diff(t_att) > 0])
     log = FlightLog(p, "MAVLink tlog", t_att[keep], q[keep], *_positions_tlog(positions, terrain.get(key, [])),
                     unix_offset_us=0, system_id=sysid, notes=notes)  # fmt: skip
+    reports = max((v for (s_, _), v in gimbal.items() if s_ == sysid), key=len, default=[])  # its busiest gimbal
+    if reports:
+        boot = np.array([r[0] for r in reports])
+        arrival = np.array([r[1] for r in reports])
+        t_g = _boot_to_log(boot, arrival)[0] if (boot > 0).all() else arrival  # 0: a gimbal without a clock
+        _set_gimbal(log, t_g, [r[2] for r in reports], [gimbal_earth_frame(r[3]) for r in reports])
     return _finish(log)
+
+
+def _set_gimbal(log: FlightLog, t_us: np.ndarray, q: list, earth: list[bool]) -> None:
+    """The gimbal's reports, in time order, in the frame most of them are in (the others are left out and
+    noted: no interpolation across a change of frame)."""
+    earth_a = np.array(earth, dtype=bool)
+    frame = bool(earth_a.mean() > 0.5)
+    same = earth_a == frame
+    if not same.all():
+        log.notes.append(f"{int((~same).sum())} gimbal attitudes in the other frame left out")
+    t = np.asarray(t_us, dtype=np.int64)[same]
+    qa = np.array(q, dtype=np.float64)[same]
+    order = np.argsort(t, kind="stable")
+    t, qa = t[order], qa[order]
+    keep = np.concatenate([[True], np.diff(t) > 0]) if len(t) else np.zeros(0, bool)
+    log.gimbal_t_us, log.gimbal_q, log.gimbal_earth = t[keep], qa[keep], frame
 
 
 def _positions_tlog(rows: list, terrain: list) -> tuple:
@@ -452,7 +495,7 @@ def _read_dataflash(p: Path, text: bool = False) -> FlightLog:
 
 def _read_ulog(p: Path) -> FlightLog:
     topics = read_ulog_topics(p, ("vehicle_attitude", "vehicle_global_position", "vehicle_local_position",
-                                  "sensor_gps", "vehicle_gps_position"))  # fmt: skip
+                                  "sensor_gps", "vehicle_gps_position", "gimbal_device_attitude_status"))  # fmt: skip
     att = [(s["timestamp"], s["q"]) for s in topics["vehicle_attitude"]
            if s["timestamp"] > 0 and all(math.isfinite(c) for c in s["q"]) and any(s["q"])]  # fmt: skip
     if len(att) < 2:
@@ -488,8 +531,14 @@ def _read_ulog(p: Path) -> FlightLog:
            if s.get("time_utc_usec", 0) > 0 and s["timestamp"] > 0]  # fmt: skip
     if gps:
         unix = int(np.median([u - ts for ts, u in gps]))
-    return _finish(FlightLog(p, "PX4 ULog", t[keep], q[keep], pt, lat, lon, alt, height, vel, source, unix,
-                             notes=notes))  # fmt: skip
+    log = FlightLog(p, "PX4 ULog", t[keep], q[keep], pt, lat, lon, alt, height, vel, source, unix, notes=notes)
+    reports = [(s["timestamp"], normalize(tuple(float(c) for c in s["q"])), int(s.get("device_flags", 0)))
+               for s in topics["gimbal_device_attitude_status"]
+               if s["timestamp"] > 0 and all(math.isfinite(c) for c in s["q"]) and any(s["q"])]  # fmt: skip
+    if reports:
+        _set_gimbal(log, np.array([r[0] for r in reports]), [r[1] for r in reports],
+                    [gimbal_earth_frame(r[2]) for r in reports])  # fmt: skip
+    return _finish(log)
 
 
 def _gradient_velocity(t: np.ndarray, lat: np.ndarray, lon: np.ndarray, alt: np.ndarray) -> np.ndarray:
@@ -547,6 +596,9 @@ class RecordedTelemetry:
         self.connected_event = asyncio.Event()
         self.connected_event.set()
         self.answered = 0  # attitude lookups that found the log's attitude (frames inside the log)
+        self.gimbal_buffer = _LogAttitudes(log.gimbal_t_us + self.shift_us, log.gimbal_q,
+                                           max(stale_us, 3 * int(np.median(np.diff(log.gimbal_t_us))))
+                                           if len(log.gimbal_t_us) > 1 else stale_us)  # fmt: skip
 
     def attitude_at(self, t_us: int) -> Attitude | None:
         a = attitude_between(self.buffer.t_us, self.buffer.q, t_us, self.buffer.stale_us)
@@ -555,6 +607,18 @@ class RecordedTelemetry:
 
     def attitudes_at(self, t_us: np.ndarray) -> np.ndarray:
         return attitudes_between(self.buffer.t_us, self.buffer.q, t_us, self.buffer.stale_us)
+
+    def gimbal_at(self, t_us: int) -> GimbalAttitude | None:
+        """The log's gimbal attitude at companion time ``t_us`` (the live link's interface)."""
+        b = self.gimbal_buffer
+        a = attitude_between(b.t_us, b.q, t_us, b.stale_us) if len(b) else None
+        return None if a is None else GimbalAttitude(a.q, a.timestamp_us, self.log.gimbal_earth)
+
+    def gimbals_at(self, t_us: np.ndarray) -> tuple[np.ndarray, bool]:
+        b = self.gimbal_buffer
+        if not len(b):
+            return np.full((len(np.atleast_1d(t_us)), 4), np.nan), self.log.gimbal_earth
+        return attitudes_between(b.t_us, b.q, t_us, b.stale_us), self.log.gimbal_earth
 
     def position_at(self, t_us: int) -> Position | None:
         p = self.log.position_at(t_us - self.shift_us)

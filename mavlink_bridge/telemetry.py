@@ -106,6 +106,16 @@ GIMBAL_YAW_LOCK = 16
 GIMBAL_YAW_IN_VEHICLE_FRAME = 32
 GIMBAL_YAW_IN_EARTH_FRAME = 64
 
+
+
+def gimbal_earth_frame(flags: int) -> bool:
+    """Whether a GIMBAL_DEVICE_ATTITUDE_STATUS with these flags is in the earth frame (YAW_IN_EARTH_FRAME, or
+    the older YAW_LOCK without either frame flag) rather than the vehicle frame."""
+    if flags & (GIMBAL_YAW_IN_EARTH_FRAME | GIMBAL_YAW_IN_VEHICLE_FRAME):
+        return bool(flags & GIMBAL_YAW_IN_EARTH_FRAME)
+    return bool(flags & GIMBAL_YAW_LOCK)
+
+
 # How far past the newest attitude sample the rotation is carried on at its rate (two samples at 50 Hz;
 # beyond that the attitude is held, until stale_us).
 EXTRAPOLATE_US = 40_000
@@ -349,8 +359,7 @@ class TelemetryLink:
         quaternion (a gimbal that does not know) is ignored."""
         if len(q) != 4 or not all(math.isfinite(c) for c in q) or not any(q):
             return
-        earth = bool(flags & GIMBAL_YAW_IN_EARTH_FRAME) or (
-            not flags & (GIMBAL_YAW_IN_EARTH_FRAME | GIMBAL_YAW_IN_VEHICLE_FRAME) and bool(flags & GIMBAL_YAW_LOCK))
+        earth = gimbal_earth_frame(flags)
         if self._gimbal_earth is not None and earth != self._gimbal_earth:  # another frame: no slerp across it
             self.gimbal_buffer = AttitudeBuffer(self.cfg.ring_size, int(self.cfg.stale_gimbal_s * 1e6))
         self._gimbal_earth = earth

@@ -25,15 +25,18 @@ def tlog_delay(i: int) -> float:
 
 def write_tlog(path: Path, rows: Sequence[TelemetryRow], *, unix0_s: float = UNIX0_S, boot0_s: float = BOOT0_S,
                delay: Callable[[int], float] = tlog_delay, euler: bool = False, other_vehicle: bool = True,
-               reboot_at: int | None = None) -> Path:  # fmt: skip
+               reboot_at: int | None = None, gimbal=None) -> Path:  # fmt: skip
     """``rows`` as the autopilot (system 1) sent them and a ground station logged them: HEARTBEAT at 1 Hz,
     ATTITUDE_QUATERNION (``euler``: ATTITUDE) every row, GLOBAL_POSITION_INT every 5th, stamped with
     ``boot0_s`` + the row's time on the autopilot's clock and arriving ``delay(i)`` later on the Unix clock.
     Beside them the ground station's own HEARTBEAT, a companion computer on the autopilot's system (1/191,
     an onboard controller) sending an ATTITUDE of its own (level, north) and, with ``other_vehicle``, a second
     vehicle (system 2) whose attitude is another. ``reboot_at``: the autopilot's clock starts again from 1 s
-    at that row."""
+    at that row. ``gimbal(row) -> (q, flags)``: a gimbal device (1/154) sends GIMBAL_DEVICE_ATTITUDE_STATUS every
+    5th row on the autopilot's clock, and the second vehicle's gimbal one of its own."""
     ap = mav.MAVLink(None, srcSystem=1, srcComponent=1)
+    gim = mav.MAVLink(None, srcSystem=1, srcComponent=154)
+    other_gim = mav.MAVLink(None, srcSystem=2, srcComponent=154)
     gcs = mav.MAVLink(None, srcSystem=255, srcComponent=190)
     other = mav.MAVLink(None, srcSystem=2, srcComponent=1)
     onboard = mav.MAVLink(None, srcSystem=1, srcComponent=191)
@@ -65,6 +68,14 @@ def write_tlog(path: Path, rows: Sequence[TelemetryRow], *, unix0_s: float = UNI
                 put(other, mav.MAVLink_attitude_message(boot_ms, 0.0, 0.0, 0.0, 0, 0, 0), arrival)
             if i % 10 == 0:
                 put(onboard, mav.MAVLink_attitude_message(boot_ms, 0.0, 0.0, 0.0, 0, 0, 0), arrival)
+            if gimbal is not None and i % 5 == 0:
+                q, flags = gimbal(r)
+                put(gim, mav.MAVLink_gimbal_device_attitude_status_message(
+                    0, 0, boot_ms, flags, [float(c) for c in q], math.nan, math.nan, math.nan, 0, math.nan, math.nan,
+                    0), arrival)  # fmt: skip
+                put(other_gim, mav.MAVLink_gimbal_device_attitude_status_message(
+                    0, 0, boot_ms, 64, [1.0, 0.0, 0.0, 0.0], math.nan, math.nan, math.nan, 0, math.nan, math.nan,
+                    0), arrival)  # fmt: skip
             if i % 5 == 0:
                 put(ap, mav.MAVLink_global_position_int_message(
                     boot_ms, int(round(r.lat_deg * 1e7)), int(round(r.lon_deg * 1e7)), int(round(r.alt_m * 1000)),
@@ -150,6 +161,8 @@ _ULOG_FORMATS = {  # PX4's message definitions for the topics read (the fields t
     "vehicle_local_position": "uint64_t timestamp;float x;float y;float z;float vx;float vy;float vz;"
                               "float dist_bottom;bool dist_bottom_valid;uint8_t[3] _padding0;",
     "sensor_gps": "uint64_t timestamp;uint64_t time_utc_usec;double latitude_deg;double longitude_deg;",
+    "gimbal_device_attitude_status": "uint64_t timestamp;uint8_t target_system;uint8_t target_component;"
+                                     "uint16_t device_flags;float[4] q;",
     "esc_report": "uint32_t esc_rpm;float esc_voltage;",
     "esc_status": "uint64_t timestamp;uint8_t esc_count;uint8_t[3] _padding0;esc_report[2] esc;",
 }  # fmt: skip
@@ -157,11 +170,12 @@ ULOG_UTC0_US = 1_777_000_000_000_000  # the GPS's UTC at the log's first sample
 
 
 def write_ulog(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 40_000_000,
-               home_alt_m: float = 50.0) -> Path:  # fmt: skip
+               home_alt_m: float = 50.0, gimbal=None) -> Path:  # fmt: skip
     """``rows`` as PX4 logs them: a ULog header, an information and a parameter message, the formats, then
     vehicle_attitude every row (and a second instance that is another attitude), vehicle_global_position,
     vehicle_local_position (z below the origin at ``home_alt_m``) and sensor_gps every 5th, and an
-    esc_status (a nested type) the reader skips, on the log's clock from ``boot0_us``."""
+    esc_status (a nested type) the reader skips, on the log's clock from ``boot0_us``; ``gimbal(row) -> (q,
+    flags)``: gimbal_device_attitude_status every 5th row."""
     out = bytearray(b"ULog\x01\x12\x35" + bytes([1]) + struct.pack("<Q", boot0_us))
 
     def msg(kind: str, body: bytes) -> None:
@@ -174,7 +188,7 @@ def write_ulog(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 40_0
     for name, fields in _ULOG_FORMATS.items():
         msg("F", f"{name}:{fields}".encode())
     ids = {"vehicle_attitude": 0, "vehicle_global_position": 1, "vehicle_local_position": 2, "sensor_gps": 3,
-           "esc_status": 4}  # fmt: skip
+           "esc_status": 4, "gimbal_device_attitude_status": 5}  # fmt: skip
     for name, i in ids.items():
         msg("A", struct.pack("<BH", 0, i) + name.encode())
     msg("A", struct.pack("<BH", 1, 9) + b"vehicle_attitude")  # a second estimator's instance
@@ -191,5 +205,8 @@ def write_ulog(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 40_0
                                  r.vd_m_s, math.nan, False))  # fmt: skip
             msg("D", struct.pack("<HQQdd", 3, t, ULOG_UTC0_US + r.t_us - t_first, r.lat_deg, r.lon_deg))
             msg("D", struct.pack("<HQB3xIfIf", 4, t, 2, 9000, 15.9, 9100, 15.8))
+            if gimbal is not None:
+                q, flags = gimbal(r)
+                msg("D", struct.pack("<HQBBH4f", 5, t, 0, 0, flags, *q))
     path.write_bytes(bytes(out))
     return path

@@ -112,6 +112,27 @@ def test_a_torn_or_empty_dataflash_text_log_keeps_what_it_has_or_names_what_it_l
         read_flight_log(formats)
 
 
+def test_a_gimbals_reports_are_read_from_a_tlog_and_a_ulog(rows, tmp_path):
+    """GIMBAL_DEVICE_ATTITUDE_STATUS of the autopilot's system (its gimbal device, 1/154) in a tlog, on the
+    log's clock by the least radio delay, the second vehicle's gimbal left out; gimbal_device_attitude_status
+    in a ULog; the frame from the flags (32: vehicle, 16 | 64: earth). A log without them has none."""
+    from flightlogs import write_ulog
+
+    from mavlink_bridge.attitude import euler_to_quaternion
+
+    q = euler_to_quaternion(0.0, -12.0, 20.0)
+    log = read_flight_log(write_tlog(tmp_path / "g.tlog", rows, gimbal=lambda r: (q, 32)))
+    assert len(log.gimbal_t_us) == (len(rows) + 4) // 5 and not log.gimbal_earth
+    assert max(_angle_deg(g, q) for g in log.gimbal_q) < 1e-4
+    i = int(np.searchsorted(log.t_us, log.gimbal_t_us[10]))
+    assert abs(int(log.t_us[i]) - int(log.gimbal_t_us[10])) <= 1_000  # the same row's time on the log's clock
+    assert "20 gimbal attitudes" not in log.describe() and "gimbal attitudes (vehicle frame)" in log.describe()
+    ulg = read_flight_log(write_ulog(tmp_path / "g.ulg", rows, gimbal=lambda r: (q, 16 | 64)))
+    assert len(ulg.gimbal_t_us) == (len(rows) + 4) // 5 and ulg.gimbal_earth
+    assert max(_angle_deg(g, q) for g in ulg.gimbal_q) < 1e-4
+    assert len(read_flight_log(write_tlog(tmp_path / "plain.tlog", rows)).gimbal_t_us) == 0
+
+
 def test_a_telemetry_csv_is_read_as_the_simulator_writes_it(rows, tmp_path):
     log = read_flight_log(write_telemetry(tmp_path / "telemetry.csv", rows))
     assert log.kind == "telemetry.csv" and log.unix_offset_us is None and len(log.t_us) == len(rows)

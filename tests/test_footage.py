@@ -396,7 +396,7 @@ def test_footage_outside_the_log_is_said_and_keeps_its_body_bearings(recording, 
          "give one of them"),
         (["--telemetry", "{tmp}/none.tlog"], "flight log not found"),
         (["--telemetry", "{tmp}/junk.bin"], "not a flight log this reads"),
-        (["--telemetry", "{csv}", "--set", "camera.gimbal=mavlink"], "attitude is not read from flight logs"),
+        (["--telemetry", "{csv}", "--set", "camera.gimbal=mavlink"], "holds no gimbal attitude"),
     ],
 )
 def test_bad_telemetry_options_exit_2_naming_the_cause(args, message, recording, tmp_path, capsys):
@@ -560,7 +560,12 @@ def test_a_camera_held_level_by_a_gimbal_takes_only_the_heading_from_the_attitud
     rolled 3 deg and pitched 2 deg under it. With camera.gimbal: level every true bearing is the
     simulator's within 0.1 deg, and the body-frame bearing is that direction in the log's rocking body;
     taken as fixed to the airframe, the same log turns the bearings by the rocking: degrees off, or no
-    track at all (the tracking frame rocks against the image)."""
+    track at all (the tracking frame rocks against the image). The flight's tlog with the gimbal's own
+    reports (camera.gimbal: mavlink) gives the same bearings."""
+    import datetime
+
+    from flightlogs import UNIX0_S, write_tlog
+
     from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
     from mavlink_bridge.trajectory import read_telemetry, write_telemetry
 
@@ -606,6 +611,17 @@ def test_a_camera_held_level_by_a_gimbal_takes_only_the_heading_from_the_attitud
     fixed = _lines(res.tracks_path)
     assert not fixed or max(abs(ln["elevation_deg"] - truth[ln["frame"]]["aircraft"][0]["el_ned_deg"])
                             for ln in fixed) > 0.5  # fmt: skip
+    # The same flight's tlog with the gimbal's own reports (vehicle frame: 3 deg below the heading's horizon,
+    # so the mount is 0): camera.gimbal: mavlink gives the same bearings.
+    tlog = write_tlog(root / "gimbal.tlog", rocking, gimbal=lambda r: (euler_to_quaternion(0.0, -3.0, 0.0), 32))
+    reported = replace(base, camera=replace(base.camera, gimbal="mavlink", mount_pitch_deg=0.0))
+    start = datetime.datetime.fromtimestamp(UNIX0_S + first_s, datetime.UTC).isoformat()
+    res = footage(str(scen / "frames"), config=reported, out=root / "reported", weights=weights, telemetry=tlog,
+                  footage_start=start, quiet=True)  # fmt: skip
+    by_gimbal = _lines(res.tracks_path)
+    assert [ln["frame"] for ln in by_gimbal] == [ln["frame"] for ln in lines]
+    assert max(abs(a["azimuth_deg"] - b["azimuth_deg"]) + abs(a["elevation_deg"] - b["elevation_deg"])
+               for a, b in zip(by_gimbal, lines, strict=True)) < 0.05  # fmt: skip
 
 
 def test_sync_refuses_a_log_whose_attitude_never_changes(recording, tmp_path):

@@ -106,24 +106,51 @@ def test_ground_section_is_checked_by_name(tmp_path):
     assert cfg.ground.reject is False and cfg.ground.ground_amsl_m == 35.5
 
 
+async def _run_service(cam, detect, frames, port: int, tmp_path):
+    """The whole service (window 16, no output links, the detection log under ``tmp_path``) on ``frames``
+    ((image, companion time in us)) with ``detect`` for the network, against the fake autopilot at ``port``
+    through real MAVSDK, until the frames end; the service is returned."""
+    import asyncio
+    from dataclasses import replace
+
+    from companion.config import CompanionConfig, ServiceConfig
+    from companion.detlog import DetectionLog
+    from companion.flood import wait_until
+    from companion.service import Service
+    from companion.sources import IterableSource
+    from mavlink_bridge.config import TelemetryConfig
+    from mavlink_bridge.telemetry import TelemetryLink
+
+    base = CompanionConfig()
+    tel = TelemetryConfig(url=f"udpout://127.0.0.1:{port}", connect_timeout_s=5.0)
+    cfg = replace(base, camera=cam, tracker=TrackerConfig(window=16),
+                  mavlink=replace(base.mavlink, outputs=(), telemetry=tel),
+                  service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2))  # fmt: skip
+    svc = Service(cfg, detect, IterableSource(frames, lambda t: t / 1e6),
+                  telemetry=TelemetryLink(tel, gimbal=cam.gimbal == "mavlink"), detlog=DetectionLog(tmp_path / "log"),
+                  status_dir=tmp_path)  # fmt: skip
+    stop = asyncio.Event()
+    task = asyncio.create_task(svc.run(stop))
+    try:
+        await wait_until(lambda: task.done(), 30)
+    finally:
+        stop.set()
+        await asyncio.wait_for(task, 15)
+    return svc
+
+
 async def test_the_service_logs_a_held_ground_track_once_and_confirms_the_aircraft(tmp_path):
     """The whole service with real MAVSDK and the fake autopilot (level flight east at 55 m/s, 900 m above
     home, home on the ground): the detector sees a fixed ground point 2 km ahead and right, and an aircraft
     on a constant bearing. The detection log names the ground track once as track_held_ground (height from
     home) and never confirms it; the aircraft is confirmed; health counts one held track."""
-    import asyncio
     import time
     from dataclasses import replace
 
-    from companion.config import CompanionConfig, ServiceConfig
-    from companion.detlog import DetectionLog, read_log
-    from companion.flood import wait_until
-    from companion.service import Service
-    from companion.sources import IterableSource
+    from companion.config import CompanionConfig
+    from companion.detlog import read_log
     from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
-    from mavlink_bridge.config import TelemetryConfig
     from mavlink_bridge.fake_autopilot import FakeAutopilot
-    from mavlink_bridge.telemetry import TelemetryLink
     from mavlink_bridge.trajectory import synth_telemetry
 
     rows = synth_telemetry(60.0, roll_amp_deg=0.0, pitch_amp_deg=0.0, yaw_amp_deg=0.0)  # pitch 2, heading 90
@@ -154,19 +181,7 @@ async def test_the_service_logs_a_held_ground_track_once_and_confirms_the_aircra
                 img[0, 0], img[0, 1] = i % 256, i // 256
                 yield img, int((frames_t0 + i / FPS) * 1e6)
 
-        tel = TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=5.0)
-        cfg = replace(base, camera=cam, tracker=TrackerConfig(window=16),
-                      mavlink=replace(base.mavlink, outputs=(), telemetry=tel),
-                      service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2))  # fmt: skip
-        svc = Service(cfg, detect, IterableSource(frames(), lambda t: t / 1e6), telemetry=TelemetryLink(tel),
-                      detlog=DetectionLog(tmp_path / "log"), status_dir=tmp_path)  # fmt: skip
-        stop = asyncio.Event()
-        task = asyncio.create_task(svc.run(stop))
-        try:
-            await wait_until(lambda: task.done(), 30)
-        finally:
-            stop.set()
-            await asyncio.wait_for(task, 15)
+        svc = await _run_service(cam, detect, frames(), fake.port, tmp_path)
     records = read_log(tmp_path / "log").records
     held = [r for r in records if r["event"] == "track_held_ground"]
     confirmed = [r for r in records if r["event"] == "track_confirmed"]
@@ -213,20 +228,14 @@ async def test_the_service_takes_the_gimbals_attitude_for_a_rocking_airframe(tmp
     camera.gimbal: mavlink it is confirmed, the true bearing is the aircraft's within 0.2 deg and the
     body-frame bearing is that direction in the rocking body at the exposure; the health says the gimbal's
     frame."""
-    import asyncio
     import time
     from dataclasses import replace
 
-    from companion.config import CompanionConfig, ServiceConfig
-    from companion.detlog import DetectionLog, read_log
-    from companion.flood import wait_until
+    from companion.config import CompanionConfig
+    from companion.detlog import read_log
     from companion.geometry import angle_between_deg, direction_to_az_el
-    from companion.service import Service
-    from companion.sources import IterableSource
     from mavlink_bridge.attitude import euler_to_quaternion, quaternion_multiply, quaternion_to_matrix
-    from mavlink_bridge.config import TelemetryConfig
     from mavlink_bridge.fake_autopilot import FakeAutopilot
-    from mavlink_bridge.telemetry import TelemetryLink
     from mavlink_bridge.trajectory import synth_telemetry
 
     rows = synth_telemetry(60.0, roll_amp_deg=15.0, pitch_amp_deg=6.0, yaw_amp_deg=0.0)  # heading 90
@@ -246,20 +255,7 @@ async def test_the_service_takes_the_gimbals_attitude_for_a_rocking_airframe(tmp
             for i in range(15 * 5):
                 yield np.zeros((480, 640), np.uint8), int((frames_t0 + i / FPS) * 1e6)
 
-        tel = TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=5.0)
-        cfg = replace(base, camera=cam, tracker=TrackerConfig(window=16),
-                      mavlink=replace(base.mavlink, outputs=(), telemetry=tel),
-                      service=ServiceConfig(state_dir=str(tmp_path), health_interval_s=0.2))  # fmt: skip
-        svc = Service(cfg, lambda img: [cand(*px)], IterableSource(frames(), lambda t: t / 1e6),
-                      telemetry=TelemetryLink(tel, gimbal=True), detlog=DetectionLog(tmp_path / "log"),
-                      status_dir=tmp_path)  # fmt: skip
-        stop = asyncio.Event()
-        task = asyncio.create_task(svc.run(stop))
-        try:
-            await wait_until(lambda: task.done(), 30)
-        finally:
-            stop.set()
-            await asyncio.wait_for(task, 15)
+        svc = await _run_service(cam, lambda img: [cand(*px)], frames(), fake.port, tmp_path)
         records = [r for r in read_log(tmp_path / "log").records if r["event"] in ("track_confirmed", "detection")]
         assert records and records[0]["event"] == "track_confirmed"
         true_az, true_el = direction_to_az_el(aircraft)
