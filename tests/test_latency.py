@@ -94,7 +94,8 @@ def test_rays_project_like_the_single_ray_function_with_distortion():
 def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path, monkeypatch):
     """A replay whose camera delivers each frame 120 ms after its exposure: the service measures the latency
     from the image motion against the autopilot's attitude, puts it in health and the log, and uses it
-    (a sample every processed frame until the estimate has its samples; 20 here, for a short flight)."""
+    (a sample every processed frame until the estimate has its samples; 20 here, for a short flight of 12 s, long
+    enough that a loaded machine, processing fewer frames, still reports after it is put in use)."""
     import companion.latency as latency
     from companion.config import load_companion_config
     from companion.detlog import read_log
@@ -104,7 +105,7 @@ def test_the_service_measures_and_takes_out_a_lagging_camera_s_latency(tmp_path,
 
     monkeypatch.setattr(latency, "MIN_SAMPLES", 20)
     t1 = next(p for p in load_suite("configs/suites/paper.yaml") if p.name == "T1")
-    scen = ensure_scenario(replace(t1, encounter={"start_range_m": 1600.0, "max_frames": 120}), tmp_path / "scen")
+    scen = ensure_scenario(replace(t1, encounter={"start_range_m": 1600.0, "max_frames": 180}), tmp_path / "scen")
     cfg = load_companion_config("configs/companion.yaml")  # the service's band scan: most frames processed
     res = replay(str(scen), out=str(tmp_path), weights=str(shipped_weights("fast")), quiet=True, preload=True,
                  camera_lag_ms=120.0, config=cfg)  # fmt: skip
