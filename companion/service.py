@@ -376,6 +376,7 @@ class Service:
             t_us = frame.t_us - self.latency.in_use_us  # the exposure, on the companion's clock
             att = self.telemetry.attitude_at(t_us) if self.telemetry is not None else None
             gimbal = self._gimbal_at(t_us)
+            cam = self.pipeline.camera_attitude(att, gimbal)  # the attitude the image is taken under
             pos = None
             if self._position_at is not None:  # a recorded flight (mavlink_bridge.flightlog): at the exposure
                 pos = self._position_at(t_us)
@@ -386,7 +387,6 @@ class Service:
             # that was (after a long gap it looks at the whole frame), and where the live tracks were.
             extra: dict = {}
             if self._detect_takes_shift:
-                cam = self.pipeline.camera_attitude(att, gimbal)  # the attitude the image is taken under
                 before, self._motion_attitude = self._motion_attitude, cam
                 extra["shift"] = None
                 if before is not None and cam is not None:
@@ -403,8 +403,7 @@ class Service:
             sample = (self._measure_latency and att is not None
                       and self.latency.due(prev_t_us, frame.t_us, time.monotonic()))  # fmt: skip
             no_shift = self._detect_takes_shift and extra["shift"] is None
-            wants = self.pipeline.wants_motion(self.pipeline.camera_attitude(att, gimbal))
-            measure = self._egomotion is not None and (wants or no_shift or sample)
+            measure = self._egomotion is not None and (self.pipeline.wants_motion(cam) or no_shift or sample)
             self._in_flight = loop.run_in_executor(self._executor, self._detect_frame, frame.image, extra, measure)
             try:
                 cands, motion = await asyncio.shield(self._in_flight)
