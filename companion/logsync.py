@@ -28,7 +28,6 @@ from companion.latency import INFORMATIVE_SPREAD_PX2, MAX_RMS_PX, LatencyEstimat
 from detector.egomotion import BackgroundMotion
 from mavlink_bridge.attitude import quaternions_to_matrices
 from mavlink_bridge.flightlog import FlightLog, RecordedTelemetry
-from mavlink_bridge.telemetry import attitudes_between
 
 __all__ = ["LogSync", "SYNC_STEP_MS", "WINDOW_FRAMES", "liveliest_window", "sync_to_log"]
 
@@ -98,11 +97,7 @@ def sync_to_log(frames: Iterator[tuple[int, np.ndarray, int]], log: FlightLog, l
     # when they are at least half of them (a video that runs on after the log stopped is still placed).
     lags_ms = np.arange(-np.floor(search_s * 1e3 / SYNC_STEP_MS), np.floor(search_s * 1e3 / SYNC_STEP_MS) + 1)
     lags_ms = lags_ms * SYNC_STEP_MS
-    tel = RecordedTelemetry(log, 0, 0, stale_us)  # companion time = log time
-
-    def cameras_at(t_us: np.ndarray) -> np.ndarray:
-        return camera_attitudes(gimbal, tel.attitudes_at(t_us), tel.gimbals_at(t_us) if gimbal == "mavlink" else None)
-
+    cameras_at = _log_cameras(log, stale_us, gimbal)
     est = LatencyEstimator(k, mount, keep=None, lags_ms=lags_ms)
     for t_a, t_b, m in pairs:
         est.add(t_a, t_b, m, cameras_at, partial=True)
@@ -149,12 +144,7 @@ def liveliest_window(log: FlightLog, log_origin_us: int, fps: float, frames: int
     if n <= window:
         return 0
     t = log_origin_us + np.round(np.arange(n) * period_us).astype(np.int64)
-    q = attitudes_between(log.t_us, log.q, t, stale_us)
-    reported = None  # the camera's attitude, as camera.gimbal says
-    if gimbal == "mavlink":
-        reported = (attitudes_between(log.gimbal_t_us, log.gimbal_q, t, max(stale_us, 500_000)) if len(log.gimbal_t_us)
-                    else np.full((n, 4), np.nan), log.gimbal_earth)  # fmt: skip
-    q = camera_attitudes(gimbal, q, reported)
+    q = _log_cameras(log, stale_us, gimbal)(t)
     known = np.isfinite(q).all(axis=1)
     r = quaternions_to_matrices(np.where(known[:, None], q, [1.0, 0.0, 0.0, 0.0]))
     step = np.einsum("nji,njk->nik", r[:-1], r[1:])  # frame i's body to frame i+1's
@@ -168,6 +158,18 @@ def liveliest_window(log: FlightLog, log_origin_us: int, fps: float, frames: int
         return 0
     csum = np.concatenate([[0.0], np.cumsum(change)])
     return int(np.argmax(csum[span:] - csum[:-span]))
+
+
+def _log_cameras(log: FlightLog, stale_us: int, gimbal: str):
+    """The camera's attitudes at many log times (n, 4), NaN where unknown: the log's attitude (and gimbal, for
+    ``camera.gimbal: mavlink``) looked up as the service looks it up (RecordedTelemetry, companion time = log
+    time), taken to the camera as ``gimbal`` says (companion.geometry.camera_attitudes)."""
+    tel = RecordedTelemetry(log, 0, 0, stale_us)
+
+    def at(t_us: np.ndarray) -> np.ndarray:
+        return camera_attitudes(gimbal, tel.attitudes_at(t_us), tel.gimbals_at(t_us) if gimbal == "mavlink" else None)
+
+    return at
 
 
 def _refused(s: LogSync, why: str) -> LogSync:

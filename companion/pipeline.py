@@ -45,8 +45,6 @@ from mavlink_bridge.attitude import (
     Attitude,
     GimbalAttitude,
     Position,
-    heading_frame,
-    quaternion_multiply,
     quaternion_to_matrix,
 )
 from mavlink_bridge.messages import DetectionReport, TrafficReport
@@ -210,15 +208,12 @@ class Pipeline:
         is, in the vehicle frame turned to the airframe's heading), None while no gimbal attitude is known."""
         if self._gimbal == "none":
             return attitude
-        if self._gimbal == "level":
-            return None if attitude is None else Attitude(heading_frame(attitude.q), attitude.timestamp_us)
-        if gimbal is None:
+        body = np.array([attitude.q if attitude is not None else (np.nan,) * 4], dtype=float)
+        reported = None if gimbal is None else (np.array([gimbal.q], dtype=float), gimbal.earth_frame)
+        q = camera_attitudes(self._gimbal, body, reported)[0]
+        if not np.isfinite(q).all():
             return None
-        if gimbal.earth_frame:
-            return Attitude(gimbal.q, gimbal.timestamp_us if attitude is None else attitude.timestamp_us)
-        if attitude is None:
-            return None
-        return Attitude(quaternion_multiply(heading_frame(attitude.q), gimbal.q), attitude.timestamp_us)
+        return Attitude(tuple(float(c) for c in q), gimbal.timestamp_us if attitude is None else attitude.timestamp_us)
 
     def camera_attitudes(self, q: np.ndarray, gimbal: tuple[np.ndarray, bool] | None = None) -> np.ndarray:
         """:meth:`camera_attitude` of many quaternions (n, 4) and the gimbal's at the same instants (``mavlink``:
