@@ -85,6 +85,10 @@ class TelemetryConfig:
     # stale_attitude_s). ATTITUDE_QUATERNION at this rate (ATTITUDE where it is refused); 0: ask nothing.
     attitude_rate_hz: float = _chk(_range(0.0, 500.0), 50.0)
     position_rate_hz: float = _chk(_range(0.0, 100.0), 10.0)  # GLOBAL_POSITION_INT; 0: ask nothing
+    # With camera.gimbal: mavlink, GIMBAL_DEVICE_ATTITUDE_STATUS at this rate, asked of the autopilot (ArduPilot
+    # sends it for a mount it drives, otherwise at the port's SRn_EXTRA3 stream rate) and of each other
+    # component that sends it (a gimbal device); 0: ask nothing.
+    gimbal_rate_hz: float = _chk(_range(0.0, 200.0), 20.0)
 
 
 @dataclass(frozen=True)

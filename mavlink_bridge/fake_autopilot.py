@@ -20,6 +20,7 @@ and position go on.
 from __future__ import annotations
 
 import collections
+import itertools
 import math
 import select
 import threading
@@ -60,6 +61,7 @@ class FakeAutopilot:
         refuse_intervals: Sequence[int] = (),
         gimbal: Callable[[TelemetryRow], tuple[tuple[float, float, float, float], int]] | None = None,
         gimbal_every: int = 5,
+        gimbal_component: int = 154,
     ) -> None:
         if len(rows) < 2:
             raise ValueError("the fake autopilot needs at least two telemetry rows")
@@ -79,10 +81,18 @@ class FakeAutopilot:
         self.send_quaternion = send_quaternion
         # SET_MESSAGE_INTERVAL for these message ids is answered UNSUPPORTED (an autopilot that cannot send them)
         self.refuse_intervals = frozenset(int(i) for i in refuse_intervals)
-        # A gimbal device (component 154, MAV_COMP_ID_GIMBAL) on this system: GIMBAL_DEVICE_ATTITUDE_STATUS with
-        # gimbal(row) = (q, flags) every gimbal_every-th row, on the autopilot's boot clock
+        # A gimbal on this system: GIMBAL_DEVICE_ATTITUDE_STATUS with gimbal(row) = (q, flags) every
+        # gimbal_every-th row, on the autopilot's boot clock, from gimbal_component: 154 (MAV_COMP_ID_GIMBAL) a
+        # gimbal device of its own, or the autopilot's own component for a mount it drives (as ArduPilot does).
+        # The sender takes SET_MESSAGE_INTERVAL for it addressed to its component (an autopilot with a gimbal
+        # device of its own refuses it: it sends none itself); what was granted is in ``intervals``.
         self.gimbal = gimbal
-        self.gimbal_every = max(1, int(gimbal_every))
+        self.gimbal_every: int | None = max(1, int(gimbal_every))
+        self._default_gimbal_every = self.gimbal_every
+        self.gimbal_component = int(gimbal_component)
+        self.intervals: dict[tuple[int, int], int] = {}  # (component, message id) -> interval us granted
+        spans = sorted(b.t_us - a.t_us for a, b in itertools.pairwise(self.rows))
+        self._row_period_s = max(1e-3, spans[len(spans) // 2] / 1e6 / speed)  # median, in real time
         self._row_count = 0
         self.boot_monotonic_s = time.monotonic() if boot_monotonic_s is None else boot_monotonic_s
         self.start_monotonic_s = 0.0
@@ -240,6 +250,39 @@ class FakeAutopilot:
         self._conn.mav.send(msg)
         self.sent += 1
 
+    def _send_as(self, component: int, msg: Any) -> None:
+        """Send ``msg`` from another component of this system (a gimbal device)."""
+        mav = self._conn.mav
+        own = mav.srcComponent
+        mav.srcComponent = component
+        try:
+            self._send(msg)
+        finally:
+            mav.srcComponent = own
+
+    def _gimbal_interval(self, m: Any) -> bool | None:
+        """A SET_MESSAGE_INTERVAL for GIMBAL_DEVICE_ATTITUDE_STATUS: answered from the component addressed
+        (True accepted, False refused) as a gimbal there would; None where it is not one."""
+        if self.gimbal is None or m.command != 511 or int(m.param1) != 285:
+            return None
+        target = int(getattr(m, "target_component", 0))
+        if target == self.gimbal_component or (target == 0 and self.gimbal_component == self.component_id):
+            return self._set_gimbal_interval(m)
+        if target in (0, self.component_id):  # the autopilot, whose gimbal device sends the status itself
+            return False
+        return None
+
+    def _set_gimbal_interval(self, m: Any) -> bool:
+        interval = float(m.param2)  # us; -1 stops the message, 0 its default rate
+        if interval < 0:
+            self.gimbal_every = None
+        elif interval == 0:
+            self.gimbal_every = self._default_gimbal_every
+        else:
+            self.gimbal_every = max(1, round(interval / 1e6 / self._row_period_s))
+        self.intervals[(self.gimbal_component, 285)] = int(interval)
+        return True
+
     def _send_heartbeat(self, now: float) -> None:
         mav = self._conn.mav
         # MAV_TYPE_FIXED_WING, MAV_AUTOPILOT_ARDUPILOTMEGA, armed with a custom mode (10 = AUTO), ACTIVE
@@ -278,16 +321,10 @@ class FakeAutopilot:
             )  # fmt: skip
         )
         self._row_count += 1
-        if self.gimbal is not None and self._row_count % self.gimbal_every == 0:
+        if self.gimbal is not None and self.gimbal_every is not None and self._row_count % self.gimbal_every == 0:
             q, flags = self.gimbal(r)
-            msg = mav.gimbal_device_attitude_status_encode(0, 0, ms, flags, [float(c) for c in q], math.nan,
-                                                           math.nan, math.nan, 0, math.nan, math.nan, 0)  # fmt: skip
-            own = mav.srcComponent
-            mav.srcComponent = 154
-            try:
-                self._send(msg)
-            finally:
-                mav.srcComponent = own
+            self._send_as(self.gimbal_component, mav.gimbal_device_attitude_status_encode(
+                0, 0, ms, flags, [float(c) for c in q], math.nan, math.nan, math.nan, 0, math.nan, math.nan, 0))
         if self.terrain_amsl_m is not None:
             self._send(mav.altitude_encode(int(ms * 1000), r.alt_m, r.alt_m, r.alt_m, r.alt_m - self.home_alt_m,
                                            r.alt_m - self.terrain_amsl_m, r.alt_m - self.terrain_amsl_m))  # fmt: skip
@@ -329,8 +366,13 @@ class FakeAutopilot:
         elif t in ("COMMAND_LONG", "COMMAND_INT"):
             if getattr(m, "target_system", 0) not in (0, self.system_id):
                 return
-            ok = m.command in _ACCEPTED_COMMANDS and not (m.command == 511 and int(m.param1) in self.refuse_intervals)
             src = (m.get_srcSystem(), m.get_srcComponent())
+            gimbal = self._gimbal_interval(m)
+            if gimbal is not None:
+                answer = self.gimbal_component if m.target_component == self.gimbal_component else self.component_id
+                self._send_as(answer, mav.command_ack_encode(m.command, 0 if gimbal else 3, 0, 0, *src))
+                return
+            ok = m.command in _ACCEPTED_COMMANDS and not (m.command == 511 and int(m.param1) in self.refuse_intervals)
             self._send(mav.command_ack_encode(m.command, 0 if ok else 3, 0, 0, *src))
             wanted = int(m.param1) if m.command == 512 else (148 if m.command == 520 else None)
             if wanted == 148:

@@ -105,6 +105,10 @@ class TimeMapper:
 GIMBAL_YAW_LOCK = 16
 GIMBAL_YAW_IN_VEHICLE_FRAME = 32
 GIMBAL_YAW_IN_EARTH_FRAME = 64
+GIMBAL_STATUS_MSG_ID = 285  # GIMBAL_DEVICE_ATTITUDE_STATUS
+MAV_CMD_SET_MESSAGE_INTERVAL = 511
+AUTOPILOT_COMPONENT = 1  # MAV_COMP_ID_AUTOPILOT1
+MAV_RESULT = {1: "TEMPORARILY_REJECTED", 2: "DENIED", 3: "UNSUPPORTED", 4: "FAILED", 6: "CANCELLED"}
 
 
 
@@ -415,6 +419,8 @@ class TelemetryLink:
         mavsdk = Mavsdk(Configuration.create_manual(self.system_id, self.component_id, True))
         tasks: list[asyncio.Task] = []
         rates: asyncio.Task | None = None
+        gimbal_rates: asyncio.Task | None = None
+        senders: asyncio.Queue[int | None] = asyncio.Queue()  # gimbal components to ask for their rate
         try:
             try:
                 await mavsdk.add_any_connection(self.cfg.url)
@@ -439,12 +445,17 @@ class TelemetryLink:
             workers = list(tasks)
             # Optional (ArduPilot sends no ALTITUDE by default): its end or failure does not end the session.
             tasks.append(asyncio.create_task(self._consume_altitude(tel), name="mavsdk-altitude"))
-            if self.gimbal:  # camera.gimbal: mavlink; its end or failure does not end the session either
-                tasks.append(asyncio.create_task(self._consume_gimbal(system), name="mavsdk-gimbal"))
             # Not cancelled: each request is a blocking MAVSDK call on a thread, waited for before destroy().
             # The flag is cleared here, not in the task: a session ending before the task first runs sets it.
             self._rates_ending = False
             rates = asyncio.create_task(self._request_rates(tel), name="mavsdk-rates")
+            if self.gimbal:  # camera.gimbal: mavlink; its end or failure does not end the session either
+                direct = self._direct(system)
+                if direct is not None:
+                    tasks.append(asyncio.create_task(self._consume_gimbal(direct, senders), name="mavsdk-gimbal"))
+                    if self.cfg.gimbal_rate_hz > 0:
+                        gimbal_rates = asyncio.create_task(self._request_gimbal_rates(direct, senders),
+                                                           name="mavsdk-gimbal-rates")  # fmt: skip
             self._set_connected(await system.is_connected())
             self._last_error = None
             stop_task = asyncio.create_task(stop.wait())
@@ -461,9 +472,12 @@ class TelemetryLink:
                 t.cancel()
             # Unsubscribe (the generators' finally blocks) before the C library goes away.
             await asyncio.gather(*tasks, return_exceptions=True)
-            if rates is not None:  # a rate request in flight runs in MAVSDK's C code: let it return first
-                self._rates_ending = True  # and ask nothing more
-                await asyncio.wait({rates}, timeout=RATE_REQUESTS_WAIT_S)
+            # A rate request in flight runs in MAVSDK's C code: let it return first, and ask nothing more.
+            self._rates_ending = True
+            senders.put_nowait(None)
+            asking = {t for t in (rates, gimbal_rates) if t is not None}
+            if asking:
+                await asyncio.wait(asking, timeout=RATE_REQUESTS_WAIT_S)
             mavsdk.destroy()
 
     async def _request_rates(self, tel: Any) -> None:
@@ -493,6 +507,50 @@ class TelemetryLink:
             else:
                 self._rates[what] = "; ".join(refused) + ": it streams at its own rate"
                 log.warning("autopilot stream rate not set: %s", self._rates[what])
+
+    def _direct(self, system: Any) -> Any:
+        """MAVSDK's raw MAVLink plugin for the gimbal's messages and commands, or None (logged) where it fails."""
+        try:
+            from mavsdk.asyncio.plugins.mavlink_direct import MavlinkDirectAsync
+
+            return MavlinkDirectAsync(system)
+        except Exception as e:  # the camera's attitude is then unknown: bearings go out in body frame
+            log.warning("%s: no gimbal attitude (MAVSDK's mavlink_direct plugin failed: %s)", self.cfg.url, e)
+            return None
+
+    async def _request_gimbal_rates(self, direct: Any, senders: asyncio.Queue) -> None:
+        """GIMBAL_DEVICE_ATTITUDE_STATUS at ``gimbal_rate_hz`` (MAV_CMD_SET_MESSAGE_INTERVAL through MAVSDK,
+        which resends it until an ACK comes): asked of the autopilot's component at connection (ArduPilot
+        sends the status for a mount it drives) and of each other component whose status arrives (``senders``:
+        a gimbal device streams its own; None ends). Each answer is logged and in the health."""
+        from mavsdk.plugins.mavlink_direct import MavlinkMessage
+
+        rate = self.cfg.gimbal_rate_hz
+        interval_us = float(round(1e6 / rate))
+        answers: dict[int, str | None] = {}  # component -> None where granted, else why not
+        component: int | None = AUTOPILOT_COMPONENT
+        while component is not None:
+            if component not in answers:
+                if self._rates_ending:
+                    return
+                target = self._autopilot_id or 0
+                fields = {"target_system": target, "target_component": component,
+                          "command": MAV_CMD_SET_MESSAGE_INTERVAL, "confirmation": 0,
+                          "param1": float(GIMBAL_STATUS_MSG_ID), "param2": interval_us, "param3": 0.0, "param4": 0.0,
+                          "param5": 0.0, "param6": 0.0, "param7": 0.0}  # fmt: skip
+                try:
+                    ack = await direct.send_command(MavlinkMessage("COMMAND_LONG", self.system_id, self.component_id,
+                                                                   target, component, json.dumps(fields)))  # fmt: skip
+                    result = int(json.loads(ack.fields_json)["result"])
+                    answers[component] = None if result == 0 else MAV_RESULT.get(result, f"result {result}")
+                except Exception as e:  # MavlinkDirectError: no ACK (TIMEOUT), no system; or an ACK not understood
+                    answers[component] = _why(e)
+                self._rates["gimbal"] = gimbal_rate_text(rate, answers)
+                if answers[component] is None:
+                    log.info("gimbal streams %s", self._rates["gimbal"])
+                else:
+                    log.warning("gimbal stream rate not set by component %d: %s", component, self._rates["gimbal"])
+            component = await senders.get()
 
     async def _find_autopilot(self, mavsdk: Any) -> Any:
         """The configured autopilot (``autopilot_system_id``), else the first one MAVSDK discovers."""
@@ -582,16 +640,18 @@ class TelemetryLink:
         except Exception as e:  # the height above home stands in
             log.warning("%s: no height above terrain (ALTITUDE subscription failed: %s)", self.cfg.url, e)
 
-    async def _consume_gimbal(self, system: Any) -> None:
+    async def _consume_gimbal(self, direct: Any, senders: asyncio.Queue) -> None:
         """GIMBAL_DEVICE_ATTITUDE_STATUS of the autopilot's system (from its gimbal device, or from the
-        autopilot for a gimbal it drives), through MAVSDK's raw message subscription."""
-        from mavsdk.asyncio.plugins.mavlink_direct import MavlinkDirectAsync
-
+        autopilot for a gimbal it drives), through MAVSDK's raw message subscription; each new sending
+        component goes to ``senders`` once (to be asked for the rate)."""
+        seen: set[int] = set()
         try:
-            direct = MavlinkDirectAsync(system)
             async for m in direct.subscribe_message("GIMBAL_DEVICE_ATTITUDE_STATUS"):
                 if self._autopilot_id is not None and m.system_id != self._autopilot_id:
                     continue
+                if m.component_id not in seen:
+                    seen.add(m.component_id)
+                    senders.put_nowait(int(m.component_id))
                 try:
                     f = json.loads(m.fields_json)
                     q, flags, boot_ms = [float(c) for c in f["q"]], int(f["flags"]), int(f["time_boot_ms"])
@@ -612,6 +672,17 @@ class TelemetryLink:
 
 _mavsdk_log = logging.getLogger("mavlink_bridge.mavsdk")
 _logs_routed = False
+
+
+def gimbal_rate_text(rate_hz: float, answers: dict[int, str | None]) -> str:
+    """What the health says of the gimbal rate asked: granted by which component (and who refused), or why
+    not (``answers``: component -> None where granted, else the refusal)."""
+    granted = [c for c, why in answers.items() if why is None]
+    refused = "; ".join(f"component {c} {why}" for c, why in answers.items() if why is not None)
+    if granted:
+        by = "" if granted == [AUTOPILOT_COMPONENT] else " from component " + ", ".join(map(str, granted))
+        return f"GIMBAL_DEVICE_ATTITUDE_STATUS at {rate_hz:g} Hz{by}" + (f" ({refused})" if refused else "")
+    return f"GIMBAL_DEVICE_ATTITUDE_STATUS refused ({refused}): it streams at its own rate"
 
 
 def _why(e: BaseException) -> str:

@@ -119,6 +119,43 @@ async def test_the_gimbals_attitude_through_mavsdk():
             assert len(plain.gimbal_buffer) == 0 and plain.health().gimbal_frame is None
 
 
+async def test_the_link_asks_the_gimbal_for_its_attitude_rate():
+    """With camera.gimbal: mavlink the link asks for GIMBAL_DEVICE_ATTITUDE_STATUS at telemetry.gimbal_rate_hz
+    (MAV_CMD_SET_MESSAGE_INTERVAL through MAVSDK's command with retries). An autopilot that drives the mount
+    itself and sends the status at 1 Hz (as ArduPilot does, at its port's stream rate) grants 20 Hz and the
+    samples then come 20 a second, where 1 Hz leaves most frames beyond stale_gimbal_s (0.5 s)."""
+    rows = synth_telemetry(30)  # 50 rows a second
+    with FakeAutopilot(rows, gimbal=lambda r: ((1.0, 0.0, 0.0, 0.0), 32), gimbal_every=50, gimbal_component=1) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}", gimbal=True, gimbal_rate_hz=20.0) as link:
+            assert await _until(lambda: "gimbal" in link.health().stream_rates, 15)
+            assert link.health().stream_rates["gimbal"] == "GIMBAL_DEVICE_ATTITUDE_STATUS at 20 Hz"
+            n0 = link.health().gimbal_received
+            await asyncio.sleep(2.0)
+            assert link.health().gimbal_received - n0 >= 30  # 40 at 20 Hz; 2 at the autopilot's own 1 Hz
+        assert fake.intervals == {(1, 285): 50_000}
+
+
+async def test_a_gimbal_device_of_its_own_is_asked_when_its_status_arrives():
+    """A gimbal device (component 154) streams the status itself and its autopilot sends none: the autopilot
+    refuses the rate (UNSUPPORTED), and the link asks the component the status comes from, which grants it;
+    the health names both. With gimbal_rate_hz 0 nothing is asked."""
+    rows = synth_telemetry(30)
+    with FakeAutopilot(rows, gimbal=lambda r: ((1.0, 0.0, 0.0, 0.0), 32), gimbal_every=25) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}", gimbal=True, gimbal_rate_hz=25.0) as link:
+            assert await _until(lambda: "from component" in link.health().stream_rates.get("gimbal", ""), 15)
+            assert link.health().stream_rates["gimbal"] == (
+                "GIMBAL_DEVICE_ATTITUDE_STATUS at 25 Hz from component 154 (component 1 UNSUPPORTED)")
+            n0 = link.health().gimbal_received
+            await asyncio.sleep(2.0)
+            assert link.health().gimbal_received - n0 >= 35  # 50 at 25 Hz; 4 at its own 2 Hz
+        assert fake.intervals == {(154, 285): 40_000}
+    with FakeAutopilot(rows, gimbal=lambda r: ((1.0, 0.0, 0.0, 0.0), 32), gimbal_every=25) as fake:
+        async with Running(f"udpout://127.0.0.1:{fake.port}", gimbal=True, gimbal_rate_hz=0.0) as link:
+            assert await _until(lambda: link.health().gimbal_received >= 3, 15)
+            assert "gimbal" not in link.health().stream_rates
+        assert fake.intervals == {} and not [a for a in _interval_requests(fake) if a[0] == 285]
+
+
 async def test_a_recorded_flights_dataflash_log_played_to_mavsdk(tmp_path):
     """``companion fake-autopilot --telemetry 00000042.BIN``: the fake plays an ArduPilot DataFlash log
     (tests/flightlogs.py) at its ATT rate, and MAVSDK reads back the log's attitude within 0.1 deg and its
