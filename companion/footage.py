@@ -394,7 +394,8 @@ def footage(
     flight, origin = _flight(base, telemetry, telemetry_offset_s, footage_start, sync_s)
     if flight is not None and base.camera.gimbal == "mavlink" and not len(flight.gimbal_t_us):
         raise _config_error(f"camera.gimbal: mavlink: {flight.path} ({flight.kind}) holds no gimbal attitude "
-                            "(GIMBAL_DEVICE_ATTITUDE_STATUS in a tlog, gimbal_device_attitude_status in a ULog); "
+                            "(GIMBAL_DEVICE_ATTITUDE_STATUS in a tlog, gimbal_device_attitude_status in a ULog, MNT "
+                            "in an ArduPilot 4.3+ DataFlash log); "
                             "give none (a camera fixed to the airframe) or level (held level)")  # fmt: skip
     src = open_footage(spec)
     try:

@@ -13,9 +13,9 @@ Five kinds of file are read, told apart by their content:
   least arrival delay within 10 s either side (the radio's delay is always positive, as the live link's
   :class:`~mavlink_bridge.telemetry.TimeMapper` takes it), and a reboot starts a new mapping;
 - an ArduPilot DataFlash log (``.bin``, written on the autopilot's SD card): ATT, POS (else GPS) and the
-  EKF's XKF1 / NKF1 velocities (else GPS), on the log's ``TimeUS`` clock; GPS week and milliseconds give
-  the Unix time; the same log as text (``.log``: Mission Planner's conversion, ``FMT, ...`` lines with values
-  in their units) is read alike;
+  EKF's XKF1 / NKF1 velocities (else GPS), and the mount's MNT (its camera's attitude, 4.3 on), on the
+  log's ``TimeUS`` clock; GPS week and milliseconds give the Unix time; the same log as text (``.log``:
+  Mission Planner's conversion, ``FMT, ...`` lines with values in their units) is read alike;
 - a PX4 ULog (``.ulg``, on its SD card; :mod:`mavlink_bridge.ulog`): vehicle_attitude, vehicle_global_position
   and vehicle_local_position (velocity; the height above the EKF's origin, or ``dist_bottom`` where that is
   valid most of the time), on the log's ``timestamp`` clock; the GPS's ``time_utc_usec`` gives the Unix
@@ -32,7 +32,7 @@ from __future__ import annotations
 import asyncio
 import math
 import struct
-from collections import deque
+from collections import Counter, deque
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -438,10 +438,11 @@ def _read_dataflash(p: Path, text: bool = False) -> FlightLog:
         r = (DFReader.DFReader_text if text else DFReader.DFReader_binary)(str(p), zero_time_base=False)
     except Exception as e:  # noqa: BLE001 - DFReader raises anything on a bad file
         raise TelemetryFileError(f"{p}: cannot open the {kind} ({e})") from None
-    att, pos, gps, ekf = [], [], [], []
+    att, pos, gps, ekf, mnt = [], [], [], [], []
+    mnt_old: set[str] = set()  # the columns of MNT in an older layout (no earth- and body-frame yaw)
     try:
         while True:
-            m = r.recv_match(type=["ATT", "POS", "GPS", "XKF1", "NKF1"])
+            m = r.recv_match(type=["ATT", "POS", "GPS", "XKF1", "NKF1", "MNT"])
             if m is None:
                 break
             name = m.get_type()
@@ -452,6 +453,11 @@ def _read_dataflash(p: Path, text: bool = False) -> FlightLog:
             elif name == "GPS" and getattr(m, "I", 0) == 0 and m.Status >= 3:
                 gps.append((m.TimeUS, m.Lat, m.Lng, m.Alt, m.Spd, m.GCrs, m.VZ, getattr(m, "GWk", 0),
                             getattr(m, "GMS", 0)))  # fmt: skip
+            elif name == "MNT":
+                if hasattr(m, "YawE") and hasattr(m, "YawB"):
+                    mnt.append((m.TimeUS, getattr(m, "I", 0), m.Roll, m.Pitch, m.YawE, m.YawB))
+                else:
+                    mnt_old.update(m.get_fieldnames())
             elif getattr(m, "C", 0) == 0:  # the EKF's primary core
                 ekf.append((m.TimeUS, m.VN, m.VE, m.VD))
     except Exception as e:  # noqa: BLE001
@@ -489,8 +495,35 @@ def _read_dataflash(p: Path, text: bool = False) -> FlightLog:
         g = np.array(weeks, dtype=np.float64)
         gps_unix_us = (GPS_EPOCH_UNIX_S - GPS_LEAP_S + g[:, 7] * 604_800) * 1e6 + g[:, 8] * 1e3
         unix = int(np.median(gps_unix_us - g[:, 0]))
-    return _finish(FlightLog(p, kind, t, q, pt, lat, lon, alt, height, vel,
-                             "home" if np.isfinite(height).any() else None, unix, notes=notes))  # fmt: skip
+    log = FlightLog(p, kind, t, q, pt, lat, lon, alt, height, vel, "home" if np.isfinite(height).any() else None,
+                    unix, notes=notes)  # fmt: skip
+    if mnt:
+        _mount_gimbal(log, mnt)
+    elif mnt_old:
+        log.notes.append(f"MNT messages without YawE and YawB (an ArduPilot before 4.3: {', '.join(sorted(mnt_old))}) "
+                     "not read: no gimbal attitude")  # fmt: skip
+    return _finish(log)
+
+
+def _mount_gimbal(log: FlightLog, mnt: list[tuple]) -> None:
+    """ArduPilot's own mount log (MNT, 4.3 on: roll and pitch in the earth frame, yaw in the body frame YawB
+    and the earth frame YawE, degrees) as the gimbal's attitude: the busiest mount instance (ties: the lowest),
+    in the earth frame (Roll, Pitch, YawE), or the vehicle frame (YawB) where the earth-frame yaw is not
+    logged."""
+    counts = Counter(m[1] for m in mnt)
+    inst = max(sorted(counts), key=counts.__getitem__)
+    rows = [m for m in mnt if m[1] == inst]
+    earth = [m for m in rows if all(math.isfinite(c) for c in m[2:5])]
+    frame = bool(earth)
+    use = earth or [m for m in rows if all(math.isfinite(c) for c in (m[2], m[3], m[5]))]
+    if not use:
+        log.notes.append(f"MNT of mount {inst} holds no finite angles: no gimbal attitude")
+        return
+    if len(counts) > 1:
+        log.notes.append(f"gimbal attitudes of mount {inst} (MNT instances {', '.join(map(str, sorted(counts)))})")
+    yaw = 4 if frame else 5
+    _set_gimbal(log, np.array([m[0] for m in use], dtype=np.int64),
+                [euler_to_quaternion(m[2], m[3], m[yaw]) for m in use], [frame] * len(use))  # fmt: skip
 
 
 def _read_ulog(p: Path) -> FlightLog:

@@ -89,16 +89,19 @@ _DF = {  # ArduPilot's formats for the messages read (a subset of their columns 
     "POS": (2, "QLLfff", "TimeUS,Lat,Lng,Alt,RelHomeAlt,RelOriginAlt"),
     "GPS": (3, "QBBIHBcLLeffffB", "TimeUS,I,Status,GMS,GWk,NSats,HDop,Lat,Lng,Alt,Spd,GCrs,VZ,Yaw,U"),
     "XKF1": (4, "QBccCfffffffccce", "TimeUS,C,Roll,Pitch,Yaw,VN,VE,VD,dPD,PN,PE,PD,GX,GY,GZ,OH"),
+    "MNT": (5, "QBfffffffff", "TimeUS,I,DRoll,Roll,DPitch,Pitch,DYawB,YawB,DYawE,YawE,Dist"),  # 4.3 on
 }
 _STRUCT = {"Q": "Q", "B": "B", "c": "h", "C": "H", "L": "i", "f": "f", "I": "I", "H": "H", "e": "i"}
 GPS_WEEK = 2400  # 2026-01-04
 GPS_MS0 = 200_000_000  # the first ATT's GPS milliseconds into the week
 
 
-def _dataflash_records(rows: Sequence[TelemetryRow], boot0_us: int):
+def _dataflash_records(rows: Sequence[TelemetryRow], boot0_us: int, mount=None):
     """(name, values as stored) of ``rows`` as ArduPilot logs them: ATT every other row (25 Hz from 50), POS,
     GPS (week GPS_WEEK, fix 3D) and XKF1 (core 0, and a core 1 that disagrees) every 5th, on its TimeUS clock
-    from ``boot0_us``."""
+    from ``boot0_us``. ``mount(row) -> (roll, pitch, yaw relative to the heading)`` in degrees: MNT of mount
+    instance 0 every 5th row (roll and pitch in the earth frame, yaw in the body and earth frames, as
+    ArduPilot logs its mount), and of a second mount (instance 1, level, 90 deg right) every 10th."""
     t_first = rows[0].t_us
     for i, r in enumerate(rows):
         t = boot0_us + r.t_us - t_first
@@ -114,16 +117,22 @@ def _dataflash_records(rows: Sequence[TelemetryRow], boot0_us: int):
                           int(round(r.alt_m * 100)), speed, course, r.vd_m_s, 0.0, 1)  # fmt: skip
             for core, bias in ((0, 0.0), (1, 9.0)):
                 yield "XKF1", (t, core, 0, 0, 0, r.vn_m_s + bias, r.ve_m_s, r.vd_m_s, 0, 0, 0, 0, 0, 0, 0, 0)
+            if mount is not None:
+                for inst, (roll, pitch, yaw_b) in ((0, mount(r)), (1, (0.0, 0.0, 90.0))):
+                    if inst == 1 and i % 10:
+                        continue
+                    yaw_e = (yaw_b + r.yaw_deg + 180.0) % 360.0 - 180.0
+                    yield "MNT", (t, inst, roll, roll, pitch, pitch, yaw_b, yaw_b, yaw_e, yaw_e, math.nan)
 
 
-def write_dataflash(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000) -> Path:
+def write_dataflash(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000, mount=None) -> Path:
     """``rows`` as ArduPilot logs them on its SD card (:func:`_dataflash_records`): FMT records, then each
     record packed."""
     out = bytearray()
     for name, (mid, fmt, cols) in _DF.items():
         length = 3 + struct.calcsize("<" + "".join(_STRUCT[c] for c in fmt))
         out += b"\xa3\x95\x80" + struct.pack("<BB4s16s64s", mid, length, name.encode(), fmt.encode(), cols.encode())
-    for name, values in _dataflash_records(rows, boot0_us):
+    for name, values in _dataflash_records(rows, boot0_us, mount):
         mid, fmt, _ = _DF[name]
         out += b"\xa3\x95" + bytes([mid]) + struct.pack("<" + "".join(_STRUCT[c] for c in fmt), *values)
     path.write_bytes(bytes(out))
@@ -133,14 +142,15 @@ def write_dataflash(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int =
 _TEXT_SCALE = {"c": 0.01, "C": 0.01, "e": 0.01, "E": 0.01, "L": 1e-7}  # stored integers -> the text's units
 
 
-def write_dataflash_text(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000) -> Path:
+def write_dataflash_text(path: Path, rows: Sequence[TelemetryRow], *, boot0_us: int = 90_000_000,
+                         mount=None) -> Path:
     """The same log as Mission Planner writes it converted to text (.log): a line per record, ``", "``
     between fields, FMT lines first, values in their units (degrees, metres) and Windows line ends."""
     lines = ["FMT, 128, 89, FMT, BBnNZ, Type,Length,Name,Format,Columns"]
     for name, (mid, fmt, cols) in _DF.items():
         length = 3 + struct.calcsize("<" + "".join(_STRUCT[c] for c in fmt))
         lines.append(f"FMT, {mid}, {length}, {name}, {fmt}, {cols}")
-    for name, values in _dataflash_records(rows, boot0_us):
+    for name, values in _dataflash_records(rows, boot0_us, mount):
         fmt = _DF[name][1]
         cells = []
         for c, v in zip(fmt, values, strict=True):

@@ -112,6 +112,31 @@ def test_a_torn_or_empty_dataflash_text_log_keeps_what_it_has_or_names_what_it_l
         read_flight_log(formats)
 
 
+@pytest.mark.parametrize("text", [False, True], ids=["bin", "text"])
+def test_a_mounts_own_log_is_its_gimbal_attitude_in_a_dataflash_log(rows, tmp_path, text):
+    """ArduPilot's MNT (4.3 on) in a .bin and its text form: the busiest mount's roll, pitch and earth-frame
+    yaw (YawE: YawB turned by the heading) are the camera's attitude in the earth frame, on the log's clock,
+    the second mount (logged half as often) left out and said so. MNT in the layout before 4.3 (no YawE, YawB)
+    is not read, and the log says so."""
+    from mavlink_bridge.attitude import euler_to_quaternion
+
+    writer = write_dataflash_text if text else write_dataflash
+    log = read_flight_log(writer(tmp_path / ("m.log" if text else "m.bin"), rows, mount=lambda r: (1.0, -12.0, 20.0)))
+    assert log.gimbal_earth and len(log.gimbal_t_us) == (len(rows) + 4) // 5
+    for k in (0, 7, len(log.gimbal_t_us) - 1):
+        r = rows[5 * k]
+        assert int(log.gimbal_t_us[k]) == int(log.t_us[0]) + r.t_us - rows[0].t_us
+        assert _angle_deg(log.gimbal_q[k], euler_to_quaternion(1.0, -12.0, r.yaw_deg + 20.0)) < 0.01
+    assert "gimbal attitudes of mount 0 (MNT instances 0, 1)" in log.describe()
+    assert "gimbal attitudes (earth frame)" in log.describe()
+    old = write_dataflash_text(tmp_path / "old.log", rows, mount=lambda r: (0.0, -5.0, 0.0)).read_bytes()
+    old = old.replace(b"MNT, QBfffffffff, TimeUS,I,DRoll,Roll,DPitch,Pitch,DYawB,YawB,DYawE,YawE,Dist",
+                      b"MNT, QBfffffffff, TimeUS,I,DesRoll,Roll,DesPitch,Pitch,DesYaw,Yaw,A,B,Dist")
+    (tmp_path / "old.log").write_bytes(old)
+    before = read_flight_log(tmp_path / "old.log")
+    assert len(before.gimbal_t_us) == 0 and "MNT messages without YawE and YawB" in before.describe()
+
+
 def test_a_gimbals_reports_are_read_from_a_tlog_and_a_ulog(rows, tmp_path):
     """GIMBAL_DEVICE_ATTITUDE_STATUS of the autopilot's system (its gimbal device, 1/154) in a tlog, on the
     log's clock by the least radio delay, the second vehicle's gimbal left out; gimbal_device_attitude_status

@@ -561,10 +561,11 @@ def test_a_camera_held_level_by_a_gimbal_takes_only_the_heading_from_the_attitud
     simulator's within 0.1 deg, and the body-frame bearing is that direction in the log's rocking body;
     taken as fixed to the airframe, the same log turns the bearings by the rocking: degrees off, or no
     track at all (the tracking frame rocks against the image). The flight's tlog with the gimbal's own
-    reports (camera.gimbal: mavlink) gives the same bearings."""
+    reports (camera.gimbal: mavlink) gives the same bearings, and so does its DataFlash log with the
+    mount's MNT."""
     import datetime
 
-    from flightlogs import UNIX0_S, write_tlog
+    from flightlogs import UNIX0_S, write_dataflash, write_tlog
 
     from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
     from mavlink_bridge.trajectory import read_telemetry, write_telemetry
@@ -618,10 +619,15 @@ def test_a_camera_held_level_by_a_gimbal_takes_only_the_heading_from_the_attitud
     start = datetime.datetime.fromtimestamp(UNIX0_S + first_s, datetime.UTC).isoformat()
     res = footage(str(scen / "frames"), config=reported, out=root / "reported", weights=weights, telemetry=tlog,
                   footage_start=start, quiet=True)  # fmt: skip
-    by_gimbal = _lines(res.tracks_path)
-    assert [ln["frame"] for ln in by_gimbal] == [ln["frame"] for ln in lines]
-    assert max(abs(a["azimuth_deg"] - b["azimuth_deg"]) + abs(a["elevation_deg"] - b["elevation_deg"])
-               for a, b in zip(by_gimbal, lines, strict=True)) < 0.05  # fmt: skip
+    by_tlog = _lines(res.tracks_path)
+    # And the autopilot's own DataFlash log with its mount's MNT (earth frame: pitch -3, yaw the heading).
+    dataflash = write_dataflash(root / "gimbal.bin", rocking, mount=lambda r: (0.0, -3.0, 0.0))
+    res = footage(str(scen / "frames"), config=reported, out=root / "mnt", weights=weights, telemetry=dataflash,
+                  telemetry_offset_s=first_s, quiet=True)  # fmt: skip
+    for by_gimbal in (by_tlog, _lines(res.tracks_path)):
+        assert [ln["frame"] for ln in by_gimbal] == [ln["frame"] for ln in lines]
+        assert max(abs(a["azimuth_deg"] - b["azimuth_deg"]) + abs(a["elevation_deg"] - b["elevation_deg"])
+                   for a, b in zip(by_gimbal, lines, strict=True)) < 0.05  # fmt: skip
 
 
 def test_sync_refuses_a_log_whose_attitude_never_changes(recording, tmp_path):
