@@ -87,15 +87,14 @@ def _fake_autopilot(args: argparse.Namespace) -> int:
     from mavlink_bridge.signing import load_key
 
     flight = read_flight_log(args.telemetry)
-    rows = flight.rows()
     key = load_key(SigningConfig(key_file=args.signing_key_file, key_env=args.signing_key_env))
-    fake = FakeAutopilot(
-        rows, args.url, speed=args.speed, loop=not args.no_loop, tlog=args.tlog, signing_key=key,
-        send_quaternion=not args.no_quaternion, home_alt_m=flight.home_alt_m,
-    )  # fmt: skip
+    fake = FakeAutopilot.from_flight_log(flight, args.url, speed=args.speed, loop=not args.no_loop, tlog=args.tlog,
+                                         signing_key=key, send_quaternion=not args.no_quaternion)  # fmt: skip
+    frame = "earth" if flight.gimbal_earth else "vehicle"
+    gimbal = f", its gimbal from component {fake.gimbal_component} ({frame} frame)" if fake.gimbal else ""
     with fake:
         print(
-            f"fake autopilot on {args.url.rsplit(':', 1)[0]}:{fake.port} playing {len(rows)} rows "
+            f"fake autopilot on {args.url.rsplit(':', 1)[0]}:{fake.port} playing {len(fake.rows)} rows{gimbal} "
             f"at {args.speed:g}x, signing {'on' if key else 'off'}; Ctrl-C stops",
             flush=True,
         )

@@ -112,6 +112,36 @@ class FakeAutopilot:
         self.reboots = 0
         self._silent_until = 0.0
 
+    @classmethod
+    def from_flight_log(cls, flight: Any, url: str = "udpin:127.0.0.1:0", **kw: Any) -> FakeAutopilot:
+        """A fake playing a recorded flight (:class:`mavlink_bridge.flightlog.FlightLog`): its attitude rows,
+        home altitude, and its gimbal's attitude where the log holds one, in the log's frame at the log's rate:
+        from the autopilot's own component for a DataFlash log's MNT (ArduPilot's mount), else from a gimbal
+        device (component 154). Between two reports more than 0.5 s apart the gimbal sends NaN (unknown)."""
+        from mavlink_bridge.telemetry import (
+            GIMBAL_YAW_IN_EARTH_FRAME,
+            GIMBAL_YAW_IN_VEHICLE_FRAME,
+            GIMBAL_YAW_LOCK,
+            attitude_between,
+        )
+
+        rows = flight.rows()
+        if len(flight.gimbal_t_us) > 1:
+            ts, qs = flight.gimbal_t_us.tolist(), flight.gimbal_q
+            flags = GIMBAL_YAW_LOCK | GIMBAL_YAW_IN_EARTH_FRAME if flight.gimbal_earth else GIMBAL_YAW_IN_VEHICLE_FRAME
+            unknown = (math.nan,) * 4
+
+            def gimbal(r: TelemetryRow) -> tuple[tuple[float, float, float, float], int]:
+                a = attitude_between(ts, qs, r.t_us, 500_000)
+                return (unknown if a is None else a.q), flags
+
+            gimbal_hz = (len(ts) - 1) / max(1e-6, (ts[-1] - ts[0]) / 1e6)
+            kw.setdefault("gimbal", gimbal)
+            kw.setdefault("gimbal_every", max(1, round(flight.attitude_hz / gimbal_hz)))
+            kw.setdefault("gimbal_component", 1 if flight.kind.startswith("DataFlash") else 154)
+        kw.setdefault("home_alt_m", flight.home_alt_m)
+        return cls(rows, url, **kw)
+
     # -- lifecycle -------------------------------------------------------------------------------------
 
     def start(self) -> FakeAutopilot:

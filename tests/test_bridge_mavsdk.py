@@ -160,19 +160,28 @@ async def test_a_recorded_flights_dataflash_log_played_to_mavsdk(tmp_path):
     """``companion fake-autopilot --telemetry 00000042.BIN``: the fake plays an ArduPilot DataFlash log
     (tests/flightlogs.py) at its ATT rate, and MAVSDK reads back the log's attitude within 0.1 deg and its
     height above home (the log's RelHomeAlt: home 50 m AMSL, so 850 m at 900 m), so a recorded flight's telemetry
-    drives the service in SITL as the autopilot's would."""
+    drives the service in SITL as the autopilot's would. The log's mount (MNT: 12 deg down, 20 deg right of
+    the heading) comes as the autopilot's GIMBAL_DEVICE_ATTITUDE_STATUS in the earth frame, at the log's
+    10 Hz until the link asks for 20 Hz."""
     from flightlogs import write_dataflash
 
+    from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_euler
     from mavlink_bridge.flightlog import read_flight_log
 
     rows = synth_telemetry(20, roll_amp_deg=10.0, period_s=4.0)
-    log = read_flight_log(write_dataflash(tmp_path / "00000042.BIN", rows))
-    with FakeAutopilot(log.rows(), home_alt_m=log.home_alt_m) as fake:
-        async with Running(f"udpout://127.0.0.1:{fake.port}") as link:
+    log = read_flight_log(write_dataflash(tmp_path / "00000042.BIN", rows, mount=lambda r: (0.0, -12.0, 20.0)))
+    with FakeAutopilot.from_flight_log(log) as fake:
+        assert fake.gimbal_component == 1 and fake.gimbal_every == 2  # ATT at 25 Hz, MNT at 10 Hz: every 2.5 rows
+        async with Running(f"udpout://127.0.0.1:{fake.port}", gimbal=True) as link:
             assert await _until(lambda: len(link.buffer) > 30 and link.position is not None, 15)
             t = monotonic_us() - 100_000
             assert _angle_deg(link.attitude_at(t).q, fake.truth_attitude(t / 1e6)) < 0.1
             assert link.position.height_m == pytest.approx(850.0, abs=0.01) and link.position.height_source == "home"
+            assert await _until(lambda: len(link.gimbal_buffer) > 10, 15)
+            g = link.gimbal_at(link.gimbal_buffer.latest.timestamp_us)
+            heading = quaternion_to_euler(fake.truth_attitude(g.timestamp_us / 1e6))[2]
+            assert g.earth_frame and _angle_deg(g.q, euler_to_quaternion(0.0, -12.0, heading + 20.0)) < 0.2
+        assert fake.intervals == {(1, 285): 50_000}
 
 
 async def test_height_above_terrain_from_altitude_takes_the_place_of_the_height_above_home():
