@@ -334,6 +334,15 @@ def _truth_range_at(res: ReplayResult, pos: int, aircraft_id: int) -> float | No
     return None
 
 
+def _not_confirmed(res: ReplayResult, aircraft_id: int) -> str:
+    """What an aircraft never confirmed was: how long in view, and at what true ranges."""
+    ranges = [a["range_m"] for t in res.truth for a in t["aircraft"] if a["id"] == aircraft_id and a.get("visible")]
+    if not ranges:
+        return "not confirmed (never in view)"
+    return (f"not confirmed (in view in {len(ranges)} frames, true range {max(ranges):.0f} to "
+            f"{min(ranges):.0f} m)")  # fmt: skip
+
+
 def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
     """The operator's summary of a replay."""
     h = res.health.snapshot()
@@ -349,7 +358,8 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
     print(f"  confirmed tracks: {len(res.confirmations)}; false alarms: {res.false_tracks}")
     for aid, r in sorted(res.detection_range_m.items()):
         label = "known aircraft" if aid == 1 else f"aircraft {aid}"
-        print(f"  {label}: " + ("not confirmed" if r is None else f"first confirmed at {r:.0f} m (true range)"))
+        seen = _not_confirmed(res, aid) if r is None else f"first confirmed at {r:.0f} m (true range)"
+        print(f"  {label}: {seen}")
     est = [(pos, r) for pos, r in res.reports if r.range_m is not None and r.track.newly_confirmed]
     for _pos, r in est[:4]:
         print(f"  track T{r.report_id} at confirmation: bearing {_deg(r.bearing.azimuth_deg)} true, "
