@@ -215,6 +215,19 @@ class Pipeline:
             return None
         return Attitude(tuple(float(c) for c in q), gimbal.timestamp_us if attitude is None else attitude.timestamp_us)
 
+    def _airframe_bearing(self, bearing: Bearing, c: Candidate, body: Attitude | None,
+                          gimbal: GimbalAttitude | None) -> Bearing:  # fmt: skip
+        """A camera on a gimbal: the body-frame fields in the airframe's own body where its attitude is known.
+        Without it, a gimbal reporting in the vehicle frame still says where the camera looks from the heading:
+        the azimuth from the nose and the elevation above the horizon (the body's, but for its roll and pitch),
+        not the direction from the camera's own axis, which is off by wherever the gimbal points."""
+        if body is not None and bearing.earth_frame:
+            return body_relative(bearing, body)
+        if body is None and self._gimbal == "mavlink" and gimbal is not None and not gimbal.earth_frame:
+            v = pixel_bearing(c.centroid_x_px, c.centroid_y_px, self.k, self.mount, Attitude(gimbal.q, 0))
+            return Bearing(v.azimuth_deg, v.elevation_deg, bearing.azimuth_deg, bearing.elevation_deg)
+        return bearing
+
     def camera_attitudes(self, q: np.ndarray, gimbal: tuple[np.ndarray, bool] | None = None) -> np.ndarray:
         """:meth:`camera_attitude` of many quaternions (n, 4) and the gimbal's at the same instants (``mavlink``:
         (n, 4) and whether in the earth frame); NaN rows where unknown (companion.geometry.camera_attitudes)."""
@@ -334,8 +347,8 @@ class Pipeline:
                 continue
             c = tr.candidate
             bearing = pixel_bearing(c.centroid_x_px, c.centroid_y_px, self.k, self.mount, attitude)
-            if self._gimbal != "none" and body_attitude is not None and bearing.earth_frame:
-                bearing = body_relative(bearing, body_attitude)  # body-frame bearings in the airframe's own body
+            if self._gimbal != "none":
+                bearing = self._airframe_bearing(bearing, c, body_attitude, gimbal)
             size_px = float(max(c.bbox_w_px, c.bbox_h_px))
             size_deg = angular_size_deg(size_px, self.k.fx_px)
             h = self._hist.get(tr.track_id)

@@ -221,6 +221,33 @@ def test_the_camera_attitude_comes_from_the_gimbal_in_its_frame():
     assert np.isnan(m.camera_attitudes(np.array([body.q]), None)).all()
 
 
+def test_without_the_airframes_attitude_a_vehicle_frame_gimbal_still_says_where_the_camera_looks():
+    """camera.gimbal: mavlink with the airframe's attitude missing (a link hiccup) and the gimbal's report in
+    the vehicle frame, 90 deg right of the heading and 10 deg down: a target at the image centre goes out 90 deg
+    from the nose and 10 deg below the horizon, the alert at 3 o'clock, without earth-frame bearings (the
+    heading is unknown); from the camera's own axis it would have been 12 o'clock. With the airframe's
+    attitude the body-frame fields are its body's (here level, heading east: the same numbers)."""
+    from mavlink_bridge.attitude import GimbalAttitude, euler_to_quaternion
+
+    g = GimbalAttitude(euler_to_quaternion(0.0, -10.0, 90.0), 0, False)
+    body = Attitude(euler_to_quaternion(0.0, 0.0, 90.0), 0)
+    for att in (None, body):
+        p = Pipeline(CameraConfig(gimbal="mavlink", mount_pitch_deg=0.0), TrackerConfig(window=3), ThreatConfig())
+        reports = []
+        for i in range(6):
+            t = int(i / FPS * 1e6)
+            reports += p.step([cand(p.k.cx_px, p.k.cy_px)], t, 1_700_000_000_000_000 + t, att, None, gimbal=g)[1]
+        assert reports
+        b = reports[-1].bearing
+        assert b.azimuth_body_deg == pytest.approx(90.0, abs=0.01)
+        assert b.elevation_body_deg == pytest.approx(-10.0, abs=0.01)
+        assert " 3 o'clock " in reports[-1].alert_text
+        if att is None:
+            assert not b.earth_frame
+        else:
+            assert b.azimuth_deg == pytest.approx(180.0, abs=0.01) and b.elevation_deg == pytest.approx(-10.0, abs=0.01)
+
+
 async def test_the_service_takes_the_gimbals_attitude_for_a_rocking_airframe(tmp_path):
     """The whole service with real MAVSDK and the fake autopilot, whose airframe rolls 15 deg and pitches 6 deg
     (4 s period) under a gimbal (component 154) holding the camera 10 deg below the horizon and 15 deg right
