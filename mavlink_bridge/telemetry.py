@@ -545,7 +545,7 @@ class TelemetryLink:
                     answers[component] = None if result == 0 else MAV_RESULT.get(result, f"result {result}")
                 except Exception as e:  # MavlinkDirectError: no ACK (TIMEOUT), no system; or an ACK not understood
                     answers[component] = _why(e)
-                self._rates["gimbal"] = gimbal_rate_text(rate, answers)
+                self._rates["gimbal"] = _gimbal_rate_text(rate, answers)
                 if answers[component] is None:
                     log.info("gimbal streams %s", self._rates["gimbal"])
                 else:
@@ -674,7 +674,7 @@ _mavsdk_log = logging.getLogger("mavlink_bridge.mavsdk")
 _logs_routed = False
 
 
-def gimbal_rate_text(rate_hz: float, answers: dict[int, str | None]) -> str:
+def _gimbal_rate_text(rate_hz: float, answers: dict[int, str | None]) -> str:
     """What the health says of the gimbal rate asked: granted by which component (and who refused), or why
     not (``answers``: component -> None where granted, else the refusal)."""
     granted = [c for c, why in answers.items() if why is None]
