@@ -93,6 +93,8 @@ class ReplayResult:
     reports: list[tuple[int, TrackReport]]  # (frame position, report) for every confirmed track in a frame
     truth: list[dict[str, Any]]
     scheme: dict[str, int] | None = None  # a keyframe detector's counts (KeyframeDetector.counts)
+    # aircraft id -> [processed frames in which a candidate lay on it, processed frames showing it]
+    found: dict[int, list[int]] = dataclasses.field(default_factory=dict)
 
 
 def _camera_from_scenario(s: dict[str, Any]) -> CameraConfig:
@@ -152,6 +154,7 @@ async def _replay_async(
         pos_of: dict[int, int] = {}
         reports: list[tuple[int, TrackReport]] = []
         confirmations: list[tuple[int, int, float, float]] = []
+        found: dict[int, list[int]] = {}
         writer = None
         if video:
             from companion.sources import VideoSink
@@ -163,6 +166,7 @@ async def _replay_async(
             while pos >= 0 and int(truth[pos]["t_us"]) != frame.source_t_us:
                 pos -= 1
             pos_of[frame.seq] = pos
+            _count_found(found, truth[pos] if pos >= 0 else None, tracks)
             for r in reps:
                 reports.append((pos, r))
                 if r.track.newly_confirmed:
@@ -214,7 +218,23 @@ async def _replay_async(
     score = score_tracks(rec, confirmations)
     received = dict(fake.counts)
     return ReplayResult(health, confirmations, score.detection_range_m, score.false_tracks, alerts, received, fake,
-                        reports, truth)  # fmt: skip
+                        reports, truth, found=found)  # fmt: skip
+
+
+def _count_found(found: dict[int, list[int]], truth: dict[str, Any] | None, tracks) -> None:
+    """Count a processed frame for each aircraft it shows, and whether a track's candidate in it lay on the
+    aircraft (its true box grown by 10 px, as the evaluation scores a detection)."""
+    if truth is None:
+        return
+    cands = [t.candidate for t in tracks if t.candidate is not None]
+    for a in truth["aircraft"]:
+        if not a.get("visible") or a.get("bbox") is None:
+            continue
+        x, y, w, h = a["bbox"]
+        hit = any(x - 10 <= c.centroid_x_px <= x + w + 10 and y - 10 <= c.centroid_y_px <= y + h + 10 for c in cands)
+        n = found.setdefault(int(a["id"]), [0, 0])
+        n[0] += int(hit)
+        n[1] += 1
 
 
 def replay_config(scen: Path, config: CompanionConfig | None, out: Path) -> tuple[dict[str, Any], CompanionConfig]:
@@ -339,8 +359,9 @@ def _not_confirmed(res: ReplayResult, aircraft_id: int) -> str:
     ranges = [a["range_m"] for t in res.truth for a in t["aircraft"] if a["id"] == aircraft_id and a.get("visible")]
     if not ranges:
         return "not confirmed (never in view)"
-    return (f"not confirmed (in view in {len(ranges)} frames, true range {max(ranges):.0f} to "
-            f"{min(ranges):.0f} m)")  # fmt: skip
+    hits, shown = res.found.get(aircraft_id, (0, 0))
+    return (f"not confirmed (in view in {len(ranges)} frames, true range {max(ranges):.0f} to {min(ranges):.0f} m; "
+            f"a candidate on it in {hits} of the {shown} processed)")  # fmt: skip
 
 
 def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:

@@ -50,6 +50,11 @@ def test_detections_reach_the_autopilot_with_true_bearings(result):
     b = rep.bearing
     err = angle_between_deg(b.azimuth_deg, b.elevation_deg, truth["az_ned_deg"], truth["el_ned_deg"])
     assert err < 0.5, err
+    # The summary's count for an aircraft never confirmed: processed frames showing it, and with a candidate
+    # on it (the head-on aircraft from 1.6 km: nearly all of them).
+    hits, shown = result.found[1]
+    in_view = sum(any(a["id"] == 1 and a["visible"] for a in t["aircraft"]) for t in result.truth)
+    assert 0 < shown <= min(in_view, result.health.snapshot()["processed"]) and hits >= 0.9 * shown, (hits, shown)
 
 
 def test_adsb_position_lies_on_the_true_bearing(result, scenario):
