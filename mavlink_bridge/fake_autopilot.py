@@ -195,9 +195,13 @@ class FakeAutopilot:
 
     def reboot(self, offline_s: float = 0.0) -> None:
         """An autopilot reboot: nothing is sent or answered for ``offline_s``, then ``time_boot_ms`` starts
-        again from zero. The telemetry file plays on unchanged, so :meth:`truth_attitude` is still the truth."""
+        again from zero. The telemetry file plays on unchanged, so :meth:`truth_attitude` is still the truth.
+        The message intervals granted are forgotten (the gimbal's status back at its own rate, ``intervals``
+        emptied), as an autopilot forgets them at boot."""
         if offline_s < 0:
             raise ValueError("offline_s must be >= 0")
+        self.gimbal_every = self._default_gimbal_every
+        self.intervals.clear()
         now = time.monotonic()
         self._silent_until = now + offline_s
         self.boot_monotonic_s = now + offline_s

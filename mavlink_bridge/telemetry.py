@@ -108,6 +108,7 @@ GIMBAL_YAW_IN_EARTH_FRAME = 64
 GIMBAL_STATUS_MSG_ID = 285  # GIMBAL_DEVICE_ATTITUDE_STATUS
 MAV_CMD_SET_MESSAGE_INTERVAL = 511
 AUTOPILOT_COMPONENT = 1  # MAV_COMP_ID_AUTOPILOT1
+_ASK_AGAIN = -1  # on the gimbal-rate queue: the autopilot rebooted, ask every component again
 MAV_RESULT = {1: "TEMPORARILY_REJECTED", 2: "DENIED", 3: "UNSUPPORTED", 4: "FAILED", 6: "CANCELLED"}
 
 
@@ -277,6 +278,9 @@ class TelemetryLink:
         self._attitude_received = 0
         self._rates: dict[str, str] = {}
         self._rates_ending = False
+        # Set when the autopilot's clock starts again (a reboot forgets the stream rates asked): ask again.
+        self._rebooted: asyncio.Event | None = None
+        self._reboots_asked = 0
         self.connected_event = asyncio.Event()
         # The gimbal's attitude (camera.gimbal: mavlink): its own clock mapped per sending component, samples
         # in one frame (a switch between earth and vehicle frame starts the ring again).
@@ -377,6 +381,9 @@ class TelemetryLink:
 
     def _add(self, q: tuple[float, float, float, float], autopilot_us: int, arrival_us: int) -> None:
         self.mapper.update(autopilot_us, arrival_us)
+        if self.mapper.reboots != self._reboots_asked and self._rebooted is not None:
+            self._reboots_asked = self.mapper.reboots
+            self._rebooted.set()
         if self.buffer.add(Attitude(q, self.mapper.to_local(autopilot_us))):
             self._attitude_received += 1
 
@@ -448,7 +455,8 @@ class TelemetryLink:
             # Not cancelled: each request is a blocking MAVSDK call on a thread, waited for before destroy().
             # The flag is cleared here, not in the task: a session ending before the task first runs sets it.
             self._rates_ending = False
-            rates = asyncio.create_task(self._request_rates(tel), name="mavsdk-rates")
+            self._rebooted, self._reboots_asked = asyncio.Event(), self.mapper.reboots
+            rates = asyncio.create_task(self._keep_rates(tel, self._rebooted, senders), name="mavsdk-rates")
             if self.gimbal:  # camera.gimbal: mavlink; its end or failure does not end the session either
                 direct = self._direct(system)
                 if direct is not None:
@@ -475,10 +483,25 @@ class TelemetryLink:
             # A rate request in flight runs in MAVSDK's C code: let it return first, and ask nothing more.
             self._rates_ending = True
             senders.put_nowait(None)
+            if self._rebooted is not None:
+                self._rebooted.set()  # ends the wait for a reboot
             asking = {t for t in (rates, gimbal_rates) if t is not None}
             if asking:
                 await asyncio.wait(asking, timeout=RATE_REQUESTS_WAIT_S)
             mavsdk.destroy()
+
+    async def _keep_rates(self, tel: Any, rebooted: asyncio.Event, senders: asyncio.Queue) -> None:
+        """The stream rates asked at connection, and again each time the autopilot reboots within the session
+        (its clock starts again; a reboot forgets what was asked, and ArduPilot would stream ATTITUDE at its
+        port's few Hz again), the gimbal's too (``senders``)."""
+        while True:
+            await self._request_rates(tel)
+            await rebooted.wait()
+            rebooted.clear()
+            if self._rates_ending:
+                return
+            log.warning("autopilot %s rebooted: asking its stream rates again", self._autopilot_id)
+            senders.put_nowait(_ASK_AGAIN)
 
     async def _request_rates(self, tel: Any) -> None:
         """Ask the autopilot for ``attitude_rate_hz`` ATTITUDE_QUATERNION (else ATTITUDE) and
@@ -522,14 +545,24 @@ class TelemetryLink:
         """GIMBAL_DEVICE_ATTITUDE_STATUS at ``gimbal_rate_hz`` (MAV_CMD_SET_MESSAGE_INTERVAL through MAVSDK,
         which resends it until an ACK comes): asked of the autopilot's component at connection (ArduPilot
         sends the status for a mount it drives) and of each other component whose status arrives (``senders``:
-        a gimbal device streams its own; None ends). Each answer is logged and in the health."""
+        a gimbal device streams its own), every one again after an autopilot reboot (``_ASK_AGAIN``); None
+        ends. Each answer is logged and in the health."""
         from mavsdk.plugins.mavlink_direct import MavlinkMessage
 
         rate = self.cfg.gimbal_rate_hz
         interval_us = float(round(1e6 / rate))
         answers: dict[int, str | None] = {}  # component -> None where granted, else why not
-        component: int | None = AUTOPILOT_COMPONENT
-        while component is not None:
+        todo: list[int] = [AUTOPILOT_COMPONENT]
+        while True:
+            if not todo:
+                component = await senders.get()
+                if component is None:
+                    return
+                if component == _ASK_AGAIN:  # the autopilot rebooted: every component asked again
+                    todo, answers = sorted(answers.keys() | {AUTOPILOT_COMPONENT}), {}
+                    continue
+                todo = [component]
+            component = todo.pop(0)
             if component not in answers:
                 if self._rates_ending:
                     return
@@ -550,7 +583,6 @@ class TelemetryLink:
                     log.info("gimbal streams %s", self._rates["gimbal"])
                 else:
                     log.warning("gimbal stream rate not set by component %d: %s", component, self._rates["gimbal"])
-            component = await senders.get()
 
     async def _find_autopilot(self, mavsdk: Any) -> Any:
         """The configured autopilot (``autopilot_system_id``), else the first one MAVSDK discovers."""

@@ -135,6 +135,31 @@ async def test_the_link_asks_the_gimbal_for_its_attitude_rate():
         assert fake.intervals == {(1, 285): 50_000}
 
 
+async def test_after_an_autopilot_reboot_the_link_asks_for_its_rates_again():
+    """An autopilot that reboots within the session (silent for 1 s, its clock from zero) forgets the rates it
+    was asked: ArduPilot would stream ATTITUDE at its port's few Hz again, and its mount's status at the port's
+    rate. The link sees the clock start again and asks again: ATTITUDE_QUATERNION, GLOBAL_POSITION_INT and
+    the gimbal's 20 Hz, after which the gimbal's samples come 20 a second again instead of 1."""
+    import time
+
+    rows = synth_telemetry(40)
+    with FakeAutopilot(rows, gimbal=lambda r: ((1.0, 0.0, 0.0, 0.0), 32), gimbal_every=50, gimbal_component=1,
+                       boot_monotonic_s=time.monotonic() - 600.0) as fake:  # fmt: skip
+        async with Running(f"udpout://127.0.0.1:{fake.port}", gimbal=True, gimbal_rate_hz=20.0) as link:
+            assert await _until(lambda: fake.intervals and len(link.health().stream_rates) == 3, 15)
+            assert await _until(lambda: len(link.buffer) > 20, 15)  # the autopilot's clock mapped before it reboots
+            before = len(_interval_requests(fake))
+            fake.reboot(offline_s=1.0)
+            assert fake.intervals == {}
+            assert await _until(lambda: fake.intervals == {(1, 285): 50_000} and link.health().clock_resets == 1, 15)
+            asked = _interval_requests(fake)[before:]
+            assert {(31, 20_000), (33, 100_000), (285, 50_000)} <= set(asked), asked
+            await asyncio.sleep(0.5)
+            n0 = link.health().gimbal_received
+            await asyncio.sleep(2.0)
+            assert link.health().gimbal_received - n0 >= 30  # 40 at 20 Hz; 2 at its own 1 Hz
+
+
 async def test_a_gimbal_device_of_its_own_is_asked_when_its_status_arrives():
     """A gimbal device (component 154) streams the status itself and its autopilot sends none: the autopilot
     refuses the rate (UNSUPPORTED), and the link asks the component the status comes from, which grants it;
