@@ -82,6 +82,9 @@ class ServiceConfig:
     ready_timeout_s: float = check(in_range(0.0, 3600.0), 30.0)  # READY even without autopilot after this
     drain_timeout_s: float = check(in_range(0.1, 600.0), 10.0)  # time for the frame in flight at shutdown
     frame_stall_s: float = check(in_range(0.1, 600.0), 5.0)  # no processed frame this long: unhealthy
+    # Frames without the camera's attitude for this long (the autopilot's, or the gimbal's): the operator is
+    # told (STATUSTEXT "SAA NO AUTOPILOT ATTITUDE: body bearings only", or GIMBAL, and when it is back).
+    attitude_lost_s: float = check(in_range(0.1, 600.0), 1.0)
     # Without attitude (a link drop) the tracker and the keyframe scan follow the background's image motion
     # (detector.egomotion) instead of taking the image as still: tracks survive the airframe's turns. The
     # camera's latency is measured with it too (camera.latency_auto); off, neither is done.

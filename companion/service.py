@@ -143,6 +143,8 @@ class Health:
     # motion (detector.egomotion), or taken as not moved (no measurement: too little texture, no fit).
     motion_frames: int = 0
     motion_unmeasured: int = 0
+    # Times the frames went without the camera's attitude for service.attitude_lost_s (the operator was told).
+    attitude_losses: int = 0
     # The camera's latency against the attitude: in use, measured (companion.latency), and how well it fits.
     camera_latency: dict[str, Any] | None = None
 
@@ -255,6 +257,9 @@ class Service:
         # A detector that keeps the camera's pace (a paced band scan) is told the rate the frames arrive at.
         self._set_camera_fps = getattr(owner, "set_camera_fps", None)
         self._motion_attitude = None  # the attitude of the last frame given to the detector
+        # The last exposure with the camera's attitude (or the first frame's), and whether its loss was told.
+        self._attitude_seen_us: int | None = None
+        self._attitude_lost = False
         self._motion_t_us: int | None = None  # and its capture time
         self._egomotion = None
         if cfg.service.image_motion:  # no corners on the view's fixed parts (detector.ignore_regions)
@@ -297,9 +302,7 @@ class Service:
         (``alert``, else "SAA CAMERA LOST: retrying")."""
         log.warning("%s", message)
         self._log_event("camera_error", message=message)
-        if self.publisher is not None:
-            with contextlib.suppress(Exception):
-                self.publisher.send_notice(alert or "SAA CAMERA LOST: retrying", SEVERITY_WARNING)
+        self._notice(alert or "SAA CAMERA LOST: retrying", SEVERITY_WARNING)
 
     # -- the loop --------------------------------------------------------------------------------------
 
@@ -480,7 +483,9 @@ class Service:
         """One processed frame; ``t_us`` its exposure on the companion's clock (the stamp less the latency)."""
         inf_ms = (time.perf_counter() - t0) * 1000
         h = self.health
-        if self.pipeline.camera_attitude(att, gimbal) is None and self._egomotion is not None:
+        known = self.pipeline.camera_attitude(att, gimbal) is not None
+        self._note_attitude(known, att is not None, t_us, frame.seq)
+        if not known and self._egomotion is not None:
             if motion is not None:
                 h.motion_frames += 1
             else:
@@ -584,6 +589,38 @@ class Service:
         with contextlib.suppress(OSError):
             d.mkdir(parents=True, exist_ok=True)
             cv2.imwrite(str(d / f"track{r.report_id:05d}-frame{frame.seq:07d}.png"), crop)
+
+    def _note_attitude(self, known: bool, airframe: bool, t_us: int, seq: int) -> None:
+        """Tell the operator when the frames have gone without the camera's attitude for
+        ``service.attitude_lost_s`` (bearings in the body frame only: no earth-frame bearings, no traffic for the
+        autopilot) and when it is back: a STATUSTEXT and a detection-log event each. Nothing without a link."""
+        if self.telemetry is None:
+            return
+        if known:
+            self._attitude_seen_us = t_us
+            if self._attitude_lost:
+                self._attitude_lost = False
+                log.info("camera attitude back at frame %d", seq)
+                self._log_event("attitude_back", frame_seq=seq, exposure_t_us=t_us)
+                self._notice("SAA attitude back: earth-frame bearings", SEVERITY_NOTICE)
+            return
+        if self._attitude_seen_us is None:
+            self._attitude_seen_us = t_us  # the first frame: counted from here
+        if self._attitude_lost or t_us - self._attitude_seen_us < self.cfg.service.attitude_lost_s * 1e6:
+            return
+        self._attitude_lost = True
+        self.health.attitude_losses += 1
+        gimbal = airframe and self.cfg.camera.gimbal == "mavlink"  # the airframe's attitude came, the gimbal's not
+        what = "gimbal" if gimbal else "autopilot"
+        log.warning("no camera attitude (from the %s) for %.1f s: bearings in the body frame only", what,
+                    (t_us - self._attitude_seen_us) / 1e6)  # fmt: skip
+        self._log_event("attitude_lost", frame_seq=seq, exposure_t_us=t_us, source=what)
+        self._notice(f"SAA NO {what.upper()} ATTITUDE: body bearings only", SEVERITY_WARNING)
+
+    def _notice(self, text: str, severity: int) -> None:
+        if self.publisher is not None:
+            with contextlib.suppress(Exception):
+                self.publisher.send_notice(text, severity)
 
     def _log_event(self, event: str, **fields: Any) -> None:
         if self.detlog is not None:

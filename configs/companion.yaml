@@ -81,6 +81,7 @@ service:
   state_dir: /var/lib/below-horizon-saa
   log_fsync_interval_s: 1.0
   snapshots: false
+  attitude_lost_s: 1.0       # frames without the camera's attitude this long: STATUSTEXT to the ground station
   image_motion: true         # without attitude (a link drop) tracks follow the background's image motion;
                              # camera.latency_auto measures with it (off: neither)
   weights_fast: true         # the width-16 model for CPU boards (SegNet-64 needs an accelerator for 15 Hz)

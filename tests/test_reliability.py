@@ -331,7 +331,8 @@ def test_reboot_after_a_short_uptime_is_caught():
 async def test_attitude_stops_detections_go_out_in_body_frame(tmp_path):
     """The autopilot keeps its heartbeat but stops ATTITUDE/ATTITUDE_QUATERNION: SAA_DETECTION keeps going
     out with body-frame bearings, EARTH_FRAME_VALID clear and NaN earth angles (the log says earth_frame
-    false); when attitude returns, earth-frame bearings come back."""
+    false); when attitude returns, earth-frame bearings come back. The ground station is told both (after
+    service.attitude_lost_s, 1 s, without attitude), and the detection log has both events."""
     fake = FakeAutopilot(synth_telemetry(60)).start()
     gcs = GroundStation()
     tel_cfg = TelemetryConfig(url=f"udpout://127.0.0.1:{fake.port}", connect_timeout_s=5.0)
@@ -360,6 +361,12 @@ async def test_attitude_stops_detections_go_out_in_body_frame(tmp_path):
         gcs.close()
         fake.stop()
     assert connected and age > 1.5  # heartbeats went on; attitude did not
+    texts = [(t, m.text) for t, m in gcs.of("STATUSTEXT", (1, 191)) if m.text.startswith("SAA ")]
+    lost = [t for t, text in texts if text == "SAA NO AUTOPILOT ATTITUDE: body bearings only"]
+    back = [t for t, text in texts if text == "SAA attitude back: earth-frame bearings"]
+    assert len(lost) == 1 and t_off + 1.0 < lost[0] < t_on and len(back) == 1 and back[0] > t_on, (texts, t_off, t_on)
+    events = [r["event"] for r in read_log(tmp_path / "log").records if r["event"].startswith("attitude_")]
+    assert events == ["attitude_lost", "attitude_back"] and read_status(tmp_path)["attitude_losses"] == 1
     during = [m for t, m in dets() if t_off + 0.5 < t < t_on]
     assert len(during) > 10
     for m in during:
