@@ -500,8 +500,9 @@ def _read_dataflash(p: Path, text: bool = False) -> FlightLog:
     if mnt:
         _mount_gimbal(log, mnt)
     elif mnt_old:
-        log.notes.append(f"MNT messages without YawE and YawB (an ArduPilot before 4.3: {', '.join(sorted(mnt_old))}) "
-                     "not read: no gimbal attitude")  # fmt: skip
+        columns = ", ".join(sorted(mnt_old))
+        log.notes.append(f"MNT messages without YawE and YawB (an ArduPilot before 4.3: {columns}) not read: no "
+                         "gimbal attitude")  # fmt: skip
     return _finish(log)
 
 
