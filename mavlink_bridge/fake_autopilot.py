@@ -32,6 +32,12 @@ from typing import Any
 from mavlink_bridge.errors import LinkError
 from mavlink_bridge.link import TlogWriter, local_port, open_link, receive
 from mavlink_bridge.signing import SigningKey, apply_signing, now_timestamp
+from mavlink_bridge.telemetry import (
+    GIMBAL_YAW_IN_EARTH_FRAME,
+    GIMBAL_YAW_IN_VEHICLE_FRAME,
+    GIMBAL_YAW_LOCK,
+    attitude_between,
+)
 from mavlink_bridge.trajectory import TelemetryRow, sample_at
 
 __all__ = ["FakeAutopilot"]
@@ -118,13 +124,6 @@ class FakeAutopilot:
         home altitude, and its gimbal's attitude where the log holds one, in the log's frame at the log's rate:
         from the autopilot's own component for a DataFlash log's MNT (ArduPilot's mount), else from a gimbal
         device (component 154). Between two reports more than 0.5 s apart the gimbal sends NaN (unknown)."""
-        from mavlink_bridge.telemetry import (
-            GIMBAL_YAW_IN_EARTH_FRAME,
-            GIMBAL_YAW_IN_VEHICLE_FRAME,
-            GIMBAL_YAW_LOCK,
-            attitude_between,
-        )
-
         rows = flight.rows()
         if len(flight.gimbal_t_us) > 1:
             ts, qs = flight.gimbal_t_us.tolist(), flight.gimbal_q
