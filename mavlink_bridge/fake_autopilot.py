@@ -4,15 +4,17 @@ It plays a telemetry file (see :mod:`mavlink_bridge.trajectory`) in real time or
 (MAV_TYPE_FIXED_WING, MAV_AUTOPILOT_ARDUPILOTMEGA) and SYSTEM_TIME at 1 Hz, ATTITUDE,
 ATTITUDE_QUATERNION and GLOBAL_POSITION_INT at every row. It answers TIMESYNC and the commands MAVSDK
 sends at connect (REQUEST_MESSAGE for AUTOPILOT_VERSION 148 and HOME_POSITION 242, command 520,
-SET_MESSAGE_INTERVAL) with COMMAND_ACK, records every frame it receives to a ``.tlog`` it writes itself,
-decodes the ``saa`` dialect, and optionally signs and checks signatures like a signed autopilot.
+SET_MESSAGE_INTERVAL) with COMMAND_ACK (those for another component are not its to answer), records
+every frame it receives to a ``.tlog`` it writes itself, decodes the ``saa`` dialect, and optionally signs
+and checks signatures like a signed autopilot.
 
 Its clock: ``time_boot_ms`` counts from :attr:`FakeAutopilot.boot_monotonic_s`, on the same monotonic clock
 as the companion (same machine), so a test knows the true autopilot-to-companion offset. A row is stamped
 with the instant it is due (``start + (t_us - t0) / speed``), not the instant the thread got round to it.
 
 Faults for tests: :meth:`FakeAutopilot.reboot` goes silent for a while and restarts ``time_boot_ms`` at
-zero (the file keeps playing on the same timeline, so :meth:`truth_attitude` stays the truth), and
+zero (the file keeps playing on the same timeline, so :meth:`truth_attitude` stays the truth),
+:meth:`FakeAutopilot.reboot_gimbal` does the same to a gimbal device of its own alone, and
 :attr:`FakeAutopilot.attitude_enabled` set to False stops ATTITUDE and ATTITUDE_QUATERNION while heartbeats
 and position go on.
 """
@@ -117,6 +119,9 @@ class FakeAutopilot:
         self.attitude_enabled = True  # False: no ATTITUDE / ATTITUDE_QUATERNION (heartbeats, position go on)
         self.reboots = 0
         self._silent_until = 0.0
+        # A gimbal device of its own keeps the autopilot's boot clock until it reboots alone (reboot_gimbal).
+        self._gimbal_boot_s: float | None = None
+        self._gimbal_silent_until = 0.0
 
     @classmethod
     def from_flight_log(cls, flight: Any, url: str = "udpin:127.0.0.1:0", **kw: Any) -> FakeAutopilot:
@@ -205,6 +210,20 @@ class FakeAutopilot:
         self._silent_until = now + offline_s
         self.boot_monotonic_s = now + offline_s
         self.reboots += 1
+
+    def reboot_gimbal(self, offline_s: float = 0.0) -> None:
+        """The gimbal device alone reboots (its own power or cable): it sends and answers nothing for
+        ``offline_s``, then its status's ``time_boot_ms`` starts from zero on its own clock, at its own rate
+        (the interval it was granted forgotten). The autopilot goes on."""
+        if self.gimbal is None or self.gimbal_component == self.component_id:
+            raise ValueError("no gimbal device of its own to reboot (the autopilot drives the mount: reboot() it)")
+        if offline_s < 0:
+            raise ValueError("offline_s must be >= 0")
+        self.gimbal_every = self._default_gimbal_every
+        self.intervals.pop((self.gimbal_component, 285), None)
+        now = time.monotonic()
+        self._gimbal_silent_until = now + offline_s
+        self._gimbal_boot_s = now + offline_s
 
     # -- truth for tests -------------------------------------------------------------------------------
 
@@ -300,6 +319,8 @@ class FakeAutopilot:
             return None
         target = int(getattr(m, "target_component", 0))
         if target == self.gimbal_component or (target == 0 and self.gimbal_component == self.component_id):
+            if time.monotonic() < self._gimbal_silent_until:  # the gimbal device is rebooting
+                return None
             return self._set_gimbal_interval(m)
         if target in (0, self.component_id):  # the autopilot, whose gimbal device sends the status itself
             return False
@@ -354,10 +375,12 @@ class FakeAutopilot:
             )  # fmt: skip
         )
         self._row_count += 1
-        if self.gimbal is not None and self.gimbal_every is not None and self._row_count % self.gimbal_every == 0:
+        if (self.gimbal is not None and self.gimbal_every is not None and self._row_count % self.gimbal_every == 0
+                and due >= self._gimbal_silent_until):  # fmt: skip
             q, flags = self.gimbal(r)
+            gms = ms if self._gimbal_boot_s is None else max(0, int(round((due - self._gimbal_boot_s) * 1000)))
             self._send_as(self.gimbal_component, mav.gimbal_device_attitude_status_encode(
-                0, 0, ms, flags, [float(c) for c in q], math.nan, math.nan, math.nan, 0, math.nan, math.nan, 0))
+                0, 0, gms, flags, [float(c) for c in q], math.nan, math.nan, math.nan, 0, math.nan, math.nan, 0))
         if self.terrain_amsl_m is not None:
             self._send(mav.altitude_encode(int(ms * 1000), r.alt_m, r.alt_m, r.alt_m, r.alt_m - self.home_alt_m,
                                            r.alt_m - self.terrain_amsl_m, r.alt_m - self.terrain_amsl_m))  # fmt: skip
@@ -405,6 +428,8 @@ class FakeAutopilot:
                 answer = self.gimbal_component if m.target_component == self.gimbal_component else self.component_id
                 self._send_as(answer, mav.command_ack_encode(m.command, 0 if gimbal else 3, 0, 0, *src))
                 return
+            if getattr(m, "target_component", 0) not in (0, self.component_id):
+                return  # for another component (or one rebooting): an autopilot routes it on, it does not answer
             ok = m.command in _ACCEPTED_COMMANDS and not (m.command == 511 and int(m.param1) in self.refuse_intervals)
             self._send(mav.command_ack_encode(m.command, 0 if ok else 3, 0, 0, *src))
             wanted = int(m.param1) if m.command == 512 else (148 if m.command == 520 else None)

@@ -30,7 +30,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -108,9 +108,16 @@ GIMBAL_YAW_IN_EARTH_FRAME = 64
 GIMBAL_STATUS_MSG_ID = 285  # GIMBAL_DEVICE_ATTITUDE_STATUS
 MAV_CMD_SET_MESSAGE_INTERVAL = 511
 AUTOPILOT_COMPONENT = 1  # MAV_COMP_ID_AUTOPILOT1
-_ASK_AGAIN = -1  # on the gimbal-rate queue: the autopilot rebooted, ask every component again
+# A gimbal component whose status comes back after this long a silence may have restarted: asked again.
+GIMBAL_SILENCE_S = 3.0
 MAV_RESULT = {1: "TEMPORARILY_REJECTED", 2: "DENIED", 3: "UNSUPPORTED", 4: "FAILED", 6: "CANCELLED"}
 
+
+class _AskAgain(NamedTuple):
+    """On the gimbal-rate queue: ask a component again (its clock started again, or its status came back
+    after a silence), or every one (``None``: the autopilot rebooted)."""
+
+    component: int | None = None
 
 
 def gimbal_earth_frame(flags: int) -> bool:
@@ -288,6 +295,7 @@ class TelemetryLink:
         self.gimbal_buffer = AttitudeBuffer(cfg.ring_size, int(cfg.stale_gimbal_s * 1e6))
         self._gimbal_earth: bool | None = None
         self._gimbal_mappers: dict[tuple[int, int], TimeMapper] = {}
+        self._gimbal_last: dict[tuple[int, int], int] = {}  # sender -> its newest status's arrival us
         self._gimbal_received = 0
 
     # -- what the service reads ------------------------------------------------------------------------
@@ -360,24 +368,34 @@ class TelemetryLink:
         self._add(euler_to_quaternion(roll_deg, pitch_deg, yaw_deg), autopilot_us, arrival_us)
 
     def on_gimbal(self, q: Sequence[float], flags: int, sender_us: int, arrival_us: int,
-                  sender: tuple[int, int] = (1, 154)) -> None:  # fmt: skip
+                  sender: tuple[int, int] = (1, 154)) -> bool:  # fmt: skip
         """One GIMBAL_DEVICE_ATTITUDE_STATUS: ``q`` in the earth frame (flag YAW_IN_EARTH_FRAME, or the older
         YAW_LOCK without either frame flag) or the vehicle frame, stamped ``sender_us`` (its ``time_boot_ms``)
         by the ``sender`` (system, component) on its own clock (0: unknown, the arrival is used). A NaN
-        quaternion (a gimbal that does not know) is ignored."""
+        quaternion (a gimbal that does not know) is ignored.
+
+        True where the sender has started again: its clock restarted (it rebooted), or its status comes after
+        more than ``GIMBAL_SILENCE_S`` without one (a gimbal stamping no time that rebooted, a cable replugged):
+        either way it has forgotten the rate it was asked for."""
+        sender = (int(sender[0]), int(sender[1]))
+        last = self._gimbal_last.get(sender)
+        self._gimbal_last[sender] = arrival_us
+        again = last is not None and arrival_us - last > GIMBAL_SILENCE_S * 1e6
+        if sender_us > 0:
+            mapper = self._gimbal_mappers.setdefault(sender, TimeMapper(self.cfg.offset_window_s))
+            reboots = mapper.reboots
+            mapper.update(sender_us, arrival_us)
+            again = again or mapper.reboots != reboots
         if len(q) != 4 or not all(math.isfinite(c) for c in q) or not any(q):
-            return
+            return again
         earth = gimbal_earth_frame(flags)
         if self._gimbal_earth is not None and earth != self._gimbal_earth:  # another frame: no slerp across it
             self.gimbal_buffer = AttitudeBuffer(self.cfg.ring_size, int(self.cfg.stale_gimbal_s * 1e6))
         self._gimbal_earth = earth
-        t = arrival_us
-        if sender_us > 0:
-            mapper = self._gimbal_mappers.setdefault(tuple(sender), TimeMapper(self.cfg.offset_window_s))
-            mapper.update(sender_us, arrival_us)
-            t = mapper.to_local(sender_us)
+        t = self._gimbal_mappers[sender].to_local(sender_us) if sender_us > 0 else arrival_us
         if self.gimbal_buffer.add(Attitude(normalize(tuple(float(c) for c in q)), t)):
             self._gimbal_received += 1
+        return again
 
     def _add(self, q: tuple[float, float, float, float], autopilot_us: int, arrival_us: int) -> None:
         self.mapper.update(autopilot_us, arrival_us)
@@ -427,7 +445,7 @@ class TelemetryLink:
         tasks: list[asyncio.Task] = []
         rates: asyncio.Task | None = None
         gimbal_rates: asyncio.Task | None = None
-        senders: asyncio.Queue[int | None] = asyncio.Queue()  # gimbal components to ask for their rate
+        senders: asyncio.Queue[int | _AskAgain | None] = asyncio.Queue()  # gimbal components to ask their rate
         try:
             try:
                 await mavsdk.add_any_connection(self.cfg.url)
@@ -501,7 +519,7 @@ class TelemetryLink:
             if self._rates_ending:
                 return
             log.warning("autopilot %s rebooted: asking its stream rates again", self._autopilot_id)
-            senders.put_nowait(_ASK_AGAIN)
+            senders.put_nowait(_AskAgain())
 
     async def _request_rates(self, tel: Any) -> None:
         """Ask the autopilot for ``attitude_rate_hz`` ATTITUDE_QUATERNION (else ATTITUDE) and
@@ -545,8 +563,8 @@ class TelemetryLink:
         """GIMBAL_DEVICE_ATTITUDE_STATUS at ``gimbal_rate_hz`` (MAV_CMD_SET_MESSAGE_INTERVAL through MAVSDK,
         which resends it until an ACK comes): asked of the autopilot's component at connection (ArduPilot
         sends the status for a mount it drives) and of each other component whose status arrives (``senders``:
-        a gimbal device streams its own), every one again after an autopilot reboot (``_ASK_AGAIN``); None
-        ends. Each answer is logged and in the health."""
+        a gimbal device streams its own), again after it starts again, every one after an autopilot reboot
+        (``_AskAgain``); None ends. Each answer is logged and in the health."""
         from mavsdk.plugins.mavlink_direct import MavlinkMessage
 
         rate = self.cfg.gimbal_rate_hz
@@ -555,13 +573,17 @@ class TelemetryLink:
         todo: list[int] = [AUTOPILOT_COMPONENT]
         while True:
             if not todo:
-                component = await senders.get()
-                if component is None:
+                item = await senders.get()
+                if item is None:
                     return
-                if component == _ASK_AGAIN:  # the autopilot rebooted: every component asked again
-                    todo, answers = sorted(answers.keys() | {AUTOPILOT_COMPONENT}), {}
+                if isinstance(item, _AskAgain):
+                    if item.component is None:  # the autopilot rebooted: every component asked again
+                        todo, answers = sorted(answers.keys() | {AUTOPILOT_COMPONENT}), {}
+                    else:
+                        answers.pop(item.component, None)
+                        todo = [item.component]
                     continue
-                todo = [component]
+                todo = [item]
             component = todo.pop(0)
             if component not in answers:
                 if self._rates_ending:
@@ -675,13 +697,15 @@ class TelemetryLink:
     async def _consume_gimbal(self, direct: Any, senders: asyncio.Queue) -> None:
         """GIMBAL_DEVICE_ATTITUDE_STATUS of the autopilot's system (from its gimbal device, or from the
         autopilot for a gimbal it drives), through MAVSDK's raw message subscription; each new sending
-        component goes to ``senders`` once (to be asked for the rate)."""
+        component goes to ``senders`` once (to be asked for the rate), and again when it starts again (a gimbal
+        device rebooting on its own; the autopilot's own reboot is seen on its attitude clock)."""
         seen: set[int] = set()
         try:
             async for m in direct.subscribe_message("GIMBAL_DEVICE_ATTITUDE_STATUS"):
                 if self._autopilot_id is not None and m.system_id != self._autopilot_id:
                     continue
-                if m.component_id not in seen:
+                first = m.component_id not in seen
+                if first:
                     seen.add(m.component_id)
                     senders.put_nowait(int(m.component_id))
                 try:
@@ -690,7 +714,10 @@ class TelemetryLink:
                 except (ValueError, KeyError, TypeError) as e:
                     log.warning("%s: GIMBAL_DEVICE_ATTITUDE_STATUS not understood (%s)", self.cfg.url, e)
                     continue
-                self.on_gimbal(q, flags, boot_ms * 1000, self._clock(), (m.system_id, m.component_id))
+                again = self.on_gimbal(q, flags, boot_ms * 1000, self._clock(), (m.system_id, m.component_id))
+                if again and not first and m.component_id != AUTOPILOT_COMPONENT:
+                    log.warning("gimbal component %d started again: asking its rate again", m.component_id)
+                    senders.put_nowait(_AskAgain(int(m.component_id)))
         except asyncio.CancelledError:
             raise
         except Exception as e:  # the camera's attitude is then unknown: bearings go out in body frame

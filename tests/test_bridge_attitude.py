@@ -16,7 +16,8 @@ from mavlink_bridge.attitude import (
     quaternion_to_matrix,
     slerp,
 )
-from mavlink_bridge.telemetry import AttitudeBuffer, TimeMapper
+from mavlink_bridge.config import TelemetryConfig
+from mavlink_bridge.telemetry import AttitudeBuffer, TelemetryLink, TimeMapper
 
 
 def test_euler_quaternion_round_trip_matches_mavlink_convention():
@@ -108,6 +109,28 @@ def test_time_mapper_forgets_outside_its_window():
         m.update(i * 10_000, i * 10_000 + 1_500)  # delta 1500 for 2 s
     assert m.offset_us == 1_500
     assert math.isclose(m.window_us, 1e6)
+
+
+def test_a_gimbal_that_starts_again_is_told_apart_from_one_that_goes_on():
+    """on_gimbal says when a gimbal component has started again (it has then forgotten the rate it was
+    asked for): its clock going back (a reboot), or, for a gimbal stamping no time, its status coming back
+    after more than 3 s of silence. Steady statuses, a gap of 2 s, a second component's first status and a
+    NaN attitude (a gimbal that does not know) are not a start; the samples are kept either way."""
+    link = TelemetryLink(TelemetryConfig(url="udpin://127.0.0.1:0"), gimbal=True)
+    q, flags = (1.0, 0.0, 0.0, 0.0), 32
+    t0 = 10_000_000_000  # companion us
+    starts = [link.on_gimbal(q, flags, 600_000_000 + i * 50_000, t0 + i * 50_000, (1, 154)) for i in range(40)]
+    assert not any(starts) and link.health().gimbal_received == 40
+    t = t0 + 40 * 50_000
+    assert not link.on_gimbal(q, flags, 600_000_000 + 40 * 50_000 + 2_000_000, t + 2_000_000, (1, 154))  # a 2 s gap
+    assert link.on_gimbal(q, flags, 300_000, t + 3_000_000, (1, 154))  # its clock from zero: rebooted
+    assert not link.on_gimbal(q, flags, 350_000, t + 3_050_000, (1, 154))
+    assert not link.on_gimbal((math.nan,) * 4, flags, 400_000, t + 3_100_000, (1, 154))
+    # A gimbal stamping no time (time_boot_ms 0): only a silence of more than 3 s tells.
+    assert not link.on_gimbal(q, flags, 0, t + 4_000_000, (1, 155))
+    assert not link.on_gimbal(q, flags, 0, t + 6_900_000, (1, 155))
+    assert link.on_gimbal(q, flags, 0, t + 10_000_000, (1, 155))
+    assert link.health().gimbal_received == 40 + 3 + 3
 
 
 def test_reads_the_simulators_telemetry_file(tmp_path):

@@ -181,6 +181,31 @@ async def test_a_gimbal_device_of_its_own_is_asked_when_its_status_arrives():
         assert fake.intervals == {} and not [a for a in _interval_requests(fake) if a[0] == 285]
 
 
+async def test_a_gimbal_device_that_reboots_alone_is_asked_for_its_rate_again():
+    """A gimbal device (component 154) that reboots on its own power while the autopilot goes on: silent for
+    1 s, then its clock from zero at its own 2 Hz, the 25 Hz it was granted forgotten. The link sees its
+    clock start again and asks it again (the autopilot is not asked again), after which its samples come 25
+    a second again."""
+    import time
+
+    rows = synth_telemetry(40)
+    with FakeAutopilot(rows, gimbal=lambda r: ((1.0, 0.0, 0.0, 0.0), 32), gimbal_every=25,
+                       boot_monotonic_s=time.monotonic() - 600.0) as fake:  # fmt: skip
+        async with Running(f"udpout://127.0.0.1:{fake.port}", gimbal=True, gimbal_rate_hz=25.0) as link:
+            assert await _until(lambda: fake.intervals == {(154, 285): 40_000}, 15)
+            assert await _until(lambda: "from component 154" in link.health().stream_rates.get("gimbal", ""), 15)
+            before = len(_interval_requests(fake))
+            fake.reboot_gimbal(offline_s=1.0)
+            assert fake.intervals == {}
+            assert await _until(lambda: fake.intervals == {(154, 285): 40_000}, 15)
+            assert _interval_requests(fake)[before:] == [(285, 40_000)]  # the gimbal only, once
+            assert link.health().clock_resets == 0  # the autopilot did not reboot
+            await asyncio.sleep(0.5)
+            n0 = link.health().gimbal_received
+            await asyncio.sleep(2.0)
+            assert link.health().gimbal_received - n0 >= 35  # 50 at 25 Hz; 4 at its own 2 Hz
+
+
 async def test_a_recorded_flights_dataflash_log_played_to_mavsdk(tmp_path):
     """``companion fake-autopilot --telemetry 00000042.BIN``: the fake plays an ArduPilot DataFlash log
     (tests/flightlogs.py) at its ATT rate, and MAVSDK reads back the log's attitude within 0.1 deg and its
