@@ -57,18 +57,25 @@ def default_timestamp_file(system_id: int, component_id: int) -> Path:
 
 class AlertLimiter:
     """Per-track STATUSTEXT policy: once at confirmation, again when the text (the threat) changes, and
-    never more often than ``min_interval_s`` for one track."""
+    never more often than ``min_interval_s`` for one track, except that a more urgent alert (a lower
+    MAV_SEVERITY: TRAFFIC to COLLISION, COLLISION to one under 20 s) goes out at once: at a closing speed
+    of 120 m/s the interval is 1.2 km, too long for the operator to hear of a collision course late. So a
+    track sends at most three alerts in an interval (WARNING, CRITICAL, ALERT)."""
 
     def __init__(self, min_interval_s: float) -> None:
         self.min_interval_s = min_interval_s
-        self._last: dict[int, tuple[str, float]] = {}
+        self._last: dict[int, tuple[str, float, int]] = {}
 
-    def allow(self, track_id: int, text: str, now_s: float) -> bool:
-        """Whether an alert ``text`` for ``track_id`` should go out at ``now_s``; records it if so."""
+    def allow(self, track_id: int, text: str, now_s: float, severity: int = 4) -> bool:
+        """Whether an alert ``text`` of MAV_SEVERITY ``severity`` for ``track_id`` should go out at
+        ``now_s``; records it if so."""
         last = self._last.get(track_id)
-        if last is not None and (last[0] == text or now_s - last[1] < self.min_interval_s):
-            return False
-        self._last[track_id] = (text, now_s)
+        if last is not None:
+            if last[0] == text:
+                return False
+            if severity >= last[2] and now_s - last[1] < self.min_interval_s:
+                return False
+        self._last[track_id] = (text, now_s, severity)
         return True
 
     def forget(self, track_id: int) -> None:
@@ -215,7 +222,7 @@ class Publisher:
         """STATUSTEXT ``text`` for a track if the rate limit allows it; returns whether it was sent."""
         msg = encode_statustext(self._d, text, severity)  # validate first: a bad alert is a bug, not a skip
         now = self._clock() if now_s is None else now_s
-        if not self.alerts.allow(track_id, text, now):
+        if not self.alerts.allow(track_id, text, now, severity):
             self.suppressed_alerts += 1
             return False
         return self._send(msg, lambda c: c.statustext) > 0

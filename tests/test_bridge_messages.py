@@ -139,6 +139,21 @@ def test_alert_limiter_once_then_on_change_at_most_every_interval():
     assert lim.allow(7, "TRAFFIC 2 o'clock low ~1.5km T7", 11.0)
 
 
+def test_a_more_urgent_alert_is_not_held_back_by_the_interval():
+    """A track that turns into a collision course is said at once (CRITICAL after WARNING, ALERT after
+    CRITICAL), not up to min_interval_s later; a less urgent or equally urgent change still waits."""
+    lim = AlertLimiter(10.0)
+    assert lim.allow(3, "TRAFFIC 12 o'clock level ~3.2km T3", 0.0, 4)
+    assert not lim.allow(3, "TRAFFIC 12 o'clock low ~3.0km T3", 0.3, 4)
+    assert lim.allow(3, "COLLISION 12 o'clock low ~3.0km T3", 0.5, 2)
+    assert not lim.allow(3, "COLLISION 12 o'clock low ~2.9km T3", 1.0, 2)
+    assert not lim.allow(3, "TRAFFIC 12 o'clock low ~2.9km T3", 1.5, 4)  # less urgent: waits
+    assert lim.allow(3, "COLLISION 12 o'clock low ~2.0km T3", 2.0, 1)
+    assert not lim.allow(3, "COLLISION 12 o'clock low ~1.0km T3", 9.0, 1)
+    assert lim.allow(3, "TRAFFIC 12 o'clock low ~900m T3", 12.5, 4)  # after the interval
+    assert lim.allow(3, "COLLISION 12 o'clock low ~800m T3", 12.6, 1)  # and straight back up
+
+
 def test_config_follows_the_project_convention():
     """The companion's loader walks YAML into BridgeConfig: lists of links, errors that name the key."""
     cfg = load_section(
