@@ -65,7 +65,10 @@ class ThreatConfig:
 
     assumed_span_m: float = check(in_range(0.5, 100.0), 10.0)
     span_sigma_m: float = check(in_range(0.0, 50.0), 2.5)
-    history_s: float = check(in_range(0.2, 60.0), 3.0)  # fitting window for tau and bearing rates
+    history_s: float = check(in_range(0.2, 60.0), 3.0)  # fitting window for the bearing rates
+    # Fitting window for range and tau from the angular size's trend (robust: a blob that is a fragment of the
+    # airframe in a few frames does not move it); longer than history_s, as the size changes slowly.
+    size_history_s: float = check(in_range(0.2, 60.0), 6.0)
     max_los_rate_deg_s: float = check(in_range(0.0, 90.0), 0.5)
     max_tau_s: float = check(in_range(1.0, 3600.0), 120.0)
 

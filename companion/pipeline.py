@@ -27,12 +27,16 @@ from companion.geometry import (
     pixel_bearing,
 )
 from companion.threat import (
+    NMAC_M,
+    CollisionLatch,
     alert_severity,
     alert_text,
     angular_size_deg,
     bearing_rate_deg_s,
     collision_course,
+    fit_rate,
     range_from_angular_size,
+    size_trend,
     tau_s,
     traffic_motion,
 )
@@ -61,6 +65,9 @@ REPORT_ID_MAX = 65535
 # Below this apparent size (px) the range estimate is too coarse for ADS-B traffic or the operator's alert
 # (one pixel of a 3 px blob is a third of the range); SAA_DETECTION still carries it with its sigma.
 MIN_RANGE_PX = 6.0
+# How far (m/s) the ranges a track's traffic positions were placed at may move otherwise than the size trend
+# says, beyond twice the trend's error, before the positions' motion is taken for the blob's and not sent.
+RDOT_SLACK_M_S = 5.0
 
 
 def intrinsics_for(cam: CameraConfig) -> CameraIntrinsics:
@@ -98,11 +105,14 @@ class TrackReport:
 
 @dataclass
 class _Hist:
-    t: deque
-    size: deque
+    t: deque  # bearing times over threat.history_s
     az: deque
     el: deque
+    size_t: deque  # angular size times over threat.size_history_s
+    size: deque
     pos: deque  # (t_s, lat, lon, alt) of the target estimate
+    rng: deque  # the range each was placed at
+    collision: CollisionLatch
 
 
 class Pipeline:
@@ -126,6 +136,7 @@ class Pipeline:
         self.threat = threat
         self.ground = ground
         self.k = intrinsics_for(camera)
+        self._pixel_deg = angular_size_deg(1.0, self.k.fx_px)  # a whole pixel of blob size, in degrees
         self.mount = mount_for(camera)
         self._gimbal = camera.gimbal
         gate = self._confirm_gate if ground is not None and (ground.reject or ground.reject_view_fixed) else None
@@ -353,36 +364,57 @@ class Pipeline:
             size_deg = angular_size_deg(size_px, self.k.fx_px)
             h = self._hist.get(tr.track_id)
             if h is None:
-                h = self._hist[tr.track_id] = _Hist(deque(), deque(), deque(), deque(), deque())
+                h = self._hist[tr.track_id] = _Hist(deque(), deque(), deque(), deque(), deque(), deque(), deque(),
+                                                    CollisionLatch())  # fmt: skip
             az = bearing.azimuth_deg if bearing.earth_frame else bearing.azimuth_body_deg
             el = bearing.elevation_deg if bearing.earth_frame else bearing.elevation_body_deg
             h.t.append(t_s)
-            h.size.append(size_deg)
             h.az.append(az)
             h.el.append(el)
             while h.t and t_s - h.t[0] > self.threat.history_s:
                 h.t.popleft()
-                h.size.popleft()
                 h.az.popleft()
                 h.el.popleft()
+            h.size_t.append(t_s)
+            h.size.append(size_deg)
+            while h.size_t and t_s - h.size_t[0] > self.threat.size_history_s:
+                h.size_t.popleft()
+                h.size.popleft()
             if not tr.confirmed:
                 continue
             rid = self.report_id(tr.track_id)
-            rng = range_from_angular_size(size_deg, self.threat.assumed_span_m, self.threat.span_sigma_m)
-            tau = tau_s(list(h.t), list(h.size))
+            # Range and tau from the size's trend over the last seconds, not the frame's own blob (a fragment
+            # of the airframe reads as several times the range); the frame's size until there are enough.
+            trend = size_trend(list(h.size_t), list(h.size), quantum_deg=self._pixel_deg)
+            trend_deg = 1.0 / trend.inv if trend is not None and trend.inv > 0 else size_deg
+            trend_px = 2.0 * self.k.fx_px * math.tan(math.radians(trend_deg) / 2.0)
+            rng = range_from_angular_size(trend_deg, self.threat.assumed_span_m, self.threat.span_sigma_m)
+            tau = tau_s(list(h.size_t), list(h.size), trend=trend) if trend is not None else None
             rates = bearing_rate_deg_s(list(h.t), list(h.az), list(h.el))
             az_rate, el_rate = rates if rates is not None else (None, None)
             range_m = rng.range_m if rng is not None else None
-            collision = collision_course(az_rate, el_rate, el, tau, range_m, self.threat.max_los_rate_deg_s,
-                                         self.threat.max_tau_s)  # fmt: skip
+            within = [collision_course(az_rate, el_rate, el, tau, range_m, self.threat.max_los_rate_deg_s,
+                                       self.threat.max_tau_s, NMAC_M * k) for k in (1.0, h.collision.clear_factor)]
+            collision = h.collision.update(t_s, *within)  # fmt: skip
             traffic = None
-            if bearing.earth_frame and position is not None and rng is not None and size_px >= MIN_RANGE_PX:
+            if bearing.earth_frame and position is not None and rng is not None and trend_px >= MIN_RANGE_PX:
                 lat, lon, alt = destination_point(position.lat_deg, position.lon_deg, position.alt_amsl_m,
                                                   bearing.azimuth_deg, bearing.elevation_deg, rng.range_m)  # fmt: skip
                 h.pos.append((t_s, lat, lon, alt))
+                h.rng.append(rng.range_m)
                 while h.pos and t_s - h.pos[0][0] > self.threat.history_s:
                     h.pos.popleft()
-                motion = traffic_motion(list(h.pos))
+                    h.rng.popleft()
+                # How well the motion along the line of sight is known: the size trend's error and the span's.
+                rdot, rdot_sigma = trend.range_rate(rng.range_m) if trend is not None else (0.0, math.inf)
+                rel = self.threat.span_sigma_m / self.threat.assumed_span_m
+                motion = traffic_motion(list(h.pos), range_rate_sigma_m_s=math.hypot(rdot_sigma, rel * rdot))
+                # The ranges the positions were placed at must move as the trend says: where they do not, the
+                # blob's size is drifting from the airframe's (up close a blob under half the airframe, which
+                # puts a closing aircraft further away frame by frame), and the positions' motion is not its.
+                drift = fit_rate([p[0] for p in h.pos], list(h.rng))
+                if motion is not None and (drift is None or abs(drift[1] - rdot) > 2.0 * rdot_sigma + RDOT_SLACK_M_S):
+                    motion = None
                 traffic = TrafficReport(
                     rid, lat, lon, alt,
                     heading_deg=motion[0] if motion else None,
@@ -407,7 +439,7 @@ class Pipeline:
                 elevation_rate_deg_s=el_rate,
                 collision_course=collision,
             )
-            shown = range_m if size_px >= MIN_RANGE_PX else None
+            shown = range_m if trend_px >= MIN_RANGE_PX else None
             text = alert_text(rid, bearing.azimuth_body_deg, bearing.elevation_body_deg, shown, collision)
             reports.append(
                 TrackReport(tr, bearing, size_deg, range_m, det.range_sigma_m, tau, az_rate, el_rate, collision, det,

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from companion.config import CameraConfig, CompanionConfig, ServiceConfig, timed_tracker
-from companion.geometry import angle_between_deg
+from companion.geometry import angle_between_deg, destination_point, ned_offset_m
 from companion.pipeline import TrackReport
 from companion.service import Health
 from companion.sources import Frame, IterableSource
@@ -330,21 +330,68 @@ def replay(
     return res
 
 
-def bearing_errors_deg(res: ReplayResult, max_px: float = 30.0) -> list[float]:
-    """The angle between each earth-frame report's bearing and the true direction to the aircraft it shows
-    (the visible aircraft whose true centroid is nearest the track's, within ``max_px``), in degrees."""
+def _shown(res: ReplayResult, pos: int, r: TrackReport, max_px: float = 30.0) -> dict[str, Any] | None:
+    """The aircraft a report shows: the visible one whose true centroid is nearest the track's, within
+    ``max_px`` (None: none, or no truth for the frame)."""
+    if pos < 0:
+        return None
+    x, y = r.track.centroid_x_px, r.track.centroid_y_px
+    near = [(math.hypot(a["centroid_x_px"] - x, a["centroid_y_px"] - y), a) for a in res.truth[pos]["aircraft"]
+            if a.get("visible") and a.get("centroid_x_px") is not None]  # fmt: skip
+    dist, a = min(near, key=lambda d: d[0], default=(math.inf, None))
+    return a if dist <= max_px else None
+
+
+def bearing_errors_deg(res: ReplayResult) -> list[float]:
+    """The angle between each earth-frame report's bearing and the true direction to the aircraft it shows,
+    in degrees."""
     out = []
     for pos, r in res.reports:
-        b = r.bearing
-        if not b.earth_frame or pos < 0:
-            continue
-        x, y = r.track.centroid_x_px, r.track.centroid_y_px
-        near = [(math.hypot(a["centroid_x_px"] - x, a["centroid_y_px"] - y), a) for a in res.truth[pos]["aircraft"]
-                if a.get("visible") and a.get("centroid_x_px") is not None]  # fmt: skip
-        dist, a = min(near, key=lambda d: d[0], default=(math.inf, None))
-        if dist <= max_px:
-            out.append(angle_between_deg(b.azimuth_deg, b.elevation_deg, a["az_ned_deg"], a["el_ned_deg"]))
+        a = _shown(res, pos, r) if r.bearing.earth_frame else None
+        if a is not None:
+            out.append(angle_between_deg(r.bearing.azimuth_deg, r.bearing.elevation_deg, a["az_ned_deg"],
+                                         a["el_ned_deg"]))  # fmt: skip
     return out
+
+
+def traffic_errors(res: ReplayResult, half_span: int = 7) -> dict[str, Any] | None:
+    """The ADS-B traffic estimates (every report's, sent or not) against the truth: the horizontal distance
+    from the aircraft's true place (own position from the replayed telemetry, plus its true direction and
+    range), and, for those sent with a heading and speed, the heading's error and the speed against the
+    true ground speed (over ``half_span`` frames either side). None without traffic or telemetry."""
+    rows = getattr(res.fake, "rows", None)
+    if not rows:
+        return None
+    t_row = np.array([r.t_us for r in rows], dtype=float)
+    own = np.array([(r.lat_deg, r.lon_deg, r.alt_m) for r in rows], dtype=float)
+
+    def true_place(p: int, aircraft_id: int) -> tuple[float, float] | None:
+        a = next((a for a in res.truth[p]["aircraft"] if a["id"] == aircraft_id), None)
+        if a is None or a.get("az_ned_deg") is None:
+            return None
+        lat, lon, alt = (float(np.interp(res.truth[p]["t_us"], t_row, own[:, i])) for i in range(3))
+        return destination_point(lat, lon, alt, a["az_ned_deg"], a["el_ned_deg"], a["range_m"])[:2]
+
+    place, heading, speed = [], [], []
+    for pos, r in res.reports:
+        tr = r.traffic
+        a = _shown(res, pos, r) if tr is not None else None
+        here = true_place(pos, a["id"]) if a is not None else None
+        if here is None:
+            continue
+        place.append(math.hypot(*ned_offset_m(here[0], here[1], tr.lat_deg, tr.lon_deg)))
+        lo, hi = max(0, pos - half_span), min(len(res.truth) - 1, pos + half_span)
+        ends = true_place(lo, a["id"]), true_place(hi, a["id"])
+        if tr.heading_deg is None or tr.hor_speed_m_s is None or None in ends or hi == lo:
+            continue
+        north, east = ned_offset_m(ends[0][0], ends[0][1], ends[1][0], ends[1][1])
+        dt = (res.truth[hi]["t_us"] - res.truth[lo]["t_us"]) / 1e6
+        course = math.degrees(math.atan2(east, north)) % 360.0
+        heading.append(abs((tr.heading_deg - course + 180.0) % 360.0 - 180.0))
+        speed.append((tr.hor_speed_m_s, math.hypot(north, east) / dt))
+    if not place:
+        return None
+    return {"n": len(place), "place_m": place, "heading_err_deg": heading, "speed_m_s": speed}
 
 
 def _truth_range_at(res: ReplayResult, pos: int, aircraft_id: int) -> float | None:
@@ -390,6 +437,17 @@ def print_summary(res: ReplayResult, cfg: CompanionConfig) -> None:
     if errs:
         print(f"  earth-frame bearings against the truth: p50 {np.percentile(errs, 50):.3f} deg, p95 "
               f"{np.percentile(errs, 95):.3f} deg over {len(errs)} reports")  # fmt: skip
+    tr = traffic_errors(res)
+    if tr is not None:
+        line = (f"  traffic estimates against the truth: place p50 {np.percentile(tr['place_m'], 50):.0f} m, "
+                f"p95 {np.percentile(tr['place_m'], 95):.0f} m over {tr['n']}; a heading and speed in "
+                f"{len(tr['heading_err_deg'])}")  # fmt: skip
+        if tr["heading_err_deg"]:
+            h, sp = np.array(tr["heading_err_deg"]), np.array(tr["speed_m_s"])
+            line += (f", heading within 30 deg of the course in {int(np.sum(h <= 30))}, more than 90 deg off in "
+                     f"{int(np.sum(h > 90))}, speed p50 {np.median(sp[:, 0]):.0f} m/s (true "
+                     f"{np.median(sp[:, 1]):.0f})")  # fmt: skip
+        print(line)
     got = ", ".join(f"{k} {v}" for k, v in sorted(res.received.items()) if k in
                     ("SAA_DETECTION", "ADSB_VEHICLE", "STATUSTEXT", "HEARTBEAT"))  # fmt: skip
     print(f"  the autopilot received: {got}")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -19,9 +20,12 @@ __all__ = [
     "range_from_angular_size",
     "angular_size_deg",
     "fit_rate",
+    "size_trend",
+    "SizeTrend",
     "tau_s",
     "bearing_rate_deg_s",
     "collision_course",
+    "CollisionLatch",
     "clock_position",
     "alert_text",
     "alert_severity",
@@ -76,20 +80,75 @@ def fit_rate(times_s: Sequence[float], values: Sequence[float]) -> tuple[float, 
     return float(intercept), float(slope)
 
 
-def tau_s(
-    times_s: Sequence[float], sizes_deg: Sequence[float], min_samples: int = 5, max_tau_s: float = 600.0
-) -> float | None:
-    """Time to collision theta / theta_dot from the growth of the angular size; None unless it grows.
+MAX_TREND_SAMPLES = 96  # the newest samples a size trend is fitted to (6 s at 15 frames/s): bounded cost
 
-    Fitted as a line through 1 / theta, which is exactly linear in time for a constant closing speed
-    (1 / theta = range / span), so a window of several seconds gives no bias; tau = -y / y_dot at the end.
+
+class SizeTrend(NamedTuple):
+    """A straight line through 1 / theta (1/deg) against time: its value at the newest time, its rate (per
+    second) and that rate's standard error."""
+
+    inv: float
+    rate: float
+    rate_sigma: float
+
+    def range_rate(self, range_m: float) -> tuple[float, float]:
+        """(d range / dt, its standard error) in m/s at ``range_m``: range is span * (1 / theta)."""
+        if not self.inv > 0:
+            return 0.0, math.inf
+        return range_m * self.rate / self.inv, range_m * self.rate_sigma / self.inv
+
+
+def size_trend(
+    times_s: Sequence[float], sizes_deg: Sequence[float], min_samples: int = 5, quantum_deg: float = 0.0
+) -> SizeTrend | None:
+    """The angular size's trend: a robust straight line through 1 / theta against time (:class:`SizeTrend`);
+    None with fewer than ``min_samples`` samples or a size <= 0.
+
+    1 / theta (range / span) is exactly linear in time for a constant closing speed, so a window of several
+    seconds gives no bias, and the segmentation's blob size errs frame by frame: a fragment of the airframe
+    (a third of its span) or one merged with a neighbour's pixels. So the line is Theil-Sen's (the median of
+    the pairwise slopes, then the median intercept), which such frames, up to about a quarter of them, do
+    not move, where a least-squares line (and a range from the frame's own size) followed them: a 7 px
+    fragment at 684 m read as 4.6 km.
+
+    The rate's standard error is the least-squares line's for the residuals' robust scale (1.4826 times
+    their median absolute deviation), but never below what sizes measured in whole pixels of ``quantum_deg``
+    allow: a blob 14 px wide for 1.6 s says its size changed by less than a pixel, not that it did not
+    change, and the rounding errs alike in every frame of that stretch, so the rate is known to within a
+    pixel over the window's span (sigma 1 / sqrt(3) of it), however many frames there are.
     """
     if len(times_s) < min_samples or any(not s > 0 for s in sizes_deg):
         return None
-    fit = fit_rate(times_s, [1.0 / s for s in sizes_deg])
+    t = np.asarray(times_s, dtype=float)[-MAX_TREND_SAMPLES:]
+    size = np.asarray(sizes_deg, dtype=float)[-MAX_TREND_SAMPLES:]
+    y = 1.0 / size
+    i, j = np.triu_indices(t.size, 1)
+    dt = t[j] - t[i]
+    ok = dt > 0
+    if not ok.any():
+        return None
+    slope = float(np.median((y[j] - y[i])[ok] / dt[ok]))
+    inv = float(np.median(y - slope * (t - t[-1])))
+    resid = y - inv - slope * (t - t[-1])
+    tc = t - t.mean()
+    sigma = 1.4826 * float(np.median(np.abs(resid - np.median(resid)))) / math.sqrt(float(np.dot(tc, tc)))
+    rounding = quantum_deg / float(np.median(size)) * inv / float(np.ptp(t)) / math.sqrt(3.0)
+    return SizeTrend(inv, slope, max(sigma, rounding))
+
+
+def tau_s(
+    times_s: Sequence[float], sizes_deg: Sequence[float], min_samples: int = 5, max_tau_s: float = 600.0,
+    trend: tuple[float, float] | None = None,
+) -> float | None:
+    """Time to collision theta / theta_dot from the growth of the angular size; None unless it grows.
+
+    tau = -y / y_dot at the newest time of :func:`size_trend`'s line y through 1 / theta (``trend``, where
+    already fitted to these samples).
+    """
+    fit = trend if trend is not None else size_trend(times_s, sizes_deg, min_samples)
     if fit is None:
         return None
-    inv, rate = fit
+    inv, rate = fit.inv, fit.rate
     if rate >= 0 or inv <= 0:
         return None
     tau = -inv / rate
@@ -120,19 +179,48 @@ def collision_course(
     max_tau_s: float = 120.0,
     miss_threshold_m: float = NMAC_M,
 ) -> bool:
-    """Constant bearing and growing size: the line-of-sight rate is small and tau is finite.
+    """Growing size and a near miss: tau is finite and the miss predicted is under ``miss_threshold_m``.
 
-    Feed earth-frame (NED) rates when available: body rates include the own aircraft's rotation. With a
-    range, the predicted miss distance ``range * los_rate * tau`` must also be under ``miss_threshold_m``.
+    With a range the predicted miss distance ``range * los_rate * tau`` decides. Without one a constant
+    bearing stands in for it (line-of-sight rate under ``max_los_rate_deg_s``); with one that bound would
+    be wrong up close, where a near miss turns the line of sight fast: a 117 m miss at 600 m and 120 m/s
+    closing is 2.2 deg/s. Feed earth-frame (NED) rates when available: body rates include the own
+    aircraft's rotation.
     """
     if tau is None or tau > max_tau_s or azimuth_rate is None or elevation_rate is None:
         return False
     los = math.hypot(azimuth_rate * math.cos(math.radians(elevation_deg)), elevation_rate)  # deg/s
-    if los > max_los_rate_deg_s:
-        return False
     if range_m is not None:
         return range_m * math.radians(los) * tau < miss_threshold_m
-    return True
+    return los <= max_los_rate_deg_s
+
+
+@dataclass
+class CollisionLatch:
+    """A track's collision-course flag with hysteresis: set when :func:`collision_course` says so at the
+    miss threshold, and cleared only once it has not held at ``clear_factor`` times the threshold for
+    ``clear_hold_s``. The predicted miss of a real near miss wanders about the threshold as tau's estimate
+    does (a 117 m miss against 152 m), and an operator told COLLISION, TRAFFIC, COLLISION within seconds
+    cannot act on either; a target that turns away or passes (tau gone) clears after ``clear_hold_s``."""
+
+    clear_factor: float = 2.0
+    clear_hold_s: float = 1.0
+    on: bool = False
+    _clearing_since: float | None = None
+
+    def update(self, now_s: float, within: bool, within_clear: bool) -> bool:
+        """The flag at ``now_s`` given whether the miss is predicted under the threshold (``within``) and
+        under ``clear_factor`` times it (``within_clear``)."""
+        if within:
+            self.on, self._clearing_since = True, None
+        elif self.on and not within_clear:
+            if self._clearing_since is None:
+                self._clearing_since = now_s
+            if now_s - self._clearing_since >= self.clear_hold_s:
+                self.on, self._clearing_since = False, None
+        else:
+            self._clearing_since = None
+        return self.on
 
 
 def clock_position(azimuth_body_deg: float) -> int:
@@ -170,30 +258,47 @@ MAX_TRAFFIC_SPEED_M_S = 300.0  # faster than any traffic below 10,000 ft (250 kt
 MAX_TRAFFIC_CLIMB_M_S = 100.0
 
 
+def _slope_sigma(t: np.ndarray, y: np.ndarray) -> float:
+    """The standard error of a least-squares line's slope through (t, y), from its residuals."""
+    tc = t - t.mean()
+    slope = float(np.dot(tc, y - y.mean()) / np.dot(tc, tc))
+    resid = y - y.mean() - slope * tc
+    return math.sqrt(float(np.dot(resid, resid)) / max(1, t.size - 2) / float(np.dot(tc, tc)))
+
+
 def traffic_motion(
-    history: Sequence[tuple[float, float, float, float]], min_samples: int = 5, min_span_s: float = 1.0
+    history: Sequence[tuple[float, float, float, float]], min_samples: int = 5, min_span_s: float = 1.0,
+    range_rate_sigma_m_s: float = 0.0,
 ) -> tuple[float, float, float] | None:
     """(heading_deg, ground speed m/s, climb rate m/s) from a track's (t_s, lat, lon, alt) history.
 
-    None when there are too few points or too short a span to estimate it, or when the estimate is not
+    None when there are too few points or too short a span to estimate it, when the estimate is not
     physically plausible for traffic at low altitude (faster than ``MAX_TRAFFIC_SPEED_M_S`` or climbing
     faster than ``MAX_TRAFFIC_CLIMB_M_S``: ranges from angular size are noisy, the more so when frames are
-    dropped): the ADS-B heading and velocity flags then stay clear (ArduPilot only avoids traffic that has
-    them) instead of a wild velocity going out, or failing to encode.
+    dropped), or when the speed is under twice its own uncertainty, so that even the heading is not known:
+    the uncertainty combines the fit's (from its residuals) with ``range_rate_sigma_m_s``, that of the motion
+    along the line of sight, which a history of ranges from the angular size does not show in its residuals
+    (its ranges come from one smooth trend): the trend's own error, and the assumed span's (every range
+    scales with the span, and with it the range rate: a quarter of a head-on closing speed of 120 m/s is
+    30 m/s, on a target flying 65 m/s). The ADS-B heading and velocity flags then stay clear instead of a
+    heading that may point the wrong way going out (an avoidance would take a closing aircraft for one
+    flying away).
     """
     if len(history) < min_samples or history[-1][0] - history[0][0] < min_span_s:
         return None
     lat0, lon0 = history[-1][1], history[-1][2]
-    t = [h[0] for h in history]
-    ne = [ned_offset_m(lat0, lon0, h[1], h[2]) for h in history]
-    fn = fit_rate(t, [p[0] for p in ne])
-    fe = fit_rate(t, [p[1] for p in ne])
-    fu = fit_rate(t, [h[3] for h in history])
+    t = np.array([h[0] for h in history], dtype=float)
+    ne = np.array([ned_offset_m(lat0, lon0, h[1], h[2]) for h in history], dtype=float)
+    up = np.array([h[3] for h in history], dtype=float)
+    fn, fe, fu = fit_rate(t, ne[:, 0]), fit_rate(t, ne[:, 1]), fit_rate(t, up)
     if fn is None or fe is None or fu is None:
         return None
     vn, ve = fn[1], fe[1]
     speed, climb = math.hypot(vn, ve), fu[1]
     plausible = speed <= MAX_TRAFFIC_SPEED_M_S and abs(climb) <= MAX_TRAFFIC_CLIMB_M_S  # False for NaN too
     if not plausible:
+        return None
+    sigma = math.hypot(_slope_sigma(t, ne[:, 0]), _slope_sigma(t, ne[:, 1]), range_rate_sigma_m_s)
+    if speed < 2.0 * sigma:
         return None
     return math.degrees(math.atan2(ve, vn)) % 360.0, speed, climb

@@ -21,12 +21,15 @@ from companion.geometry import (
     pixel_to_camera_ray,
 )
 from companion.threat import (
+    CollisionLatch,
     alert_severity,
     alert_text,
     bearing_rate_deg_s,
     clock_position,
     collision_course,
+    fit_rate,
     range_from_angular_size,
+    size_trend,
     tau_s,
     traffic_motion,
 )
@@ -165,6 +168,52 @@ def test_collision_course_flag():
     assert not collision_course(0.4, 0.0, 0.0, 30.0, range_m=2000.0)  # predicts a 419 m miss
 
 
+def test_a_near_miss_up_close_is_a_collision_course():
+    """A 117 m miss seen at 600 m, closing at 120 m/s (tau 5 s), turns the line of sight at 2.2 deg/s: with
+    the range the predicted miss decides (117 m < 152 m), not the 0.5 deg/s bound that stands in for it
+    without one; a 300 m miss there is not one."""
+    los = math.degrees(120.0 * 117.0 / 600.0**2)
+    assert los > 2.0
+    assert collision_course(los, 0.0, 0.0, 5.0, range_m=600.0)
+    assert not collision_course(los, 0.0, 0.0, 5.0)  # no range: the bound on the rate
+    assert not collision_course(math.degrees(120.0 * 300.0 / 600.0**2), 0.0, 0.0, 5.0, range_m=600.0)
+
+
+def test_the_collision_flag_holds_through_a_wandering_estimate():
+    """Set at the threshold; held while the miss stays under twice it, and through 1 s beyond that; cleared
+    after 1 s without (the target turned away or passed)."""
+    latch = CollisionLatch()
+    assert not latch.update(0.0, False, False)
+    assert latch.update(1.0, True, True)
+    assert latch.update(1.5, False, True)  # 1.5 x the threshold: still a threat
+    assert latch.update(2.0, False, False) and latch.update(2.9, False, False)  # clearing, not for 1 s yet
+    assert latch.update(3.0, False, True)  # back under twice: the clock starts again
+    assert latch.update(3.5, False, False) and not latch.update(4.5, False, False)
+    assert latch.update(5.0, True, True)
+
+
+def test_the_size_trend_is_not_moved_by_fragments():
+    """Closing at 120 m/s from 2 km for 6 s at 15 frames/s, sizes in whole pixels (3200 px focal length) and
+    every fifth frame a fragment a third of the airframe: the trend's range at the end is within 3 % of the
+    truth, where a least-squares line is 10 % off and the fragment's own size three times the range; its
+    rate gives the range rate within 10 %, and its stated error covers the miss."""
+    f_px, q = 3200.0, math.degrees(1 / 3200.0)
+    t = [i / 15.0 for i in range(90)]
+    r = [2000.0 - 120.0 * x for x in t]
+    px = [max(1, round(f_px * 10.0 / ri / (3 if i % 5 == 0 else 1))) for i, ri in enumerate(r)]
+    sizes = [p * q for p in px]
+    trend = size_trend(t, sizes, quantum_deg=q)
+    rng = range_from_angular_size(1.0 / trend.inv).range_m
+    assert abs(rng / r[-1] - 1) < 0.03
+    ls = fit_rate(t, [1.0 / s for s in sizes])
+    assert abs(range_from_angular_size(1.0 / ls[0]).range_m / r[-1] - 1) > 0.10
+    rdot, sigma = trend.range_rate(rng)
+    assert abs(rdot / -120.0 - 1) < 0.10 and abs(rdot + 120.0) < 3 * sigma
+    # A blob the same 14 px for 1.6 s: its size changed by under a pixel, so the rate is not known well.
+    flat = size_trend(t[:24], [14 * q] * 24, quantum_deg=q)
+    assert flat.rate == 0.0 and flat.range_rate(2286.0)[1] > 50.0
+
+
 def test_alert_text_format_and_length():
     """The STATUSTEXT the operator reads: clock, high/low, rounded range, track id, always <= 50 chars."""
     assert alert_text(7, 60.0, -5.0, 1610.0, False) == "TRAFFIC 2 o'clock low ~1.6km T7"
@@ -194,6 +243,10 @@ def test_traffic_motion_from_history():
     assert traffic_motion(wild) is None
     fast_climb = [(t, la, lo, 1000.0 + 150.0 * t) for t, la, lo, _ in hist]
     assert traffic_motion(fast_climb) is None
+    # The motion along the line of sight known to 20 m/s: 50 m/s is more than twice that; to 30 m/s it is
+    # not, and no heading goes out that could point the wrong way.
+    assert traffic_motion(hist, range_rate_sigma_m_s=20.0) is not None
+    assert traffic_motion(hist, range_rate_sigma_m_s=30.0) is None
 
 
 def test_agrees_with_the_simulators_camera():

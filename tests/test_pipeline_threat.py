@@ -1,0 +1,73 @@
+"""What a confirmed track says of its threat through the whole pipeline: range, collision course and the
+ADS-B traffic's motion, from blobs sized as the segmentation sizes them (whole pixels, now and then a
+fragment of the airframe)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from companion.config import CameraConfig, ThreatConfig
+from companion.geometry import body_direction_to_pixel, destination_point, ned_offset_m
+from companion.pipeline import Pipeline, intrinsics_for, mount_for
+from detector.candidates import Candidate
+from detector.config import TrackerConfig
+from mavlink_bridge.attitude import Attitude, Position
+
+FPS = 15.0
+LAT0, LON0, ALT0 = 47.0, 8.0, 1000.0
+OWN_M_S, TARGET_M_S = 55.0, 65.0  # own ship north, the target south: closing at 120 m/s
+START_M, EAST_M, BELOW_M = 2400.0, 60.0, 100.0  # miss at the closest point: hypot(60, 100) = 117 m < 152 m
+
+
+def head_on(seconds: float = 16.0, fragment_every: int = 5):
+    """Step a pipeline through a head-on near miss; yields (true range, reports) per frame. The blob is the
+    airframe's 10 m span in whole pixels, and every ``fragment_every``-th frame a third of it (a fragment)."""
+    cam = CameraConfig()
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    p = Pipeline(cam, TrackerConfig(window=10, coast_frames=0), ThreatConfig())
+    for i in range(int(seconds * FPS)):
+        t_s = i / FPS
+        t_us = int(t_s * 1e6)
+        rel = np.array([START_M - (OWN_M_S + TARGET_M_S) * t_s, EAST_M, BELOW_M])  # target - own, NED
+        rng = float(np.linalg.norm(rel))
+        x, y = body_direction_to_pixel(rel / rng, k, mount)  # level attitude, heading north: body = NED
+        size = max(1, round(2 * k.fx_px * math.tan(math.atan(5.0 / rng))))
+        if i % fragment_every == 0:
+            size = max(1, round(size / 3))
+        c = Candidate(x, y, int(x) - size // 2, int(y) - size // 2, size, size, size * size, 0.9999, 1.0)
+        lat, lon, _ = destination_point(LAT0, LON0, ALT0, 0.0, 0.0, OWN_M_S * t_s)
+        own = Position(lat, lon, ALT0, t_us)
+        _, reports = p.step([c], t_us, 1_700_000_000_000_000 + t_us, Attitude((1.0, 0.0, 0.0, 0.0), t_us), own)
+        yield rng, reports
+
+
+def test_range_collision_and_traffic_of_a_head_on_near_miss():
+    """The range follows the size's robust trend, not the frame's blob: within 12 % of the truth in every
+    report of the last 8 s (a fragment's own size reads three times the range). The collision course (a
+    117 m miss) is flagged from the first seconds and stays flagged to the end (tau's wander around the
+    threshold toggled it before, and up close the bound on the line-of-sight rate cleared it: 2 deg/s at
+    600 m). Traffic sent with a heading points south (the target's course) within 20 deg, at a speed within
+    a factor of two of its 65 m/s, and some do."""
+    frames = list(head_on())
+    reports = [(rng, r) for rng, rs in frames for r in rs]
+    assert reports, "never confirmed"
+    last = [(rng, r) for rng, r in reports if r.detection.time_unix_us - 1_700_000_000_000_000 > 8e6]
+    errs = [abs(r.range_m / rng - 1) for rng, r in last]
+    assert max(errs) < 0.12, max(errs)
+    flags = [r.collision for _, r in reports]
+    first = flags.index(True)
+    assert first < 4 * FPS and all(flags[first:]), (first, flags.count(False))
+    moving = [r.traffic for _, r in reports if r.traffic is not None and r.traffic.heading_deg is not None]
+    assert len(moving) >= 10
+    for tr in moving:
+        assert abs((tr.heading_deg - 180.0 + 180.0) % 360.0 - 180.0) < 20.0, tr
+        assert TARGET_M_S / 2 < tr.hor_speed_m_s < TARGET_M_S * 2, tr
+    # Where the traffic is put: along the true line of sight, at the range estimated.
+    rng, r = reports[-1]
+    tr = r.traffic
+    t_s = (r.detection.time_unix_us - 1_700_000_000_000_000) / 1e6
+    truth = destination_point(LAT0, LON0, ALT0, 0.0, 0.0, START_M - TARGET_M_S * t_s)
+    north, east = ned_offset_m(truth[0], truth[1], tr.lat_deg, tr.lon_deg)[:2]
+    assert math.hypot(north, east - EAST_M) < 0.12 * rng
