@@ -78,6 +78,14 @@ def test_adsb_position_lies_on_the_true_bearing(result, scenario):
         assert angle_between_deg(az, el, truth["az_ned_deg"], truth["el_ned_deg"]) < 0.5
         checked += 1
     assert checked > 0
+    # The summary's figures for the traffic (companion.replay.traffic_errors): every estimate placed within
+    # the range's 25 % (and the span's error) of the aircraft, none sent with a heading the wrong way.
+    from companion.replay import traffic_errors
+
+    te = traffic_errors(result)
+    assert te is not None and te["n"] == checked
+    assert max(te["place_m"]) < 0.4 * 1600.0, max(te["place_m"])
+    assert all(h < 90.0 for h in te["heading_err_deg"]), te["heading_err_deg"]
     sent = {(round(r.traffic.lat_deg, 7), round(r.traffic.lon_deg, 7)) for _, r in result.reports if r.traffic}
     got = result.fake.messages("ADSB_VEHICLE")
     tracks = {icao_for_track(r.report_id) for _, r in result.reports if r.traffic}
