@@ -81,13 +81,23 @@ def _flight_log(args: argparse.Namespace) -> int:
 
 
 def _fake_autopilot(args: argparse.Namespace) -> int:
+    from detector.errors import ConfigError
     from mavlink_bridge.config import SigningConfig
+    from mavlink_bridge.errors import SigningError
     from mavlink_bridge.fake_autopilot import FakeAutopilot
     from mavlink_bridge.flightlog import read_flight_log
     from mavlink_bridge.signing import load_key
 
     flight = read_flight_log(args.telemetry)
-    key = load_key(SigningConfig(key_file=args.signing_key_file, key_env=args.signing_key_env))
+    try:
+        signing = SigningConfig(key_file=args.signing_key_file, key_env=args.signing_key_env)
+    except ValueError as e:  # both given, or a key pasted in place of its file's or variable's name
+        raise SigningError(str(e).replace("signing.key_file", "--signing-key-file")
+                           .replace("signing.key_env", "--signing-key-env")
+                           .replace("set one of", "give one of")) from None  # fmt: skip
+    if not args.speed > 0:
+        raise ConfigError(f"--speed: {args.speed:g} is not allowed (must be > 0)")
+    key = load_key(signing)
     fake = FakeAutopilot.from_flight_log(flight, args.url, speed=args.speed, loop=not args.no_loop, tlog=args.tlog,
                                          signing_key=key, send_quaternion=not args.no_quaternion)  # fmt: skip
     frame = "earth" if flight.gimbal_earth else "vehicle"

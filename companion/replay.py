@@ -29,6 +29,7 @@ from companion.geometry import angle_between_deg, destination_point, ned_offset_
 from companion.pipeline import TrackReport
 from companion.service import Health
 from companion.sources import Frame, IterableSource
+from detector.errors import ConfigError
 
 __all__ = ["demo_params", "ensure_scenario", "replay", "replay_config", "start_autopilot", "ReplayResult"]
 
@@ -241,10 +242,16 @@ def replay_config(scen: Path, config: CompanionConfig | None, out: Path) -> tupl
     """The scenario's description and the service's configuration for replaying it: ``config`` (or the
     defaults) with the flight's camera, a tracker that counts time as well as frames, and a fresh run
     directory under ``out`` for state and logs."""
-    if not (scen / "scenario.json").is_file():
+    missing = [n for n in ("scenario.json", "frames", "truth.jsonl", "telemetry.csv") if not (scen / n).exists()]
+    if missing:
         raise FileNotFoundError(f"{scen}: not a flight directory (needs scenario.json, frames/, truth.jsonl, "
-                                "telemetry.csv)")  # fmt: skip
-    scen_data = json.loads((scen / "scenario.json").read_text())
+                                f"telemetry.csv; {', '.join(missing)} missing)")  # fmt: skip
+    try:
+        scen_data = json.loads((scen / "scenario.json").read_text(encoding="utf-8"))
+    except (ValueError, OSError) as e:  # JSONDecodeError, UnicodeDecodeError are ValueErrors
+        raise ConfigError(f"{scen / 'scenario.json'}: not a readable scenario description ({e})") from None
+    if not isinstance(scen_data, dict) or not isinstance(scen_data.get("camera"), dict):
+        raise ConfigError(f"{scen / 'scenario.json'}: not a scenario description (no camera section)")
     base = config or CompanionConfig()
     # the flight's camera; how its latency is taken is the config's (camera.latency_ms, latency_auto)
     camera = dataclasses.replace(_camera_from_scenario(scen_data), latency_ms=base.camera.latency_ms,
@@ -305,7 +312,6 @@ def replay(
     that latency (the service's ``camera.latency_ms`` and ``latency_auto`` are what take it back out).
     """
     from companion.app import build_detector
-    from detector.errors import ConfigError
 
     if not speed > 0:
         raise ConfigError(f"--speed: {speed} is not allowed (must be > 0)")

@@ -44,9 +44,24 @@ def run_guarded(prog: str, func: Callable[[], int], expected: tuple[type[BaseExc
     except expected as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
+    except BaseExceptionGroup as group:  # from a TaskGroup (the service's tasks): expected errors inside it too
+        leaves = _leaves(group)
+        if not leaves or not all(isinstance(e, expected) for e in leaves):
+            raise
+        for message in dict.fromkeys(str(e) for e in leaves):
+            print(f"{prog}: error: {message}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
+
+
+def _leaves(group: BaseExceptionGroup) -> list[BaseException]:
+    """The exceptions an exception group holds, nested groups flattened."""
+    out: list[BaseException] = []
+    for e in group.exceptions:
+        out.extend(_leaves(e) if isinstance(e, BaseExceptionGroup) else [e])
+    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -33,16 +33,55 @@ def _range(lo: float, hi: float) -> Callable[[Any], None]:
     return _check
 
 
+def _host_port(rest: str, what: str, listen: bool) -> None:
+    """HOST:PORT with a port in 0-65535 (0 only where the link listens: any free port)."""
+    host, sep, port = rest.rpartition(":")
+    if not sep or not host or not port.isdigit():
+        raise ValueError(f"must be {what}HOST:PORT with a numeric port (got no host or port)")
+    if not (0 if listen else 1) <= int(port) <= 65535:
+        raise ValueError(f"must have a port in {0 if listen else 1}-65535 (got {port})")
+
+
+def _baud(text: str) -> None:
+    if not text.isdigit() or not 50 <= int(text) <= 20_000_000:
+        raise ValueError(f"must give the serial port's baud rate as a number, e.g. :57600 (got {text!r})")
+
+
+def serial_device(url: str) -> tuple[str, int | None] | None:
+    """(device, baud or None) for a pymavlink serial URL (``/dev/ttyX``, ``/dev/ttyX:BAUD``, ``COMn[:BAUD]``),
+    None for a network one."""
+    if not url.startswith(("/dev/", "COM")):
+        return None
+    dev, sep, baud = url.rpartition(":")
+    if sep and baud.isdigit():
+        return dev, int(baud)
+    return url, None
+
+
 def _mavsdk_url(v: str) -> None:
     if not v.startswith(_URL_SCHEMES_MAVSDK):
         raise ValueError("must be a MAVSDK URL: " + ", ".join(s + "..." for s in _URL_SCHEMES_MAVSDK))
+    scheme, rest = v.split("://", 1)
+    if scheme == "serial":
+        dev, sep, baud = rest.rpartition(":")
+        if not sep or not dev:
+            raise ValueError("must be serial://DEVICE:BAUD, e.g. serial:///dev/ttyAMA0:921600")
+        _baud(baud)
+    else:
+        _host_port(rest, f"{scheme}://", listen=scheme.endswith("in"))
 
 
 def _pymavlink_url(v: str) -> None:
     if not v.startswith(_URL_SCHEMES_PYMAVLINK):
         raise ValueError(
-            "must be a pymavlink URL such as udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT or /dev/ttyX"
+            "must be a pymavlink URL such as udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT or /dev/ttyX:BAUD"
         )
+    serial = serial_device(v)
+    if serial is None:
+        scheme, rest = v.split(":", 1)
+        _host_port(rest, f"{scheme}:", listen=scheme in ("udpin", "udp", "tcpin"))
+    elif ":" in v[5:] and serial[1] is None:
+        _baud(v.rpartition(":")[2])
 
 
 def _system_ids(v: Any) -> None:
@@ -50,9 +89,10 @@ def _system_ids(v: Any) -> None:
         raise ValueError("must be a list of system ids in [1, 255]")
 
 
-def _env_name(v: Any) -> None:
-    if v is not None and not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", v):
-        raise ValueError("must be an environment variable name")
+def looks_like_key(v: Any) -> bool:
+    """Whether a config value looks like a signing key itself (24 or more hex digits, with or without 0x)
+    rather than the name of a file or a variable holding one: such a value is never echoed."""
+    return isinstance(v, str) and re.fullmatch(r"(0[xX])?[0-9a-fA-F]{24,}", v.strip()) is not None
 
 
 def _chk(fn: Callable[[Any], None], default: Any) -> Any:
@@ -113,7 +153,7 @@ class SigningConfig:
     """MAVLink 2 signing of the pymavlink links: the key from a 0600 file or an environment variable."""
 
     key_file: str | None = None
-    key_env: str | None = _chk(_env_name, None)
+    key_env: str | None = None
     timestamp_file: str | None = None
     link_id: int = _chk(_range(0, 255), 1)
 
@@ -123,6 +163,15 @@ class SigningConfig:
         return self.key_file is not None or self.key_env is not None
 
     def __post_init__(self) -> None:
+        # The values are not echoed in these errors: a key pasted into the wrong field must not reach a log.
+        for name, v in (("key_file", self.key_file), ("key_env", self.key_env)):
+            if looks_like_key(v):
+                raise ValueError(f"signing.{name}: the value looks like a key itself (not shown): give the "
+                                 + ("path of a 0600 file holding it" if name == "key_file"
+                                    else "name of an environment variable holding it"))  # fmt: skip
+        if self.key_env is not None and not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", self.key_env):
+            raise ValueError("signing.key_env: the value (not shown) is not an environment variable name "
+                             "(letters, digits and _, not starting with a digit)")  # fmt: skip
         if self.key_file is not None and self.key_env is not None:
             raise ValueError("set one of signing.key_file and signing.key_env, not both")
 

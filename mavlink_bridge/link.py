@@ -14,6 +14,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from mavlink_bridge.config import serial_device
 from mavlink_bridge.dialect import load_dialect
 from mavlink_bridge.errors import LinkError
 
@@ -23,17 +24,19 @@ MAVLINK_V1_HEADER_LEN = 6  # pymavlink's HEADER_LEN_V1; a fresh parser expects t
 
 
 def open_link(url: str, system_id: int, component_id: int, dialect: ModuleType | None = None) -> Any:
-    """Open a pymavlink connection (udpin:, udpout:, tcp:, tcpin:, serial) speaking the saa dialect."""
+    """Open a pymavlink connection (udpin:, udpout:, tcp:, tcpin:, /dev/ttyX[:BAUD]) speaking the saa dialect."""
     from pymavlink import mavutil
 
     mod = dialect or load_dialect()
+    serial = serial_device(url)  # /dev/ttyX:BAUD: pymavlink itself would take it for a UDP host and port
+    device, kw = (url, {}) if serial is None else (serial[0], {"baud": serial[1]} if serial[1] else {})
     try:
         conn = mavutil.mavlink_connection(
-            url, source_system=system_id, source_component=component_id, autoreconnect=True
+            device, source_system=system_id, source_component=component_id, autoreconnect=True, **kw
         )
-    except ImportError as e:  # serial links need pyserial, which is not a dependency
+    except ImportError as e:  # pyserial is a dependency; a trimmed install may lack it
         raise LinkError(f"{url}: cannot open the MAVLink connection (missing module {e.name})") from None
-    except (OSError, ValueError) as e:
+    except (OSError, ValueError, OverflowError) as e:
         raise LinkError(f"{url}: cannot open the MAVLink connection ({e})") from None
     conn.mav = mod.MAVLink(conn, srcSystem=system_id, srcComponent=component_id)
     conn.mav.robust_parsing = True

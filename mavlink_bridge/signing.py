@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from mavlink_bridge.config import SigningConfig
+from mavlink_bridge.config import SigningConfig, looks_like_key
 from mavlink_bridge.errors import SigningError
 
 __all__ = ["SigningKey", "TimestampStore", "load_key", "now_timestamp", "apply_signing", "SIGNING_EPOCH_UNIX"]
@@ -52,6 +52,13 @@ def _parse_key(text: str, source: str) -> SigningKey:
         raise SigningError(f"{source}: the signing key is empty")
     if re.fullmatch(r"[0-9a-fA-F]{64}", text):
         return SigningKey(bytes.fromhex(text), source)
+    if looks_like_key(text):  # a hex key of the wrong length, or written 0x...: not a passphrase
+        digits = len(text) - (2 if text[:2] in ("0x", "0X") else 0)
+        raise SigningError(f"{source}: the signing key looks like {digits} hex digits"
+                           + (" written with 0x" if digits != len(text) else "")
+                           + ": a key is exactly 64 hex digits (32 bytes), or a passphrase that is not hex "
+                           "(hashed with SHA-256 as MAVProxy's signing setup does); a key hashed as a "
+                           "passphrase would sign with another key than the autopilot's")  # fmt: skip
     return SigningKey(hashlib.sha256(text.encode("utf-8")).digest(), source)
 
 
@@ -79,7 +86,10 @@ def load_key(cfg: SigningConfig, environ: dict[str, str] | None = None) -> Signi
         )
     try:
         text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
+    except UnicodeDecodeError:
+        raise SigningError(f"{path}: the signing key file is not text: it holds 64 hex digits (the 32-byte "
+                           "key) or a passphrase, not the key's raw bytes") from None  # fmt: skip
+    except OSError as e:
         raise SigningError(f"{path}: cannot read the signing key file ({type(e).__name__})") from None
     return _parse_key(text, str(path))
 

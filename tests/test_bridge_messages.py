@@ -172,6 +172,54 @@ def test_config_follows_the_project_convention():
     assert not OutputLinkConfig().adsb  # ADS-B can trigger avoidance: off unless a link asks for it
 
 
+def test_link_urls_are_checked_to_their_host_port_and_baud():
+    """A port out of range or not a number, a missing host, a serial link without its baud are refused at
+    load, naming the key (a port of 99999 passed the check before and crashed the running service when it
+    first sent); what the links take passes."""
+    good = {"telemetry": ["udpin://0.0.0.0:14540", "udpout://10.0.0.1:14540", "tcpout://127.0.0.1:5760",
+                          "serial:///dev/ttyAMA0:921600"],
+            "outputs": ["udpout:127.0.0.1:14550", "udpin:0.0.0.0:0", "udp:0.0.0.0:14551", "tcp:10.0.0.2:5760",
+                        "/dev/ttyS1", "/dev/ttyUSB0:57600", "COM3:115200"]}  # fmt: skip
+    for url in good["telemetry"]:
+        load_section(BridgeConfig, {"telemetry": {"url": url}}, "mavlink")
+    for url in good["outputs"]:
+        load_section(BridgeConfig, {"outputs": [{"url": url}]}, "mavlink")
+    bad_telemetry = {"udpin://0.0.0.0:notaport": "numeric port", "udpout://10.0.0.1:0": "port in 1-65535",
+                     "udpin://0.0.0.0:99999": "port in 0-65535", "serial:///dev/ttyAMA0": "serial://DEVICE:BAUD",
+                     "serial:///dev/ttyAMA0:fast": "baud rate"}  # fmt: skip
+    for url, why in bad_telemetry.items():
+        with pytest.raises(ConfigError, match=rf"mavlink\.telemetry\.url: .*{why}"):
+            load_section(BridgeConfig, {"telemetry": {"url": url}}, "mavlink")
+    bad_outputs = {"udpout:127.0.0.1:99999": "port in 1-65535", "udp:foo": "numeric port",
+                   "tcp:127.0.0.1:notaport": "numeric port", "udpout::14550": "numeric port"}  # fmt: skip
+    for url, why in bad_outputs.items():
+        with pytest.raises(ConfigError, match=rf"mavlink\.outputs\[0\]\.url: .*{why}"):
+            load_section(BridgeConfig, {"outputs": [{"url": url}]}, "mavlink")
+
+
+def test_a_serial_output_link_speaks_at_its_baud_rate():
+    """/dev/ttyX:BAUD opens the serial port at that rate (pymavlink alone would take it for a UDP host and
+    port) through pyserial; a heartbeat written to it is read back on the port's other end (a pty)."""
+    import os
+    import termios
+
+    from mavlink_bridge.link import open_link
+    from mavlink_bridge.messages import encode_heartbeat
+
+    master, slave = os.openpty()
+    conn = open_link(f"{os.ttyname(slave)}:57600", 1, 191)
+    try:
+        assert termios.tcgetattr(slave)[4] == termios.B57600  # the port's output speed
+        conn.mav.send(encode_heartbeat(D))
+        data = os.read(master, 280)
+        m = D.MAVLink(None).parse_buffer(data)
+        assert m and m[0].get_type() == "HEARTBEAT" and m[0].get_srcComponent() == 191
+    finally:
+        conn.close()
+        os.close(master)
+        os.close(slave)
+
+
 def test_validate_checks_configs_built_in_code():
     """A config built in code (tests, tools) gets the same checks as one loaded from YAML."""
     validate(BridgeConfig())

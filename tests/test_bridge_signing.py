@@ -77,6 +77,32 @@ def test_key_from_environment_hex_or_passphrase_like_mavproxy():
     assert HEX_KEY not in repr(KEY) and "redacted" in str(KEY)
 
 
+def test_a_key_in_the_wrong_place_or_of_the_wrong_length_is_refused_without_showing_it(tmp_path):
+    """A key pasted where the file's path or the variable's name goes is refused naming the key, not its
+    value (at config load, so check-config and the service's errors never print it); a hex key of 62 or 66
+    digits, or written 0x..., is refused, not hashed as a passphrase (which would sign with another key
+    than the autopilot's); a key file holding the 32 raw bytes says what a key file holds."""
+    from companion.config import load_companion_config
+    from detector.errors import ConfigError
+
+    for key, value in (("key_file", HEX_KEY), ("key_env", HEX_KEY), ("key_env", "0x" + HEX_KEY[:40]),
+                       ("key_env", "my key!")):  # fmt: skip
+        cfg = tmp_path / "c.yaml"
+        cfg.write_text(f"mavlink:\n  signing:\n    {key}: '{value}'\n")
+        with pytest.raises(ConfigError, match=f"signing.{key}") as e:
+            load_companion_config(cfg)
+        assert value not in str(e.value) and HEX_KEY[:24] not in str(e.value), e.value
+    for text, digits in ((HEX_KEY[:62], "62"), (HEX_KEY + "ab", "66"), ("0x" + HEX_KEY, "64 hex digits written")):
+        with pytest.raises(SigningError, match=digits) as e:
+            load_key(SigningConfig(key_env="SAA_KEY"), {"SAA_KEY": text})
+        assert HEX_KEY[:24] not in str(e.value)
+    raw = tmp_path / "raw.key"
+    raw.write_bytes(bytes.fromhex(HEX_KEY))
+    os.chmod(raw, 0o600)
+    with pytest.raises(SigningError, match="64 hex digits"):
+        load_key(SigningConfig(key_file=str(raw)))
+
+
 def test_timestamp_store_never_goes_backwards(tmp_path):
     """A restart starts above the stored timestamp even if the wall clock went back (no RTC)."""
     store = TimestampStore(tmp_path / "ts")
