@@ -33,6 +33,42 @@ def test_bad_config_value_exits_2_with_one_line(tmp_path):
         assert "tracker.window: -3 is not allowed (must be >= 1)" in lines[0] and str(cfg) in lines[0]
 
 
+def test_a_binary_config_and_a_broken_flight_exit_2_with_one_line(tmp_path):
+    """A config file that is not text, and a replay of a flight directory without its truth: one line naming
+    the file and what is wrong, exit 2 (a traceback before)."""
+    cfg = tmp_path / "random.yaml"
+    cfg.write_bytes(bytes(range(128, 256)))
+    r = run("-m", "companion.cli", "check-config", str(cfg))
+    assert r.returncode == 2 and "Traceback" not in r.stderr and "not a text (UTF-8) YAML file" in r.stderr
+    flight = tmp_path / "flight"
+    (flight / "frames").mkdir(parents=True)
+    (flight / "scenario.json").write_text("{}")
+    (flight / "telemetry.csv").write_text("")
+    r = run("-m", "companion.cli", "replay", "--scenario", str(flight), "--out", str(tmp_path / "out"))
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "truth.jsonl missing" in r.stderr
+
+
+def test_an_expected_error_inside_a_task_group_is_one_line_and_exit_2(capsys):
+    """The service runs its parts in an asyncio TaskGroup, which wraps what they raise in an exception group:
+    bad input raised there is still one line and exit 2; anything else still raises (a bug, with its
+    traceback)."""
+    from detector.cli import run_guarded
+    from detector.errors import ConfigError
+
+    def expected():
+        raise ExceptionGroup("tasks", [ConfigError("frames/000000.png is missing or unreadable")])
+
+    assert run_guarded("companion", expected, (ConfigError,)) == 2
+    assert capsys.readouterr().err == "companion: error: frames/000000.png is missing or unreadable\n"
+
+    def bug():
+        raise ExceptionGroup("tasks", [ConfigError("x"), ZeroDivisionError("division by zero")])
+
+    with pytest.raises(ExceptionGroup):
+        run_guarded("companion", bug, (ConfigError,))
+
+
 def test_missing_weights_exits_2(tmp_path):
     """A weights path that does not exist: exit 2 and a line naming the file."""
     img = tmp_path / "f.png"
