@@ -87,8 +87,7 @@ def build_service(
     if source is None:
         source = open_source(cfg.camera.source, cfg.camera.fps, (cfg.camera.width_px, cfg.camera.height_px))
     if telemetry is None:
-        telemetry = TelemetryLink(cfg.mavlink.telemetry, cfg.mavlink.system_id, cfg.mavlink.component_id,
-                                  gimbal=cfg.camera.gimbal == "mavlink")  # fmt: skip
+        telemetry = TelemetryLink(cfg.mavlink.telemetry, cfg.mavlink.system_id, gimbal=cfg.camera.gimbal == "mavlink")
     if publisher is None:
         publisher = Publisher(cfg.mavlink).open()
     return Service(cfg, det.detect, source, telemetry=telemetry, publisher=publisher, detlog=detection_log(cfg),

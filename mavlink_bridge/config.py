@@ -110,6 +110,11 @@ class TelemetryConfig:
     """
 
     url: str = _chk(_mavsdk_url, "udpin://0.0.0.0:14540")
+    # MAVSDK's own component on the link (it sends a heartbeat of its own, its TIMESYNC and its commands):
+    # 192, MAV_COMP_ID_ONBOARD_COMPUTER2, beside the companion's 191. Not the companion's id: two heartbeat
+    # streams under one id, each with its own sequence numbers, read as 96 % of its frames lost and a type
+    # and status that flip every second.
+    component_id: int = _chk(_range(1, 255), 192)
     autopilot_system_id: int | None = _chk(_range(1, 255), None)
     timesync: bool = True
     connect_timeout_s: float = _chk(_range(0.1, 600.0), 10.0)
@@ -200,6 +205,11 @@ class BridgeConfig:
     outputs: tuple[OutputLinkConfig, ...] = (OutputLinkConfig(),)
     signing: SigningConfig = field(default_factory=SigningConfig)
     alerts: AlertConfig = field(default_factory=AlertConfig)
+
+    def __post_init__(self) -> None:
+        if self.telemetry.component_id == self.component_id:
+            raise ValueError(f"telemetry.component_id: {self.telemetry.component_id} is not allowed (must differ "
+                             f"from mavlink.component_id: MAVSDK sends a heartbeat of its own)")  # fmt: skip
 
 
 def validate(cfg: Any, path: str = "mavlink") -> None:

@@ -262,14 +262,14 @@ class TelemetryLink:
         self,
         cfg: TelemetryConfig,
         system_id: int = 1,
-        component_id: int = 191,
+        component_id: int | None = None,  # None: cfg.component_id (MAVSDK's own, 192)
         clock_us: Callable[[], int] = monotonic_us,
         *,
         gimbal: bool = False,
     ) -> None:
         self.cfg = cfg
         self.system_id = system_id
-        self.component_id = component_id
+        self.component_id = cfg.component_id if component_id is None else component_id
         self._clock = clock_us
         self.mapper = TimeMapper(cfg.offset_window_s)
         self.buffer = AttitudeBuffer(cfg.ring_size, int(cfg.stale_attitude_s * 1e6))
@@ -437,11 +437,15 @@ class TelemetryLink:
             self.connected_event.clear()
 
     async def _session(self, stop: asyncio.Event) -> None:
-        from mavsdk.asyncio import Configuration, Mavsdk
+        from mavsdk.asyncio import ComponentType, Configuration, Mavsdk
 
         _route_mavsdk_logs()
         self._sessions += 1
-        mavsdk = Mavsdk(Configuration.create_manual(self.system_id, self.component_id, True))
+        # A companion computer's heartbeat (MAV_TYPE_ONBOARD_CONTROLLER) under its own component id
+        # (telemetry.component_id), not a generic one under the companion's.
+        conf = Configuration.create_with_component_type(ComponentType.COMPANION_COMPUTER)
+        conf.system_id, conf.component_id = self.system_id, self.component_id
+        mavsdk = Mavsdk(conf)
         tasks: list[asyncio.Task] = []
         rates: asyncio.Task | None = None
         gimbal_rates: asyncio.Task | None = None

@@ -51,7 +51,7 @@ class Running:
 
 
 async def test_attitude_and_position_through_mavsdk():
-    """MAVSDK (component 191) reads ATTITUDE_QUATERNION and GLOBAL_POSITION_INT (with the height above
+    """MAVSDK (component 192) reads ATTITUDE_QUATERNION and GLOBAL_POSITION_INT (with the height above
     home from relative_alt, for the ground-motion test); the attitude at an
     instant between samples is the file's (slerp) within 0.1 deg (ATTITUDE's time_boot_ms has 1 ms
     resolution: at this 63 deg/s roll rate that alone is up to 0.063 deg); the link reports itself healthy;
@@ -77,8 +77,12 @@ async def test_attitude_and_position_through_mavsdk():
             ) and pos.alt_amsl_m == pytest.approx(900)
             assert pos.height_m == pytest.approx(900 - 35.0) and pos.height_source == "home"
             assert link.velocity.east_m_s == pytest.approx(55.0, abs=0.01)
-        hb = fake.wait_for("HEARTBEAT", lambda m: m.get_srcComponent() == 191)
-        assert hb is not None and hb.get_srcSystem() == 1  # MAVSDK speaks as the onboard computer
+        # MAVSDK's own heartbeat: a companion computer's, under its own component (192, not the companion's
+        # 191: two heartbeat streams under one id read as a type and status flipping every second and most
+        # frames lost, as their sequence numbers interleave).
+        hb = fake.wait_for("HEARTBEAT", lambda m: m.get_srcComponent() == 192)
+        assert hb is not None and hb.get_srcSystem() == 1 and (hb.type, hb.autopilot) == (18, 8)
+        assert not [m for _, m in list(fake.received) if m.get_srcComponent() == 191]
         assert fake.wait_for("TIMESYNC", timeout_s=3) is not None
     await asyncio.sleep(0.5)
     assert _threads() <= threads_before + 2

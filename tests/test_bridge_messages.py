@@ -169,6 +169,8 @@ def test_config_follows_the_project_convention():
         load_section(BridgeConfig, {"telemetry": {"url": "udp://:14540"}}, "mavlink")
     with pytest.raises(ConfigError, match="not both"):
         load_section(BridgeConfig, {"signing": {"key_env": "A", "key_file": "/k"}}, "mavlink")
+    with pytest.raises(ConfigError, match="telemetry.component_id: 191 is not allowed"):
+        load_section(BridgeConfig, {"telemetry": {"component_id": 191}}, "mavlink")
     assert not OutputLinkConfig().adsb  # ADS-B can trigger avoidance: off unless a link asks for it
 
 
