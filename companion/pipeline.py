@@ -113,6 +113,7 @@ class _Hist:
     pos: deque  # (t_s, lat, lon, alt) of the target estimate
     rng: deque  # the range each was placed at
     collision: CollisionLatch
+    earth: bool | None = None  # whether t/az/el hold earth-frame bearings (else body-frame ones)
 
 
 class Pipeline:
@@ -368,6 +369,11 @@ class Pipeline:
                                                     CollisionLatch())  # fmt: skip
             az = bearing.azimuth_deg if bearing.earth_frame else bearing.azimuth_body_deg
             el = bearing.elevation_deg if bearing.earth_frame else bearing.elevation_body_deg
+            if h.earth is not None and h.earth != bearing.earth_frame:  # attitude lost or back: no rate across
+                h.t.clear()
+                h.az.clear()
+                h.el.clear()
+            h.earth = bearing.earth_frame
             h.t.append(t_s)
             h.az.append(az)
             h.el.append(el)

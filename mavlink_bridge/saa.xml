@@ -45,8 +45,8 @@
       <field type="float" name="range_sigma" units="m">One-sigma uncertainty of range.</field>
       <field type="float" name="assumed_span" units="m">Wingspan assumed for the range estimate.</field>
       <field type="float" name="tau" units="s">Time to collision, angular size / its rate of growth; NaN unless TAU_VALID.</field>
-      <field type="float" name="azimuth_rate" units="deg/s">Rate of change of the body azimuth.</field>
-      <field type="float" name="elevation_rate" units="deg/s">Rate of change of the body elevation.</field>
+      <field type="float" name="azimuth_rate" units="deg/s">Rate of change of the azimuth: the earth-frame (NED) azimuth where EARTH_FRAME_VALID is set, else the body azimuth.</field>
+      <field type="float" name="elevation_rate" units="deg/s">Rate of change of the elevation: the earth-frame elevation where EARTH_FRAME_VALID is set, else the body elevation.</field>
     </message>
   </messages>
 </mavlink>

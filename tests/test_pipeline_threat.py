@@ -71,3 +71,32 @@ def test_range_collision_and_traffic_of_a_head_on_near_miss():
     truth = destination_point(LAT0, LON0, ALT0, 0.0, 0.0, START_M - TARGET_M_S * t_s)
     north, east = ned_offset_m(truth[0], truth[1], tr.lat_deg, tr.lon_deg)[:2]
     assert math.hypot(north, east - EAST_M) < 0.12 * rng
+
+
+def test_bearing_rates_are_never_fitted_across_a_change_of_frame():
+    """Attitude stops arriving mid-track: the bearings go from the earth frame (azimuth 41 deg) to the body
+    frame (1 deg, the own heading being 40 deg). The rates fitted after the change are of body bearings
+    only (SAA_DETECTION's azimuth_rate is the earth frame's where EARTH_FRAME_VALID, else the body's), not a
+    line through both: 40 deg in a fraction of a second read as a bearing racing round."""
+    from companion.geometry import body_direction_to_pixel
+    from mavlink_bridge.attitude import euler_to_quaternion, quaternion_to_matrix
+
+    cam = CameraConfig()
+    k, mount = intrinsics_for(cam), mount_for(cam)
+    p = Pipeline(cam, TrackerConfig(window=10, coast_frames=0), ThreatConfig())
+    az, el = math.radians(41.0), math.radians(-2.0)
+    target = np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), -math.sin(el)])  # NED
+    q = euler_to_quaternion(0.0, 0.0, 40.0)
+    x, y = body_direction_to_pixel(quaternion_to_matrix(q).T @ target, k, mount)
+    rates = []
+    for i in range(90):
+        t_us = int(i * 1e6 / FPS)
+        att = Attitude(q, t_us) if i < 60 else None
+        _, reports = p.step([Candidate(x, y, int(x) - 5, int(y) - 5, 10, 10, 100, 0.9999, 1.0)], t_us,
+                            1_700_000_000_000_000 + t_us, att, None)  # fmt: skip
+        for r in reports:
+            assert r.bearing.earth_frame == (i < 60)
+            if r.azimuth_rate_deg_s is not None:
+                rates.append((i, r.azimuth_rate_deg_s))
+    assert [i for i, _ in rates if i >= 60], "no rate after the change"
+    assert max(abs(v) for _, v in rates) < 1.0, [r for r in rates if abs(r[1]) >= 1.0][:3]
