@@ -260,6 +260,8 @@ class Service:
         # The last exposure with the camera's attitude (or the first frame's), and whether its loss was told.
         self._attitude_seen_us: int | None = None
         self._attitude_lost = False
+        self._storage_error: str | None = None  # the detection log's write error the operator was told of
+        self._status_error: str | None = None
         self._motion_t_us: int | None = None  # and its capture time
         self._egomotion = None
         if cfg.service.image_motion:  # no corners on the view's fixed parts (detector.ignore_regions)
@@ -658,8 +660,23 @@ class Service:
                 snap["incoming"].get("rejected", 0), snap["incoming"].get("unexpected_system", 0), snap["memory_mb"],
             )  # fmt: skip
             self._write_status(snap)
+            self._note_storage()
             with contextlib.suppress(TimeoutError):
                 await asyncio.wait_for(stop.wait(), self.cfg.service.health_interval_s)
+
+    def _note_storage(self) -> None:
+        """The operator is told (log and STATUSTEXT) when the detection log cannot be written (a full or
+        read-only card, a state_dir that is not a directory) and when it is written again: the detections
+        go out all the same, and the records wait in memory, bounded, until they can be written."""
+        err = self.detlog.error if self.detlog is not None else None
+        if err is not None and self._storage_error is None:
+            log.error("detection log not written: %s (%d records waiting in memory, %d dropped)", err,
+                      self.detlog.pending, self.detlog.dropped)  # fmt: skip
+            self._notice("SAA LOG NOT WRITTEN: storage fault", SEVERITY_WARNING)
+        elif err is None and self._storage_error is not None:
+            log.info("detection log written again (%d records dropped meanwhile)", self.detlog.dropped)
+            self._notice("SAA detection log written again", SEVERITY_NOTICE)
+        self._storage_error = err
 
     def _update_health(self) -> None:
         h = self.health
@@ -688,11 +705,18 @@ class Service:
     def _write_status(self, snap: dict[str, Any]) -> None:
         if self.status_dir is None:
             return
-        with contextlib.suppress(OSError):
+        try:
             self.status_dir.mkdir(parents=True, exist_ok=True)
             tmp = self.status_dir / "status.json.tmp"
             tmp.write_text(json.dumps(snap, default=str))
             tmp.replace(self.status_dir / "status.json")
+        except OSError as e:
+            why = f"{self.status_dir}: {e.strerror or e}"
+            if why != self._status_error:  # once per fault, not every health interval
+                log.error("status not written (companion status cannot read it): %s", why)
+            self._status_error = why
+        else:
+            self._status_error = None
 
     async def _watchdog(self, stop: asyncio.Event) -> None:
         """WATCHDOG=1 at half the interval, only while frames are being processed."""

@@ -345,6 +345,36 @@ def test_vanished_camera_is_reported_to_the_operator(tmp_path):
     assert health.camera_error and "cannot open" in health.camera_error
 
 
+def test_a_detection_log_that_cannot_be_written_is_reported_to_the_operator(tmp_path, caplog):
+    """A state directory that is a file (a card mounted read-only or full does the same): the service runs
+    and detects, and says so once, in its log and as a STATUSTEXT warning ('SAA LOG NOT WRITTEN'), that
+    neither the detection log nor its status is written. Before, it ran on without a word."""
+    blocked = tmp_path / "state"
+    blocked.write_text("a file, not a directory")
+    gcs = Listener()
+    try:
+        pub = publisher_to(gcs.port, tmp_path)
+        svc = Service(cfg_for(blocked, ready_timeout_s=0.5), slow_detector(0.0), IterableSource(frames(30)),
+                      publisher=pub, detlog=DetectionLog(blocked / "log"), status_dir=blocked)  # fmt: skip
+        async def main():
+            stop = asyncio.Event()
+            asyncio.get_running_loop().call_later(2.5, stop.set)
+            return await svc.run(stop)
+
+        with caplog.at_level("ERROR", logger="companion"):
+            health = asyncio.run(main())
+        pub.close()
+        time.sleep(0.2)
+    finally:
+        gcs.close()
+    assert health.processed > 0 and health.log_error
+    texts = [m.text for _, m in gcs.of("STATUSTEXT")]
+    assert texts.count("SAA LOG NOT WRITTEN: storage fault") == 1, texts
+    errors = [r.getMessage() for r in caplog.records if r.levelname == "ERROR"]
+    assert sum("detection log not written" in e for e in errors) == 1
+    assert sum("status not written" in e for e in errors) == 1
+
+
 def test_a_camera_in_another_mode_is_reported_to_the_operator_not_just_counted(tmp_path):
     """A camera that delivers another size than camera.width_px x camera.height_px (a V4L2 default mode)
     gives the detector nothing: the operator gets a STATUSTEXT ('SAA CAMERA 32x24 NOT 64x48') and the log
