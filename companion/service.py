@@ -39,6 +39,7 @@ from companion.procstat import open_files, os_threads, rss_mb
 from companion.sdnotify import Notifier
 from companion.sources import Frame, FrameSource
 from detector.egomotion import BackgroundMotion, apply_affine
+from detector.errors import InputError
 from mavlink_bridge.attitude import GimbalAttitude
 from mavlink_bridge.messages import MAV_STATE, MAV_STATE_NAME
 
@@ -206,7 +207,13 @@ def read_status(state_dir: str | Path) -> dict[str, Any]:
     p = Path(state_dir) / "status.json"
     if not p.is_file():
         raise FileNotFoundError(f"{p}: no status file (is the service running with this state directory?)")
-    return json.loads(p.read_text())
+    try:
+        snap = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:  # torn by a power cut mid-write (the service writes it atomically)
+        raise InputError(f"{p}: not a readable status file ({type(e).__name__}: {e})") from None
+    if not isinstance(snap, dict):
+        raise InputError(f"{p}: not a status file (it holds a {type(snap).__name__}, not a mapping)")
+    return snap
 
 
 class Service:

@@ -100,6 +100,9 @@ class Detector:
             self.device = torch.device(self.cfg.device)
         except RuntimeError as e:
             raise InputError(f"detector.device: {self.cfg.device!r} is not a torch device ({e})") from None
+        if self.device.type == "cuda" and not torch.cuda.is_available():
+            why = "this torch is built without CUDA" if torch.version.cuda is None else "no CUDA GPU is visible"
+            raise InputError(f"detector.device: {self.cfg.device!r} is not allowed here ({why}; use cpu)")
         self.dtype = resolve_precision(self.cfg.precision, self.device)
         self.model = fuse_batchnorm(model.eval()).to(self.device) if isinstance(model, SegNet) else model.eval()
         self.model = self.model.to(self.device)

@@ -143,3 +143,27 @@ def test_progress_in_a_log_prints_every_tenth_and_at_least_once_a_minute(monkeyp
         bar.update(1)
     lines = out.getvalue().splitlines()
     assert len(lines) == 7 and "105/1000" in lines[-1]
+
+
+def test_a_torn_status_file_and_a_cuda_device_without_cuda_exit_2(tmp_path):
+    """`companion status` on a status.json torn mid-write, or holding no mapping; and detector.device cuda
+    where torch has no CUDA: one line naming the file or key, exit 2 (tracebacks before)."""
+    import torch
+
+    for name, text, why in (("torn", '{"frames_in": 1', "not a readable status file"),
+                            ("list", "[1, 2]", "holds a list")):  # fmt: skip
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "status.json").write_text(text)
+        r = run("-m", "companion.cli", "status", "--state-dir", str(tmp_path / name))
+        assert r.returncode == 2 and "Traceback" not in r.stderr and why in r.stderr, r.stderr
+    if torch.cuda.is_available():
+        return
+    img = tmp_path / "f.png"
+    import cv2
+    import numpy as np
+
+    cv2.imwrite(str(img), np.zeros((64, 64), np.uint8))
+    cfg = tmp_path / "cuda.yaml"
+    cfg.write_text("detector:\n  device: cuda\n  backend: torch\n")
+    r = run("-m", "detector.cli", "detect", str(img), "--config", str(cfg), "--untrained")
+    assert r.returncode == 2 and "Traceback" not in r.stderr and "detector.device: 'cuda'" in r.stderr, r.stderr
