@@ -147,6 +147,10 @@ class OutputLinkConfig:
 
     url: str = _chk(_pymavlink_url, "udpout:127.0.0.1:14550")
     detections: bool = True
+    # SAA_DETECTION at most this often per track on this link (a 57600-baud radio moves about 5,700 bytes/s; a
+    # detection is 70 bytes, so 15 a second per track is a fifth of it); None: every processed frame. A report
+    # whose flags change (a collision course, attitude lost or back) goes at once.
+    detections_max_hz: float | None = _chk(_range(0.1, 100.0), None)
     statustext: bool = True
     adsb: bool = False
     heartbeat: bool = True

@@ -130,6 +130,7 @@ class Publisher:
         )
         self.alerts = AlertLimiter(cfg.alerts.statustext_min_interval_s)
         self._last_adsb: dict[int, float] = {}
+        self._last_detection: dict[tuple[int, int], tuple[float, int]] = {}  # (link, track) -> (sent at, flags)
         self._sent: Counter[str] = Counter()
         self.rejected_incoming = 0
         self.received_incoming = 0
@@ -204,9 +205,27 @@ class Publisher:
             self._sent[msg.get_type()] += 1
         return n
 
-    def send_detection(self, report: DetectionReport) -> int:
-        """SAA_DETECTION on every link that carries detections; returns how many links it went to."""
-        return self._send(encode_detection(self._d, report), lambda c: c.detections)
+    def send_detection(self, report: DetectionReport, now_s: float | None = None) -> int:
+        """SAA_DETECTION on every link that carries detections, at most ``detections_max_hz`` a second per
+        track on a link that sets it, except a report whose flags changed (a collision course, the attitude
+        lost or back) goes at once; returns how many links it went to."""
+        msg = encode_detection(self._d, report)
+        now = self._clock() if now_s is None else now_s
+        n = 0
+        for i, (link_cfg, conn) in enumerate(self._links):
+            if not link_cfg.detections:
+                continue
+            if link_cfg.detections_max_hz is not None:
+                key = (i, report.track_id)
+                last = self._last_detection.get(key)
+                if last is not None and last[1] == msg.flags and now - last[0] < 1.0 / link_cfg.detections_max_hz:
+                    continue
+                self._last_detection[key] = (now, msg.flags)
+            conn.mav.send(msg)
+            n += 1
+        if n:
+            self._sent[msg.get_type()] += 1
+        return n
 
     def send_traffic(self, report: TrafficReport, now_s: float | None = None) -> int:
         """ADSB_VEHICLE on links with ``adsb: true``, at most once per ``adsb_min_interval_s`` per track."""
@@ -257,9 +276,11 @@ class Publisher:
         return encode_heartbeat(self._d, state)
 
     def end_track(self, track_id: int) -> None:
-        """Forget a track's alert and ADS-B history."""
+        """Forget a track's alert, ADS-B and detection-rate history."""
         self.alerts.forget(track_id)
         self._last_adsb.pop(track_id, None)
+        for key in [k for k in self._last_detection if k[1] == track_id]:
+            del self._last_detection[key]
 
     # -- receiving -------------------------------------------------------------------------------------
 

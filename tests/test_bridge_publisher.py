@@ -192,3 +192,40 @@ def test_a_link_that_cannot_open_is_named_and_leaves_nothing_open(tmp_path, fake
     with pytest.raises(LinkError, match="/dev/nonexistent"):
         Publisher(cfg).open()
     assert len(os.listdir("/proc/self/fd")) == before
+
+
+def test_a_link_can_cap_the_detection_rate_per_track_except_when_the_flags_change(tmp_path):
+    """A radio link with detections_max_hz 2 gets a track's SAA_DETECTION twice a second out of 15 (one in
+    7.5), another track's as well, and a report whose flags changed (collision course set) at once; a link
+    without the cap gets every one."""
+    import dataclasses
+
+    from mavlink_bridge.link import local_port, open_link, receive
+
+    radio, wired = open_link("udpin:127.0.0.1:0", 255, 190), open_link("udpin:127.0.0.1:0", 255, 191)
+    clock = FakeClock()
+    cfg = _cfg(tmp_path, local_port(radio), local_port(wired), adsb=(False, False))
+    cfg = dataclasses.replace(cfg, outputs=(dataclasses.replace(cfg.outputs[0], detections_max_hz=2.0),
+                                            cfg.outputs[1]))  # fmt: skip
+    sent = 0
+    with Publisher(cfg, clock=clock) as pub:
+        for i in range(30):  # 2 s at 15 frames/s, two tracks; track 1 turns into a collision course at frame 10
+            for track in (1, 2):
+                det = DetectionReport(time_unix_us=int(time.time() * 1e6), track_id=track, frames_in_track=31 + i,
+                                      confidence=0.99, azimuth_body_deg=1.0, elevation_body_deg=-2.0,
+                                      angular_size_deg=0.2, assumed_span_m=10.0,
+                                      collision_course=track == 1 and i >= 10)  # fmt: skip
+                pub.send_detection(det)
+                sent += 1
+            clock.t += 1 / 15
+        time.sleep(0.3)
+        got = {}
+        for name, conn in (("radio", radio), ("wired", wired)):
+            msgs, _ = receive(conn)
+            got[name] = [(m.track_id, m.frames_in_track - 31) for m in msgs if m.get_type() == "SAA_DETECTION"]
+    radio.close()
+    wired.close()
+    assert len(got["wired"]) == sent == 60
+    by_track = {t: [i for k, i in got["radio"] if k == t] for t in (1, 2)}
+    assert by_track[2] == [0, 8, 16, 24], by_track  # 0.5 s apart at least: every 8th frame of 1/15 s
+    assert by_track[1] == [0, 8, 10, 18, 26], by_track  # the collision course at once, then 2 Hz from there
