@@ -7,6 +7,7 @@ capture time, and sends what it returns.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections import deque
 from dataclasses import dataclass
@@ -68,6 +69,11 @@ MIN_RANGE_PX = 6.0
 # How far (m/s) the ranges a track's traffic positions were placed at may move otherwise than the size trend
 # says, beyond twice the trend's error, before the positions' motion is taken for the blob's and not sent.
 RDOT_SLACK_M_S = 5.0
+# A track's size envelope: the largest blob within this many seconds before each frame.
+SIZE_PEAK_S = 1.0
+# The blobs' trend taken for fragments' where it puts the aircraft more than this many times as far as the
+# envelope's (the blobs themselves err by 10-20 % either way on the simulated encounters).
+FRAGMENTED = 1.25
 
 
 def intrinsics_for(cam: CameraConfig) -> CameraIntrinsics:
@@ -109,7 +115,8 @@ class _Hist:
     az: deque
     el: deque
     size_t: deque  # angular size times over threat.size_history_s
-    size: deque
+    raw: deque  # the blob's own size at each
+    size: deque  # the envelope: the largest blob within SIZE_PEAK_S before each
     pos: deque  # (t_s, lat, lon, alt) of the target estimate
     rng: deque  # the range each was placed at
     collision: CollisionLatch
@@ -366,7 +373,7 @@ class Pipeline:
             h = self._hist.get(tr.track_id)
             if h is None:
                 h = self._hist[tr.track_id] = _Hist(deque(), deque(), deque(), deque(), deque(), deque(), deque(),
-                                                    CollisionLatch())  # fmt: skip
+                                                    deque(), CollisionLatch())  # fmt: skip
             az = bearing.azimuth_deg if bearing.earth_frame else bearing.azimuth_body_deg
             el = bearing.elevation_deg if bearing.earth_frame else bearing.elevation_body_deg
             if h.earth is not None and h.earth != bearing.earth_frame:  # attitude lost or back: no rate across
@@ -381,21 +388,35 @@ class Pipeline:
                 h.t.popleft()
                 h.az.popleft()
                 h.el.popleft()
+            # Each frame's blob, and the largest within SIZE_PEAK_S before it (the envelope: a fragment is smaller
+            # than the airframe, and up close the network segments parts of a 45 px airframe for frames on end).
             h.size_t.append(t_s)
-            h.size.append(size_deg)
+            h.raw.append(size_deg)
+            recent = itertools.takewhile(lambda p: t_s - p[0] <= SIZE_PEAK_S,
+                                         zip(reversed(h.size_t), reversed(h.raw), strict=True))  # fmt: skip
+            h.size.append(max(v for _, v in recent))
             while h.size_t and t_s - h.size_t[0] > self.threat.size_history_s:
                 h.size_t.popleft()
+                h.raw.popleft()
                 h.size.popleft()
             if not tr.confirmed:
                 continue
             rid = self.report_id(tr.track_id)
-            # Range and tau from the size's trend over the last seconds, not the frame's own blob (a fragment
-            # of the airframe reads as several times the range); the frame's size until there are enough.
-            trend = size_trend(list(h.size_t), list(h.size), quantum_deg=self._pixel_deg)
+            # Range and tau from the blobs' robust trend over the last seconds, not the frame's own blob (a
+            # fragment of the airframe reads as several times the range). Where that trend puts the aircraft
+            # more than FRAGMENTED times as far as the envelope's, the fragments are the majority (the robust
+            # fit follows them): the envelope's trend is taken, and no motion is estimated from either.
+            times = list(h.size_t)
+            trend = size_trend(times, list(h.raw), quantum_deg=self._pixel_deg)
+            envelope = size_trend(times, list(h.size), quantum_deg=self._pixel_deg)
+            fragmented = (trend is not None and envelope is not None and envelope.inv > 0
+                          and trend.inv > FRAGMENTED * envelope.inv)  # fmt: skip
+            if fragmented:
+                trend = envelope
             trend_deg = 1.0 / trend.inv if trend is not None and trend.inv > 0 else size_deg
             trend_px = 2.0 * self.k.fx_px * math.tan(math.radians(trend_deg) / 2.0)
             rng = range_from_angular_size(trend_deg, self.threat.assumed_span_m, self.threat.span_sigma_m)
-            tau = tau_s(list(h.size_t), list(h.size), trend=trend) if trend is not None else None
+            tau = tau_s(times, list(h.raw), trend=trend) if trend is not None else None
             rates = bearing_rate_deg_s(list(h.t), list(h.az), list(h.el))
             az_rate, el_rate = rates if rates is not None else (None, None)
             range_m = rng.range_m if rng is not None else None
@@ -419,7 +440,8 @@ class Pipeline:
                 # blob's size is drifting from the airframe's (up close a blob under half the airframe, which
                 # puts a closing aircraft further away frame by frame), and the positions' motion is not its.
                 drift = fit_rate([p[0] for p in h.pos], list(h.rng))
-                if motion is not None and (drift is None or abs(drift[1] - rdot) > 2.0 * rdot_sigma + RDOT_SLACK_M_S):
+                if motion is not None and (fragmented or drift is None
+                                           or abs(drift[1] - rdot) > 2.0 * rdot_sigma + RDOT_SLACK_M_S):  # fmt: skip
                     motion = None
                 traffic = TrafficReport(
                     rid, lat, lon, alt,

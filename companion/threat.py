@@ -102,7 +102,9 @@ def size_trend(
     times_s: Sequence[float], sizes_deg: Sequence[float], min_samples: int = 5, quantum_deg: float = 0.0
 ) -> SizeTrend | None:
     """The angular size's trend: a robust straight line through 1 / theta against time (:class:`SizeTrend`);
-    None with fewer than ``min_samples`` samples or a size <= 0.
+    None without samples or with a size <= 0. With fewer than ``min_samples`` (a track just confirmed) only
+    the level is fitted, the median of 1 / theta, with no rate (its error infinite): one fragment among the
+    first frames does not set the range either.
 
     1 / theta (range / span) is exactly linear in time for a constant closing speed, so a window of several
     seconds gives no bias, and the segmentation's blob size errs frame by frame: a fragment of the airframe
@@ -117,8 +119,10 @@ def size_trend(
     change, and the rounding errs alike in every frame of that stretch, so the rate is known to within a
     pixel over the window's span (sigma 1 / sqrt(3) of it), however many frames there are.
     """
-    if len(times_s) < min_samples or any(not s > 0 for s in sizes_deg):
+    if not len(times_s) or any(not s > 0 for s in sizes_deg):
         return None
+    if len(times_s) < min_samples:
+        return SizeTrend(float(np.median(1.0 / np.asarray(sizes_deg, dtype=float))), 0.0, math.inf)
     t = np.asarray(times_s, dtype=float)[-MAX_TREND_SAMPLES:]
     size = np.asarray(sizes_deg, dtype=float)[-MAX_TREND_SAMPLES:]
     y = 1.0 / size
@@ -138,7 +142,7 @@ def size_trend(
 
 def tau_s(
     times_s: Sequence[float], sizes_deg: Sequence[float], min_samples: int = 5, max_tau_s: float = 600.0,
-    trend: tuple[float, float] | None = None,
+    trend: SizeTrend | None = None,
 ) -> float | None:
     """Time to collision theta / theta_dot from the growth of the angular size; None unless it grows.
 
