@@ -28,7 +28,7 @@ from detector.training.data import (
     mask_from_box,
     read_user_data,
 )
-from detector.training.loop import augment_batch, main, train_one_epoch
+from detector.training.loop import TrainError, augment_batch, main, train_one_epoch
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -457,3 +457,28 @@ def test_hard_negative_keys_that_only_work_together_are_checked_before_rendering
     cfg = tmp_path / "t.yaml"
     cfg.write_text(f"data:\n  suite: null\n  negatives_hard_weights: {w}\n")
     assert cli_main(["train", "--config", str(cfg), "--negatives", str(tmp_path), "--out", str(tmp_path / "o")]) == 2
+
+
+def test_bad_inputs_are_refused_before_any_crop_is_rendered(tmp_path, monkeypatch):
+    """--init that is not a weights file, --resume without a checkpoint, a user-data or negatives folder that
+    is not there, an output that is a file: refused before the crops are built (rendering the training suite
+    takes minutes; these were found only after it)."""
+    import detector.training.sources as sources
+    from detector.errors import ConfigError, WeightsError
+
+    def no_render(*a, **k):
+        raise AssertionError("rendered before the inputs were checked")
+
+    monkeypatch.setattr(sources, "build_crops", no_render)
+    bad = tmp_path / "weights.pt"
+    bad.write_bytes(b"\x00not torch")
+    with pytest.raises(WeightsError):
+        main(tiny_cfg(), tmp_path / "a", init=str(bad), show_progress=False)
+    with pytest.raises(TrainError, match="--resume: .*checkpoint.pt not found"):
+        main(tiny_cfg(), tmp_path / "b", resume=True, show_progress=False)
+    for key in ("user_data", "negatives_dir"):
+        with pytest.raises(ConfigError, match=f"data.{key}: .* is not a folder"):
+            main(tiny_cfg(**{key: str(tmp_path / "nope")}), tmp_path / "c", show_progress=False)
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(TrainError, match="not a directory"):
+        main(tiny_cfg(), tmp_path / "file", show_progress=False)

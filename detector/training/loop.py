@@ -26,7 +26,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from detector.config import load_section, to_dict
-from detector.errors import DetectorError
+from detector.errors import ConfigError, DetectorError
 from detector.inference import resolve_precision
 from detector.plot import line_plot
 from detector.progress import Progress
@@ -357,6 +357,19 @@ def main(
         torch.set_num_threads(cfg.runtime.threads)
     is_main = rank == 0
     try:
+        # What can be checked before the crops are rendered (minutes): the weights to start from, the
+        # checkpoint to resume, the user's and the real negatives' folders, and the output directory.
+        init_model = load_model(init)[0] if init is not None else None
+        if init_model is not None and init_model.cfg != cfg.model:
+            raise TrainError(f"--init {init}: its model shape {to_dict(init_model.cfg)} differs from model: "
+                             f"{to_dict(cfg.model)}")  # fmt: skip
+        if resume and not (out / "checkpoint.pt").is_file():
+            raise TrainError(f"--resume: {out / 'checkpoint.pt'} not found (train into {out} without --resume)")
+        for key, folder in (("data.user_data", cfg.data.user_data), ("data.negatives_dir", cfg.data.negatives_dir)):
+            if folder and data is None and not Path(folder).is_dir():
+                raise ConfigError(f"{key}: {folder} is not a folder")
+        if out.exists() and not out.is_dir():
+            raise TrainError(f"{out}: the output is a file, not a directory")
         if is_main:
             out.mkdir(parents=True, exist_ok=True)
         if data is None:
@@ -373,13 +386,8 @@ def main(
 
         torch.manual_seed(cfg.runtime.seed)
         model = SegNet(cfg.model)
-        if init is not None:
-            src, _ = load_model(init)
-            if src.cfg != cfg.model:
-                raise TrainError(
-                    f"--init {init}: its model shape {to_dict(src.cfg)} differs from model: {to_dict(cfg.model)}"
-                )
-            model.load_state_dict(src.state_dict())
+        if init_model is not None:
+            model.load_state_dict(init_model.state_dict())
         provenance = {"config_file": config_file, "init": None if init is None else {
             "path": str(init), "sha256": file_sha256(init)[:16]}}
         model.to(device)
