@@ -81,7 +81,6 @@ def _flight_log(args: argparse.Namespace) -> int:
 
 
 def _fake_autopilot(args: argparse.Namespace) -> int:
-    from detector.errors import ConfigError
     from mavlink_bridge.config import SigningConfig
     from mavlink_bridge.errors import SigningError
     from mavlink_bridge.fake_autopilot import FakeAutopilot
@@ -95,8 +94,9 @@ def _fake_autopilot(args: argparse.Namespace) -> int:
         raise SigningError(str(e).replace("signing.key_file", "--signing-key-file")
                            .replace("signing.key_env", "--signing-key-env")
                            .replace("set one of", "give one of")) from None  # fmt: skip
-    if not args.speed > 0:
-        raise ConfigError(f"--speed: {args.speed:g} is not allowed (must be > 0)")
+    _in_range("--speed", args.speed, 0.0, 1000.0)
+    _in_range("--duration", args.duration, 0.0, 1e9)
+    _writable_file("--tlog", args.tlog)
     key = load_key(signing)
     fake = FakeAutopilot.from_flight_log(flight, args.url, speed=args.speed, loop=not args.no_loop, tlog=args.tlog,
                                          signing_key=key, send_quaternion=not args.no_quaternion)  # fmt: skip
@@ -125,9 +125,35 @@ def _fake_autopilot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _in_range(option: str, value: float | None, lo: float, hi: float) -> None:
+    """A numeric option in (lo, hi] (NaN refused), else ConfigError naming it."""
+    from detector.errors import ConfigError
+
+    if value is not None and not lo < value <= hi:
+        raise ConfigError(f"{option}: {value:g} is not allowed (must be > {lo:g} and <= {hi:g})")
+
+
+def _writable_file(option: str, path: str | None) -> None:
+    """An output file's path that is not a directory and whose folder exists, else ConfigError naming it."""
+    from pathlib import Path
+
+    from detector.errors import ConfigError
+
+    if path is None:
+        return
+    p = Path(path)
+    if p.is_dir():
+        raise ConfigError(f"{option}: {p} is a directory, not a file")
+    if not p.parent.is_dir():
+        raise ConfigError(f"{option}: {p.parent} is not a folder")
+
+
 def _synth(args: argparse.Namespace) -> int:
     from mavlink_bridge.trajectory import synth_telemetry, write_telemetry
 
+    _in_range("--duration", args.duration, 0.0, 86_400.0)
+    _in_range("--rate", args.rate, 0.0, 1000.0)
+    _writable_file("out", args.out)
     path = write_telemetry(args.out, synth_telemetry(args.duration, args.rate))
     print(path)
     return 0

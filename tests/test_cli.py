@@ -167,3 +167,23 @@ def test_a_torn_status_file_and_a_cuda_device_without_cuda_exit_2(tmp_path):
     cfg.write_text("detector:\n  device: cuda\n  backend: torch\n")
     r = run("-m", "detector.cli", "detect", str(img), "--config", str(cfg), "--untrained")
     assert r.returncode == 2 and "Traceback" not in r.stderr and "detector.device: 'cuda'" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (["synth-telemetry", "OUT/t.csv", "--rate", "0"], "--rate: 0 is not allowed"),
+    (["synth-telemetry", "OUT/t.csv", "--duration", "nan"], "--duration: nan is not allowed"),
+    (["synth-telemetry", "OUT"], "is a directory, not a file"),
+    (["fake-autopilot", "--telemetry", "OUT/t.csv", "--speed", "0"], "--speed: 0 is not allowed"),
+    (["fake-autopilot", "--telemetry", "OUT/t.csv", "--tlog", "OUT"], "--tlog: "),
+    (["fake-autopilot", "--telemetry", "OUT/t.csv", "--signing-key-file", "OUT/k", "--signing-key-env", "K"],
+     "give one of --signing-key-file and --signing-key-env, not both"),
+])  # fmt: skip
+def test_the_bridge_tools_check_their_numbers_and_paths(tmp_path, args, message):
+    """synth-telemetry and fake-autopilot: a rate or speed of 0, a NaN duration, a directory where a file
+    goes, both key sources: one line and exit 2 (a traceback, a ZeroDivisionError or a header-only file
+    before)."""
+    from mavlink_bridge.trajectory import synth_telemetry, write_telemetry
+
+    write_telemetry(tmp_path / "t.csv", synth_telemetry(2.0))
+    r = run("-m", "companion.cli", *[a.replace("OUT", str(tmp_path)) for a in args])
+    assert r.returncode == 2 and "Traceback" not in r.stderr and message in r.stderr, r.stderr
