@@ -471,9 +471,21 @@ def load_config(path: str | Path | None = None, cls: type[T] = Config, overrides
     try:
         return _load_top(cls, data)
     except ConfigError as e:
+        message = str(e)
+        if overrides and any(message.startswith((k + ":", k + ".", k + "[")) for k in _dotted_keys(overrides)):
+            raise ConfigError(f"{message} (an override on the command line, not in the file)") from None
         if path is not None:
             raise ConfigError(f"{path}: {e}") from None
         raise
+
+
+def _dotted_keys(m: Mapping, prefix: str = "") -> list[str]:
+    """Every leaf key of a nested mapping as ``section.key`` (the values an override sets)."""
+    out: list[str] = []
+    for k, v in m.items():
+        key = f"{prefix}{k}"
+        out += _dotted_keys(v, key + ".") if isinstance(v, Mapping) else [key]
+    return out
 
 
 def _load_top(cls: type[T], data: Mapping[str, Any]) -> T:

@@ -92,3 +92,21 @@ def test_direct_construction_checks_m_of_n():
 
     with pytest.raises(ConfigError):
         TrackerConfig(rule="m_of_n", m=10, n=4)
+
+
+def test_an_override_error_names_the_override_not_the_file(tmp_path):
+    """A bad value given on the command line (--set) is said to be the override's, not blamed on the config
+    file, which is fine; a bad value in the file still names the file."""
+    import re
+
+    from detector.errors import ConfigError
+
+    cfg = tmp_path / "ok.yaml"
+    cfg.write_text("tracker:\n  window: 5\n")
+    with pytest.raises(ConfigError) as e:
+        load_config(cfg, overrides={"tracker": {"window": "abc"}})
+    assert "tracker.window: 'abc'" in str(e.value) and "override on the command line" in str(e.value)
+    assert str(cfg) not in str(e.value)
+    cfg.write_text("tracker:\n  window: -1\n")
+    with pytest.raises(ConfigError, match=rf"^{re.escape(str(cfg))}: tracker.window: -1"):
+        load_config(cfg, overrides={"tracker": {"m": 3}})
