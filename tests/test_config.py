@@ -110,3 +110,17 @@ def test_an_override_error_names_the_override_not_the_file(tmp_path):
     cfg.write_text("tracker:\n  window: -1\n")
     with pytest.raises(ConfigError, match=rf"^{re.escape(str(cfg))}: tracker.window: -1"):
         load_config(cfg, overrides={"tracker": {"m": 3}})
+
+
+def test_a_key_given_twice_is_refused_with_both_lines(tmp_path):
+    """YAML keeps the last of two equal keys without a word: a second camera: section, or a key repeated in
+    an edit, would silently drop the first. The loader refuses it, naming the key and both lines."""
+    from detector.errors import ConfigError
+
+    cfg = tmp_path / "dup.yaml"
+    cfg.write_text("tracker:\n  window: 5\nservice:\n  snapshots: true\ntracker:\n  window: 7\n")
+    with pytest.raises(ConfigError, match=r"'tracker' appears twice in one mapping \(lines 1 and 5"):
+        load_config(cfg)
+    cfg.write_text("tracker:\n  window: 5\n  window: 7\n")
+    with pytest.raises(ConfigError, match=r"'window' appears twice .*lines 2 and 3"):
+        load_config(cfg)
