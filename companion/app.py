@@ -29,6 +29,7 @@ def build_detector(cfg: CompanionConfig, weights: str | None = None):
     """Load the detector (config weights, else the shipped ones), wrapped in a
     :class:`detector.keyframe.KeyframeDetector` when ``detector.keyframe_every`` > 1, and warm it up."""
     from detector.config import Config
+    from detector.errors import WeightsError
     from detector.inference import Detector
     from detector.weights import shipped_weights
 
@@ -37,11 +38,13 @@ def build_detector(cfg: CompanionConfig, weights: str | None = None):
         name = "fast" if cfg.service.weights_fast else "segnet64"
         found = shipped_weights(name) or shipped_weights("segnet64" if name == "fast" else "fast")
         if found is None:
-            from detector.errors import WeightsError
-
             raise WeightsError("detector.weights: no weights given and no shipped weights are installed")
         path = str(found)
-    det = Detector.from_config(Config(cfg.model, cfg.detector, cfg.tracker), path)
+    try:
+        det = Detector.from_config(Config(cfg.model, cfg.detector, cfg.tracker), path)
+    except WeightsError as e:  # name where the path came from
+        where = "--weights" if weights else ("detector.weights" if cfg.detector.weights else "the shipped weights")
+        raise WeightsError(f"{where}: {e}") from None
     d = cfg.detector
     if d.ignore_regions:
         log.info("detector: no candidates and no image-motion corners in %d fixed region(s) of the view: %s",

@@ -29,7 +29,24 @@ def _check_config(args: argparse.Namespace) -> int:
 
     cfg = load_companion_config(args.config)
     print(yaml.safe_dump(to_dict(cfg), sort_keys=False).rstrip())
+    for line in _check_files(cfg):  # YAML comments: the output stays a config
+        print(f"# {line}")
     return 0
+
+
+def _check_files(cfg) -> list[str]:
+    """What the config names that the service opens at its start, opened as it would be: the detector (its
+    weights or model file, on its backend) and the signing key (its file's mode and content). Raises the
+    service's own error for a missing or unusable one; the camera and the links are not touched (a camera
+    can be plugged in later, an autopilot can boot later)."""
+    from companion.app import build_detector
+    from mavlink_bridge.signing import load_key
+
+    det = build_detector(cfg)
+    out = [f"detector: {getattr(det, 'backend_name', None) or det.scheme}, loaded and run once: ok"]
+    key = load_key(cfg.mavlink.signing)
+    out.append("signing: off" if key is None else f"signing: key from {key.source}: ok")
+    return out
 
 
 def register_service(sub: argparse._SubParsersAction) -> None:

@@ -187,3 +187,24 @@ def test_the_bridge_tools_check_their_numbers_and_paths(tmp_path, args, message)
     write_telemetry(tmp_path / "t.csv", synth_telemetry(2.0))
     r = run("-m", "companion.cli", *[a.replace("OUT", str(tmp_path)) for a in args])
     assert r.returncode == 2 and "Traceback" not in r.stderr and message in r.stderr, r.stderr
+
+
+def test_check_config_opens_what_the_service_would_open(tmp_path):
+    """check-config loads the detector as the service does (weights, backend, one frame) and the signing key:
+    a config whose weights are missing, or whose key file is open to others, fails there (exit 2, the key
+    named), not at the service's start on the aircraft; a good one says what it opened, as YAML comments."""
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("camera:\n  width_px: 320\n  height_px: 240\ndetector:\n  weights: /nonexistent/w.pt\n")
+    r = run("-m", "companion.cli", "check-config", str(cfg))
+    assert r.returncode == 2 and "detector.weights: /nonexistent/w.pt: weights file not found" in r.stderr
+    key = tmp_path / "k"
+    key.write_text("a passphrase")
+    key.chmod(0o644)
+    cfg.write_text(f"camera:\n  width_px: 320\n  height_px: 240\nmavlink:\n  signing:\n    key_file: {key}\n")
+    r = run("-m", "companion.cli", "check-config", str(cfg))
+    assert r.returncode == 2 and "must be readable by its owner only" in r.stderr, r.stderr
+    key.chmod(0o600)
+    r = run("-m", "companion.cli", "check-config", str(cfg))
+    assert r.returncode == 0, r.stderr
+    assert "# detector: " in r.stdout and f"# signing: key from {key}: ok" in r.stdout
+    assert "passphrase" not in r.stdout + r.stderr
