@@ -13,6 +13,7 @@ from typing import Literal
 import numpy as np
 
 from detector.config import DetectorConfig, GroundConfig, ModelConfig, TrackerConfig, check, in_range, load_config
+from detector.errors import ConfigError
 from mavlink_bridge.config import BridgeConfig
 from mavlink_bridge.errors import BridgeConfigError
 
@@ -36,11 +37,12 @@ class CameraConfig:
     focal_px: float = check(in_range(1.0, 1e6), 3200.0)
     cx_px: float | None = None  # default (width - 1) / 2
     cy_px: float | None = None  # default (height - 1) / 2
-    k1: float = 0.0
-    k2: float = 0.0
-    p1: float = 0.0
-    p2: float = 0.0
-    k3: float = 0.0
+    # OpenCV's distortion coefficients (radial k, tangential p), as a calibration gives them
+    k1: float = check(in_range(-10.0, 10.0), 0.0)
+    k2: float = check(in_range(-100.0, 100.0), 0.0)
+    p1: float = check(in_range(-1.0, 1.0), 0.0)
+    p2: float = check(in_range(-1.0, 1.0), 0.0)
+    k3: float = check(in_range(-1000.0, 1000.0), 0.0)
     mount_yaw_deg: float = check(in_range(-180.0, 180.0), 0.0)
     mount_pitch_deg: float = check(in_range(-90.0, 90.0), 0.0)
     mount_roll_deg: float = check(in_range(-180.0, 180.0), 0.0)
@@ -57,6 +59,12 @@ class CameraConfig:
     latency_ms: float = check(in_range(-50.0, 500.0), 0.0)
     latency_auto: bool = True
     reopen_max_s: float = check(in_range(0.1, 600.0), 10.0)
+
+    def __post_init__(self) -> None:
+        for key, v, size in (("cx_px", self.cx_px, self.width_px), ("cy_px", self.cy_px, self.height_px)):
+            if v is not None and not (isinstance(v, (int, float)) and 0.0 <= v <= size - 1):
+                raise ConfigError(f"camera.{key}: {v:g} is not allowed (the principal point lies in the image: "
+                                  f"0 to {size - 1} px)")  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -102,7 +102,7 @@ def check_pace(every: int, scan: str, pace: tuple[int, ...] | list[int]) -> None
 class ModelConfig:
     """SegNet shape: the paper's network by default (3 stages, 64 filters, 2 convolutions per stage)."""
 
-    width: int = check(at_least(1), 64)
+    width: int = check(in_range(1, 1024), 64)
     depth: int = check(in_range(1, 6), 3)
     convs_per_stage: int = check(in_range(1, 4), 2)
     kernel_size: int = check(lambda v: _odd(v), 3)
@@ -204,6 +204,9 @@ class DetectorConfig:
         return self.threshold if self.hold_threshold is not None else None
 
 
+MAX_WINDOW_FRAMES = 100_000
+
+
 @dataclass(frozen=True)
 class TrackerConfig:
     """The temporal filter: the paper's W-in-a-row rule by default, or M-of-N."""
@@ -257,6 +260,9 @@ class TrackerConfig:
     start_threshold: float | None = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), None)
 
     def __post_init__(self) -> None:
+        if self.window > MAX_WINDOW_FRAMES:
+            raise ConfigError(f"tracker.window: {self.window} is not allowed (must be <= {MAX_WINDOW_FRAMES}, "
+                              "about two hours at 15 frames/s)")  # fmt: skip
         if self.rule == "m_of_n" and self.m > self.n:
             raise ConfigError(f"tracker.m: {self.m} is not allowed (must be <= tracker.n = {self.n})")
 

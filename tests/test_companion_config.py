@@ -87,3 +87,22 @@ def test_ignore_regions_load_and_overlaps_count_once(tmp_path):
     p = tmp_path / "c.yaml"
     p.write_text("detector:\n  ignore_regions: [[0, 0, 1280, 400], [0, 0, 1280, 400], [0, 900, 1280, 60]]\n")
     assert load_companion_config(p).detector.ignore_regions == ((0, 0, 1280, 400),) * 2 + ((0, 900, 1280, 60),)
+
+
+def test_intrinsics_and_sizes_out_of_reason_are_refused(tmp_path):
+    """A principal point outside the image, distortion coefficients no calibration gives, a window of a
+    hundred million frames: refused naming the key (they were taken as given)."""
+    from companion.config import load_companion_config
+    from detector.errors import ConfigError
+
+    for text, match in (("camera:\n  cx_px: -5000\n", r"camera.cx_px: -5000 is not allowed .*0 to 1279"),
+                        ("camera:\n  width_px: 640\n  cy_px: 960\n", r"camera.cy_px: 960 is not allowed .*0 to 959"),
+                        ("camera:\n  k1: 50\n", r"camera.k1: 50 is not allowed"),
+                        ("tracker:\n  window: 100000000\n", r"tracker.window: 100000000 is not allowed"),
+                        ("model:\n  width: 100000\n", r"model.width: 100000 is not allowed")):  # fmt: skip
+        cfg = tmp_path / "c.yaml"
+        cfg.write_text(text)
+        with pytest.raises(ConfigError, match=match):
+            load_companion_config(cfg)
+    cfg.write_text("camera:\n  cx_px: 650.5\n  cy_px: 470\n  k1: -0.2\n")
+    assert load_companion_config(cfg).camera.cx_px == 650.5
