@@ -168,7 +168,6 @@ MAX_IGNORED_SHARE = 0.5  # of the frame that detector.ignore_regions may cover
 def check_ignore_regions(regions: tuple[tuple[int, ...], ...], width: int, height: int) -> None:
     """``detector.ignore_regions`` against the camera's frame: each region inside it, and together at most
     :data:`MAX_IGNORED_SHARE` of it (a detector blind in most of its view is a mount to change, not to fly)."""
-    from detector.errors import ConfigError
 
     covered = np.zeros((height, width), bool)
     for i, (x, y, w, h) in enumerate(regions):
@@ -184,7 +183,6 @@ def check_ignore_regions(regions: tuple[tuple[int, ...], ...], width: int, heigh
 
 def load_companion_config(path: str | Path | None, overrides: dict | None = None) -> CompanionConfig:
     """Load and check a companion config; errors (ConfigError) name the file, key, value and rule."""
-    from detector.errors import ConfigError
 
     try:
         return load_config(path, CompanionConfig, overrides=overrides)
