@@ -438,6 +438,9 @@ class ImageSequenceSource(FrameSource):
             grey = self._check(img)
             if grey is not None:
                 return self._make(grey, t_us)
+        if self.stats.frames == 0 and self.stats.corrupt and self.stats.corrupt == len(self.files):
+            raise SourceError(f"camera: none of the {len(self.files)} images at {self.label} could be read "
+                              f"(e.g. {self.files[0].name}: not an image OpenCV decodes)")  # fmt: skip
         return None
 
 

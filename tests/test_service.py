@@ -494,3 +494,21 @@ def test_the_service_sets_the_gil_switch_interval_from_its_config(tmp_path):
         assert sys.getswitchinterval() == pytest.approx(0.0025)
     finally:
         sys.setswitchinterval(old)
+
+
+def test_an_image_folder_of_which_nothing_decodes_is_an_error_not_an_empty_flight(tmp_path):
+    """Files named .png that are not images: the folder source says none could be read (exit 2 from the
+    CLI) instead of a run that ends having processed 0 frames, exit 0; one bad image among good ones is
+    skipped and counted, as before."""
+    from companion.sources import ImageSequenceSource, SourceError
+
+    (tmp_path / "a.png").write_text("not an image")
+    (tmp_path / "b.png").write_text("nor this")
+    src = ImageSequenceSource(tmp_path, fps=None)
+    with pytest.raises(SourceError, match="none of the 2 images .* could be read"):
+        src.read()
+    import cv2
+
+    cv2.imwrite(str(tmp_path / "c.png"), np.zeros((8, 8), np.uint8))
+    src = ImageSequenceSource(tmp_path, fps=None)
+    assert src.read() is not None and src.read() is None and src.stats.corrupt == 2
