@@ -953,7 +953,19 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _bench(args: argparse.Namespace) -> int:
+    from detector.errors import ConfigError
+
     q = args.quick
+    for opt, values, lo, hi in (("--widths", args.widths or (), 1, 1024), ("--threads", (args.threads,), 0, 1024),
+                                ("--track-frames", (args.track_frames,) if args.track_frames is not None else (),
+                                 1, 100_000)):  # fmt: skip
+        bad = [v for v in values if not lo <= v <= hi]
+        if bad:
+            raise ConfigError(f"{opt}: {bad[0]} is not allowed (must be in [{lo}, {hi}])")
+    if args.seconds is not None and not 0 <= args.seconds <= 3600:
+        raise ConfigError(f"--seconds: {args.seconds:g} is not allowed (must be in [0, 3600])")
+    if args.weights_dir and not Path(args.weights_dir).is_dir():
+        raise ConfigError(f"--weights-dir: {args.weights_dir} is not a folder")
     res = run_bench(
         widths=args.widths or ((16,) if q else WIDTHS),
         variants=args.backends or VARIANTS,

@@ -208,3 +208,15 @@ def test_check_config_opens_what_the_service_would_open(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "# detector: " in r.stdout and f"# signing: key from {key}: ok" in r.stdout
     assert "passphrase" not in r.stdout + r.stderr
+
+
+@pytest.mark.parametrize("module, args, message", [
+    ("detector.cli", ["bench", "--quick", "--widths", "0"], "--widths: 0 is not allowed"),
+    ("detector.cli", ["bench", "--quick", "--weights-dir", "NOPE"], "--weights-dir: NOPE is not a folder"),
+    ("companion.cli", ["flood", "--width", "0"], "--width: 0 is not allowed"),
+])  # fmt: skip
+def test_the_bench_and_flood_check_their_numbers_before_any_work(module, args, message):
+    """A width of 0, a weights folder that is not there: one line and exit 2 at once (a RuntimeError after
+    building the models, or a silent fall back to untrained weights, before)."""
+    r = run("-m", module, *args)
+    assert r.returncode == 2 and "Traceback" not in r.stderr and message in r.stderr, r.stderr
