@@ -43,6 +43,8 @@ def _export(args: argparse.Namespace) -> int:
             raise WeightsError("no weights given (--weights or detector.weights) and no shipped weights are installed")
         model, _ = load_model(path)
     out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out: {out} is a file, not a directory")
     if args.format == "onnx":
         written = export_onnx(model, out / "segnet.onnx")
     else:

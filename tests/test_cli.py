@@ -220,3 +220,17 @@ def test_the_bench_and_flood_check_their_numbers_before_any_work(module, args, m
     building the models, or a silent fall back to untrained weights, before)."""
     r = run("-m", module, *args)
     assert r.returncode == 2 and "Traceback" not in r.stderr and message in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (["demo", "--seed", "-1"], "--seed: -1 is not allowed"),
+    (["simulate", "--preview", "TMP", "--max-frames", "2"], "--preview: "),
+    (["model-card", "TMP"], "checkpoint.pt: no checkpoint there"),
+    (["export", "--format", "openvino", "--out", "TMP/file", "--untrained"], "--out: "),
+])  # fmt: skip
+def test_the_detector_tools_refuse_bad_paths_and_seeds_with_one_line(tmp_path, args, message):
+    """A negative seed, a folder as the preview image, a folder without a checkpoint for the model card, a
+    file as the export folder: one line, exit 2 (tracebacks before)."""
+    (tmp_path / "file").write_text("x")
+    r = run("-m", "detector.cli", *[a.replace("TMP", str(tmp_path)) for a in args])
+    assert r.returncode == 2 and "Traceback" not in r.stderr and message in r.stderr, r.stderr

@@ -137,6 +137,9 @@ def _run(args: argparse.Namespace) -> int:
     if args.preview is not None:
         from detector.sim.preview import write_preview
 
+        if Path(args.preview).suffix.lower() not in (".png", ".jpg", ".jpeg") or Path(args.preview).is_dir():
+            raise ConfigError(f"--preview: {args.preview} is not allowed (a .png or .jpg file to write)")
+
         for p in params:
             path = Path(args.preview)
             if len(params) > 1:

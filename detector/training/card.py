@@ -50,18 +50,20 @@ def _role(digest: str, run: Path, runs: list[Path]) -> str:
 
 def model_card(runs: list[Path]) -> str:
     """Markdown describing each run: recipe, data seeds, epochs, curves, validation, size, reproduction."""
-    import torch
 
     from detector.config import load_section
     from detector.sim.params import load_suite
     from detector.training.config import TrainConfig
+    from detector.training.loop import TrainError, load_checkpoint
 
     lines = ["# Model card: shipped SegNet weights", "",
              "Written by `detector model-card " + " ".join(str(r) for r in runs) + "` from the training runs' logs "
              "and weights. Validation is on whole held-out encounters of the training suite (aircraft pixels, "
              "p(aircraft) > 0.999); detection figures on the evaluation suite are in docs/results.md.", ""]  # fmt: skip
     for run in runs:
-        ck = torch.load(run / "checkpoint.pt", map_location="cpu", weights_only=True)
+        ck = load_checkpoint(run / "checkpoint.pt")
+        if not isinstance(ck, dict) or not isinstance(ck.get("config"), dict) or "model_state" not in ck:
+            raise TrainError(f"{run / 'checkpoint.pt'}: not a checkpoint written by detector train")
         cfg = load_section(TrainConfig, ck["config"], "config")
         with open(run / "log.csv") as f:
             rows = list(csv.DictReader(f))

@@ -272,7 +272,7 @@ def save_checkpoint(path: Path, model: nn.Module, opt, sched, epoch: int, cfg: T
 def load_checkpoint(path: Path) -> dict[str, Any]:
     """Read a checkpoint written by :func:`save_checkpoint` (weights_only)."""
     if not path.is_file():
-        raise TrainError(f"{path}: no checkpoint to resume from")
+        raise TrainError(f"{path}: no checkpoint there (detector train writes OUT/checkpoint.pt)")
     try:
         return torch.load(path, map_location="cpu", weights_only=True)
     except Exception as e:
