@@ -167,6 +167,7 @@ def _dialect(args: argparse.Namespace) -> int:
 
 
 def _bridge_check(args: argparse.Namespace) -> int:
+    _in_range("--seconds", args.seconds, 0.5, 3600.0)
     r = asyncio.run(measure_bridge(args.seconds))
     print(
         f"clock offset estimate - truth: median {r['offset_err_median_us']:+.0f} us, range "
