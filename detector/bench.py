@@ -958,7 +958,7 @@ def _bench(args: argparse.Namespace) -> int:
     q = args.quick
     for opt, values, lo, hi in (("--widths", args.widths or (), 1, 1024), ("--threads", (args.threads,), 0, 1024),
                                 ("--track-frames", (args.track_frames,) if args.track_frames is not None else (),
-                                 1, 100_000)):  # fmt: skip
+                                 0, 100_000)):  # fmt: skip
         bad = [v for v in values if not lo <= v <= hi]
         if bad:
             raise ConfigError(f"{opt}: {bad[0]} is not allowed (must be in [{lo}, {hi}])")

@@ -303,11 +303,18 @@ def test_bench_quick_runs_and_writes_docs(tmp_path, capsys):
 
 def test_bench_window_margins_time_both_windows_around_one_core():
     """The bench's window line: a 160 px window (the network's context as margin) and a 192 px one (a quarter
-    window) around the same 96 px core give the same candidates in that core, both timed."""
+    window) around the same 96 px core give the same candidates in that core, both timed. With the shipped
+    weights on the demo's frame of an aircraft over textured ground: an untrained network's candidates at
+    random differ between the two (its context reaches beyond 32 px), so whether it passed hung on the
+    random generator's state that the tests before it left."""
     from detector.bench import _window_margins
+    from detector.commands import demo_frame
+    from detector.config import Config
+    from detector.weights import shipped_weights
 
-    det = Detector.untrained(ModelConfig(width=4), DetectorConfig(backend="torch", precision="fp32", threshold=0.6))
-    frame = np.random.default_rng(3).integers(0, 255, (256, 320), dtype=np.uint8)
+    det = Detector.from_config(Config(detector=DetectorConfig(backend="torch", precision="fp32")),
+                               str(shipped_weights("fast")))  # fmt: skip
+    frame, _ = demo_frame(0, height=256, width=320)
     got = _window_margins(det, frame, 32, 48, min_iters=2, max_iters=3, budget_s=0.5)
     assert (got["core"], got["px_new"], got["px_old"]) == (96, 160, 192)
     assert got["core_candidates"] > 0 and got["same_core_candidates"]
