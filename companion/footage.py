@@ -249,13 +249,7 @@ def _flight(base: CompanionConfig, telemetry: str | Path | FlightLog | None, off
     flight = telemetry
     if not isinstance(flight, FlightLog):
         flight = read_flight_log(telemetry, base.mavlink.telemetry.autopilot_system_id)
-    origin = log_origin_us(flight, offset_s, footage_start)
-    if origin > flight.end_us:  # no frame could fall inside the log
-        what = "--footage-start" if footage_start is not None else "--telemetry-offset-s"
-        raise _config_error(f"{what}: the first frame would fall {(origin - flight.end_us) / 1e6:.1f} s after the "
-                            f"log's last attitude sample (the log spans {(flight.end_us - flight.start_us) / 1e6:.1f} "
-                            "s): no frame would have the flight's attitude")  # fmt: skip
-    return flight, origin
+    return flight, log_origin_us(flight, offset_s, footage_start)
 
 
 def _score(res: FootageResult, truth: dict, out: Path) -> FootageScore:

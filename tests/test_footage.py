@@ -746,19 +746,3 @@ def test_the_challenges_groundtruth_gives_the_frame_rate_and_scores_the_flight(r
     (enc,) = res.score.encounters
     assert enc.detected_frame == 24 and enc.horizon == "below" and not enc.counted
     assert res.score.false_track_ids == set()
-
-
-def test_an_offset_that_puts_the_footage_after_the_log_is_refused(tmp_path):
-    """--telemetry-offset-s past the log's end: no frame could have the flight's attitude, so it is refused
-    naming the option and the log's span, before the footage is read (a run that found nothing, exit 0,
-    before)."""
-    from companion.config import CompanionConfig
-    from companion.footage import _flight
-    from detector.errors import ConfigError
-    from mavlink_bridge.trajectory import synth_telemetry, write_telemetry
-
-    log = write_telemetry(tmp_path / "t.csv", synth_telemetry(20.0))
-    with pytest.raises(ConfigError, match=r"--telemetry-offset-s: the first frame would fall .* \(the log spans 20"):
-        _flight(CompanionConfig(), log, 1e9, None, None)
-    flight, origin = _flight(CompanionConfig(), log, 5.0, None, None)
-    assert origin == flight.start_us + 5_000_000
