@@ -454,7 +454,7 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
 
 
 class _DuplicateKey(Exception):
-    pass
+    """A key given twice in one YAML mapping (the message names it and both lines)."""
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):

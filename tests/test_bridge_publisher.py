@@ -218,11 +218,15 @@ def test_a_link_can_cap_the_detection_rate_per_track_except_when_the_flags_chang
                 pub.send_detection(det)
                 sent += 1
             clock.t += 1 / 15
-        time.sleep(0.3)
-        got = {}
-        for name, conn in (("radio", radio), ("wired", wired)):
-            msgs, _ = receive(conn)
-            got[name] = [(m.track_id, m.frames_in_track - 31) for m in msgs if m.get_type() == "SAA_DETECTION"]
+        got: dict[str, list] = {"radio": [], "wired": []}
+        deadline = time.monotonic() + 5.0  # loopback datagrams: read until the uncapped link has all 60
+        while len(got["wired"]) < sent and time.monotonic() < deadline:
+            for name, conn in (("radio", radio), ("wired", wired)):
+                msgs, _ = receive(conn)
+                got[name] += [(m.track_id, m.frames_in_track - 31) for m in msgs if m.get_type() == "SAA_DETECTION"]
+        for _ in range(3):  # and whatever the radio link still has waiting
+            msgs, _ = receive(radio)
+            got["radio"] += [(m.track_id, m.frames_in_track - 31) for m in msgs if m.get_type() == "SAA_DETECTION"]
     radio.close()
     wired.close()
     assert len(got["wired"]) == sent == 60

@@ -364,7 +364,7 @@ def test_a_detection_log_that_cannot_be_written_is_reported_to_the_operator(tmp_
         with caplog.at_level("ERROR", logger="companion"):
             health = asyncio.run(main())
         pub.close()
-        time.sleep(0.2)
+        gcs.wait_for("STATUSTEXT", 2, 2.0)  # the notice and the stop notice, delivered on loopback
     finally:
         gcs.close()
     assert health.processed > 0 and health.log_error
