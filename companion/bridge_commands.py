@@ -11,6 +11,8 @@ import sys
 import time
 from typing import Any
 
+from detector.cli import option_in_range
+
 __all__ = ["register"]
 
 
@@ -94,8 +96,8 @@ def _fake_autopilot(args: argparse.Namespace) -> int:
         raise SigningError(str(e).replace("signing.key_file", "--signing-key-file")
                            .replace("signing.key_env", "--signing-key-env")
                            .replace("set one of", "give one of")) from None  # fmt: skip
-    _in_range("--speed", args.speed, 0.0, 1000.0)
-    _in_range("--duration", args.duration, 0.0, 1e9)
+    option_in_range("--speed", args.speed, 0.0, 1000.0, lo_open=True)
+    option_in_range("--duration", args.duration, 0.0, 1e9, lo_open=True)
     _writable_file("--tlog", args.tlog)
     key = load_key(signing)
     fake = FakeAutopilot.from_flight_log(flight, args.url, speed=args.speed, loop=not args.no_loop, tlog=args.tlog,
@@ -125,14 +127,6 @@ def _fake_autopilot(args: argparse.Namespace) -> int:
     return 0
 
 
-def _in_range(option: str, value: float | None, lo: float, hi: float) -> None:
-    """A numeric option in (lo, hi] (NaN refused), else ConfigError naming it."""
-    from detector.errors import ConfigError
-
-    if value is not None and not lo < value <= hi:
-        raise ConfigError(f"{option}: {value:g} is not allowed (must be > {lo:g} and <= {hi:g})")
-
-
 def _writable_file(option: str, path: str | None) -> None:
     """An output file's path that is not a directory and whose folder exists, else ConfigError naming it."""
     from pathlib import Path
@@ -151,8 +145,8 @@ def _writable_file(option: str, path: str | None) -> None:
 def _synth(args: argparse.Namespace) -> int:
     from mavlink_bridge.trajectory import synth_telemetry, write_telemetry
 
-    _in_range("--duration", args.duration, 0.0, 86_400.0)
-    _in_range("--rate", args.rate, 0.0, 1000.0)
+    option_in_range("--duration", args.duration, 0.0, 86_400.0, lo_open=True)
+    option_in_range("--rate", args.rate, 0.0, 1000.0, lo_open=True)
     _writable_file("out", args.out)
     path = write_telemetry(args.out, synth_telemetry(args.duration, args.rate))
     print(path)
@@ -167,7 +161,7 @@ def _dialect(args: argparse.Namespace) -> int:
 
 
 def _bridge_check(args: argparse.Namespace) -> int:
-    _in_range("--seconds", args.seconds, 0.5, 3600.0)
+    option_in_range("--seconds", args.seconds, 0.5, 3600.0)
     r = asyncio.run(measure_bridge(args.seconds))
     print(
         f"clock offset estimate - truth: median {r['offset_err_median_us']:+.0f} us, range "

@@ -315,11 +315,12 @@ def _flood(args: argparse.Namespace) -> int:
 
     if not args.rate > 0 or not args.seconds > 0:
         raise ConfigError(f"--rate {args.rate:g} / --seconds {args.seconds:g}: both must be > 0")
-    for opt, v, lo in (("--width", args.width, 16), ("--height", args.height, 16), ("--sources", args.sources, 1)):
-        if not lo <= v <= 16384:
-            raise ConfigError(f"{opt}: {v} is not allowed (must be in [{lo}, 16384])")
-    if not 0 < args.fps <= 1000:
-        raise ConfigError(f"--fps: {args.fps:g} is not allowed (must be > 0 and <= 1000)")
+    from detector.cli import option_in_range
+
+    option_in_range("--width", args.width, 16, 16384)
+    option_in_range("--height", args.height, 16, 16384)
+    option_in_range("--sources", args.sources, 1, 16384)
+    option_in_range("--fps", args.fps, 0.0, 1000.0, lo_open=True)
     kinds = [k for k in args.mix.split(",") if k]
     if not kinds or any(k not in KINDS for k in kinds):
         raise ConfigError(f"--mix: {args.mix!r} is not allowed (a comma-separated subset of {','.join(KINDS)})")

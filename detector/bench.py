@@ -956,14 +956,13 @@ def _bench(args: argparse.Namespace) -> int:
     from detector.errors import ConfigError
 
     q = args.quick
-    for opt, values, lo, hi in (("--widths", args.widths or (), 1, 1024), ("--threads", (args.threads,), 0, 1024),
-                                ("--track-frames", (args.track_frames,) if args.track_frames is not None else (),
-                                 0, 100_000)):  # fmt: skip
-        bad = [v for v in values if not lo <= v <= hi]
-        if bad:
-            raise ConfigError(f"{opt}: {bad[0]} is not allowed (must be in [{lo}, {hi}])")
-    if args.seconds is not None and not 0 <= args.seconds <= 3600:
-        raise ConfigError(f"--seconds: {args.seconds:g} is not allowed (must be in [0, 3600])")
+    from detector.cli import option_in_range
+
+    for w in args.widths or ():
+        option_in_range("--widths", w, 1, 1024)
+    option_in_range("--threads", args.threads, 0, 1024)
+    option_in_range("--track-frames", args.track_frames, 0, 100_000)
+    option_in_range("--seconds", args.seconds, 0.0, 3600.0)
     if args.weights_dir and not Path(args.weights_dir).is_dir():
         raise ConfigError(f"--weights-dir: {args.weights_dir} is not a folder")
     res = run_bench(

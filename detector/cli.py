@@ -7,7 +7,7 @@ import importlib
 import sys
 from collections.abc import Callable, Sequence
 
-from detector.errors import DetectorError
+from detector.errors import ConfigError, DetectorError
 
 __all__ = ["main", "SUBCOMMAND_MODULES"]
 
@@ -35,6 +35,18 @@ def build_parser() -> argparse.ArgumentParser:
     for name in SUBCOMMAND_MODULES:
         importlib.import_module(name).register(sub)
     return parser
+
+
+def option_in_range(option: str, value: float | None, lo: float, hi: float, *, lo_open: bool = False) -> None:
+    """A command-line number in [lo, hi] ((lo, hi] with ``lo_open``; None passes, NaN does not), else
+    ConfigError naming the option, its value and the range."""
+    if value is None or ((lo < value) if lo_open else (lo <= value)) and value <= hi:
+        return
+    def num(x: float) -> str:
+        return f"{x:g}" if isinstance(x, float) else str(x)
+
+    raise ConfigError(f"{option}: {num(value)} is not allowed (must be in {'(' if lo_open else '['}{num(lo)}, "
+                      f"{num(hi)}])")  # fmt: skip
 
 
 def run_guarded(prog: str, func: Callable[[], int], expected: tuple[type[BaseException], ...]) -> int:

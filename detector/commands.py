@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from detector.config import Config, load_config, to_dict
-from detector.errors import ConfigError, InputError
+from detector.errors import InputError
 
 __all__ = ["register", "demo_frame"]
 
@@ -101,8 +101,9 @@ def _demo(args: argparse.Namespace) -> int:
     from detector.weights import shipped_weights
 
     cfg = load_config(args.config)
-    if not 0 <= args.seed < 2**32:
-        raise ConfigError(f"--seed: {args.seed} is not allowed (must be in [0, 2**32))")
+    from detector.cli import option_in_range
+
+    option_in_range("--seed", args.seed, 0, 2**32 - 1)
     frame, (cx, cy) = demo_frame(args.seed)
     no_weights = not args.untrained and args.weights is None and cfg.detector.weights is None
     if no_weights and shipped_weights("segnet64") is None:

@@ -76,11 +76,10 @@ def _pymavlink_url(v: str) -> None:
         raise ValueError(
             "must be a pymavlink URL such as udpout:HOST:PORT, udpin:HOST:PORT, tcp:HOST:PORT or /dev/ttyX:BAUD"
         )
-    serial = serial_device(v)
-    if serial is None:
+    if serial_device(v) is None:
         scheme, rest = v.split(":", 1)
         _host_port(rest, f"{scheme}:", listen=scheme in ("udpin", "udp", "tcpin"))
-    elif ":" in v[5:] and serial[1] is None:
+    elif ":" in v:  # /dev/ttyX:BAUD, COMn:BAUD
         _baud(v.rpartition(":")[2])
 
 

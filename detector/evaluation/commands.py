@@ -252,10 +252,10 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError(f"--rules: {args.rules!r} is not allowed (allowed: {', '.join(RULES)})")
     if args.max_window < 1:
         raise ConfigError(f"--max-window: {args.max_window} is not allowed (must be >= 1)")
-    if args.max_frames is not None and args.max_frames < 1:
-        raise ConfigError(f"--max-frames: {args.max_frames} is not allowed (must be >= 1)")
-    if not 0 < args.edr_range_m <= 50_000:
-        raise ConfigError(f"--edr-range-m: {args.edr_range_m:g} is not allowed (must be > 0 and <= 50000)")
+    from detector.cli import option_in_range
+
+    option_in_range("--max-frames", args.max_frames, 1, 10**9)
+    option_in_range("--edr-range-m", args.edr_range_m, 0.0, 50_000.0, lo_open=True)
     schemes = {}  # ("whole" | "bands", k) to score from the whole-frame candidates
     for opt, scan in (("keyframes", "whole"), ("bands", "bands")):
         text = getattr(args, opt)
