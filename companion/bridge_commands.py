@@ -11,7 +11,7 @@ import sys
 import time
 from typing import Any
 
-from detector.cli import option_in_range
+from detector.cli import option_in_range, output_path
 
 __all__ = ["register"]
 
@@ -78,6 +78,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _flight_log(args: argparse.Namespace) -> int:
     from mavlink_bridge.flightlog import read_flight_log
 
+    option_in_range("--system-id", args.system_id, 1, 255)  # MAVLink's system ids (0 is a broadcast)
     print(read_flight_log(args.log, args.system_id).describe())
     return 0
 
@@ -98,7 +99,7 @@ def _fake_autopilot(args: argparse.Namespace) -> int:
                            .replace("set one of", "give one of")) from None  # fmt: skip
     option_in_range("--speed", args.speed, 0.0, 1000.0, lo_open=True)
     option_in_range("--duration", args.duration, 0.0, 1e9, lo_open=True)
-    _writable_file("--tlog", args.tlog)
+    output_path("--tlog", args.tlog)
     key = load_key(signing)
     fake = FakeAutopilot.from_flight_log(flight, args.url, speed=args.speed, loop=not args.no_loop, tlog=args.tlog,
                                          signing_key=key, send_quaternion=not args.no_quaternion)  # fmt: skip
@@ -127,27 +128,12 @@ def _fake_autopilot(args: argparse.Namespace) -> int:
     return 0
 
 
-def _writable_file(option: str, path: str | None) -> None:
-    """An output file's path that is not a directory and whose folder exists, else ConfigError naming it."""
-    from pathlib import Path
-
-    from detector.errors import ConfigError
-
-    if path is None:
-        return
-    p = Path(path)
-    if p.is_dir():
-        raise ConfigError(f"{option}: {p} is a directory, not a file")
-    if not p.parent.is_dir():
-        raise ConfigError(f"{option}: {p.parent} is not a folder")
-
-
 def _synth(args: argparse.Namespace) -> int:
     from mavlink_bridge.trajectory import synth_telemetry, write_telemetry
 
     option_in_range("--duration", args.duration, 0.0, 86_400.0, lo_open=True)
     option_in_range("--rate", args.rate, 0.0, 1000.0, lo_open=True)
-    _writable_file("out", args.out)
+    output_path("out", args.out)
     path = write_telemetry(args.out, synth_telemetry(args.duration, args.rate))
     print(path)
     return 0

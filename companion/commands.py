@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from detector.cli import option_in_range, output_path
 from detector.config import to_dict
 
 __all__ = ["register"]
@@ -109,6 +110,8 @@ def register_replay(sub: argparse._SubParsersAction) -> None:
 def _replay(args: argparse.Namespace) -> int:
     from companion.replay import main_replay
 
+    output_path("--out", args.out, folder=True)
+    output_path("--video", args.video)
     return main_replay(args)
 
 
@@ -169,6 +172,8 @@ def _add_set(p: argparse.ArgumentParser) -> None:
 def _footage(args: argparse.Namespace) -> int:
     from companion.footage import main_footage
 
+    output_path("--out", args.out, folder=True)
+    output_path("--video", args.video)
     return main_footage(args)
 
 
@@ -201,6 +206,8 @@ def register_hover(sub: argparse._SubParsersAction) -> None:
 def _hover(args: argparse.Namespace) -> int:
     from companion.hover import main_hover
 
+    output_path("--out", args.out, folder=True)
+    output_path("--write-docs", args.write_docs)
     return main_hover(args)
 
 
@@ -237,18 +244,11 @@ def _soak(args: argparse.Namespace) -> int:
 
     from companion.soak import soak
 
-    if not args.minutes > 0:
-        from detector.errors import ConfigError
-
-        raise ConfigError(f"--minutes: {args.minutes} is not allowed (must be > 0)")
-    if not 0.1 <= args.speed <= 10.0:
-        from detector.errors import ConfigError
-
-        raise ConfigError(f"--speed: {args.speed} is not allowed (0.1 to 10)")
-    if not args.every > 0:
-        from detector.errors import ConfigError
-
-        raise ConfigError(f"--every: {args.every} is not allowed (must be > 0 seconds)")
+    option_in_range("--minutes", args.minutes, 0.0, 1e6, lo_open=True)
+    option_in_range("--speed", args.speed, 0.1, 10.0)
+    option_in_range("--every", args.every, 0.0, 1e6, lo_open=True)
+    output_path("--out", args.out, folder=True)
+    output_path("--write-docs", args.write_docs)
     if args.drop_link_every is not None and not args.one_service:
         from detector.errors import ConfigError
 
@@ -315,8 +315,7 @@ def _flood(args: argparse.Namespace) -> int:
 
     if not args.rate > 0 or not args.seconds > 0:
         raise ConfigError(f"--rate {args.rate:g} / --seconds {args.seconds:g}: both must be > 0")
-    from detector.cli import option_in_range
-
+    output_path("--out", args.out, folder=True)
     option_in_range("--width", args.width, 16, 16384)
     option_in_range("--height", args.height, 16, 16384)
     option_in_range("--sources", args.sources, 1, 16384)

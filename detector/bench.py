@@ -956,7 +956,7 @@ def _bench(args: argparse.Namespace) -> int:
     from detector.errors import ConfigError
 
     q = args.quick
-    from detector.cli import option_in_range
+    from detector.cli import option_in_range, output_path
 
     for w in args.widths or ():
         option_in_range("--widths", w, 1, 1024)
@@ -965,6 +965,7 @@ def _bench(args: argparse.Namespace) -> int:
     option_in_range("--seconds", args.seconds, 0.0, 3600.0)
     if args.weights_dir and not Path(args.weights_dir).is_dir():
         raise ConfigError(f"--weights-dir: {args.weights_dir} is not a folder")
+    output_path("--write-docs", args.write_docs)
     res = run_bench(
         widths=args.widths or ((16,) if q else WIDTHS),
         variants=args.backends or VARIANTS,

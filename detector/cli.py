@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 from detector.errors import ConfigError, DetectorError
 
@@ -47,6 +49,26 @@ def option_in_range(option: str, value: float | None, lo: float, hi: float, *, l
 
     raise ConfigError(f"{option}: {num(value)} is not allowed (must be in {'(' if lo_open else '['}{num(lo)}, "
                       f"{num(hi)}])")  # fmt: skip
+
+
+def output_path(option: str, path: str | Path | None, *, folder: bool = False) -> None:
+    """An output the command can write: ``folder`` a directory (made, with its parents), else a file whose
+    directory is made; one that cannot be (a file in the way, a read-only or missing mount) raises
+    ConfigError naming the option, the path and why, before any work is done. None passes."""
+    if path is None:
+        return
+    p = Path(path)
+    if not folder and p.is_dir():
+        raise ConfigError(f"{option}: {p} is a directory, not a file")
+    d = p if folder else p.parent
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise ConfigError(f"{option}: {d} is a file, not a directory") from None
+    except OSError as e:
+        raise ConfigError(f"{option}: cannot create the directory {d} ({e.strerror})") from None
+    if not os.access(d, os.W_OK | os.X_OK):
+        raise ConfigError(f"{option}: cannot write in {d} (permission denied)")
 
 
 def run_guarded(prog: str, func: Callable[[], int], expected: tuple[type[BaseException], ...]) -> int:

@@ -34,8 +34,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default=None, help="YAML config file (configs/detector.yaml)")
-    p.add_argument("--weights", default=None, help="weights file (default: detector.weights or shipped)")
-    p.add_argument("--untrained", action="store_true", help="use He-initialised weights (no file)")
+    which = p.add_mutually_exclusive_group()  # --untrained with --weights would ignore the file given
+    which.add_argument("--weights", default=None, help="weights file (default: detector.weights or shipped)")
+    which.add_argument("--untrained", action="store_true", help="use He-initialised weights (no file)")
 
 
 def _make_detector(args: argparse.Namespace, cfg: Config):

@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 import math
+import re
 import types
 import typing
 from collections.abc import Callable, Mapping, Sequence
@@ -477,11 +478,16 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
+# YAML 1.1 (PyYAML) reads 1e-3 and 1E6 as strings (its floats need a dot); YAML 1.2 and every JSON reader take
+# them as numbers, and so does a config's author: read them as floats.
+_UniqueKeyLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"), list("-+0123456789")
+)
+
+
 def set_overrides(items: Sequence[str], example: str = "tracker.window=16") -> dict[str, dict[str, Any]]:
     """``--set SECTION.KEY=VALUE`` options (VALUE read as YAML) as a nested mapping for ``overrides``; one of
     another shape raises ConfigError naming it and the form expected (the keys are checked on loading)."""
-    import yaml
-
     out: dict[str, dict[str, Any]] = {}
     for item in items:
         key, sep, value = item.partition("=")
@@ -489,7 +495,7 @@ def set_overrides(items: Sequence[str], example: str = "tracker.window=16") -> d
         if not sep or len(parts) != 2 or not all(parts):
             raise ConfigError(f"--set {item!r}: expected SECTION.KEY=VALUE, e.g. {example}")
         try:
-            out.setdefault(parts[0], {})[parts[1]] = yaml.safe_load(value)
+            out.setdefault(parts[0], {})[parts[1]] = yaml.load(value, Loader=_UniqueKeyLoader)  # noqa: S506
         except yaml.YAMLError:
             raise ConfigError(f"--set {item!r}: the value is not valid YAML") from None
     return out

@@ -25,6 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _export(args: argparse.Namespace) -> int:
+    from detector.cli import output_path
     from detector.config import load_config
     from detector.errors import ConfigError, WeightsError
     from detector.export import calibration_frames, export_onnx, export_openvino
@@ -43,8 +44,7 @@ def _export(args: argparse.Namespace) -> int:
             raise WeightsError("no weights given (--weights or detector.weights) and no shipped weights are installed")
         model, _ = load_model(path)
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out: {out} is a file, not a directory")
+    output_path("--out", out, folder=True)
     if args.format == "onnx":
         written = export_onnx(model, out / "segnet.onnx")
     else:

@@ -86,7 +86,7 @@ def test_missing_weights_exits_2(tmp_path):
     (["--drop-link-every", "30"], "--drop-link-every: is not allowed without --one-service"),
     (["--one-service", "--drop-link-every", "12"],
      "--drop-link-every: 12 is not allowed (must be more than the 15 s each drop lasts"),
-    (["--one-service", "--every", "0"], "--every: 0.0 is not allowed (must be > 0 seconds)"),
+    (["--one-service", "--every", "0"], "--every: 0 is not allowed (must be in (0, 1e+06])"),
 ])  # fmt: skip
 def test_bad_soak_arguments_exit_2_before_any_work(tmp_path, args, message):
     """companion soak refuses what it cannot do with one line naming the option, before rendering a flight."""
@@ -234,3 +234,40 @@ def test_the_detector_tools_refuse_bad_paths_and_seeds_with_one_line(tmp_path, a
     (tmp_path / "file").write_text("x")
     r = run("-m", "detector.cli", *[a.replace("TMP", str(tmp_path)) for a in args])
     assert r.returncode == 2 and "Traceback" not in r.stderr and message in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("module, args, option", [
+    ("companion.cli", ["replay", "--out", "BLOCKED/run"], "--out"),
+    ("companion.cli", ["replay", "--video", "BLOCKED/v.mp4"], "--video"),
+    ("companion.cli", ["footage", "TMP/none.mp4", "--out", "BLOCKED/f"], "--out"),
+    ("companion.cli", ["hover-clutter", "--negatives", "TMP", "--write-docs", "BLOCKED/h.md"], "--write-docs"),
+    ("companion.cli", ["soak", "--out", "BLOCKED/s"], "--out"),
+    ("companion.cli", ["flood", "--out", "BLOCKED/s"], "--out"),
+    ("companion.cli", ["fake-autopilot", "--telemetry", "TMP/t.csv", "--tlog", "BLOCKED/x.tlog"], "--tlog"),
+    ("detector.cli", ["evaluate", "--out", "BLOCKED/e"], "--out"),
+    ("detector.cli", ["train", "--out", "BLOCKED/t"], "--out"),
+    ("detector.cli", ["simulate", "--out", "BLOCKED/s"], "--out"),
+    ("detector.cli", ["bench", "--quick", "--write-docs", "BLOCKED/p.md"], "--write-docs"),
+])  # fmt: skip
+def test_an_output_that_cannot_be_written_is_named_before_any_work(tmp_path, module, args, option):
+    """An output path under a file (or a read-only mount): one line naming the option and the path, exit 2,
+    before rendering, training or replaying (the bare errno without the option, minutes in, before)."""
+    from mavlink_bridge.trajectory import synth_telemetry, write_telemetry
+
+    write_telemetry(tmp_path / "t.csv", synth_telemetry(2.0))
+    (tmp_path / "file").write_text("x")
+    blocked = str(tmp_path / "file")
+    r = run("-m", module, *[a.replace("BLOCKED", blocked).replace("TMP", str(tmp_path)) for a in args])
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    said = r.stderr.partition("error: ")[2]
+    assert said.startswith(f"{option}: ") and blocked in said, r.stderr
+    assert "is a file, not a directory" in said or "(Not a directory)" in said, r.stderr
+
+
+def test_untrained_with_weights_and_a_broadcast_system_id_are_refused():
+    """``detect --untrained --weights W`` ran untrained weights and ignored W; ``flight-log --system-id 0``
+    (MAVLink's broadcast) or 300 was taken: both are usage errors now."""
+    r = run("-m", "detector.cli", "detect", "x.png", "--untrained", "--weights", "w.pt")
+    assert r.returncode == 2 and "not allowed with argument --untrained" in r.stderr, r.stderr
+    r = run("-m", "companion.cli", "flight-log", "t.csv", "--system-id", "0")
+    assert r.returncode == 2 and "--system-id: 0 is not allowed (must be in [1, 255])" in r.stderr, r.stderr

@@ -112,6 +112,18 @@ def test_an_override_error_names_the_override_not_the_file(tmp_path):
         load_config(cfg, overrides={"tracker": {"m": 3}})
 
 
+def test_exponent_numbers_without_a_dot_are_numbers(tmp_path):
+    """PyYAML (YAML 1.1) reads 1e-3 as the string '1e-3', which a number key then refuses; YAML 1.2, JSON and
+    the config's author read a number. The file and --set both take it as one; words stay words."""
+    from detector.config import set_overrides
+
+    cfg = tmp_path / "exp.yaml"
+    cfg.write_text("detector:\n  hold_threshold: 1e-3\n")
+    assert load_config(cfg).detector.hold_threshold == pytest.approx(0.001)
+    over = set_overrides(["detector.hold_threshold=5E-1", "detector.backend=e5"])
+    assert over == {"detector": {"hold_threshold": 0.5, "backend": "e5"}}
+
+
 def test_a_key_given_twice_is_refused_with_both_lines(tmp_path):
     """YAML keeps the last of two equal keys without a word: a second camera: section, or a key repeated in
     an edit, would silently drop the first. The loader refuses it, naming the key and both lines."""

@@ -252,10 +252,12 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError(f"--rules: {args.rules!r} is not allowed (allowed: {', '.join(RULES)})")
     if args.max_window < 1:
         raise ConfigError(f"--max-window: {args.max_window} is not allowed (must be >= 1)")
-    from detector.cli import option_in_range
+    from detector.cli import option_in_range, output_path
 
     option_in_range("--max-frames", args.max_frames, 1, 10**9)
     option_in_range("--edr-range-m", args.edr_range_m, 0.0, 50_000.0, lo_open=True)
+    output_path("--out", args.out, folder=True)
+    output_path("--write-docs", args.write_docs)
     schemes = {}  # ("whole" | "bands", k) to score from the whole-frame candidates
     for opt, scan in (("keyframes", "whole"), ("bands", "bands")):
         text = getattr(args, opt)

@@ -149,6 +149,9 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     if args.out is None:
         raise ConfigError("simulate: --out DIR is required (or --preview, --bench, --compare-real)")
+    from detector.cli import output_path
+
+    output_path("--out", args.out, folder=True)
     from detector.sim.io import write_encounter
 
     for p in params:

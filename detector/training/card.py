@@ -18,6 +18,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _card(args: argparse.Namespace) -> int:
+    from detector.cli import output_path
+
+    output_path("--out", args.out)
     text = model_card([Path(r) for r in args.runs])
     Path(args.out).write_text(text)
     print(text)

@@ -45,6 +45,9 @@ def _train(args: argparse.Namespace) -> int:
 
         path = shipped_weights("segnet64" if cfg.model.width == 64 else "fast")
         args.init = str(path) if path else None
+    from detector.cli import output_path
+
+    output_path("--out", args.out, folder=True)
     final = main(cfg, args.out, resume=args.resume, init=args.init, config_file=args.config)
     print(f"train: weights written to {final}")
     return 0
