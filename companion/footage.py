@@ -334,7 +334,7 @@ def _report_line(index: int, t_s: float, name: str | None, r: TrackReport) -> di
         hits=r.track.hits,
         x_px=round(r.track.centroid_x_px, 2),
         y_px=round(r.track.centroid_y_px, 2),
-        box=[c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px] if c is not None else None,
+        box=list(c.extent_box) if c is not None else None,
         confidence=round(float(c.peak_probability), 6) if c is not None else None,
         azimuth_body_deg=round(b.azimuth_body_deg, 3),
         elevation_body_deg=round(b.elevation_body_deg, 3),
@@ -520,7 +520,7 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray, int | None]], cfg: Com
                 if r.track.candidate is not None:
                     c = r.track.candidate
                     s.peak_confidence = max(s.peak_confidence, float(c.peak_probability))
-                    s.boxes.append((index, c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px))
+                    s.boxes.append((index, *c.extent_box))
             if writer is not None:
                 writer.write(frame.image, tracks, reps, service.pipeline.report_ids)
 

@@ -6,6 +6,8 @@ model:                 # SegNet shape (MATLAB segnetLayers(imageSize, 2, 3) defa
 detector:
   weights: null        # null: the weights shipped in the package
   threshold: 0.999     # p(aircraft) above which a pixel is a candidate pixel
+  extent_threshold: 0.9 # the object's box (footage boxes, scored against labels) takes in the pixels above
+                       # this joined to a candidate's; the candidates stay the threshold's. null: their box
   min_pixels: 1
   precision: auto      # auto | fp32 | bf16 | fp16 (auto: bf16 where the hardware runs it natively)
   backend: torch       # torch | openvino | onnxruntime (pip extras: openvino, onnx); see docs/performance.md

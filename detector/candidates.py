@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import cv2
 import numpy as np
 
-__all__ = ["Candidate", "candidates_from_probability", "candidates_from_mask", "merge_fragments", "blank_regions"]
+__all__ = ["Candidate", "candidates_from_probability", "candidates_from_mask", "merge_fragments", "blank_regions",
+           "with_extents"]
 
 
 @dataclass(frozen=True)
@@ -16,6 +17,12 @@ class Candidate:
 
     Coordinates are pixels in the full frame, x to the right and y down, with (0, 0) the centre of the
     top-left pixel. ``bbox_*`` is the inclusive-exclusive box [x, x + w) x [y, y + h).
+
+    ``extent_px`` (left, top, right, bottom, >= 0): how far the object reaches beyond the box, in the pixels
+    above ``detector.extent_threshold`` joined to it (:func:`with_extents`): up close the network is sure of
+    only part of an airframe (a wing's line: a 61x22 px aircraft as a 50x4 px box above 0.999), and the
+    object's box (:attr:`extent_box`) is what a label is drawn around. Relative to the box, so moving the
+    box moves it.
     """
 
     centroid_x_px: float
@@ -27,6 +34,14 @@ class Candidate:
     pixel_count: int
     peak_probability: float
     mean_probability: float
+    extent_px: tuple[int, int, int, int] = (0, 0, 0, 0)
+
+    @property
+    def extent_box(self) -> tuple[int, int, int, int]:
+        """The object's box (x, y, w, h): the candidate's box grown by ``extent_px``."""
+        left, top, right, bottom = self.extent_px
+        return (self.bbox_x_px - left, self.bbox_y_px - top, self.bbox_w_px + left + right,
+                self.bbox_h_px + top + bottom)  # fmt: skip
 
 
 def blank_regions(p: np.ndarray, regions, y0: int = 0, x0: int = 0) -> np.ndarray:
@@ -125,13 +140,15 @@ def candidates_from_probability(
     min_pixels: int = 1,
     max_candidates: int | None = None,
     hold: float | None = None,
+    extent: float | None = None,
 ) -> list[Candidate]:
     """Pixels with p(aircraft) > threshold, grouped into connected components (the paper's candidates).
 
     ``hold`` (below ``threshold``): after those, the components of pixels above ``hold`` that hold no pixel
     above ``threshold`` (weak candidates: peak <= threshold), strongest first; ``max_candidates`` bounds
     both together, so a weak one never displaces one above the threshold. The threshold's own candidates
-    are the same with or without ``hold``.
+    are the same with or without ``hold``. ``extent`` (below ``threshold``): each candidate's ``extent_px``
+    from the pixels above it (:func:`with_extents`); its box, centroid and pixels stay the threshold's.
 
     contract: probability (H, W) float in [0, 1] -> list of Candidate, strongest first.
     """
@@ -139,11 +156,19 @@ def candidates_from_probability(
         raise ValueError(f"probability must be 2-D (H, W), got shape {probability.shape}")
     if hold is not None and hold >= threshold:
         raise ValueError(f"hold ({hold}) must be below threshold ({threshold})")
+    if extent is not None and extent >= threshold:
+        raise ValueError(f"extent ({extent}) must be below threshold ({threshold})")
     cands = candidates_from_mask(
         probability > threshold, probability, min_pixels=min_pixels, max_candidates=max_candidates
     )
-    if hold is None or (max_candidates is not None and len(cands) >= max_candidates):
-        return cands
+    if hold is not None and (max_candidates is None or len(cands) < max_candidates):
+        cands = _with_weak(cands, probability, threshold, hold, min_pixels, max_candidates)
+    return cands if extent is None else with_extents(cands, probability, extent, threshold)
+
+
+def _with_weak(cands: list[Candidate], probability: np.ndarray, threshold: float, hold: float, min_pixels: int,
+               max_candidates: int | None) -> list[Candidate]:
+    """``cands`` (the threshold's) and after them the weak candidates above ``hold`` that fit."""
     # Components above hold, strongest first: those that hold a pixel above the threshold come first (their
     # peak is above it: the threshold's candidates, grown, at most one per candidate), then the weak ones; so
     # the first max_candidates hold every weak one that fits, and a cluttered frame's thousands of weak
@@ -154,6 +179,34 @@ def candidates_from_probability(
     weak = [c for c in low if c.peak_probability <= threshold]
     room = None if max_candidates is None else max_candidates - len(cands)
     return cands + (weak if room is None else weak[:room])
+
+
+def with_extents(cands: list[Candidate], probability: np.ndarray, extent: float, threshold: float) -> list[Candidate]:
+    """Each candidate with its ``extent_px``: the box of the pixels above ``extent`` (below ``threshold``)
+    8-connected to the candidate's own pixels, looked for within half the candidate's size (at least 8 px)
+    of its box, so a blob that joins clutter (a road, a roof's edge) grows by that much at most. Weak
+    candidates (peak at or below ``threshold``: the hysteresis's) use all their pixels. A few small crops a
+    frame (one per candidate), not the whole map."""
+    h, w = probability.shape
+    out = []
+    for c in cands:
+        g = max(8, max(c.bbox_w_px, c.bbox_h_px) // 2)
+        x0, y0 = max(c.bbox_x_px - g, 0), max(c.bbox_y_px - g, 0)
+        x1, y1 = min(c.bbox_x_px + c.bbox_w_px + g, w), min(c.bbox_y_px + c.bbox_h_px + g, h)
+        crop = probability[y0:y1, x0:x1]
+        _, labels = cv2.connectedComponents((crop > extent).view(np.uint8), connectivity=8, ltype=cv2.CV_32S)
+        bx, by = c.bbox_x_px - x0, c.bbox_y_px - y0
+        own = crop[by:by + c.bbox_h_px, bx:bx + c.bbox_w_px]
+        seed = own > (threshold if c.peak_probability > threshold else extent)
+        ids = np.unique(labels[by:by + c.bbox_h_px, bx:bx + c.bbox_w_px][seed])
+        ys, xs = np.nonzero(np.isin(labels, ids[ids > 0]))
+        if ys.size == 0:
+            out.append(c)
+            continue
+        grow = (max(bx - int(xs.min()), 0), max(by - int(ys.min()), 0),
+                max(int(xs.max()) + 1 - bx - c.bbox_w_px, 0), max(int(ys.max()) + 1 - by - c.bbox_h_px, 0))
+        out.append(c if grow == c.extent_px else replace(c, extent_px=grow))  # fmt: skip
+    return out
 
 
 def merge_fragments(cands: list[Candidate], gap_px: float, max_span_px: float = 64.0) -> list[Candidate]:
@@ -195,11 +248,15 @@ def merge_fragments(cands: list[Candidate], gap_px: float, max_span_px: float = 
             continue
         parts = [cands[i] for i in members.tolist()]
         area = sum(c.pixel_count for c in parts)
+        boxes = [c.extent_box for c in parts]
+        ex0, ey0 = min(b[0] for b in boxes), min(b[1] for b in boxes)
+        ex1, ey1 = max(b[0] + b[2] for b in boxes), max(b[1] + b[3] for b in boxes)
         out.append((first, Candidate(
             centroid_x_px=sum(c.centroid_x_px * c.pixel_count for c in parts) / area,
             centroid_y_px=sum(c.centroid_y_px * c.pixel_count for c in parts) / area,
             bbox_x_px=int(bx0), bbox_y_px=int(by0), bbox_w_px=int(bx1 - bx0), bbox_h_px=int(by1 - by0),
             pixel_count=area, peak_probability=max(c.peak_probability for c in parts),
             mean_probability=sum(c.mean_probability * c.pixel_count for c in parts) / area,
+            extent_px=(int(bx0 - ex0), int(by0 - ey0), int(ex1 - bx1), int(ey1 - by1)),
         )))  # fmt: skip
     return [c for _, c in sorted(out, key=lambda ic: ic[0])]

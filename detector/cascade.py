@@ -93,7 +93,8 @@ def candidates_in_windows(detector, frame: np.ndarray, windows: list[tuple[int, 
     cfg = detector.cfg
     blank_regions(canvas, cfg.ignore_regions, by0, bx0)
     cands = candidates_from_probability(canvas, cfg.threshold, min_pixels=cfg.min_pixels,
-                                        max_candidates=cfg.max_candidates, hold=cfg.hold_threshold)  # fmt: skip
+                                        max_candidates=cfg.max_candidates, hold=cfg.hold_threshold,
+                                        extent=cfg.extent_threshold)  # fmt: skip
     if not (by0 or bx0):
         return cands
     return [replace(c, centroid_x_px=c.centroid_x_px + bx0, centroid_y_px=c.centroid_y_px + by0,

@@ -205,7 +205,7 @@ class Detector:
         blank_regions(p, self.cfg.ignore_regions, y0)
         cands = candidates_from_probability(
             p, self.cfg.threshold, min_pixels=self.cfg.min_pixels, max_candidates=self.cfg.max_candidates,
-            hold=self.cfg.hold_threshold,
+            hold=self.cfg.hold_threshold, extent=self.cfg.extent_threshold,
         )
         if y0:
             cands = [replace(c, centroid_y_px=c.centroid_y_px + y0, bbox_y_px=c.bbox_y_px + y0) for c in cands]

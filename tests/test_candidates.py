@@ -121,3 +121,38 @@ def test_merge_fragments_leaves_a_row_of_clutter_apart():
     row = [Candidate(10.0 * i + 1, 5.0, 10 * i, 4, 3, 3, 9, 0.9995, 0.9993) for i in range(9)]  # 3 px boxes, 7 px gaps
     assert merge_fragments(row, 8) == row
     assert len(merge_fragments(row[:6], 8)) == 1  # 53 px: one object
+
+
+def test_extent_takes_in_the_airframe_the_threshold_leaves_out_and_no_more():
+    """Up close the network is sure (> 0.999) of a wing's line only: a 50x4 px box on a 61x22 px airframe,
+    which a label's box does not match (IoU 0.15). The extent above 0.9 joined to the candidate gives the
+    airframe's box; the candidate's own box, centroid and pixels are the threshold's; a 0.9 region joined to
+    clutter (a road) grows the box by half the candidate's size at most, and one not joined adds nothing."""
+    from detector.candidates import merge_fragments
+
+    p = np.zeros((200, 300), np.float32)
+    p[100:122, 100:161] = 0.95  # the airframe, 61x22
+    p[110:114, 105:155] = 0.9999  # what the threshold keeps: 50x4
+    p[150:154, 20:280] = 0.95  # a road, not joined
+    plain = candidates_from_probability(p, 0.999)
+    grown = candidates_from_probability(p, 0.999, extent=0.9)
+    assert len(plain) == len(grown) == 1
+    (c,) = grown
+    assert (c.bbox_x_px, c.bbox_y_px, c.bbox_w_px, c.bbox_h_px) == (105, 110, 50, 4)
+    assert c.centroid_x_px == plain[0].centroid_x_px and c.pixel_count == plain[0].pixel_count
+    assert plain[0].extent_box == (105, 110, 50, 4)
+    assert c.extent_box == (100, 100, 61, 22)
+    p[122:150, 120:125] = 0.95  # the airframe joined to the road by a pole
+    (c,) = candidates_from_probability(p, 0.999, extent=0.9)
+    x, y, w, h = c.extent_box
+    assert x >= 105 - 25 and x + w <= 155 + 25 and y + h <= 114 + 25  # at most half its 50 px each side
+    # two fragments of one airframe merged: the object's box is the union of their extents
+    p[150:154, :] = 0.0
+    p[122:150, 120:125] = 0.0
+    p[110:114, 128:132] = 0.95  # the line broken in two
+    parts = candidates_from_probability(p, 0.999, extent=0.9)
+    assert len(parts) == 2  # each grown by half its own 23 px at most
+    (one,) = merge_fragments(parts, gap_px=8)
+    assert one.extent_box == (100, 100, 61, 22) and one.bbox_w_px == 50
+    with pytest.raises(ValueError, match="extent"):
+        candidates_from_probability(p, 0.999, extent=0.999)

@@ -85,7 +85,7 @@ def load_record(path: str | Path) -> EncounterRecord:
         FrameRecord(
             fr["frame_index"],
             fr["t_us"],
-            tuple(Candidate(**c) for c in fr["candidates"]),
+            tuple(Candidate(**{**c, "extent_px": tuple(c.get("extent_px", (0, 0, 0, 0)))}) for c in fr["candidates"]),
             tuple(
                 TruthAircraft(a["id"], a["range_m"], a["centroid_x_px"], a["centroid_y_px"],
                               tuple(a["bbox"]) if a["bbox"] else None, a["visible"])
