@@ -181,15 +181,23 @@ def _with_weak(cands: list[Candidate], probability: np.ndarray, threshold: float
     return cands + (weak if room is None else weak[:room])
 
 
+EXTENT_MIN_PX = 10  # the paper's region: a candidate smaller than this keeps its own box (with_extents)
+
+
 def with_extents(cands: list[Candidate], probability: np.ndarray, extent: float, threshold: float) -> list[Candidate]:
     """Each candidate with its ``extent_px``: the box of the pixels above ``extent`` (below ``threshold``)
     8-connected to the candidate's own pixels, looked for within half the candidate's size (at least 8 px)
     of its box, so a blob that joins clutter (a road, a roof's edge) grows by that much at most. Weak
-    candidates (peak at or below ``threshold``: the hysteresis's) use all their pixels. A few small crops a
-    frame (one per candidate), not the whole map."""
+    candidates (peak at or below ``threshold``: the hysteresis's) use all their pixels. Only candidates at
+    least ``EXTENT_MIN_PX`` across get one: a smaller box is grown to 100 px^2 by the AOT's extended IoU anyway,
+    and most of a cluttered frame's candidates are that small, so a frame costs a few small crops (about
+    0.1 ms each), not the whole map."""
     h, w = probability.shape
     out = []
     for c in cands:
+        if max(c.bbox_w_px, c.bbox_h_px) < EXTENT_MIN_PX:
+            out.append(c)
+            continue
         g = max(8, max(c.bbox_w_px, c.bbox_h_px) // 2)
         x0, y0 = max(c.bbox_x_px - g, 0), max(c.bbox_y_px - g, 0)
         x1, y1 = min(c.bbox_x_px + c.bbox_w_px + g, w), min(c.bbox_y_px + c.bbox_h_px + g, h)
