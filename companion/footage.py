@@ -79,6 +79,8 @@ class TrackSummary:
     alert: str = ""  # the alert text at confirmation
     collision_frames: int = 0
     boxes: list[tuple[int, int, int, int, int]] = field(default_factory=list)  # (frame, x, y, w, h) per hit
+    first_s: float = 0.0  # the first and last report's time on the recording's clock
+    last_s: float = 0.0
 
 
 @dataclass
@@ -106,11 +108,13 @@ class FootageResult:
     sync: LogSync | None = None  # the placement on the log found from the images (--sync-s)
     timing: str | None = None  # where the video's own timestamps departed from its nominal rate
     score: FootageScore | None = None  # against the labels (--labels)
+    span_s: float | None = None  # from the first frame's time to the last's, on the recording's clock
 
     @property
     def footage_s(self) -> float:
-        """The recording's length on its own clock."""
-        return self.frames / self.fps
+        """The recording's length on its own clock: its frames' span and one frame interval (frames / fps
+        where the times are not known)."""
+        return self.span_s + 1.0 / self.fps if self.span_s is not None else self.frames / self.fps
 
 
 def _is_live(spec: str) -> bool:
@@ -256,9 +260,12 @@ def _score(res: FootageResult, truth: dict, out: Path) -> FootageScore:
     """The confirmed tracks' reports against the labels (detector.evaluation.aot), written to out/score.json."""
     beyond = sorted(f for f in truth if f >= res.frames)
     truth = {f: b for f, b in truth.items() if f < res.frames}
+    outside = sum(not (lb.box[0] < res.width and lb.box[1] < res.height and lb.box[0] + lb.box[2] > 0
+                       and lb.box[1] + lb.box[3] > 0) for ls in truth.values() for lb in ls)  # fmt: skip
     reports = [(f, s.track_id, (x, y, w, h)) for s in res.tracks.values() for f, x, y, w, h in s.boxes]
-    score = score_reports(reports, truth, res.frames, res.fps)
-    d = score.as_dict() | {"labels_beyond_the_recording": len(beyond)}
+    score = score_reports(reports, truth, res.frames, res.fps, seconds=res.footage_s)
+    score.labels_beyond, score.labels_outside = len(beyond), outside
+    d = score.as_dict()
     (out / "score.json").write_text(json.dumps(d, indent=1) + "\n", encoding="utf-8")
     return score
 
@@ -406,6 +413,8 @@ def footage(
         names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
         truth = None if labels is None else read_box_labels(labels, names)
         rate = _resolve_fps(src, fps, base, None if truth is None else truth.fps)
+        # an image folder has no clock of its own: the labels' capture times, where they have them, are its
+        stamps = truth.times_us if truth is not None and names is not None and fps is None else None
         cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
                              whole_frames=whole_frames, out=out, with_log=flight is not None)  # fmt: skip
         det = detector or build_detector(cfg, weights)
@@ -416,7 +425,7 @@ def footage(
     def frames():
         f, index = first, 0
         while f is not None:
-            yield index, f.image, f.source_t_us
+            yield index, f.image, stamps.get(index) if stamps is not None else f.source_t_us
             f = src.read()
             index = src.frames_read - 1
         src.close()
@@ -481,6 +490,8 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray, int | None]], cfg: Com
             t = clock.time_of(index, stamp_us)
             where[t] = index
             read["n"] = index + 1
+            read.setdefault("first_us", t)
+            read["last_us"] = t
             yield image, t
         read["end"] = True
 
@@ -510,11 +521,12 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray, int | None]], cfg: Com
                 tf.write(json.dumps(_report_line(index, t_s, name, r)) + "\n")
                 s = summaries.get(r.report_id)
                 if s is None:
-                    s = summaries[r.report_id] = TrackSummary(r.report_id, index, index, alert=r.alert_text)
+                    s = summaries[r.report_id] = TrackSummary(r.report_id, index, index, alert=r.alert_text,
+                                                              first_s=t_s)  # fmt: skip
                     if stream is not None:
                         print(f"[{t_s:8.2f} s] frame {index:6d}  T{r.report_id} confirmed: {r.alert_text}",
                               file=stream, flush=True)  # fmt: skip
-                s.last_frame = index
+                s.last_frame, s.last_s = index, t_s
                 s.frames_reported += 1
                 s.collision_frames += int(r.collision)
                 if r.track.candidate is not None:
@@ -536,6 +548,8 @@ def run_recording(frames: Iterator[tuple[int, np.ndarray, int | None]], cfg: Com
                         time.monotonic() - started, health, summaries, tracks_path=tracks_path,
                         state_dir=Path(cfg.service.state_dir), video_path=Path(video) if video else None)  # fmt: skip
     res.interrupted = not read["end"]
+    if "first_us" in read:
+        res.span_s = (read["last_us"] - read["first_us"]) / 1e6
     res.timing = clock.describe()
     if telemetry is not None:
         res.flight, res.log_origin_us, res.with_attitude = flight, telemetry.log_origin_us, telemetry.answered
@@ -579,8 +593,8 @@ def print_footage_summary(res: FootageResult, cfg: CompanionConfig, stream: Text
     p(f"  confirmed tracks: {len(res.tracks)}")
     for s in sorted(res.tracks.values(), key=lambda s: s.track_id):
         coll = f", collision course in {s.collision_frames}" if s.collision_frames else ""
-        p(f"  T{s.track_id}: frames {s.first_frame}-{s.last_frame} ({s.first_frame / res.fps:.2f}-"
-          f"{s.last_frame / res.fps:.2f} s), reported in {s.frames_reported}{coll}, peak confidence "
+        p(f"  T{s.track_id}: frames {s.first_frame}-{s.last_frame} ({s.first_s:.2f}-{s.last_s:.2f} s), reported in "
+          f"{s.frames_reported}{coll}, peak confidence "
           f"{s.peak_confidence:.4f}; at confirmation: {s.alert}")
     if res.score is not None:
         _print_score(res.score, p)
@@ -596,6 +610,10 @@ def _print_score(sc: FootageScore, p) -> None:
       f"one track in 30 frames): {found} of {len(sc.encounters)} encounters detected; "
       f"{len(sc.false_track_ids)} false-alarm tracks ({sc.false_alarms_per_hour:.1f} an hour of footage), "
       f"{sc.false_reports} false reports of {sc.reports}")
+    if sc.labels_beyond or sc.labels_outside:
+        p(f"  labels: {sc.labels_beyond} labelled frames past the recording's last and {sc.labels_outside} boxes "
+          "wholly outside the frame were not matched: are the labels this recording's (frame indices from 0, "
+          "this image size)?")
     counted = [e for e in sc.encounters if e.counted]
     if counted:
         by = ", ".join(f"{k} {d} of {n}" for k, (d, n) in sorted(sc.edr_by_horizon().items()))

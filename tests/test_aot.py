@@ -29,8 +29,9 @@ def _rows(tmp_path, text):
 
 def test_encounters_split_at_gaps_and_are_detected_at_15_matches_in_30_frames(tmp_path):
     """Object a labelled in frames 0-39, then 50-59 (a gap of more than 3 frames: a second encounter); object
-    b in 0-39 with nothing reported. Track 7 matches a from frame 10 on: detected at its 15th match, frame
-    24. A report on an empty frame (60) is false; so is one far from every label."""
+    b in 0-39 with nothing reported. Track 7 matches a from frame 10 on: its 15th match is frame 24, but the
+    challenge's rolling window counts only from an encounter's 30th labelled frame: detected at frame 29
+    (20 of 30). A report on an empty frame (60) is false; so is one far from every label."""
     rows = ["frame,x,y,w,h,object"]
     rows += [f"{f},100,100,6,4,a" for f in [*range(40), *range(50, 60)]]
     rows += [f"{f},500,300,6,4,b" for f in range(40)]
@@ -41,7 +42,7 @@ def test_encounters_split_at_gaps_and_are_detected_at_15_matches_in_30_frames(tm
     sc = score_reports(reports, labels, frames=61, fps=15.0)
     enc = {(e.object_id, e.first_frame): e for e in sc.encounters}
     assert sorted(enc) == [("a", 0), ("a", 50), ("b", 0)]
-    assert enc[("a", 0)].detected_frame == 24 and enc[("a", 0)].track_id == 7 and enc[("a", 0)].matched_frames == 30
+    assert enc[("a", 0)].detected_frame == 29 and enc[("a", 0)].track_id == 7 and enc[("a", 0)].matched_frames == 30
     assert enc[("a", 50)].detected_frame is None and enc[("b", 0)].detected_frame is None
     assert not any(e.counted for e in enc.values()) and math.isnan(sc.edr)  # no ranges: no EDR
     assert sc.false_track_ids == {9, 11} and sc.false_reports == 2
@@ -96,7 +97,8 @@ def _entity(flight, frame, oid=None, bb=None, rng=None):
 def test_the_challenges_groundtruth_with_ranges_gives_its_encounter_detection_rate(tmp_path):
     """A planned aircraft closing from 1000 m to 250 m over frames 0-75 (10 m a frame) and a bird (no
     range): only the planned aircraft's frames at 700 m or nearer (30-75) make its encounter, counted (46
-    frames, within 330 m). Detected at frame 44 (a 15th match, 560 m): detected for the EDR. A report on the
+    frames, within 330 m). Matched from its first frame: detected at its 30th, frame 59 (410 m; a 15th match
+    at frame 44, 560 m, is too early for the challenge's window): detected for the EDR. A report on the
     bird is not false. Read by image name for a folder of the flight's frames, by blob.frame otherwise."""
     ents = [_entity("f1", f, "Airplane1", [400.0, 300.0, 8.0, 6.0], 1000.0 - 10.0 * f) for f in range(76)]
     ents += [_entity("f1", f, "Bird2", [900.0, 100.0, 5.0, 5.0]) for f in range(20)]
@@ -110,7 +112,7 @@ def test_the_challenges_groundtruth_with_ranges_gives_its_encounter_detection_ra
     enc = {e.object_id: e for e in sc.encounters}
     plane = enc["Airplane1"]
     assert (plane.first_frame, plane.labelled_frames, plane.min_range_m) == (30, 46, 250.0)
-    assert plane.counted and plane.detected_frame == 44 and plane.detected_range_m == 560.0 and plane.detected_for_edr
+    assert plane.counted and plane.detected_frame == 59 and plane.detected_range_m == 410.0 and plane.detected_for_edr
     assert not enc["Bird2"].counted and sc.edr == 1.0 and sc.false_track_ids == set()
     assert plane.horizon == "below" and sc.edr_by_horizon() == {"below": (1, 1)}
     assert labels.fps == pytest.approx(10.0)  # the entities' capture times, 100 ms apart

@@ -730,8 +730,10 @@ def test_the_challenges_groundtruth_gives_the_frame_rate_and_scores_the_flight(r
     detected and, without ranges, not counted in the EDR."""
     _, folder, _ = recording
     ents = []
-    for r in _truth(folder):
-        e = {"time": 1_550_000_000_000_000_000 + r["frame_index"] * 200_000_000, "flight_id": "T1",
+    truth = _truth(folder)
+    for r in truth:
+        late = 1_000_000_000 if r["frame_index"] == len(truth) - 1 else 0  # the last frame a second late
+        e = {"time": 1_550_000_000_000_000_000 + r["frame_index"] * 200_000_000 + late, "flight_id": "T1",
              "blob": {"frame": r["frame_index"], "range_distance_m": float("nan")},
              "img_name": f"{r['frame_index']:06d}.png", "labels": {"is_above_horizon": -1}}  # fmt: skip
         b = r["aircraft"][0]["bbox"]
@@ -744,5 +746,11 @@ def test_the_challenges_groundtruth_gives_the_frame_rate_and_scores_the_flight(r
                   weights=str(shipped_weights("fast")), labels=gt, quiet=True)  # fmt: skip
     assert res.fps == pytest.approx(5.0) and res.tracks[1].first_frame == 10
     (enc,) = res.score.encounters
-    assert enc.detected_frame == 24 and enc.horizon == "below" and not enc.counted
+    assert enc.detected_frame == 29 and enc.horizon == "below" and not enc.counted  # from its 30th frame
     assert res.score.false_track_ids == set()
+    # the folder's clock is the labels' capture times (the last frame's second late counts)
+    assert res.footage_s == pytest.approx(res.frames * 0.2 + 1.0)
+    assert res.score.hours == pytest.approx(res.footage_s / 3600)
+    assert res.tracks[1].first_s == pytest.approx(10 * 0.2)
+    saved = json.loads((tmp_path / "score.json").read_text())  # strict JSON: no NaN where nothing is counted
+    assert saved["edr"] is None and saved["labels_beyond_the_recording"] == 0

@@ -8,8 +8,9 @@ its encounter and false-alarm rules, from its published metric code.
   aircraft is not lost to a pixel of disagreement. A report is false when its extended IoU with every label
   of its frame is under ``FALSE_EIOU`` (0.02); in between it is neither.
 - An object's labelled frames split into encounters at gaps of more than ``GAP_FRAMES`` (3) frames. An
-  encounter is detected at the first frame where one track id has matched it in ``HITS`` (15) of the last
-  ``WINDOW`` (30) frames.
+  encounter is detected at the first of its labelled frames where one track id has matched it in ``HITS``
+  (15) of its last ``WINDOW`` (30) labelled frames; as in the challenge's code (a rolling window over the
+  encounter's rows), not before its 30th labelled frame.
 - With ranges (the challenge's planned aircraft): only frames at ``MAX_RANGE_M`` (700 m) or nearer make
   encounters; an encounter counts for the encounter detection rate (EDR) when it has ``MIN_ENCOUNTER_FRAMES``
   (30) such frames and comes within ``VALID_RANGE_M`` (330 m), and is detected for it when the detection comes
@@ -29,7 +30,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections import defaultdict
+from collections import Counter, defaultdict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -74,6 +75,7 @@ class Labels(dict):
     give where they have them (``fps``; the challenge's ``time`` stamps), else None."""
 
     fps: float | None = None
+    times_us: dict[int, int] | None = None  # frame -> capture time after the first labelled one (``time``)
 
 
 def _extended(b: Box) -> Box:
@@ -216,6 +218,9 @@ def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
         horizon = (e.get("labels") or {}).get("is_above_horizon")
         if w > 0 and h > 0:
             boxes.append(Label((x, y, w, h), str(e.get("id", "1")), rng, horizon if horizon in (-1, 0, 1) else None))
+    if times:
+        t0 = min(times.values())
+        out.times_us = {f: (t - t0) // 1000 for f, t in times.items()}
     if len(times) >= 2:  # the median time a frame, over consecutive frames
         fs = sorted(times)
         steps = [(times[b] - times[a]) / (b - a) for a, b in zip(fs, fs[1:], strict=False) if times[b] > times[a]]
@@ -262,6 +267,9 @@ class FootageScore:
     frames: int
     fps: float
     encounters: list[EncounterResult] = field(default_factory=list)
+    seconds: float | None = None  # the recording's length on its own clock (None: frames / fps)
+    labels_beyond: int = 0  # labelled frames past the recording's last (not scored: labels for another clip?)
+    labels_outside: int = 0  # labels whose box lies wholly outside the frame (another image size?)
     false_track_ids: set[int] = field(default_factory=set)
     false_reports: int = 0
     reports: int = 0
@@ -269,7 +277,7 @@ class FootageScore:
 
     @property
     def hours(self) -> float:
-        return self.frames / self.fps / 3600.0
+        return (self.seconds if self.seconds is not None else self.frames / self.fps) / 3600.0
 
     @property
     def detection_rate(self) -> float:
@@ -299,14 +307,20 @@ class FootageScore:
         return len(self.false_track_ids) / self.hours if self.hours > 0 else math.nan
 
     def as_dict(self) -> dict:
+        """The score as JSON values (NaN, where nothing was counted, as null: strict JSON has no NaN)."""
+        def num(v: float) -> float | None:
+            return None if isinstance(v, float) and math.isnan(v) else v
+
         return {
-            "frames": self.frames, "fps": self.fps, "hours": self.hours,
+            "frames": self.frames, "fps": self.fps, "seconds": self.hours * 3600.0, "hours": self.hours,
             "encounters": [e.__dict__ | {"counted": e.counted, "detected_for_edr": e.detected_for_edr}
                            for e in self.encounters],
-            "detection_rate": self.detection_rate, "edr": self.edr,
+            "detection_rate": num(self.detection_rate), "edr": num(self.edr),
             "edr_by_horizon": {k: {"detected": d, "counted": n} for k, (d, n) in self.edr_by_horizon().items()},
-            "false_alarm_tracks": sorted(self.false_track_ids), "false_alarms_per_hour": self.false_alarms_per_hour,
+            "false_alarm_tracks": sorted(self.false_track_ids),
+            "false_alarms_per_hour": num(self.false_alarms_per_hour),
             "false_reports": self.false_reports, "reports": self.reports, "unjudged_reports": self.unjudged_reports,
+            "labels_beyond_the_recording": self.labels_beyond, "labels_outside_the_frame": self.labels_outside,
         }  # fmt: skip
 
 
@@ -334,9 +348,10 @@ def _encounters(labels: dict[int, list[Label]]) -> list[tuple[str, list[int]]]:
 
 
 def score_reports(reports: Iterable[tuple[int, int, Box]], labels: dict[int, list[Label]],
-                  frames: int, fps: float) -> FootageScore:  # fmt: skip
-    """Score ``(frame, track id, box)`` reports against ``labels`` (:func:`read_box_labels`)."""
-    res = FootageScore(frames, fps)
+                  frames: int, fps: float, seconds: float | None = None) -> FootageScore:  # fmt: skip
+    """Score ``(frame, track id, box)`` reports against ``labels`` (:func:`read_box_labels`) over a recording of
+    ``frames`` at ``fps`` (``seconds`` long on its own clock, where known)."""
+    res = FootageScore(frames, fps, seconds=seconds)
     hits: dict[tuple[str, int], set[int]] = defaultdict(set)  # (object, frame) -> tracks matching it there
     for frame, tid, box in reports:
         res.reports += 1
@@ -351,14 +366,15 @@ def score_reports(reports: Iterable[tuple[int, int, Box]], labels: dict[int, lis
             else:
                 res.unjudged_reports += 1
     for oid, run in _encounters(labels):
-        per_track: dict[int, list[int]] = defaultdict(list)
-        for f in run:
-            for tid in hits.get((oid, f), ()):
-                per_track[tid].append(f)
         detected, by = None, None
-        for tid, fs in per_track.items():
-            for i, f in enumerate(fs):  # fs ascending: the HITS-th match within WINDOW frames
-                if i + 1 >= HITS and f - fs[i + 1 - HITS] < WINDOW and (detected is None or f < detected):
+        counts: Counter[int] = Counter()  # matches per track over the window's rows
+        for i, f in enumerate(run):
+            counts.update(hits.get((oid, f), ()))
+            if i >= WINDOW:
+                counts.subtract(hits.get((oid, run[i - WINDOW]), ()))
+            if i >= WINDOW - 1 and counts:
+                tid, n = max(counts.items(), key=lambda tn: (tn[1], -tn[0]))
+                if n >= HITS:
                     detected, by = f, tid
                     break
         own = [(f, lb) for f in run for lb in labels[f] if lb.object_id == oid]
