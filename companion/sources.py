@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import glob
+import logging
 import math
 import time
 from collections.abc import AsyncIterator, Callable, Iterator, Mapping
@@ -35,7 +36,10 @@ __all__ = [
     "open_source",
     "gstreamer_available",
     "to_grey",
+    "depth_of",
 ]
+
+log = logging.getLogger(__name__)
 
 
 class SourceError(Exception):
@@ -74,8 +78,9 @@ def monotonic_us() -> int:
     return time.monotonic_ns() // 1000
 
 
-def to_grey(img: Any) -> np.ndarray | None:
-    """A frame as (H, W) uint8 grey, or None when it is not an image (corrupt read)."""
+def to_grey(img: Any, bits: int = 16) -> np.ndarray | None:
+    """A frame as (H, W) uint8 grey, or None when it is not an image (corrupt read). A 16-bit frame holds
+    ``bits``-bit values (a 12-bit sensor's 0-4095: :func:`depth_of`): its top 8 bits are kept."""
     if not isinstance(img, np.ndarray) or img.size == 0:
         return None
     if img.ndim == 3 and img.shape[2] == 3:
@@ -87,10 +92,20 @@ def to_grey(img: Any) -> np.ndarray | None:
     if img.ndim != 2:
         return None
     if img.dtype == np.uint16:
-        img = (img >> 8).astype(np.uint8)
+        img = np.minimum(img >> max(bits - 8, 0), 255).astype(np.uint8)
     if img.dtype != np.uint8:
         return None
     return np.ascontiguousarray(img)
+
+
+DEPTHS = (8, 10, 12, 14, 16)
+
+
+def depth_of(img: np.ndarray) -> int:
+    """The bit depth a 16-bit frame's values fit (8, 10, 12, 14 or 16): machine-vision cameras write 10- and
+    12-bit data into 16-bit PNG and TIFF files unshifted, which the top 8 bits of 16 would show black."""
+    top = int(img.max()).bit_length()
+    return next(d for d in DEPTHS if top <= d)
 
 
 def gstreamer_available() -> bool:
@@ -126,6 +141,7 @@ class FrameSource:
         self._closed = False
         self._on_error: ErrorCallback | None = None
         self._wrong_size_reported: float | None = None  # monotonic time of the last report
+        self.bits = 0  # the widest bit depth a 16-bit frame has shown (depth_of); 0: none yet
 
     def set_error_callback(self, fn: ErrorCallback | None) -> None:
         """Call ``fn(message, alert)`` (from the reader thread) when the source loses its device or delivers
@@ -151,7 +167,14 @@ class FrameSource:
                      f"SAA CAMERA {w}x{h} NOT {ew}x{eh}")  # fmt: skip
 
     def _check(self, img: Any) -> np.ndarray | None:
-        grey = to_grey(img)
+        if self.bits < 16 and isinstance(img, np.ndarray) and img.dtype == np.uint16 and img.size:
+            bits = depth_of(img)
+            if bits > self.bits:
+                if bits < 16:  # said once per depth: the frames are scaled as bits-bit data from here on
+                    log.info("%s: 16-bit frames with values up to %d: read as %d-bit data", self.label,
+                             int(img.max()), bits)  # fmt: skip
+                self.bits = bits
+        grey = to_grey(img, self.bits or 16)
         if grey is None:
             self.stats.corrupt += 1
             return None

@@ -512,3 +512,24 @@ def test_an_image_folder_of_which_nothing_decodes_is_an_error_not_an_empty_fligh
     cv2.imwrite(str(tmp_path / "c.png"), np.zeros((8, 8), np.uint8))
     src = ImageSequenceSource(tmp_path, fps=None)
     assert src.read() is not None and src.read() is None and src.stats.corrupt == 2
+
+
+def test_12_bit_frames_in_16_bit_files_are_read_at_their_depth(tmp_path):
+    """A machine-vision camera's 12-bit values (0-4095) in 16-bit PNGs: the top 8 of 16 bits made them 0-15,
+    black, and nothing detected; the folder source reads them as 12-bit data (the widest depth its frames
+    have shown), and full-range 16-bit frames as before."""
+    import cv2
+
+    from companion.sources import ImageSequenceSource
+
+    ramp = np.tile(np.arange(0, 4096, 16, dtype=np.uint16), (4, 1))  # 0..4080, 4 x 256
+    cv2.imwrite(str(tmp_path / "a.png"), ramp)
+    cv2.imwrite(str(tmp_path / "b.png"), ramp // 2)  # a darker frame after: the same scaling
+    src = ImageSequenceSource(tmp_path, fps=None)
+    a, b = src.read().image, src.read().image
+    assert src.bits == 12 and a.max() == 255 and a[0, 128] == 128 and b[0, 128] == 64
+    full = tmp_path / "full"
+    full.mkdir()
+    cv2.imwrite(str(full / "a.png"), ramp * 16)
+    src = ImageSequenceSource(full, fps=None)
+    assert src.read().image[0, 128] == 128 and src.bits == 16
