@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from detector.cli import option_in_range, output_path
+from detector.cli import option_in_range, output_path, project_file
 from detector.config import to_dict
 
 __all__ = ["register"]
@@ -53,12 +53,12 @@ def _check_files(cfg) -> list[str]:
 def register_service(sub: argparse._SubParsersAction) -> None:
     """Add ``run`` and ``status``."""
     p = sub.add_parser("run", help="run the service (as systemd does): camera -> detector -> MAVLink")
-    p.add_argument("--config", default="configs/companion.yaml", help="companion config (YAML)")
+    p.add_argument("--config", default=project_file("configs/companion.yaml"), help="companion config (YAML)")
     p.add_argument("--weights", default=None, help="override detector.weights")
     p.set_defaults(func=_run)
     p = sub.add_parser("status", help="print the running service's health (from its state directory)")
     p.add_argument("--state-dir", default=None, help="service.state_dir (default: from --config)")
-    p.add_argument("--config", default="configs/companion.yaml", help="companion config (YAML)")
+    p.add_argument("--config", default=project_file("configs/companion.yaml"), help="companion config (YAML)")
     p.set_defaults(func=_status)
 
 
@@ -97,7 +97,7 @@ def register_replay(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mavlink", action="append", default=[], help="also send the output to this pymavlink URL")
     p.add_argument("--video", default=None, help="write the frames with tracks drawn on them (e.g. out.mp4)")
     p.add_argument("--weights", default=None, help="detector weights (default: the shipped ones)")
-    p.add_argument("--config", default="configs/companion.yaml",
+    p.add_argument("--config", default=project_file("configs/companion.yaml"),
                    help="companion config to start from: detector scheme, tracker, threat, ... (default: the "
                         "service's, configs/companion.yaml; the camera comes from the flight)")  # fmt: skip
     p.add_argument("--out", default="runs/replay", help="where scenarios and run state go")
@@ -128,7 +128,7 @@ def register_footage(sub: argparse._SubParsersAction) -> None:
         "OUT/tracks.jsonl (one line per confirmed track per frame) and the detection log under OUT/state/log.",
     )
     p.add_argument("source", help="a video file, an image folder, or a glob of images (in name order)")
-    p.add_argument("--config", default="configs/companion.yaml",
+    p.add_argument("--config", default=project_file("configs/companion.yaml"),
                    help="companion config: detector scheme, tracker, threat, camera mount and lens (default: the "
                         "service's; the frame size comes from the recording)")  # fmt: skip
     p.add_argument("--weights", default=None, help="detector weights (default: the config's, else the shipped ones)")
@@ -185,7 +185,8 @@ def register_hover(sub: argparse._SubParsersAction) -> None:
         "clips through the service's detector and tracker: false tracks per hour, flying objects tracked",
     )
     p.add_argument("--negatives", required=True, help="folder of real frames with index.json (as for train)")
-    p.add_argument("--config", default="configs/companion.yaml", help="companion config (detector, tracker)")
+    p.add_argument("--config", default=project_file("configs/companion.yaml"),
+                   help="companion config (detector, tracker)")
     p.add_argument("--weights", default=None, help="detector weights (default: the config's, else the shipped ones)")
     p.add_argument("--seconds", type=float, default=6.0, help="how long each frame is held (default 6)")
     p.add_argument("--fps", type=float, default=15.0, help="the clips' frame rate (default 15)")

@@ -434,6 +434,21 @@ def footage(
         print(f"footage: {spec}, {width}x{height} at {rate:g} Hz, focal {cfg.camera.focal_px:.0f} px; detector: "
               f"{getattr(det, 'scheme', 'whole frames')}; weights "
               f"{getattr(det, 'weights_path', None) or weights or 'given'}", file=stream)  # fmt: skip
+        tc = cfg.tracker
+        if tc.rule == "consecutive":
+            persist = f"{tc.window} consecutive frames ({tc.window / rate:.2f} s at {rate:g} Hz)"
+        else:
+            persist = f"{tc.m} of {tc.n} frames"
+        if tc.window_s is not None:
+            persist += f" or {tc.window_s:g} s of consecutive hits"
+        print(f"footage: tracker confirms after {persist}, region {tc.region_px:g} px"
+              + (f" growing {tc.region_px_per_s:g} px/s between hits" if tc.region_px_per_s else ""),
+              file=stream)  # fmt: skip
+        if fps is None and not getattr(src, "file_fps", None) and rate == base.camera.fps and (
+                truth is None or truth.fps is None):
+            print(f"footage: frame rate camera.fps {rate:g} Hz from the config (the recording states none); give "
+                  "--fps: the tracker's persistence, the frames' times and false alarms per hour depend on it",
+                  file=stream)  # fmt: skip
         if focal_px is None and hfov_deg is None:
             print(f"footage: bearings and ranges assume camera.focal_px {cfg.camera.focal_px:g} from the config; "
                   "give --hfov-deg or --focal-px for this recording's lens", file=stream)  # fmt: skip
@@ -460,6 +475,8 @@ def footage(
     src.close()
     if truth is not None:
         res.score = _score(res, truth, out)
+    else:  # an earlier run's score in this folder would be taken for this one's
+        (out / "score.json").unlink(missing_ok=True)
     if not quiet:
         print_footage_summary(res, cfg, stream)
     return res

@@ -51,6 +51,19 @@ def option_in_range(option: str, value: float | None, lo: float, hi: float, *, l
                       f"{num(hi)}])")  # fmt: skip
 
 
+PROJECT_ROOT = Path(__file__).resolve().parents[1]
+
+
+def project_file(rel: str) -> str:
+    """A default path of the project's own (``configs/companion.yaml``): as given where it exists from the
+    working directory, else the project's copy beside its packages (the command run from another folder),
+    else as given (so the error names it)."""
+    if Path(rel).exists():
+        return rel
+    own = PROJECT_ROOT / rel
+    return str(own) if own.exists() else rel
+
+
 def output_path(option: str, path: str | Path | None, *, folder: bool = False) -> None:
     """An output the command can write: ``folder`` a directory (made, with its parents), else a file whose
     directory is made; one that cannot be (a file in the way, a read-only or missing mount) raises

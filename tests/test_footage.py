@@ -698,21 +698,30 @@ def _labels_from_truth(folder, path, dx=0):
 
 def test_footage_scores_its_tracks_against_the_labels(recording, tmp_path, capsys):
     """T1 from 1.6 km with the simulator's boxes as labels, confirmed after 1 s: the one encounter is
-    detected at the 15th matching report of T1 (frame 29), with no false alarm, in the summary and in
-    score.json. The same labels moved 300 px make every report false (one false-alarm track) and the
+    detected at its 30th labelled frame (29: the challenge's window, 15 of them matched by T1), with no false
+    alarm, in the summary and in score.json; the header says the tracker's rule and that the folder's rate is
+    the config's; a label past the recording's end is reported; a run without labels into the same folder
+    leaves no earlier score.json. The same labels moved 300 px make every report false (one false-alarm track) and the
     encounter missed. A label file with a bad row exits 2 naming its file and line."""
     _, folder, _ = recording
     weights = str(shipped_weights("fast"))
     labels = _labels_from_truth(folder, tmp_path / "labels.csv")
+    labels.write_text(labels.read_text() + f"{N_FRAMES + 5},10,10,4,4\n")
     out = tmp_path / "good"
     assert main(["footage", str(folder), "--labels", str(labels), "--set", "tracker.window_s=1.0", "--out",
                  str(out), "--weights", weights]) == 0  # fmt: skip
     text = capsys.readouterr().out
     assert "1 of 1 encounters detected; 0 false-alarm tracks" in text
+    assert "tracker confirms after 31 consecutive frames (2.07 s at 15 Hz) or 1 s of consecutive hits" in text
+    assert "frame rate camera.fps 15 Hz from the config" in text
+    assert "labels: 1 labelled frames past the recording's last and 0 boxes wholly outside the frame" in text
     score = json.loads((out / "score.json").read_text())
     (enc,) = score["encounters"]
     assert (enc["detected_frame"], enc["track_id"], enc["labelled_frames"]) == (29, 1, N_FRAMES)
     assert score["false_alarm_tracks"] == [] and score["detection_rate"] == 1.0
+    assert score["labels_beyond_the_recording"] == 1
+    assert main(["footage", str(folder), "--out", str(out), "--weights", weights, "--fps", "15"]) == 0
+    assert not (out / "score.json").exists() and "frame rate camera.fps" not in capsys.readouterr().out
     moved = _labels_from_truth(folder, tmp_path / "moved.csv", dx=300)
     res = footage(str(folder), config=load_companion_config("configs/companion.yaml"), out=tmp_path / "moved",
                   weights=weights, labels=moved, quiet=True)  # fmt: skip

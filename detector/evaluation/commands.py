@@ -10,6 +10,7 @@ import shutil
 import time
 from pathlib import Path
 
+from detector.cli import project_file
 from detector.config import TrackerConfig
 from detector.errors import ConfigError
 
@@ -24,7 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Runs each method once per encounter (caching candidates), sweeps the window W and the "
         "persistence rules over the cache, and writes soc.png, zfa_ranges.png, results.csv and summary.md.",
     )
-    p.add_argument("--suite", default="configs/suites/paper.yaml", help="simulator suite (YAML); '' for none")
+    p.add_argument("--suite", default=project_file("configs/suites/paper.yaml"),
+                   help="simulator suite (YAML); '' for none")
     p.add_argument("--recorded", action="append", default=[], help="a recorded flight directory (repeatable)")
     p.add_argument("--weights", default=None, help="SegNet weights (default: the shipped ones)")
     p.add_argument("--config", default=None, help="detector config (threshold, precision)")
@@ -74,8 +76,9 @@ CLUTTER_MARKER = "## Real clutter"
 def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces this run (options that differ from the defaults)."""
     parts = ["detector", "evaluate"]
-    defaults = {"suite": "configs/suites/paper.yaml", "methods": "segnet,framediff,cmo", "rules": "consecutive,m_of_n",
-                "max_window": 40, "edr_range_m": 300.0, "keyframes": "", "bands": ""}  # fmt: skip
+    defaults = {"suite": project_file("configs/suites/paper.yaml"), "methods": "segnet,framediff,cmo",
+                "rules": "consecutive,m_of_n", "max_window": 40, "edr_range_m": 300.0, "keyframes": "",
+                "bands": ""}  # fmt: skip
     for opt in ("suite", "weights", "config", "methods", "rules", "max_window", "only", "max_frames", "edr_range_m",
                 "keyframes", "bands", "tracker_from", "coast", "jpeg_quality", "h264_kbps"):
         v = getattr(args, opt)

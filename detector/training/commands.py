@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from detector.cli import project_file
 from detector.config import load_config
 from detector.training.config import TrainConfig
 
@@ -18,7 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Train SegNet on crops from the simulator's training suite and/or a user's labelled "
         "frames. Writes OUT/checkpoint.pt every epoch, OUT/weights.pt, OUT/log.csv and PNG curves.",
     )
-    p.add_argument("--config", default="configs/train/paper.yaml", help="training config (YAML)")
+    p.add_argument("--config", default=project_file("configs/train/paper.yaml"), help="training config (YAML)")
     p.add_argument("--out", required=True, help="run directory (created)")
     p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
     p.add_argument("--init", default=None, help="start from these weights (fine-tuning), e.g. the shipped ones")
