@@ -147,8 +147,9 @@ def candidates_from_probability(
     ``hold`` (below ``threshold``): after those, the components of pixels above ``hold`` that hold no pixel
     above ``threshold`` (weak candidates: peak <= threshold), strongest first; ``max_candidates`` bounds
     both together, so a weak one never displaces one above the threshold. The threshold's own candidates
-    are the same with or without ``hold``. ``extent`` (below ``threshold``): each candidate's ``extent_px``
-    from the pixels above it (:func:`with_extents`); its box, centroid and pixels stay the threshold's.
+    are the same with or without ``hold``. ``extent`` (below ``threshold``; at or above it, nothing): each
+    candidate's ``extent_px`` from the pixels above it (:func:`with_extents`); its box, centroid and pixels
+    stay the threshold's.
 
     contract: probability (H, W) float in [0, 1] -> list of Candidate, strongest first.
     """
@@ -156,14 +157,12 @@ def candidates_from_probability(
         raise ValueError(f"probability must be 2-D (H, W), got shape {probability.shape}")
     if hold is not None and hold >= threshold:
         raise ValueError(f"hold ({hold}) must be below threshold ({threshold})")
-    if extent is not None and extent >= threshold:
-        raise ValueError(f"extent ({extent}) must be below threshold ({threshold})")
     cands = candidates_from_mask(
         probability > threshold, probability, min_pixels=min_pixels, max_candidates=max_candidates
     )
     if hold is not None and (max_candidates is None or len(cands) < max_candidates):
         cands = _with_weak(cands, probability, threshold, hold, min_pixels, max_candidates)
-    return cands if extent is None else with_extents(cands, probability, extent, threshold)
+    return cands if extent is None or extent >= threshold else with_extents(cands, probability, extent, threshold)
 
 
 def _with_weak(cands: list[Candidate], probability: np.ndarray, threshold: float, hold: float, min_pixels: int,

@@ -128,8 +128,8 @@ class DetectorConfig:
     # The object's box reported for each candidate (Candidate.extent_box: the footage's boxes, scored against
     # labels) takes in the pixels above this joined to the candidate's: up close the network is sure of only
     # part of an airframe, and a 61x22 px aircraft at 566 m is a 50x4 px box above 0.999. The candidates
-    # themselves (centroid, box, pixels: what the tracker and the range use) stay the threshold's. None: the
-    # threshold's box.
+    # themselves (centroid, box, pixels: what the tracker and the range use) stay the threshold's. None, or
+    # at or above detector.threshold: the threshold's box.
     extent_threshold: float | None = check(in_range(0.0, 1.0, lo_open=True, hi_open=True), 0.9)
     min_pixels: int = check(at_least(1), 1)
     max_candidates: int = check(at_least(1), 64)
@@ -202,9 +202,6 @@ class DetectorConfig:
         check_pace(self.keyframe_every, self.keyframe_scan, self.keyframe_pace)
         if self.hold_threshold is not None and self.hold_threshold >= self.threshold:
             raise ConfigError(f"detector.hold_threshold: {self.hold_threshold} is not allowed (must be below "
-                              f"detector.threshold = {self.threshold})")
-        if self.extent_threshold is not None and self.extent_threshold >= self.threshold:
-            raise ConfigError(f"detector.extent_threshold: {self.extent_threshold} is not allowed (must be below "
                               f"detector.threshold = {self.threshold})")
 
     @property

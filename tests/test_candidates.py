@@ -154,5 +154,4 @@ def test_extent_takes_in_the_airframe_the_threshold_leaves_out_and_no_more():
     assert len(parts) == 2  # each grown by half its own 23 px at most
     (one,) = merge_fragments(parts, gap_px=8)
     assert one.extent_box == (100, 100, 61, 22) and one.bbox_w_px == 50
-    with pytest.raises(ValueError, match="extent"):
-        candidates_from_probability(p, 0.999, extent=0.999)
+    assert candidates_from_probability(p, 0.9, extent=0.95)[0].extent_px == (0, 0, 0, 0)  # at or above: none
