@@ -43,3 +43,31 @@ def test_unit_security_exposure_is_low(tmp_path):
             "SystemCallFilter=@system-service", "RestrictAddressFamilies=", "StateDirectory=", "DeviceAllow=")
     for key in keys:
         assert key in UNIT.read_text()
+
+
+def test_the_syscall_filter_lets_the_service_start():
+    """numpy's import calls mbind and torch's sched_setaffinity (thousands of times over a `companion run`,
+    under strace): a unit denying @resources killed the service with SIGSYS before it started, at every
+    restart. Those calls are allowed, and any other call outside the filter fails with EPERM, not a kill."""
+    text = UNIT.read_text()
+    denied: set[str] = set()
+    for line in text.splitlines():
+        if line.startswith("SystemCallFilter=~"):
+            for name in line.split("~", 1)[1].split():
+                if name.startswith("@"):
+                    out = subprocess.run(["systemd-analyze", "syscall-filter", name], capture_output=True, text=True,
+                                         timeout=60).stdout  # fmt: skip
+                    denied |= {w.strip() for w in out.splitlines()[1:] if w.strip() and w.strip()[0] not in "#@"}
+                else:
+                    denied.add(name)
+    assert denied, "no deny list parsed"
+    assert not {"mbind", "sched_setaffinity", "set_mempolicy", "sched_getaffinity"} & denied
+    assert "SystemCallErrorNumber=EPERM" in text
+
+
+def test_the_unit_gives_the_dialect_cache_a_writable_place():
+    """The dynamic user's home is / (read-only under ProtectSystem=strict): the dialect cache must be given
+    a directory of the unit's own, or the service stops at start."""
+    text = UNIT.read_text()
+    assert "CacheDirectory=below-horizon-saa" in text
+    assert "SAA_MAVLINK_CACHE=/var/cache/below-horizon-saa/" in text
