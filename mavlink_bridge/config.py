@@ -102,10 +102,11 @@ def _chk(fn: Callable[[Any], None], default: Any) -> Any:
 class TelemetryConfig:
     """Attitude and position in through MAVSDK.
 
-    ``autopilot_system_id``: the autopilot whose attitude and position are used; None takes the first
-    autopilot MAVSDK discovers. MAVSDK keeps every system id apart (a second vehicle's ATTITUDE never
-    reaches this autopilot's subscriptions), but which vehicle is "first" depends on who spoke first, so set
-    it wherever another vehicle's traffic can share the link.
+    ``autopilot_system_id``: the autopilot whose attitude and position are used; None takes the one of the
+    companion's own ``mavlink.system_id`` (MAVLink's convention: a vehicle's components share its system id),
+    never the first MAVSDK discovers, which depends on who spoke first (a second vehicle on a shared link).
+    MAVSDK keeps every system id apart (a second vehicle's ATTITUDE never reaches this autopilot's
+    subscriptions).
     """
 
     url: str = _chk(_mavsdk_url, "udpin://0.0.0.0:14540")

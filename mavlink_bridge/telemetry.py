@@ -14,8 +14,10 @@ here does nothing but stamp, convert and append to a bounded ring (:class:`Attit
 
 Other systems. MAVSDK keeps a System per system id and feeds a plugin only its own system's messages, so
 ATTITUDE or GLOBAL_POSITION_INT from another vehicle (or a spoofer) on the link never reaches the autopilot's
-subscriptions. The link uses ``telemetry.autopilot_system_id`` when set (else the first autopilot MAVSDK
-discovers) and reports the ids of the other systems it sees (``TelemetryHealth.other_systems``).
+subscriptions. The link uses ``telemetry.autopilot_system_id`` when set, else the autopilot of the
+companion's own system id (``mavlink.system_id``: MAVLink's convention, one system id per vehicle), never
+whichever autopilot speaks first (a second vehicle's), and reports the ids of the other systems it sees
+(``TelemetryHealth.other_systems``).
 """
 
 from __future__ import annotations
@@ -611,13 +613,10 @@ class TelemetryLink:
                     log.warning("gimbal stream rate not set by component %d: %s", component, self._rates["gimbal"])
 
     async def _find_autopilot(self, mavsdk: Any) -> Any:
-        """The configured autopilot (``autopilot_system_id``), else the first one MAVSDK discovers."""
-        want, timeout = self.cfg.autopilot_system_id, self.cfg.connect_timeout_s
-        if want is None:
-            system = await mavsdk.first_autopilot(timeout)
-            if system is None:
-                raise LinkError(f"{self.cfg.url}: no autopilot within {timeout:g} s")
-            return system
+        """The configured autopilot (``autopilot_system_id``), else the one of the companion's own system id: a
+        second vehicle heard first on a shared link (a swarm, a ground station's radio) was taken before, its
+        heading put into bearings flagged as earth-frame. Another system's autopilot is named in the error."""
+        want, timeout = self.cfg.autopilot_system_id or self.system_id, self.cfg.connect_timeout_s
         deadline = time.monotonic() + timeout
         while True:
             seen = []
@@ -628,7 +627,9 @@ class TelemetryLink:
                     return s
             if time.monotonic() >= deadline:
                 others = f" (systems seen: {', '.join(map(str, sorted(seen)))})" if seen else ""
-                raise LinkError(f"{self.cfg.url}: no autopilot with system id {want} within {timeout:g} s{others}")
+                raise LinkError(f"{self.cfg.url}: no autopilot with system id {want} within {timeout:g} s{others}"
+                                + ("" if self.cfg.autopilot_system_id else " (mavlink.system_id; set "
+                                   "mavlink.telemetry.autopilot_system_id for an autopilot of another id)"))
             await asyncio.sleep(0.1)
 
     async def _watch_systems(self, mavsdk: Any, period_s: float = 1.0) -> None:

@@ -222,15 +222,18 @@ class Rogue:
         self.conn.close()
 
 
-async def test_attitude_from_another_system_id_is_not_used():
+@pytest.mark.parametrize("chosen", [1, None])
+async def test_attitude_from_another_system_id_is_not_used(chosen):
     """A second vehicle speaks first on MAVSDK's port, as an autopilot, with ATTITUDE rolled 90 deg on the
-    same clock. With ``telemetry.autopilot_system_id: 1`` the link uses system 1 only: every attitude it
-    gives is the real autopilot's (within 0.1 deg), and system 9 is reported in ``other_systems``."""
+    same clock. With ``telemetry.autopilot_system_id: 1``, or unset (the companion's own system id, 1), the
+    link uses system 1 only: every attitude it gives is the real autopilot's (within 0.1 deg), and system 9
+    is reported in ``other_systems``. (Unset, the first autopilot heard was taken before: system 9.)"""
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     boot = time.monotonic() - 100.0
-    link = TelemetryLink(TelemetryConfig(url=f"udpin://127.0.0.1:{port}", connect_timeout_s=5.0, autopilot_system_id=1))
+    link = TelemetryLink(TelemetryConfig(url=f"udpin://127.0.0.1:{port}", connect_timeout_s=5.0,
+                                         autopilot_system_id=chosen))  # fmt: skip
     stop = asyncio.Event()
     task = asyncio.create_task(link.run(stop))
     rogue = Rogue(port, boot)
