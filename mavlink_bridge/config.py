@@ -7,6 +7,7 @@ The bridge defines its own small checks because it must not import the detector.
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -214,6 +215,22 @@ class BridgeConfig:
         if self.telemetry.component_id == self.component_id:
             raise ValueError(f"telemetry.component_id: {self.telemetry.component_id} is not allowed (must differ "
                              f"from mavlink.component_id: MAVSDK sends a heartbeat of its own)")  # fmt: skip
+        # A serial port has one reader: two on one (MAVSDK's and an output link's) steal each other's bytes,
+        # the autopilot's attitude frames among them, and pyserial fails ("multiple access on port?").
+        seen: dict[str, str] = {}  # a serial port's real path -> the key that opens it
+        scheme, _, rest = self.telemetry.url.partition("://")
+        if scheme == "serial":
+            seen[os.path.realpath(rest.rpartition(":")[0])] = "telemetry.url"
+        for i, out in enumerate(self.outputs):
+            dev = serial_device(out.url)
+            if dev is None:
+                continue
+            real = os.path.realpath(dev[0])
+            if real in seen:
+                raise ValueError(f"outputs[{i}].url: {out.url!r} is not allowed (its serial port {dev[0]} is "
+                                 f"{seen[real]}'s too: a port has one reader; route both through one link, e.g. "
+                                 "mavlink-router, or give each its own port)")  # fmt: skip
+            seen[real] = f"outputs[{i}].url"
 
 
 def validate(cfg: Any, path: str = "mavlink") -> None:

@@ -106,3 +106,20 @@ def test_intrinsics_and_sizes_out_of_reason_are_refused(tmp_path):
             load_companion_config(cfg)
     cfg.write_text("camera:\n  cx_px: 650.5\n  cy_px: 470\n  k1: -0.2\n")
     assert load_companion_config(cfg).camera.cx_px == 650.5
+
+
+def test_one_serial_port_for_attitude_in_and_messages_out_is_refused(tmp_path):
+    """MAVSDK's telemetry.url and an output link on one serial port: two readers of one port steal each
+    other's bytes (the autopilot's attitude frames among them) and pyserial fails; check-config passed it.
+    Refused naming both keys; the same port by a symlink too; two different ports pass."""
+    (tmp_path / "serial0").symlink_to("/dev/ttyAMA0")
+    cfg = tmp_path / "c.yaml"
+    for port, out, ok in (("/dev/ttyAMA0", "/dev/ttyAMA0:921600", False), (tmp_path / "serial0", "/dev/ttyAMA0", False),
+                          ("/dev/ttyAMA0", "/dev/ttyUSB1:57600", True)):  # fmt: skip
+        cfg.write_text(f"mavlink:\n  telemetry:\n    url: serial://{port}:921600\n"
+                       f"  outputs:\n    - url: {out}\n      adsb: true\n")  # fmt: skip
+        if ok:
+            assert load_companion_config(cfg).mavlink.outputs[0].url == out
+            continue
+        with pytest.raises(ConfigError, match=r"outputs\[0\]\.url: .* is telemetry.url's too: a port has one reader"):
+            load_companion_config(cfg)
