@@ -88,7 +88,8 @@ def build_service(
     state = Path(cfg.service.state_dir)
     det = detector or build_detector(cfg)
     if source is None:
-        source = open_source(cfg.camera.source, cfg.camera.fps, (cfg.camera.width_px, cfg.camera.height_px))
+        source = open_source(cfg.camera.source, cfg.camera.fps, (cfg.camera.width_px, cfg.camera.height_px),
+                             reopen_max_s=cfg.camera.reopen_max_s)  # fmt: skip
     if telemetry is None:
         telemetry = TelemetryLink(cfg.mavlink.telemetry, cfg.mavlink.system_id, gimbal=cfg.camera.gimbal == "mavlink")
     if publisher is None:

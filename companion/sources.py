@@ -15,6 +15,7 @@ import asyncio
 import glob
 import logging
 import math
+import threading
 import time
 from collections.abc import AsyncIterator, Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
@@ -284,6 +285,7 @@ class OpenCVSource(FrameSource):
         self._cap: cv2.VideoCapture | None = None
         self._first_ms: float | None = None  # a video file's presentation time of its first frame
         self._backoff = reopen_initial_s
+        self._wake = threading.Event()  # set by close(): a reopen wait ends at once
         if self.is_file and expected_size is not None:
             self._check_file_size()
 
@@ -374,7 +376,7 @@ class OpenCVSource(FrameSource):
                 if self.is_file:
                     raise SourceError(f"camera: cannot open video file {self.spec}")
                 self._lost("cannot open; retrying")
-                time.sleep(self._backoff)
+                self._wake.wait(self._backoff)  # close() cuts the wait short
                 self._backoff = min(self._backoff * 2, self.reopen_max_s)
                 self.stats.reopens += 1
                 continue
@@ -397,8 +399,20 @@ class OpenCVSource(FrameSource):
         return None
 
     def close(self) -> None:
-        """Release the capture."""
-        super().close()
+        """Release the capture on the reader's own thread, after the read in progress: released from the
+        event loop's thread under a grab() or retrieve(), FFmpeg's scaler was freed while in use (a process
+        that hung at exit until killed, or crashed before its log was closed). Safe to call twice."""
+        first = not self._closed
+        self._closed = True
+        self._wake.set()
+        if first:
+            try:
+                self._executor.submit(self._release)
+            except RuntimeError:  # the executor is already shut down: no read in progress
+                self._release()
+        self._executor.shutdown(wait=False)
+
+    def _release(self) -> None:
         if self._cap is not None:
             self._cap.release()
             self._cap = None
@@ -555,14 +569,15 @@ class IterableSource(FrameSource):
 
 
 def open_source(spec: str, fps: float | None = 15.0, expected_size: tuple[int, int] | None = None,
-                on_error: ErrorCallback | None = None) -> FrameSource:  # fmt: skip
-    """A source for a config string: a device, /dev/videoN, file, URL or pipeline, a folder or a glob."""
+                on_error: ErrorCallback | None = None, reopen_max_s: float = 10.0) -> FrameSource:  # fmt: skip
+    """A source for a config string: a device, /dev/videoN, file, URL or pipeline, a folder or a glob
+    (``reopen_max_s``: the longest wait between a lost camera's reopen attempts, ``camera.reopen_max_s``)."""
     p = Path(spec)
     if p.is_dir() or any(ch in spec for ch in "*?["):
         return ImageSequenceSource(spec, fps, expected_size)
     if p.is_file() and p.suffix.lower() in ImageSequenceSource.EXTS:
         return ImageSequenceSource(spec, fps, expected_size)
-    return OpenCVSource(spec, expected_size, on_error=on_error, fps=fps)
+    return OpenCVSource(spec, expected_size, on_error=on_error, fps=fps, reopen_max_s=reopen_max_s)
 
 
 class VideoSink:

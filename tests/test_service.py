@@ -220,6 +220,31 @@ def test_vanished_camera_is_retried_not_fatal():
     assert "cannot open" in src.stats.last_error and errors
 
 
+def test_closing_a_camera_cuts_its_reopen_wait_and_releases_it_on_the_readers_thread():
+    """close() from the event loop's thread while the reader waits 5 s to reopen a lost camera: the wait
+    ends at once and the reader's thread ends; the capture is released on that thread, after the read in
+    progress (released from the loop's thread under a grab(), FFmpeg hung the process at exit or crashed)."""
+    src = OpenCVSource("/dev/video-does-not-exist", reopen_initial_s=5.0, reopen_max_s=5.0)
+    src._on_error = lambda message, alert: None
+    released = []
+    release = src._release
+    src._release = lambda: (released.append(threading.current_thread().name), release())
+
+    async def main():
+        task = asyncio.ensure_future(src.__aiter__().__anext__())
+        await asyncio.sleep(0.3)  # the first open failed: waiting 5 s
+        src.close()
+        task.cancel()
+
+    t0 = time.monotonic()
+    asyncio.run(main())
+    threads = list(src._executor._threads)
+    for t in threads:
+        t.join(2.0)
+    assert threads and not any(t.is_alive() for t in threads) and time.monotonic() - t0 < 2.5
+    assert released and released[0].startswith("frame-source")
+
+
 def test_watchdog_fed_only_while_frames_are_processed(tmp_path):
     """WATCHDOG=1 flows while frames are processed and stops when the camera stalls, so systemd
     restarts a service whose camera or model hangs."""
