@@ -325,6 +325,7 @@ class Service:
                 tasks = [tg.create_task(self._reader(stop), name="reader"),
                          tg.create_task(self._processor(stop), name="processor"),
                          tg.create_task(self._health_loop(stop), name="health"),
+                         tg.create_task(self._stall_loop(stop), name="stall"),
                          tg.create_task(self._ready(stop), name="ready")]  # fmt: skip
                 if self.telemetry is not None:
                     tasks.append(tg.create_task(self.telemetry.run(stop), name="telemetry"))
@@ -670,6 +671,29 @@ class Service:
             self._note_storage()
             with contextlib.suppress(TimeoutError):
                 await asyncio.wait_for(stop.wait(), self.cfg.service.health_interval_s)
+
+    async def _stall_loop(self, stop: asyncio.Event) -> None:
+        """The operator is told (log, detection log, STATUSTEXT) when no frame has been processed for
+        ``service.frame_stall_s`` (a camera that stalls inside its driver or stream says nothing itself: an
+        RTSP stream's read blocks 30 s before it is called lost) and when frames are processed again; the
+        HEARTBEAT's CRITICAL says it too, but a ground station shows a STATUSTEXT."""
+        stalled = False
+        period = min(1.0, self.cfg.service.frame_stall_s / 2)
+        while not stop.is_set():
+            now = self.mav_state() == MAV_STATE["CRITICAL"]
+            if now != stalled:
+                stall_s = self.cfg.service.frame_stall_s
+                if now:
+                    log.warning("no frame processed for %g s: not detecting", stall_s)
+                    self._log_event("frames_stalled", stall_s=stall_s)
+                    self._notice(f"SAA NOT DETECTING: no frames for {stall_s:g} s", SEVERITY_WARNING)
+                else:
+                    log.info("frames processed again: detecting")
+                    self._log_event("frames_back")
+                    self._notice("SAA detecting again", SEVERITY_NOTICE)
+                stalled = now
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(stop.wait(), period)
 
     def _note_storage(self) -> None:
         """The operator is told (log and STATUSTEXT) when the detection log cannot be written (a full or

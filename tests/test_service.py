@@ -304,7 +304,7 @@ def test_run_with_bad_config_or_missing_weights_exits_2(tmp_path):
 def test_the_heartbeat_says_whether_the_companion_is_detecting(tmp_path):
     """HEARTBEAT.system_status: BOOT before the first processed frame, ACTIVE while frames are processed,
     CRITICAL once none has been for service.frame_stall_s (here the camera hangs after 1 s), so a ground
-    station sees the companion alive but blind; never a missing heartbeat."""
+    station sees the companion alive but blind, and a STATUSTEXT says so once; never a missing heartbeat."""
     gcs = Listener()
     stall = threading.Event()
 
@@ -337,6 +337,10 @@ def test_the_heartbeat_says_whether_the_companion_is_detecting(tmp_path):
     changes = [s for i, s in enumerate(states) if i == 0 or s != states[i - 1]]
     assert changes == [MAV_STATE["BOOT"], MAV_STATE["ACTIVE"], MAV_STATE["CRITICAL"]], states
     assert read_status(tmp_path)["heartbeat_status"] == "CRITICAL"  # and companion status says so
+    # and a STATUSTEXT says it once, within the stall time (a stalled stream's read says nothing for 30 s)
+    texts = [(t, m.text) for t, m in gcs.of("STATUSTEXT")]
+    stalled = [t for t, text in texts if text == "SAA NOT DETECTING: no frames for 0.5 s"]
+    assert len(stalled) == 1 and not any(text == "SAA detecting again" for _, text in texts), texts
     # and the heartbeat never stopped: at 10 Hz, no gap near the seconds after which a ground station takes a
     # component for lost (a loaded 2-core machine has shown one of 0.55 s in the whole suite)
     assert max(np.diff([t for t, _ in hb])) < 1.0
