@@ -180,38 +180,34 @@ def _with_weak(cands: list[Candidate], probability: np.ndarray, threshold: float
     return cands + (weak if room is None else weak[:room])
 
 
-EXTENT_MIN_PX = 10  # the paper's region: a candidate smaller than this keeps its own box (with_extents)
-
-
 def with_extents(cands: list[Candidate], probability: np.ndarray, extent: float, threshold: float) -> list[Candidate]:
     """Each candidate with its ``extent_px``: the box of the pixels above ``extent`` (below ``threshold``)
     8-connected to the candidate's own pixels, looked for within half the candidate's size (at least 8 px)
     of its box, so a blob that joins clutter (a road, a roof's edge) grows by that much at most. Weak
-    candidates (peak at or below ``threshold``: the hysteresis's) use all their pixels. Only candidates at
-    least ``EXTENT_MIN_PX`` across get one: a smaller box is grown to 100 px^2 by the AOT's extended IoU anyway,
-    and most of a cluttered frame's candidates are that small, so a frame costs a few small crops (about
-    0.1 ms each), not the whole map."""
+    candidates (peak at or below ``threshold``: the hysteresis's) use all their pixels. Every candidate gets
+    one, small fragments too (up close the threshold splits an airframe into blobs of a few pixels, which
+    :func:`merge_fragments` joins with their extents): one small crop each, not the whole map."""
     h, w = probability.shape
     out = []
     for c in cands:
-        if max(c.bbox_w_px, c.bbox_h_px) < EXTENT_MIN_PX:
-            out.append(c)
-            continue
         g = max(8, max(c.bbox_w_px, c.bbox_h_px) // 2)
         x0, y0 = max(c.bbox_x_px - g, 0), max(c.bbox_y_px - g, 0)
         x1, y1 = min(c.bbox_x_px + c.bbox_w_px + g, w), min(c.bbox_y_px + c.bbox_h_px + g, h)
         crop = probability[y0:y1, x0:x1]
-        _, labels = cv2.connectedComponents((crop > extent).view(np.uint8), connectivity=8, ltype=cv2.CV_32S)
+        _, labels, stats, _ = cv2.connectedComponentsWithStats((crop > extent).view(np.uint8), connectivity=8,
+                                                               ltype=cv2.CV_32S)  # fmt: skip
         bx, by = c.bbox_x_px - x0, c.bbox_y_px - y0
         own = crop[by:by + c.bbox_h_px, bx:bx + c.bbox_w_px]
         seed = own > (threshold if c.peak_probability > threshold else extent)
         ids = np.unique(labels[by:by + c.bbox_h_px, bx:bx + c.bbox_w_px][seed])
-        ys, xs = np.nonzero(np.isin(labels, ids[ids > 0]))
-        if ys.size == 0:
+        st = stats[ids[ids > 0]]
+        if st.size == 0:
             out.append(c)
             continue
-        grow = (max(bx - int(xs.min()), 0), max(by - int(ys.min()), 0),
-                max(int(xs.max()) + 1 - bx - c.bbox_w_px, 0), max(int(ys.max()) + 1 - by - c.bbox_h_px, 0))
+        left, top = int(st[:, 0].min()), int(st[:, 1].min())
+        right, bottom = int((st[:, 0] + st[:, 2]).max()), int((st[:, 1] + st[:, 3]).max())
+        grow = (max(bx - left, 0), max(by - top, 0), max(right - bx - c.bbox_w_px, 0),
+                max(bottom - by - c.bbox_h_px, 0))  # fmt: skip
         out.append(c if grow == c.extent_px else replace(c, extent_px=grow))  # fmt: skip
     return out
 

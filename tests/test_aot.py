@@ -134,3 +134,23 @@ def test_a_groundtruth_with_several_flights_is_read_for_the_folders_flight(tmp_p
     bad.write_text("{}")
     with pytest.raises(LabelFileError, match="not an AOT groundtruth.json"):
         read_box_labels(bad)
+
+
+def test_the_simulators_truth_is_read_as_labels(tmp_path):
+    """A rendered flight's truth.jsonl scores as a labelled one: each visible aircraft a planned object with
+    its range (so the EDR's rules apply), below the horizon where its elevation is negative, out of view
+    (bbox null) unlabelled; the frames' capture times and rate. A torn line names its file and line."""
+    rows = [{"frame_index": i, "t_us": 1_000_000 + i * 66_667,
+             "aircraft": [{"id": 1, "range_m": 900.0 - 10 * i, "bbox": [100 + i, 50, 12, 5], "el_ned_deg": -1.5},
+                          {"id": 2, "range_m": 2500.0, "bbox": None if i % 2 else [400, 20, 4, 2], "el_ned_deg": 0.4}]}
+            for i in range(4)]  # fmt: skip
+    p = tmp_path / "truth.jsonl"
+    p.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    labels = read_box_labels(p)
+    assert sorted(labels) == [0, 1, 2, 3] and [lb.object_id for lb in labels[1]] == ["1"]
+    (a, b) = labels[2]
+    assert a.box == (102.0, 50.0, 12.0, 5.0) and a.range_m == 880.0 and a.horizon == -1 and b.horizon == 1
+    assert labels.times_us[3] == 3 * 66_667 and labels.fps == pytest.approx(15.0, rel=1e-4)
+    p.write_text(json.dumps(rows[0]) + "\n{\"frame_index\": 1}\n")
+    with pytest.raises(LabelFileError, match=r"truth.jsonl:2: not a simulator truth line"):
+        read_box_labels(p)

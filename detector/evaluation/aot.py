@@ -105,10 +105,13 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> Lab
     and ``#`` comments allowed), or the challenge's ``groundtruth.json`` (:func:`read_aot_groundtruth`, its one
     flight or the one named as the folder is). ``frame`` is a frame index, or where ``names`` (an image
     folder's files, in order) is given, one of those names. Without an object column every box is object
-    "1". A frame listed with an empty box, like one not listed, has no aircraft."""
+    "1". A frame listed with an empty box, like one not listed, has no aircraft. A ``.jsonl`` file is the
+    simulator's ``truth.jsonl`` (:func:`read_sim_truth`): a rendered flight scored as a labelled one."""
     p = Path(path)
     if p.suffix.lower() == ".json":
         return read_aot_groundtruth(p, names=names)
+    if p.suffix.lower() == ".jsonl":
+        return read_sim_truth(p)
     index = {n: i for i, n in enumerate(names)} if names is not None else None
     out = Labels()
     try:
@@ -158,6 +161,44 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> Lab
             boxes.append(Label((x, y, w, h), oid, rng))
     if not out:
         raise LabelFileError(f"{p}: no label rows (frame,x,y,w,h[,object[,range_m]])")
+    return out
+
+
+def read_sim_truth(path: str | Path) -> Labels:
+    """The simulator's ``truth.jsonl`` (one line per frame: ``frame_index``, ``t_us``, ``aircraft`` with ``id``,
+    ``range_m``, ``bbox`` or null where out of view, ``el_ned_deg``) as labels: every aircraft a planned one
+    (with its range), below the horizon where its elevation is negative, the frames' capture times."""
+    import json
+
+    p = Path(path)
+    out, times = Labels(), {}
+    try:
+        lines = p.read_text(encoding="utf-8").splitlines()
+    except OSError as e:
+        raise LabelFileError(f"{p}: cannot read the label file ({e.strerror})") from None
+    for lineno, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        try:
+            rec = json.loads(line)
+            frame = int(rec["frame_index"])
+            times[frame] = int(rec["t_us"])
+            boxes = out.setdefault(frame, [])
+            for a in rec["aircraft"]:
+                if a.get("bbox"):
+                    x, y, w, h = (float(v) for v in a["bbox"])
+                    el = a.get("el_ned_deg")
+                    boxes.append(Label((x, y, w, h), str(a["id"]), float(a["range_m"]),
+                                       None if el is None else (-1 if el < 0 else 1)))  # fmt: skip
+        except (ValueError, KeyError, TypeError) as e:
+            raise LabelFileError(f"{p}:{lineno}: not a simulator truth line ({type(e).__name__}: {e})") from None
+    if times:
+        t0 = min(times.values())
+        out.times_us = {f: t - t0 for f, t in times.items()}
+        fs = sorted(times)
+        steps = sorted((times[b] - times[a]) / (b - a) for a, b in zip(fs, fs[1:], strict=False) if times[b] > times[a])
+        if steps:
+            out.fps = 1e6 / steps[len(steps) // 2]
     return out
 
 
