@@ -49,9 +49,13 @@ def test_bounded_fuzz_run_finds_no_crash(tmp_path):
     """atheris drives `receive` with mutated frames for a bounded time; any exception is a failure."""
     pytest.importorskip("atheris")
     seconds = os.environ.get("SAA_FUZZ_SECONDS", "15")
+    # libFuzzer's RSS limit reads the process's peak RSS, which Linux carries across exec from the process it
+    # was forked from: here the test suite's, 2 GB and more late in a run, which the default 2048 MB limit
+    # took for the fuzzer's own ("out-of-memory" before its first input). A single allocation over 256 MB
+    # is what a parser fault would make: that is the limit.
     r = subprocess.run(
         [sys.executable, str(HERE / "fuzz_mavlink.py"), f"-max_total_time={seconds}", "-print_final_stats=1",
-         f"-artifact_prefix={tmp_path}/"],
+         f"-artifact_prefix={tmp_path}/", "-rss_limit_mb=0", "-malloc_limit_mb=256"],
         capture_output=True, text=True, timeout=100, cwd=tmp_path,
     )  # fmt: skip
     assert r.returncode == 0, r.stderr[-3000:]
