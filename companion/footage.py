@@ -258,6 +258,7 @@ def _flight(base: CompanionConfig, telemetry: str | Path | FlightLog | None, off
 
 def _score(res: FootageResult, truth: dict, out: Path) -> FootageScore:
     """The confirmed tracks' reports against the labels (detector.evaluation.aot), written to out/score.json."""
+    not_in_folder = getattr(truth, "not_in_folder", 0)  # a Labels' count of rows naming other images
     beyond = sorted(f for f in truth if f >= res.frames)
     truth = {f: b for f, b in truth.items() if f < res.frames}
     outside = sum(not (lb.box[0] < res.width and lb.box[1] < res.height and lb.box[0] + lb.box[2] > 0
@@ -265,6 +266,7 @@ def _score(res: FootageResult, truth: dict, out: Path) -> FootageScore:
     reports = [(f, s.track_id, (x, y, w, h)) for s in res.tracks.values() for f, x, y, w, h in s.boxes]
     score = score_reports(reports, truth, res.frames, res.fps, seconds=res.footage_s)
     score.labels_beyond, score.labels_outside = len(beyond), outside
+    score.labels_not_in_folder = not_in_folder
     d = score.as_dict()
     (out / "score.json").write_text(json.dumps(d, indent=1) + "\n", encoding="utf-8")
     return score
@@ -631,6 +633,8 @@ def _print_score(sc: FootageScore, p) -> None:
         p(f"  labels: {sc.labels_beyond} labelled frames past the recording's last and {sc.labels_outside} boxes "
           "wholly outside the frame were not matched: are the labels this recording's (frame indices from 0, "
           "this image size)?")
+    if sc.labels_not_in_folder:
+        p(f"  labels: {sc.labels_not_in_folder} rows name images this folder does not hold (skipped)")
     counted = [e for e in sc.encounters if e.counted]
     if counted:
         by = ", ".join(f"{k} {d} of {n}" for k, (d, n) in sorted(sc.edr_by_horizon().items()))

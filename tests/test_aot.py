@@ -154,3 +154,17 @@ def test_the_simulators_truth_is_read_as_labels(tmp_path):
     p.write_text(json.dumps(rows[0]) + "\n{\"frame_index\": 1}\n")
     with pytest.raises(LabelFileError, match=r"truth.jsonl:2: not a simulator truth line"):
         read_box_labels(p)
+
+
+def test_csv_rows_naming_images_the_folder_does_not_hold_are_skipped_and_counted(tmp_path):
+    """A CSV for a whole flight scored on a folder holding part of it: rows naming other images are skipped
+    and counted (as the challenge's groundtruth.json skips them), not an error; a word that is neither an
+    index nor an image name still is, and so is a file none of whose rows names an image of the folder."""
+    names = ["000001.png", "000002.png"]
+    p = _rows(tmp_path, "frame,x,y,w,h\n000001.png,1,2,3,4\n000007.png,1,2,3,4\n000008.png,1,2,3,4\n")
+    labels = read_box_labels(p, names)
+    assert sorted(labels) == [0] and labels.not_in_folder == 2
+    with pytest.raises(LabelFileError, match="frame 'nope' is not a frame index or a file name of the folder"):
+        read_box_labels(_rows(tmp_path, "frame,x,y,w,h\nnope,1,2,3,4\n"), names)
+    with pytest.raises(LabelFileError, match="none of its 1 rows names an image of this folder"):
+        read_box_labels(_rows(tmp_path, "frame,x,y,w,h\n000009.png,1,2,3,4\n"), names)

@@ -46,6 +46,7 @@ MIN_AREA_PX2 = 100.0
 MATCH_EIOU = 0.2
 FALSE_EIOU = 0.02
 GAP_FRAMES = 3
+IMAGE_EXTS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm")  # a label row's frame named by its file
 WINDOW = 30
 HITS = 15
 MIN_ENCOUNTER_FRAMES = 30
@@ -76,6 +77,7 @@ class Labels(dict):
 
     fps: float | None = None
     times_us: dict[int, int] | None = None  # frame -> capture time after the first labelled one (``time``)
+    not_in_folder: int = 0  # rows naming an image file the folder does not hold (skipped, as the JSON's are)
 
 
 def _extended(b: Box) -> Box:
@@ -130,6 +132,9 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> Lab
             key = row[0].strip()
             if index is not None and key in index:
                 frame = index[key]
+            elif index is not None and Path(key).suffix.lower() in IMAGE_EXTS:
+                out.not_in_folder += 1  # a frame of the flight this folder does not hold (a part of it)
+                continue
             else:
                 try:
                     frame = int(key)
@@ -160,6 +165,8 @@ def read_box_labels(path: str | Path, names: Sequence[str] | None = None) -> Lab
             oid = row[5].strip() if len(row) >= 6 and row[5].strip() else "1"
             boxes.append(Label((x, y, w, h), oid, rng))
     if not out:
+        if out.not_in_folder:
+            raise LabelFileError(f"{p}: none of its {out.not_in_folder} rows names an image of this folder")
         raise LabelFileError(f"{p}: no label rows (frame,x,y,w,h[,object[,range_m]])")
     return out
 
@@ -311,6 +318,7 @@ class FootageScore:
     seconds: float | None = None  # the recording's length on its own clock (None: frames / fps)
     labels_beyond: int = 0  # labelled frames past the recording's last (not scored: labels for another clip?)
     labels_outside: int = 0  # labels whose box lies wholly outside the frame (another image size?)
+    labels_not_in_folder: int = 0  # label rows naming images the folder does not hold (skipped)
     false_track_ids: set[int] = field(default_factory=set)
     false_reports: int = 0
     reports: int = 0
@@ -362,6 +370,7 @@ class FootageScore:
             "false_alarms_per_hour": num(self.false_alarms_per_hour),
             "false_reports": self.false_reports, "reports": self.reports, "unjudged_reports": self.unjudged_reports,
             "labels_beyond_the_recording": self.labels_beyond, "labels_outside_the_frame": self.labels_outside,
+            "labels_not_in_the_folder": self.labels_not_in_folder,
         }  # fmt: skip
 
 
