@@ -268,6 +268,7 @@ class Service:
         self._attitude_seen_us: int | None = None
         self._attitude_lost = False
         self._storage_error: str | None = None  # the detection log's write error the operator was told of
+        self._last_input_mono: float | None = None  # when the last frame came from the source
         self._status_error: str | None = None
         self._motion_t_us: int | None = None  # and its capture time
         self._egomotion = None
@@ -369,6 +370,7 @@ class Service:
         """Count a frame in; a gap of more than 1.5 camera periods since the last counts the missed frames."""
         h = self.health
         h.frames_in += 1
+        self._last_input_mono = time.monotonic()
         if h.input_t_us:
             period_s = 1.0 / self.cfg.camera.fps
             gap_s = (t_us - h.input_t_us[-1]) / 1e6
@@ -749,12 +751,25 @@ class Service:
         else:
             self._status_error = None
 
+    def _not_stuck(self) -> bool:
+        """True while frames are processed, or while none arrives but the source's reader keeps trying (a
+        camera that is absent, unplugged or in another mode: reopened in-process, and the operator is told);
+        False when a read hangs (a driver or stream stuck inside a call: the reader makes no progress) or
+        frames arrive and none is processed (a hung detector), for ``service.frame_stall_s``. systemd restarts
+        a stuck service; restarting one whose camera is absent only took its heartbeat away every few seconds."""
+        now, stall = time.monotonic(), self.cfg.service.frame_stall_s
+        last = self.health.last_processed_mono
+        if last is not None and now - last < stall:
+            return True
+        arrived = self._last_input_mono is not None and now - self._last_input_mono < stall
+        progress = getattr(self.source, "progress_mono", None)
+        return not arrived and progress is not None and now - progress < stall
+
     async def _watchdog(self, stop: asyncio.Event) -> None:
-        """WATCHDOG=1 at half the interval, only while frames are being processed."""
+        """WATCHDOG=1 at half the interval while the service is not stuck (:meth:`_not_stuck`)."""
         period = self.notifier.watchdog_s / 2
         while not stop.is_set():
-            last = self.health.last_processed_mono
-            if last is not None and time.monotonic() - last < self.cfg.service.frame_stall_s:
+            if self._not_stuck():
                 self.notifier.watchdog()
             with contextlib.suppress(TimeoutError):
                 await asyncio.wait_for(stop.wait(), period)

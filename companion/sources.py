@@ -143,6 +143,9 @@ class FrameSource:
         self._on_error: ErrorCallback | None = None
         self._wrong_size_reported: float | None = None  # monotonic time of the last report
         self.bits = 0  # the widest bit depth a 16-bit frame has shown (depth_of); 0: none yet
+        # When the reader last made progress (a call began or ended, a lost camera's reopen attempt or wait):
+        # a reader stuck inside one call (a driver or a stream that hangs) stops moving it.
+        self.progress_mono = time.monotonic()
 
     def set_error_callback(self, fn: ErrorCallback | None) -> None:
         """Call ``fn(message, alert)`` (from the reader thread) when the source loses its device or delivers
@@ -196,7 +199,9 @@ class FrameSource:
         loop = asyncio.get_running_loop()
         try:
             while not self._closed:
+                self.progress_mono = time.monotonic()
                 item = await loop.run_in_executor(self._executor, self._next_blocking)
+                self.progress_mono = time.monotonic()
                 if item is None:
                     return
                 yield item
@@ -372,11 +377,15 @@ class OpenCVSource(FrameSource):
 
     def _next_blocking(self) -> Frame | None:
         while not self._closed:
+            self.progress_mono = time.monotonic()  # each attempt, each frame skipped: the reader is not stuck
             if self._cap is None and not self._open():
                 if self.is_file:
                     raise SourceError(f"camera: cannot open video file {self.spec}")
                 self._lost("cannot open; retrying")
-                self._wake.wait(self._backoff)  # close() cuts the wait short
+                until = time.monotonic() + self._backoff
+                while not self._closed and time.monotonic() < until:  # close() cuts the wait short
+                    self._wake.wait(min(1.0, until - time.monotonic()))
+                    self.progress_mono = time.monotonic()
                 self._backoff = min(self._backoff * 2, self.reopen_max_s)
                 self.stats.reopens += 1
                 continue

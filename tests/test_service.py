@@ -4,6 +4,7 @@ detection log after SIGTERM, a vanished camera retried, and a watchdog fed only 
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import signal
 import socket
@@ -285,6 +286,59 @@ def test_watchdog_fed_only_while_frames_are_processed(tmp_path):
     dogs = [t for t, m in got if m == b"WATCHDOG=1"]
     assert dogs and min(dogs) < 1.3  # fed while frames flowed
     assert max(dogs) < 2.2  # and not after the stall (1.2 s of frames + 0.5 s stall allowance + a period)
+
+
+def _watchdog_times(tmp_path, source, detect, seconds: float) -> list[float]:
+    """The times WATCHDOG=1 reached a notify socket while a service ran ``source`` through ``detect``."""
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    path = str(tmp_path / "notify")
+    srv = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    srv.bind(path)
+    srv.setblocking(False)
+    got = []
+    svc = Service(cfg_for(tmp_path, frame_stall_s=0.5), detect, source,
+                  notifier=Notifier({"NOTIFY_SOCKET": path, "WATCHDOG_USEC": "200000"}))  # fmt: skip
+
+    async def main():
+        stop = asyncio.Event()
+        task = asyncio.create_task(svc.run(stop))
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < seconds:
+            await asyncio.sleep(0.05)
+            with contextlib.suppress(BlockingIOError):
+                while True:
+                    if srv.recv(64) == b"WATCHDOG=1":
+                        got.append(time.monotonic() - t0)
+        stop.set()
+        await asyncio.wait_for(task, 10)
+
+    try:
+        asyncio.run(main())
+    finally:
+        srv.close()
+    return got
+
+
+def test_an_absent_camera_keeps_the_watchdog_fed_and_a_hung_detector_does_not(tmp_path):
+    """A camera that is not there is reopened in-process (and reported): its reader keeps trying, so the
+    watchdog is fed and systemd does not restart a service whose heartbeat the operator needs (a restart
+    every few seconds before, the model loaded each time). Frames that arrive while the detector hangs
+    stop the watchdog, so systemd restarts that."""
+    src = OpenCVSource("/dev/video-does-not-exist", reopen_initial_s=0.1, reopen_max_s=0.2)
+    src._on_error = lambda message, alert: None
+    dogs = _watchdog_times(tmp_path / "absent", src, slow_detector(0.0), 2.5)
+    assert dogs and max(dogs) > 2.0 and max(np.diff([0.0, *dogs])) < 0.5, dogs
+    hung = threading.Event()
+
+    def hanging(img):
+        hung.wait(5)  # the network never returns
+        return []
+
+    try:
+        dogs = _watchdog_times(tmp_path / "hung", IterableSource(frames(60), clock_for()), hanging, 2.5)
+    finally:
+        hung.set()
+    assert not dogs or max(dogs) < 1.2, dogs  # not fed once frames arrive and none is processed for 0.5 s
 
 
 def test_run_with_bad_config_or_missing_weights_exits_2(tmp_path):
