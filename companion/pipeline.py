@@ -36,6 +36,7 @@ from companion.threat import (
     bearing_rate_deg_s,
     collision_course,
     fit_rate,
+    flies_away,
     range_from_angular_size,
     size_trend,
     tau_s,
@@ -442,6 +443,14 @@ class Pipeline:
                 drift = fit_rate([p[0] for p in h.pos], list(h.rng))
                 if motion is not None and (fragmented or drift is None
                                            or abs(drift[1] - rdot) > 2.0 * rdot_sigma + RDOT_SLACK_M_S):  # fmt: skip
+                    motion = None
+                # Nor where the motion says the aircraft flies away from the own ship, mostly along the line
+                # of sight: that part of the motion is the size trend's verdict (and the own ship's own
+                # motion, which a blob that does not grow leaves in the positions), and a blob that grows
+                # slower than its airframe (the network sure of less of one up close; a starved detector's
+                # frames) reads as opening. A closing aircraft sent flying away would not be avoided; one
+                # that truly flies away goes out as an obstacle at its place instead, the safe side.
+                if motion is not None and flies_away(motion[0], motion[1], bearing.azimuth_deg):
                     motion = None
                 traffic = TrafficReport(
                     rid, lat, lon, alt,

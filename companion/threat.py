@@ -270,6 +270,15 @@ def _slope_sigma(t: np.ndarray, y: np.ndarray) -> float:
     return math.sqrt(float(np.dot(resid, resid)) / max(1, t.size - 2) / float(np.dot(tc, tc)))
 
 
+def flies_away(heading_deg: float, speed_m_s: float, azimuth_deg: float) -> bool:
+    """True where a ground velocity (heading, speed) takes the traffic away from the own ship along the
+    line of sight (true azimuth ``azimuth_deg``) faster than across it: a motion mostly along the line of
+    sight, the direction only the size trend (and the own ship's motion) decides."""
+    rel = math.radians(heading_deg - azimuth_deg)
+    along, across = speed_m_s * math.cos(rel), abs(speed_m_s * math.sin(rel))
+    return along > 0.0 and along > across
+
+
 def traffic_motion(
     history: Sequence[tuple[float, float, float, float]], min_samples: int = 5, min_span_s: float = 1.0,
     range_rate_sigma_m_s: float = 0.0,

@@ -21,9 +21,11 @@ OWN_M_S, TARGET_M_S = 55.0, 65.0  # own ship north, the target south: closing at
 START_M, EAST_M, BELOW_M = 2400.0, 60.0, 100.0  # miss at the closest point: hypot(60, 100) = 117 m < 152 m
 
 
-def head_on(seconds: float = 16.0, fragment_every: int = 5):
+def head_on(seconds: float = 16.0, fragment_every: int = 5, blob_opens_m_s: float | None = None):
     """Step a pipeline through a head-on near miss; yields (true range, reports) per frame. The blob is the
-    airframe's 10 m span in whole pixels, and every ``fragment_every``-th frame a third of it (a fragment)."""
+    airframe's 10 m span in whole pixels, and every ``fragment_every``-th frame a third of it (a fragment);
+    with ``blob_opens_m_s`` the blob is sized as if the aircraft flew away at that speed (a blob that grows
+    slower than its airframe)."""
     cam = CameraConfig()
     k, mount = intrinsics_for(cam), mount_for(cam)
     p = Pipeline(cam, TrackerConfig(window=10, coast_frames=0), ThreatConfig())
@@ -33,7 +35,8 @@ def head_on(seconds: float = 16.0, fragment_every: int = 5):
         rel = np.array([START_M - (OWN_M_S + TARGET_M_S) * t_s, EAST_M, BELOW_M])  # target - own, NED
         rng = float(np.linalg.norm(rel))
         x, y = body_direction_to_pixel(rel / rng, k, mount)  # level attitude, heading north: body = NED
-        size = max(1, round(2 * k.fx_px * math.tan(math.atan(5.0 / rng))))
+        seen = rng if blob_opens_m_s is None else START_M + blob_opens_m_s * t_s
+        size = max(1, round(2 * k.fx_px * math.tan(math.atan(5.0 / seen))))
         if i % fragment_every == 0:
             size = max(1, round(size / 3))
         c = Candidate(x, y, int(x) - size // 2, int(y) - size // 2, size, size, size * size, 0.9999, 1.0)
@@ -100,3 +103,14 @@ def test_bearing_rates_are_never_fitted_across_a_change_of_frame():
                 rates.append((i, r.azimuth_rate_deg_s))
     assert [i for i, _ in rates if i >= 60], "no rate after the change"
     assert max(abs(v) for _, v in rates) < 1.0, [r for r in rates if abs(r[1]) >= 1.0][:3]
+
+
+def test_a_blob_that_reads_as_flying_away_gives_no_heading():
+    """A closing aircraft whose blob shrinks (sized as if it flew away at 20 m/s: the network sure of less of
+    an airframe up close, a starved detector's frames), on a line of sight that barely turns: the heading
+    would be the size trend's, pointing away (before: every heading sent 180 deg off, a closing aircraft
+    the autopilot would not avoid). The traffic goes out with its place and no heading instead."""
+    reports = [r for _, rs in head_on(blob_opens_m_s=20.0) for r in rs]
+    assert reports and any(r.traffic is not None for r in reports)
+    headings = [r.traffic.heading_deg for r in reports if r.traffic is not None and r.traffic.heading_deg is not None]
+    assert headings == [], headings[:5]

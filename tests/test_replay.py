@@ -88,8 +88,9 @@ def test_adsb_position_lies_on_the_true_bearing(result, scenario):
     assert te is not None and te["n"] == checked
     worst = int(np.argmax(te["place_m"]))
     assert te["place_m"][worst] < 800.0, (worst, len(te["place_m"]), te["place_m"][worst])
-    # On a loaded machine (fewer frames processed) one estimate in a run has pointed the wrong way: the
-    # summary counts them, and most must not.
+    # On a loaded machine (fewer frames processed) estimates have pointed the wrong way (3 of 3 in one full
+    # run, flying away: companion.threat.flies_away now holds those back); the summary counts them, and
+    # most must not.
     wrong = [h for h in te["heading_err_deg"] if h >= 90.0]
     assert len(wrong) <= max(1, len(te["heading_err_deg"]) // 10), te["heading_err_deg"]
     sent = {(round(r.traffic.lat_deg, 7), round(r.traffic.lon_deg, 7)) for _, r in result.reports if r.traffic}
