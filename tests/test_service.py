@@ -246,44 +246,19 @@ def test_closing_a_camera_cuts_its_reopen_wait_and_releases_it_on_the_readers_th
     assert released and released[0].startswith("frame-source")
 
 
-def test_watchdog_fed_only_while_frames_are_processed(tmp_path):
-    """WATCHDOG=1 flows while frames are processed and stops when the camera stalls, so systemd
-    restarts a service whose camera or model hangs."""
-    path = str(tmp_path / "notify")
-    srv = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
-    srv.bind(path)
-    srv.setblocking(False)
-    got = []
+def test_watchdog_stops_when_the_camera_hangs_in_a_read(tmp_path):
+    """WATCHDOG=1 flows while frames are processed and stops when the camera hangs inside a read (the
+    reader makes no progress), so systemd restarts a service whose camera or model hangs."""
     stall = threading.Event()
 
     def stalled_frames():
         yield from frames(15)  # 1 s of frames ...
         stall.wait(10)  # ... then the camera hangs
 
-    cfg = cfg_for(tmp_path, frame_stall_s=0.5)
-    notifier = Notifier({"NOTIFY_SOCKET": path, "WATCHDOG_USEC": "200000"})
-    svc = Service(cfg, slow_detector(0.0), IterableSource(stalled_frames(), clock_for()), notifier=notifier)
-
-    async def main():
-        stop = asyncio.Event()
-        task = asyncio.create_task(svc.run(stop))
-        t0 = time.monotonic()
-        while time.monotonic() - t0 < 3.0:
-            await asyncio.sleep(0.05)
-            try:
-                while True:
-                    got.append((time.monotonic() - t0, srv.recv(64)))
-            except BlockingIOError:
-                pass
-        stop.set()
-        stall.set()
-        await asyncio.wait_for(task, 10)
-
     try:
-        asyncio.run(main())
+        dogs = _watchdog_times(tmp_path, IterableSource(stalled_frames(), clock_for()), slow_detector(0.0), 3.0)
     finally:
-        srv.close()
-    dogs = [t for t, m in got if m == b"WATCHDOG=1"]
+        stall.set()
     assert dogs and min(dogs) < 1.3  # fed while frames flowed
     assert max(dogs) < 2.2  # and not after the stall (1.2 s of frames + 0.5 s stall allowance + a period)
 
