@@ -139,19 +139,22 @@ def open_footage(spec: str) -> FrameSource:
     return open_source(spec, fps=None)
 
 
-def _resolve_fps(src: FrameSource, fps: float | None, cfg: CompanionConfig, labels_fps: float | None = None) -> float:
+def _resolve_fps(src: FrameSource, fps: float | None, cfg: CompanionConfig,
+                 labels_fps: float | None = None) -> tuple[float, bool]:  # fmt: skip
     """The recording's frame rate: ``--fps``, else a video file's own, else the labels' capture times' (the AOT
-    challenge's groundtruth), else ``camera.fps`` of the config."""
+    challenge's groundtruth), else ``camera.fps`` of the config; and whether it is the config's (the
+    recording states none)."""
+    lo, hi = FPS_RANGE
     if fps is not None:
-        lo, hi = FPS_RANGE
         if not (math.isfinite(fps) and lo <= fps <= hi):
             raise _config_error(f"--fps: {fps:g} is not allowed (must be {lo:g} to {hi:g} frames per second)")
-        return float(fps)
+        return float(fps), False
     own = getattr(src, "file_fps", None)
     if own:
-        return float(own)
-    lo, hi = FPS_RANGE
-    return float(labels_fps) if labels_fps is not None and lo <= labels_fps <= hi else cfg.camera.fps
+        return float(own), False
+    if labels_fps is not None and lo <= labels_fps <= hi:
+        return float(labels_fps), False
+    return cfg.camera.fps, True
 
 
 def _config_error(message: str) -> Exception:
@@ -414,7 +417,7 @@ def footage(
         height, width = first.image.shape
         names = [f.name for f in src.files] if isinstance(src, ImageSequenceSource) else None
         truth = None if labels is None else read_box_labels(labels, names)
-        rate = _resolve_fps(src, fps, base, None if truth is None else truth.fps)
+        rate, rate_is_config = _resolve_fps(src, fps, base, None if truth is None else truth.fps)
         # an image folder has no clock of its own: the labels' capture times, where they have them, are its
         stamps = truth.times_us if truth is not None and names is not None and fps is None else None
         cfg = footage_config(base, spec, width, height, rate, focal_px=focal_px, hfov_deg=hfov_deg,
@@ -446,8 +449,7 @@ def footage(
         print(f"footage: tracker confirms after {persist}, region {tc.region_px:g} px"
               + (f" growing {tc.region_px_per_s:g} px/s between hits" if tc.region_px_per_s else ""),
               file=stream)  # fmt: skip
-        if fps is None and not getattr(src, "file_fps", None) and rate == base.camera.fps and (
-                truth is None or truth.fps is None):
+        if rate_is_config:
             print(f"footage: frame rate camera.fps {rate:g} Hz from the config (the recording states none); give "
                   "--fps: the tracker's persistence, the frames' times and false alarms per hour depend on it",
                   file=stream)  # fmt: skip

@@ -199,14 +199,7 @@ def read_sim_truth(path: str | Path) -> Labels:
                                        None if el is None else (-1 if el < 0 else 1)))  # fmt: skip
         except (ValueError, KeyError, TypeError) as e:
             raise LabelFileError(f"{p}:{lineno}: not a simulator truth line ({type(e).__name__}: {e})") from None
-    if times:
-        t0 = min(times.values())
-        out.times_us = {f: t - t0 for f, t in times.items()}
-        fs = sorted(times)
-        steps = sorted((times[b] - times[a]) / (b - a) for a, b in zip(fs, fs[1:], strict=False) if times[b] > times[a])
-        if steps:
-            out.fps = 1e6 / steps[len(steps) // 2]
-    return out
+    return _with_clock(out, times)
 
 
 def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
@@ -266,14 +259,20 @@ def read_aot_groundtruth(path: str | Path, flight_id: str | None = None,
         horizon = (e.get("labels") or {}).get("is_above_horizon")
         if w > 0 and h > 0:
             boxes.append(Label((x, y, w, h), str(e.get("id", "1")), rng, horizon if horizon in (-1, 0, 1) else None))
-    if times:
-        t0 = min(times.values())
-        out.times_us = {f: (t - t0) // 1000 for f, t in times.items()}
-    if len(times) >= 2:  # the median time a frame, over consecutive frames
-        fs = sorted(times)
-        steps = [(times[b] - times[a]) / (b - a) for a, b in zip(fs, fs[1:], strict=False) if times[b] > times[a]]
+    return _with_clock(out, {f: t // 1000 for f, t in times.items()})  # ns to us
+
+
+def _with_clock(out: Labels, times_us: dict[int, int]) -> Labels:
+    """``out`` with the frames' capture times (frame -> microseconds, made relative to the first) and the
+    frame rate they give: the median time a frame over consecutive labelled frames."""
+    if times_us:
+        t0 = min(times_us.values())
+        out.times_us = {f: t - t0 for f, t in times_us.items()}
+        fs = sorted(times_us)
+        steps = sorted((times_us[b] - times_us[a]) / (b - a) for a, b in zip(fs, fs[1:], strict=False)
+                       if times_us[b] > times_us[a])  # fmt: skip
         if steps:
-            out.fps = 1e9 / sorted(steps)[len(steps) // 2]
+            out.fps = 1e6 / steps[len(steps) // 2]
     return out
 
 
